@@ -1,0 +1,99 @@
+//! Command-line interface: one subcommand per module, dispatched from here.
+//!
+//! Exit codes (documented in README.md and `duet --help`):
+//! 0 success; 1 the input (script, robot file, numbers) has errors; 2 bad
+//! command line (clap's own code).
+
+mod check;
+mod model;
+
+use std::io::IsTerminal;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+/// duet — interpreter for dual-arm robot assembly task scripts.
+#[derive(Debug, Parser)]
+#[command(name = "duet", version, about, long_about = None)]
+#[command(after_help = "Exit codes: 0 success, 1 the input has errors, 2 bad command line.")]
+pub struct Args {
+    /// When to colour the output.
+    #[arg(long, value_enum, default_value_t = ColorChoice::Auto, global = true)]
+    pub color: ColorChoice,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Check a .task script and report every error in it.
+    Check(check::CheckArgs),
+    /// Evaluate the model of one arm at a state and print it as JSON.
+    Model(model::ModelArgs),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ColorChoice {
+    Auto,
+    Always,
+    Never,
+}
+
+/// How diagnostics are printed: for people or for programs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    Human,
+    Json,
+}
+
+/// What a subcommand reports back to the process.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExitStatus {
+    /// Everything worked (warnings may have been printed).
+    Success,
+    /// The input has errors: a bad script, robot file or number.
+    Failure,
+}
+
+impl From<ExitStatus> for ExitCode {
+    fn from(status: ExitStatus) -> ExitCode {
+        match status {
+            ExitStatus::Success => ExitCode::from(0),
+            ExitStatus::Failure => ExitCode::from(1),
+        }
+    }
+}
+
+/// Settings every subcommand shares.
+#[derive(Debug, Clone, Copy)]
+pub struct Context {
+    /// Colour diagnostics on standard error.
+    pub color: bool,
+}
+
+impl Context {
+    /// The style for reports written to standard error.
+    pub fn style(&self) -> duet::report::Style {
+        duet::report::Style {
+            color: self.color,
+            width: 100,
+        }
+    }
+}
+
+pub fn main() -> ExitCode {
+    let args = Args::parse();
+    let color = match args.color {
+        ColorChoice::Always => true,
+        ColorChoice::Never => false,
+        ColorChoice::Auto => {
+            std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+        }
+    };
+    let ctx = Context { color };
+    let status = match args.command {
+        Command::Check(a) => check::run(&ctx, &a),
+        Command::Model(a) => model::run(&ctx, &a),
+    };
+    status.into()
+}

@@ -1,0 +1,1 @@
+//! Level I: the .task language.

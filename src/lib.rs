@@ -1,0 +1,18 @@
+//! duet interprets dual-arm assembly task scripts (`.task` files) and runs them
+//! on a simulated pair of planar three-link arms.
+//!
+//! The modules follow the control hierarchy of the method duet implements:
+//!
+//! - [`lang`] — Level I: the `.task` language: parse, check, decode commands,
+//!   report errors to the user.
+//! - [`robot`] — robot description files (TOML) and the built-in dual arm.
+//! - [`model`] — kinematics and dynamics of one arm, shared by the planner and
+//!   the simulated plant.
+//! - [`plant`] — the simulated dual arm: arms, held object, contacts, integrator.
+
+pub mod lang;
+pub mod model;
+pub mod plant;
+#[cfg(feature = "cli")]
+pub mod report;
+pub mod robot;

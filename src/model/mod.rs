@@ -1,0 +1,1 @@
+//! Kinematics and dynamics of one planar three-link arm.

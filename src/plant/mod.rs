@@ -1,0 +1,1 @@
+//! The simulated dual arm: two arms, the held object, contacts, integrator.

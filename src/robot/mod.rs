@@ -1,0 +1,1 @@
+//! Robot description files (TOML) and the built-in default dual arm.
