@@ -1,17 +1,42 @@
 //! `duet check`: parse and check a script, report every diagnostic.
 
-use super::{Context, ExitStatus, Format};
 use std::path::PathBuf;
+
+use duet::lang::render::SourceFile;
+use duet::lang::source;
+
+use super::{Context, ExitStatus, Format, output};
 
 #[derive(Debug, clap::Args)]
 pub struct CheckArgs {
     /// The script to check; `-` reads standard input.
     pub file: PathBuf,
-    /// Output format of the diagnostics.
+    /// How to print the diagnostics: for people (standard error) or as JSON
+    /// (standard output).
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
 
-pub fn run(_ctx: &Context, _args: &CheckArgs) -> ExitStatus {
-    ExitStatus::Failure
+pub fn run(ctx: &Context, args: &CheckArgs) -> ExitStatus {
+    let loaded = match source::load(&args.file) {
+        Ok(l) => l,
+        Err(e) => return output::emit_load_error(ctx, args.format, &e),
+    };
+    let checked = duet::lang::check(&loaded.text, duet::lang::Context::default());
+    let file = SourceFile::new(loaded.name, loaded.text);
+    let status = output::emit(ctx, args.format, &file, &checked.diagnostics);
+    if status == ExitStatus::Success && args.format == Format::Human {
+        if let Some(p) = &checked.program {
+            let steps: usize = p.tasks.iter().map(|t| t.ops.len()).sum();
+            eprintln!(
+                "checked `{}`: {} task{}, {} operation{}",
+                file.name,
+                p.tasks.len(),
+                if p.tasks.len() == 1 { "" } else { "s" },
+                steps,
+                if steps == 1 { "" } else { "s" }
+            );
+        }
+    }
+    status
 }

@@ -6,6 +6,7 @@
 
 mod check;
 mod model;
+mod output;
 
 use std::io::IsTerminal;
 use std::process::ExitCode;

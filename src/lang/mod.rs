@@ -1,1 +1,28 @@
-//! Level I: the .task language.
+//! Level I: the `.task` language. A script is parsed into a typed tree
+//! ([`syntax`], [`ast`]), its declarations are resolved ([`resolve`]), its
+//! tasks are interpreted step by step and decoded into SI-unit operations
+//! ([`interp`], [`program`]), and every mistake is reported with its span, a
+//! code and a help line ([`diag`], [`wording`], [`render`]). [`check::check`]
+//! runs it all.
+
+pub mod ast;
+pub mod check;
+pub mod defaults;
+pub mod diag;
+pub mod eval;
+pub mod geometry;
+pub mod interp;
+pub mod limits;
+pub mod program;
+pub mod render;
+pub mod resolve;
+pub mod settings;
+pub mod source;
+pub mod span;
+pub mod suggest;
+pub mod syntax;
+pub mod units;
+pub mod wording;
+
+pub use check::{Checked, check};
+pub use defaults::Context;

@@ -1,0 +1,66 @@
+//! The whole of Level I on one script: parse, resolve the declarations,
+//! interpret the tasks; every diagnostic of every pass, sorted by position.
+
+use super::defaults::Context;
+use super::diag::{self, Diagnostic};
+use super::interp;
+use super::program::Program;
+use super::resolve;
+use super::span::Span;
+use super::syntax;
+
+/// The outcome of checking a script.
+#[derive(Debug, Clone)]
+pub struct Checked {
+    /// The decoded program, when the script has no errors (warnings allowed).
+    pub program: Option<Program>,
+    /// Errors and warnings, sorted by position.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Checked {
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+}
+
+/// Checks `source` against the robot described by `ctx`, ignoring any
+/// `robot` line.
+pub fn check(source: &str, ctx: Context) -> Checked {
+    check_with(source, |_, _| Ok(ctx))
+}
+
+/// Checks `source`; `robot` gives the robot's [`Context`] for the script's
+/// `robot "path"` line (`None` when there is none), or the diagnostic that
+/// says why that robot could not be loaded.
+pub fn check_with(
+    source: &str,
+    robot: impl FnOnce(Option<&str>, Span) -> Result<Context, Diagnostic>,
+) -> Checked {
+    let parsed = syntax::parse(source);
+    let mut diagnostics = parsed.diagnostics;
+    let world = resolve::resolve(&parsed.script, &mut diagnostics);
+    let (path, span) = match &world.robot {
+        Some((p, s)) => (Some(p.as_str()), *s),
+        None => (None, Span::default()),
+    };
+    let ctx = robot(path, span).unwrap_or_else(|d| {
+        diagnostics.push(d);
+        Context::default()
+    });
+    let tasks = interp::interpret(&world, ctx, &mut diagnostics);
+    diag::sort(&mut diagnostics);
+    diagnostics.dedup();
+    let ok = !diagnostics.iter().any(Diagnostic::is_error);
+    let program = ok.then(|| Program {
+        robot: world.robot.clone(),
+        objects: world.objects.iter().flatten().cloned().collect(),
+        fixtures: world.fixtures.iter().flatten().cloned().collect(),
+        settings: world.settings.clone(),
+        tasks,
+    });
+    Checked {
+        program,
+        diagnostics,
+    }
+}

@@ -1,0 +1,423 @@
+//! Diagnostics as data: what went wrong, with the numbers and names involved,
+//! and where. The words a user reads are made from this data in `wording.rs`;
+//! rendering (miette, JSON) is in `render.rs`.
+//!
+//! Lower levels (planning, simulation) return span-free errors; the language
+//! level wraps them with [`Error::Plan`]-style variants and the span of the
+//! step that caused them, so every command prints the same kind of report.
+
+use super::span::Span;
+use super::units::Dim;
+use super::units::Unit;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    Error,
+    Warning,
+}
+
+/// One finding, located in the script.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnostic {
+    pub error: Box<Error>,
+    pub span: Span,
+    /// Secondary places that explain the finding ("first defined here").
+    pub related: Vec<Related>,
+}
+
+impl Diagnostic {
+    pub fn new(error: Error, span: Span) -> Diagnostic {
+        Diagnostic {
+            error: Box::new(error),
+            span,
+            related: Vec::new(),
+        }
+    }
+
+    pub fn with_related(mut self, span: Span, role: Role) -> Diagnostic {
+        self.related.push(Related { span, role });
+        self
+    }
+
+    pub fn severity(&self) -> Severity {
+        self.error.severity()
+    }
+
+    pub fn is_error(&self) -> bool {
+        self.severity() == Severity::Error
+    }
+}
+
+/// Attaches a span to a span-free error: `error.at(step.span)`.
+pub trait At {
+    fn at(self, span: Span) -> Diagnostic;
+}
+
+impl At for Error {
+    fn at(self, span: Span) -> Diagnostic {
+        Diagnostic::new(self, span)
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Related {
+    pub span: Span,
+    pub role: Role,
+}
+
+/// What a secondary label says about its place.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    FirstDefined,
+    FirstGiven,
+    GraspedHere,
+    ReleasedHere,
+    DefinedHere,
+    StepLastsHere,
+}
+
+/// The kind of thing a name stands for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NameKind {
+    Value,
+    Object,
+    Fixture,
+    Task,
+    Controller,
+    Sensor,
+}
+
+/// The shape of a value, for "expected X, found Y".
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    Quantity(Dim),
+    Point,
+    Object,
+    Fixture,
+    /// A bare word such as `rk4`.
+    Word,
+}
+
+/// The rule a number broke.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    /// Must be > 0.
+    Positive,
+    /// Must be ≥ 0.
+    NonNegative,
+    /// Must lie in (0, 1].
+    Fraction,
+    /// Must lie in [min, max].
+    Between(f64, f64),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Error {
+    // ---- input
+    /// The file could not be read.
+    Read {
+        path: String,
+        reason: String,
+    },
+    NotUtf8,
+    TooLarge {
+        bytes: usize,
+        limit: usize,
+    },
+    TooDeep {
+        limit: usize,
+    },
+
+    // ---- syntax
+    Unexpected {
+        expected: Vec<&'static str>,
+        found: Found,
+    },
+    UnknownUnit {
+        word: String,
+        suggestion: Option<Unit>,
+    },
+    KeywordAsName {
+        word: String,
+    },
+    StepOutsideTask {
+        word: String,
+    },
+    UnknownKeyword {
+        word: String,
+        suggestion: Option<&'static str>,
+    },
+    NumberNotFinite,
+    Unclosed,
+
+    // ---- names
+    UnknownName {
+        name: String,
+        expected: NameKind,
+        suggestion: Option<String>,
+    },
+    DuplicateName {
+        name: String,
+        kind: NameKind,
+    },
+    WrongKind {
+        name: String,
+        found: NameKind,
+        expected: NameKind,
+    },
+    DefinedLater {
+        name: String,
+    },
+    UnknownMember {
+        base: String,
+        member: String,
+        valid: &'static [&'static str],
+        suggestion: Option<String>,
+    },
+    UnknownBlock {
+        kind: &'static str,
+        name: String,
+        valid: &'static [&'static str],
+        suggestion: Option<String>,
+    },
+    UnknownSetting {
+        block: String,
+        key: String,
+        valid: Vec<&'static str>,
+        suggestion: Option<String>,
+    },
+    UnknownChoice {
+        setting: String,
+        word: String,
+        valid: &'static [&'static str],
+    },
+    UnknownPathArg {
+        name: String,
+        suggestion: Option<String>,
+    },
+
+    // ---- units and values
+    Mismatch {
+        context: &'static str,
+        expected: Shape,
+        found: Shape,
+    },
+    Operands {
+        op: &'static str,
+        left: Shape,
+        right: Shape,
+    },
+    OutOfRange {
+        context: &'static str,
+        value: f64,
+        dim: Dim,
+        bound: Bound,
+    },
+    ValueNotFinite {
+        context: &'static str,
+    },
+
+    // ---- structure
+    MissingProp {
+        owner: String,
+        prop: &'static str,
+    },
+    DuplicateProp {
+        prop: &'static str,
+    },
+    ClauseNotAllowed {
+        clause: &'static str,
+        step: &'static str,
+    },
+    DuplicateClause {
+        clause: &'static str,
+    },
+    DuplicateBlock {
+        block: String,
+    },
+    ControlRate {
+        step: f64,
+        control_period: f64,
+    },
+    BothArmsOnePoint,
+    NoTask,
+    EmptyTask {
+        name: String,
+    },
+    RobotFile {
+        path: String,
+        reason: String,
+    },
+
+    // ---- what the steps do to the scene
+    NotHeld {
+        object: String,
+        step: &'static str,
+    },
+    AlreadyHeld {
+        object: String,
+    },
+    ArmsBusy {
+        held: String,
+    },
+    NotAtFace {
+        object: String,
+        arm: &'static str,
+        distance: f64,
+    },
+    NotApproached {
+        object: String,
+    },
+    WeakGrip {
+        object: String,
+        force: f64,
+        friction: f64,
+        weight: f64,
+        needed: f64,
+    },
+    Overlap {
+        object: String,
+        other: String,
+        depth: f64,
+    },
+    Floating {
+        object: String,
+        drop: Option<(f64, String)>,
+    },
+    OffFixture {
+        object: String,
+        fixture: String,
+        x: f64,
+        min: f64,
+        max: f64,
+    },
+    NotRestingAt {
+        object: String,
+        support: Option<(String, f64)>,
+    },
+    BelowTop {
+        object: String,
+        fixture: String,
+    },
+    PlaceOnHole {
+        fixture: String,
+    },
+    NotAHole {
+        fixture: String,
+    },
+    HoleTooNarrow {
+        object: String,
+        width: f64,
+        hole: String,
+        hole_width: f64,
+    },
+    HoleTooShallow {
+        depth: f64,
+        hole: String,
+        hole_depth: f64,
+    },
+    Misaligned {
+        object: String,
+        offset: f64,
+        allowed: f64,
+    },
+    Tilted {
+        object: String,
+        angle: f64,
+    },
+    TiltedPlace {
+        object: String,
+        angle: f64,
+    },
+    RampTooLong {
+        over: f64,
+        duration: f64,
+    },
+}
+
+/// What the parser found where it expected something else.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Found {
+    Token(String),
+    EndOfLine,
+    EndOfFile,
+}
+
+impl Error {
+    pub fn severity(&self) -> Severity {
+        match self {
+            Error::EmptyTask { .. } | Error::Floating { .. } | Error::TiltedPlace { .. } => {
+                Severity::Warning
+            }
+            _ => Severity::Error,
+        }
+    }
+
+    /// The stable code of the error, e.g. `duet::unit::mismatch`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            Error::Read { .. } => "duet::input::read",
+            Error::NotUtf8 => "duet::input::utf8",
+            Error::TooLarge { .. } => "duet::input::size",
+            Error::TooDeep { .. } => "duet::syntax::nesting",
+            Error::Unexpected { .. } => "duet::syntax::unexpected",
+            Error::UnknownUnit { .. } => "duet::syntax::unit",
+            Error::KeywordAsName { .. } => "duet::syntax::keyword",
+            Error::StepOutsideTask { .. } => "duet::syntax::step_outside_task",
+            Error::UnknownKeyword { .. } => "duet::syntax::unknown_keyword",
+            Error::NumberNotFinite => "duet::syntax::number",
+            Error::Unclosed => "duet::syntax::unclosed",
+            Error::UnknownName { .. } => "duet::name::unknown",
+            Error::DuplicateName { .. } => "duet::name::duplicate",
+            Error::WrongKind { .. } => "duet::name::kind",
+            Error::DefinedLater { .. } => "duet::name::later",
+            Error::UnknownMember { .. } => "duet::name::member",
+            Error::UnknownBlock { .. } => "duet::name::block",
+            Error::UnknownSetting { .. } => "duet::setting::unknown",
+            Error::UnknownChoice { .. } => "duet::setting::choice",
+            Error::UnknownPathArg { .. } => "duet::path::argument",
+            Error::Mismatch { .. } => "duet::unit::mismatch",
+            Error::Operands { .. } => "duet::unit::operands",
+            Error::OutOfRange { .. } => "duet::value::range",
+            Error::ValueNotFinite { .. } => "duet::value::finite",
+            Error::MissingProp { .. } => "duet::property::missing",
+            Error::DuplicateProp { .. } => "duet::property::duplicate",
+            Error::ClauseNotAllowed { .. } => "duet::clause::invalid",
+            Error::DuplicateClause { .. } => "duet::clause::duplicate",
+            Error::DuplicateBlock { .. } => "duet::block::duplicate",
+            Error::ControlRate { .. } => "duet::sim::rate",
+            Error::BothArmsOnePoint => "duet::approach::one_point",
+            Error::NoTask => "duet::task::none",
+            Error::EmptyTask { .. } => "duet::task::empty",
+            Error::RobotFile { .. } => "duet::robot::file",
+            Error::NotHeld { .. } => "duet::state::not_held",
+            Error::AlreadyHeld { .. } => "duet::state::held",
+            Error::ArmsBusy { .. } => "duet::state::busy",
+            Error::NotAtFace { .. } => "duet::grasp::far",
+            Error::NotApproached { .. } => "duet::grasp::not_approached",
+            Error::WeakGrip { .. } => "duet::grip::weak",
+            Error::Overlap { .. } => "duet::place::overlap",
+            Error::Floating { .. } => "duet::place::floating",
+            Error::OffFixture { .. } => "duet::place::off",
+            Error::NotRestingAt { .. } => "duet::place::not_resting",
+            Error::BelowTop { .. } => "duet::place::below",
+            Error::PlaceOnHole { .. } => "duet::place::hole",
+            Error::NotAHole { .. } => "duet::insert::not_hole",
+            Error::HoleTooNarrow { .. } => "duet::insert::narrow",
+            Error::HoleTooShallow { .. } => "duet::insert::deep",
+            Error::Misaligned { .. } => "duet::insert::misaligned",
+            Error::Tilted { .. } => "duet::insert::tilted",
+            Error::TiltedPlace { .. } => "duet::place::tilted",
+            Error::RampTooLong { .. } => "duet::force::ramp",
+        }
+    }
+}
+
+/// Sorts diagnostics by position (then errors before warnings), as they are
+/// reported.
+pub fn sort(diagnostics: &mut [Diagnostic]) {
+    diagnostics.sort_by(|a, b| {
+        (a.span.start, a.span.end, a.severity()).cmp(&(b.span.start, b.span.end, b.severity()))
+    });
+}

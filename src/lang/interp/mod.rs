@@ -1,0 +1,452 @@
+//! Interpreting the tasks: each step is followed through a symbolic scene
+//! (where each object is, what the arms hold, where the tips are) to check
+//! that it makes sense where it stands — nothing lifted before it is grasped,
+//! no grip too weak for the weight, nothing set down inside a fixture — and
+//! decoded into operations with every default filled in. The generic
+//! primitives expand here into the operations they stand for.
+
+mod clauses;
+mod ops;
+
+use super::ast::{Arms, Ident, Step, StepKind, TaskDecl};
+use super::defaults::{self, Context};
+use super::diag::{Diagnostic, Error, NameKind};
+use super::eval::{Binding, Eval, Value};
+use super::geometry::Rect;
+use super::program::{
+    CarryKind, FaceRef, FixtureId, FixtureShape, ObjectId, Op, Primitive, Task, Vec2,
+};
+use super::resolve::World;
+use super::span::Span;
+
+/// What the arms hold, and how.
+#[derive(Debug, Clone, Copy)]
+struct Held {
+    object: ObjectId,
+    /// The grasp step, for "grasped here".
+    span: Span,
+    /// Squeeze force now, N.
+    force: f64,
+    friction: f64,
+    /// Contact points on the object, left then right.
+    contacts: [FaceRef; 2],
+}
+
+pub struct Interp<'w, 'd> {
+    world: &'w World<'w>,
+    ctx: Context,
+    diagnostics: &'d mut Vec<Diagnostic>,
+    /// Current place of each object; `None` where it is not known.
+    rects: Vec<Option<Rect>>,
+    shapes: Vec<Option<FixtureShape>>,
+    held: Option<Held>,
+    /// Pad centres; `None` where not known.
+    tips: [Option<Vec2>; 2],
+    /// The face each tip is at, or last touched.
+    faces: [Option<FaceRef>; 2],
+    /// A step of the current task did not parse, so what the arms hold is
+    /// not known; checks that depend on it stay quiet for the rest of the task.
+    lost: bool,
+    ops: Vec<Op>,
+}
+
+/// Checks and decodes every task of `world`, in order; the scene carries
+/// over from one task to the next.
+pub fn interpret(world: &World<'_>, ctx: Context, diagnostics: &mut Vec<Diagnostic>) -> Vec<Task> {
+    let mut interp = Interp {
+        world,
+        ctx,
+        diagnostics,
+        rects: world.rects(),
+        shapes: world.shapes(),
+        held: None,
+        tips: ctx.home_tips.map(Some),
+        faces: [None, None],
+        lost: false,
+        ops: Vec::new(),
+    };
+    interp.check_placement();
+    world.tasks.iter().map(|t| interp.task(t)).collect()
+}
+
+impl Interp<'_, '_> {
+    fn task(&mut self, t: &TaskDecl) -> Task {
+        self.lost = false;
+        if t.steps.is_empty() {
+            self.diagnostics.push(Diagnostic::new(
+                Error::EmptyTask {
+                    name: t.name.name.clone(),
+                },
+                t.name.span,
+            ));
+        }
+        for step in &t.steps {
+            self.step(step);
+        }
+        Task {
+            name: t.name.name.clone(),
+            span: t.span,
+            ops: std::mem::take(&mut self.ops),
+        }
+    }
+
+    /// Runs `f` with an evaluator over the current scene.
+    fn eval<T>(&mut self, f: impl FnOnce(&mut Eval<'_>) -> T) -> T {
+        let mut e = Eval {
+            names: &self.world.names,
+            rects: &self.rects,
+            fixtures: &self.shapes,
+            diagnostics: &mut *self.diagnostics,
+        };
+        f(&mut e)
+    }
+
+    /// Records an error about the state of the scene, unless the state is
+    /// not known.
+    fn state_error(&mut self, d: Diagnostic) {
+        if !self.lost {
+            self.diagnostics.push(d);
+        }
+    }
+
+    fn push(
+        &mut self,
+        kind: super::program::OpKind,
+        span: Span,
+        primitive: Option<Primitive>,
+        duration: f64,
+    ) {
+        self.ops.push(Op {
+            kind,
+            span,
+            primitive,
+            duration,
+        });
+    }
+
+    fn lookup(&mut self, name: &Ident, expected: NameKind) -> Option<usize> {
+        let Some(entry) = self.world.names.get(&name.name) else {
+            let suggestion = self.world.names.suggest(&name.name, &[expected]);
+            self.diagnostics.push(Diagnostic::new(
+                Error::UnknownName {
+                    name: name.name.clone(),
+                    expected,
+                    suggestion,
+                },
+                name.span,
+            ));
+            return None;
+        };
+        let (found, id) = match entry.binding {
+            Binding::Object(id) => (NameKind::Object, Some(id)),
+            Binding::Fixture(id) => (NameKind::Fixture, Some(id)),
+            Binding::Value(_) | Binding::Pending => (NameKind::Value, None),
+            Binding::Broken => return None,
+        };
+        if found == expected {
+            return id;
+        }
+        self.diagnostics.push(Diagnostic::new(
+            Error::WrongKind {
+                name: name.name.clone(),
+                found,
+                expected,
+            },
+            name.span,
+        ));
+        None
+    }
+
+    fn object(&mut self, name: &Ident) -> Option<ObjectId> {
+        self.lookup(name, NameKind::Object)
+    }
+
+    fn fixture(&mut self, name: &Ident) -> Option<FixtureId> {
+        self.lookup(name, NameKind::Fixture)
+    }
+
+    /// The held object, if it is `id`; otherwise reports that it is not held.
+    fn holding(&mut self, id: ObjectId, name: &Ident, step: &'static str) -> Option<Held> {
+        match self.held {
+            Some(h) if h.object == id => Some(h),
+            _ => {
+                self.state_error(Diagnostic::new(
+                    Error::NotHeld {
+                        object: name.name.clone(),
+                        step,
+                    },
+                    name.span,
+                ));
+                None
+            }
+        }
+    }
+
+    fn step(&mut self, step: &Step) {
+        let tail = self.tail(step);
+        let span = step.span;
+        match &step.kind {
+            StepKind::Broken => self.lost = true,
+            StepKind::Approach { arms, target } => {
+                let target_value = self.eval(|e| e.value(target));
+                self.approach(arms.node, target_value, target.span, span, &tail, None);
+            }
+            StepKind::Grasp { object, force } => {
+                let Some(id) = self.object(object) else {
+                    return;
+                };
+                let head = force.as_ref().and_then(|f| {
+                    self.eval(|e| {
+                        e.bounded(
+                            f,
+                            super::units::Dim::FORCE,
+                            super::diag::Bound::Positive,
+                            "a squeeze force",
+                        )
+                    })
+                    .map(|v| (v, f.span))
+                });
+                if head.is_some() && tail.force.is_some() {
+                    self.diagnostics.push(Diagnostic::new(
+                        Error::DuplicateClause {
+                            clause: "with force",
+                        },
+                        tail.force.map_or(span, |(_, s)| s),
+                    ));
+                }
+                self.grasp(id, object, head, &tail, span, None);
+            }
+            StepKind::Lift { object, by } => {
+                let by = self.eval(|e| {
+                    e.bounded(
+                        by,
+                        super::units::Dim::LENGTH,
+                        super::diag::Bound::Positive,
+                        "a lift",
+                    )
+                });
+                let Some(id) = self.object(object) else {
+                    return;
+                };
+                if let Some(by) = by {
+                    self.carry_by(
+                        id,
+                        object,
+                        CarryKind::Lift,
+                        Vec2::new(0.0, by),
+                        0.0,
+                        &tail,
+                        span,
+                        None,
+                    );
+                }
+            }
+            StepKind::Move { object, to } => {
+                let to = self.eval(|e| e.point(to, "the goal of a move"));
+                let Some(id) = self.object(object) else {
+                    return;
+                };
+                if let Some(to) = to {
+                    self.carry_to(
+                        id,
+                        object,
+                        CarryKind::Move,
+                        to,
+                        tail.rotate.unwrap_or(0.0),
+                        &tail,
+                        span,
+                        None,
+                    );
+                }
+            }
+            StepKind::Rotate { object, by } => {
+                let by = self.eval(|e| e.quantity(by, super::units::Dim::ANGLE, "a rotation"));
+                let Some(id) = self.object(object) else {
+                    return;
+                };
+                if let Some(by) = by {
+                    self.carry_by(
+                        id,
+                        object,
+                        CarryKind::Rotate,
+                        Vec2::zeros(),
+                        by,
+                        &tail,
+                        span,
+                        None,
+                    );
+                }
+            }
+            StepKind::Place { object, on } => {
+                let (Some(id), Some(fixture)) = (self.object(object), self.fixture(on)) else {
+                    return;
+                };
+                self.place(id, object, fixture, on, &tail, span, None);
+            }
+            StepKind::Insert {
+                object,
+                into,
+                depth,
+            } => {
+                let depth = self.eval(|e| {
+                    e.bounded(
+                        depth,
+                        super::units::Dim::LENGTH,
+                        super::diag::Bound::Positive,
+                        "an insertion depth",
+                    )
+                });
+                let (Some(id), Some(fixture)) = (self.object(object), self.fixture(into)) else {
+                    return;
+                };
+                if let Some(depth) = depth {
+                    self.insert(id, object, fixture, into, depth, &tail, span, None);
+                }
+            }
+            StepKind::Release { object } => {
+                let Some(id) = self.object(object) else {
+                    return;
+                };
+                self.release(id, object, &tail, span, None);
+            }
+            StepKind::Retreat { arms, by } => {
+                let by = match by {
+                    Some(e) => self.eval(|v| {
+                        v.bounded(
+                            e,
+                            super::units::Dim::LENGTH,
+                            super::diag::Bound::Positive,
+                            "a retreat distance",
+                        )
+                    }),
+                    None => Some(defaults::RETREAT_DISTANCE),
+                };
+                if let Some(by) = by {
+                    self.retreat(arms.node, by, &tail, span, None);
+                }
+            }
+            StepKind::Wait { time } => {
+                let t = self.eval(|e| {
+                    e.bounded(
+                        time,
+                        super::units::Dim::TIME,
+                        super::diag::Bound::Positive,
+                        "a wait",
+                    )
+                });
+                if let Some(t) = t {
+                    self.push(super::program::OpKind::Wait, span, None, t);
+                }
+            }
+            StepKind::PickAndPlace { object, to } => {
+                let to = self.eval(|e| e.point(to, "the goal of pick_and_place"));
+                let Some(id) = self.object(object) else {
+                    return;
+                };
+                if let Some(to) = to {
+                    self.pick_and_place(id, object, to, &tail, span);
+                }
+            }
+            StepKind::PinInHole {
+                object,
+                into,
+                depth,
+            } => {
+                let depth = self.eval(|e| {
+                    e.bounded(
+                        depth,
+                        super::units::Dim::LENGTH,
+                        super::diag::Bound::Positive,
+                        "an insertion depth",
+                    )
+                });
+                let (Some(id), Some(hole)) = (self.object(object), self.fixture(into)) else {
+                    return;
+                };
+                if let Some(depth) = depth {
+                    self.pin_in_hole(id, object, hole, into, depth, &tail, span);
+                }
+            }
+            StepKind::RotateTranslate { object, to, by } => {
+                let (to, by) = self.eval(|e| {
+                    (
+                        e.point(to, "the goal of rotate_translate"),
+                        e.quantity(by, super::units::Dim::ANGLE, "a rotation"),
+                    )
+                });
+                let Some(id) = self.object(object) else {
+                    return;
+                };
+                if let (Some(to), Some(by)) = (to, by) {
+                    self.rotate_translate(id, object, to, by, &tail, span);
+                }
+            }
+        }
+    }
+
+    /// `approach ARMS to TARGET`, for a step or a primitive.
+    fn approach(
+        &mut self,
+        arms: Arms,
+        target: Value,
+        target_span: Span,
+        span: Span,
+        tail: &clauses::Tail,
+        primitive: Option<Primitive>,
+    ) {
+        if let Some(h) = self.held {
+            let name = self.object_name(h.object);
+            self.state_error(Diagnostic::new(Error::ArmsBusy { held: name }, span));
+            return;
+        }
+        let sides: &[super::program::Side] = match arms {
+            Arms::Left => &[super::program::Side::Left],
+            Arms::Right => &[super::program::Side::Right],
+            Arms::Both => &super::program::Side::BOTH,
+        };
+        let mut goals = [None, None];
+        match target {
+            Value::Object(id) => {
+                for &side in sides {
+                    goals[side.index()] = self.grasp_goal(id, side);
+                }
+            }
+            Value::Point(p) => {
+                if arms == Arms::Both {
+                    self.diagnostics
+                        .push(Diagnostic::new(Error::BothArmsOnePoint, target_span));
+                    return;
+                }
+                for &side in sides {
+                    goals[side.index()] = Some(self.point_goal(p));
+                }
+            }
+            Value::Poison => return,
+            Value::Fixture(_) | Value::Scalar(..) => {
+                let found = match target {
+                    Value::Fixture(_) => super::diag::Shape::Fixture,
+                    Value::Scalar(_, d) => super::diag::Shape::Quantity(d),
+                    _ => super::diag::Shape::Word,
+                };
+                self.diagnostics.push(Diagnostic::new(
+                    Error::Mismatch {
+                        context: "the target of an approach",
+                        expected: super::diag::Shape::Point,
+                        found,
+                    },
+                    target_span,
+                ));
+                return;
+            }
+        }
+        self.move_tips(goals, span, tail, primitive, true);
+    }
+
+    fn object_name(&self, id: ObjectId) -> String {
+        self.world
+            .objects
+            .get(id)
+            .and_then(|o| o.as_ref())
+            .map_or_else(|| "the object".to_string(), |o| o.name.clone())
+    }
+}

@@ -1,0 +1,1110 @@
+//! The operations a step decodes into, with the checks each one makes on the
+//! scene and the change it makes to it, and the generic primitives built
+//! from them.
+
+use super::super::ast::{Arms, Ident};
+use super::super::defaults::*;
+use super::super::diag::{Diagnostic, Error, Role};
+use super::super::geometry::{self, Rect, Surface};
+use super::super::program::{
+    CarryKind, FaceRef, FixtureId, FixtureShape, ForceProfile, ObjectId, OpKind, PathKind, Pose,
+    Primitive, Side, TipGoal, Vec2,
+};
+use super::super::span::Span;
+use super::clauses::{Force, Tail};
+use super::{Held, Interp};
+
+/// Default duration of a motion over `distance` metres and `turn` radians.
+fn motion_duration(distance: f64, turn: f64) -> f64 {
+    (QUINTIC_PEAK * distance / SPEED_LIMIT)
+        .max(QUINTIC_PEAK * turn.abs() / TURN_RATE_LIMIT)
+        .max(MIN_DURATION)
+}
+
+/// An angle brought into (−π, π].
+fn wrap(angle: f64) -> f64 {
+    let a = angle.rem_euclid(std::f64::consts::TAU);
+    if a > std::f64::consts::PI {
+        a - std::f64::consts::TAU
+    } else {
+        a
+    }
+}
+
+/// How far `angle` is from the nearest multiple of 90°.
+fn tilt(angle: f64) -> f64 {
+    let q = std::f64::consts::FRAC_PI_2;
+    wrap(angle - (angle / q).round() * q)
+}
+
+impl Interp<'_, '_> {
+    fn rect(&self, id: ObjectId) -> Option<Rect> {
+        self.rects.get(id).copied().flatten()
+    }
+
+    fn mass(&self, id: ObjectId) -> Option<f64> {
+        self.world.objects.get(id)?.as_ref().map(|o| o.mass)
+    }
+
+    /// Every surface something could rest on, except the top of `exclude`.
+    /// Owners are numbered fixtures first, then objects.
+    fn surfaces(&self, exclude: ObjectId) -> Vec<Surface> {
+        let mut out = Vec::new();
+        for (i, shape) in self.shapes.iter().enumerate() {
+            for s in shape.iter().flat_map(geometry::solids) {
+                out.push(Surface {
+                    y: s.max.y,
+                    x_min: s.min.x,
+                    x_max: s.max.x,
+                    owner: i,
+                });
+            }
+        }
+        for (i, r) in self.rects.iter().enumerate() {
+            if let Some(r) =
+                r.filter(|r| i != exclude && tilt(r.pose.angle).abs() < LEVEL_TOLERANCE)
+            {
+                let b = r.bounds();
+                out.push(Surface {
+                    y: b.max.y,
+                    x_min: b.min.x,
+                    x_max: b.max.x,
+                    owner: self.shapes.len() + i,
+                });
+            }
+        }
+        out
+    }
+
+    fn owner_name(&self, owner: usize) -> String {
+        let f = self.shapes.len();
+        if owner < f {
+            self.world.fixtures[owner]
+                .as_ref()
+                .map_or_else(String::new, |x| x.name.clone())
+        } else {
+            self.object_name(owner - f)
+        }
+    }
+
+    /// The surface under `rect` and the gap down to it.
+    fn support(&self, id: ObjectId, rect: &Rect) -> Option<(Surface, f64)> {
+        let s = geometry::support_below(rect, &self.surfaces(id))?;
+        Some((s, rect.bounds().min.y - s.y))
+    }
+
+    fn resting(&self, id: ObjectId) -> bool {
+        self.rect(id)
+            .and_then(|r| self.support(id, &r))
+            .is_some_and(|(_, gap)| gap <= REST_TOLERANCE)
+    }
+
+    /// Reports every fixture and object that `rect` (object `id`) overlaps;
+    /// of the other objects only those numbered from `others_from` on.
+    fn check_clear(&mut self, id: ObjectId, rect: &Rect, span: Span, others_from: usize) {
+        let corners = rect.corners();
+        let mut hits: Vec<(String, f64)> = Vec::new();
+        for (i, shape) in self.shapes.iter().enumerate() {
+            let depth = shape
+                .iter()
+                .flat_map(geometry::solids)
+                .map(|s| geometry::penetration(&corners, &s.corners()))
+                .fold(f64::NEG_INFINITY, f64::max);
+            if depth > OVERLAP_TOLERANCE {
+                hits.push((self.owner_name(i), depth));
+            }
+        }
+        for (j, other) in self.rects.iter().enumerate().skip(others_from) {
+            if let Some(o) = other.filter(|_| j != id) {
+                let depth = geometry::penetration(&corners, &o.corners());
+                if depth > OVERLAP_TOLERANCE {
+                    hits.push((self.object_name(j), depth));
+                }
+            }
+        }
+        let object = self.object_name(id);
+        for (other, depth) in hits {
+            self.state_error(Diagnostic::new(
+                Error::Overlap {
+                    object: object.clone(),
+                    other,
+                    depth,
+                },
+                span,
+            ));
+        }
+    }
+
+    /// Objects start resting where they are put: not inside anything, not
+    /// in the air.
+    pub(super) fn check_placement(&mut self) {
+        for id in 0..self.rects.len() {
+            let (Some(rect), Some(object)) = (self.rect(id), self.world.objects[id].as_ref())
+            else {
+                continue;
+            };
+            let span = object.at_span;
+            // Each pair of objects once.
+            self.check_clear(id, &rect, span, id + 1);
+            self.check_floating(id, &rect, span);
+        }
+    }
+
+    fn check_floating(&mut self, id: ObjectId, rect: &Rect, span: Span) {
+        let object = self.object_name(id);
+        match self.support(id, rect) {
+            None => self.state_error(Diagnostic::new(
+                Error::Floating { object, drop: None },
+                span,
+            )),
+            Some((s, gap)) if gap > REST_TOLERANCE => {
+                let onto = self.owner_name(s.owner);
+                self.state_error(Diagnostic::new(
+                    Error::Floating {
+                        object,
+                        drop: Some((gap, onto)),
+                    },
+                    span,
+                ));
+            }
+            Some(_) => {}
+        }
+    }
+
+    /// Where a tip goes to grasp object `id` from `side`: the middle of the
+    /// face that looks towards the arm, raised if needed so that the pad
+    /// clears the surface the object rests on, backed off by the standoff.
+    pub(super) fn grasp_goal(&self, id: ObjectId, side: Side) -> Option<TipGoal> {
+        let rect = self.rect(id)?;
+        let mut face = rect.face_for(id, side);
+        let level = tilt(rect.pose.angle).abs() < LEVEL_TOLERANCE;
+        if level && face.local_normal.x.abs() > 0.5 {
+            if let Some((s, _)) = self.support(id, &rect) {
+                let lowest = s.y + self.ctx.pad_radius + PAD_CLEARANCE;
+                let contact = rect.to_world(face.local_point);
+                if contact.y < lowest {
+                    let top = rect.face_half_length(face.local_normal);
+                    let raise = (lowest - contact.y).min(top);
+                    face.local_point.y += raise * rect.pose.angle.cos().signum();
+                }
+            }
+        }
+        Some(self.tip_goal(&rect, face, self.ctx.pad_radius + STANDOFF))
+    }
+
+    fn tip_goal(&self, rect: &Rect, face: FaceRef, gap: f64) -> TipGoal {
+        let contact = rect.to_world(face.local_point);
+        let normal = rect.dir_to_world(face.local_normal);
+        TipGoal {
+            point: contact + normal * gap,
+            face: Some(face),
+        }
+    }
+
+    /// A point to approach: if it lies on a face of an object, the tip stops
+    /// at the standoff outside that face, ready to grasp it there.
+    pub(super) fn point_goal(&self, p: Vec2) -> TipGoal {
+        for (id, rect) in self.rects.iter().enumerate() {
+            let Some(rect) = rect else { continue };
+            let local = rect.to_local(p);
+            let (hw, hh) = (rect.width / 2.0, rect.height / 2.0);
+            let faces = [
+                (Vec2::new(-1.0, 0.0), -local.x - hw, local.y.abs() <= hh),
+                (Vec2::new(1.0, 0.0), local.x - hw, local.y.abs() <= hh),
+                (Vec2::new(0.0, -1.0), -local.y - hh, local.x.abs() <= hw),
+                (Vec2::new(0.0, 1.0), local.y - hh, local.x.abs() <= hw),
+            ];
+            for (normal, off, within) in faces {
+                if within && off.abs() < 1e-3 {
+                    let on_face = local - normal * off;
+                    let face = FaceRef {
+                        object: id,
+                        local_point: on_face,
+                        local_normal: normal,
+                    };
+                    return self.tip_goal(rect, face, self.ctx.pad_radius + STANDOFF);
+                }
+            }
+        }
+        TipGoal {
+            point: p,
+            face: None,
+        }
+    }
+
+    /// Moves the tips named in `goals` (approach or retreat).
+    pub(super) fn move_tips(
+        &mut self,
+        goals: [Option<TipGoal>; 2],
+        span: Span,
+        tail: &Tail,
+        primitive: Option<Primitive>,
+        approach: bool,
+    ) {
+        let mut distance: f64 = 0.0;
+        for side in Side::BOTH {
+            let i = side.index();
+            if let (Some(goal), Some(tip)) = (goals[i], self.tips[i]) {
+                distance = distance.max((goal.point - tip).norm());
+            }
+            if let Some(goal) = goals[i] {
+                self.tips[i] = Some(goal.point);
+                if approach {
+                    self.faces[i] = goal.face;
+                }
+            }
+        }
+        let duration = tail
+            .duration
+            .map_or(motion_duration(distance, 0.0), |d| d.0);
+        let kind = if approach {
+            OpKind::Approach { tips: goals }
+        } else {
+            OpKind::Retreat { tips: goals }
+        };
+        self.push(kind, span, primitive, duration);
+    }
+
+    /// Where a tip meets the face of `id` it is to grasp, or why it cannot.
+    fn contact(&mut self, id: ObjectId, rect: &Rect, side: Side, name: &Ident) -> Option<FaceRef> {
+        let i = side.index();
+        if let Some(face) = self.faces[i].filter(|f| f.object == id) {
+            return Some(face);
+        }
+        let tip = self.tips[i]?;
+        let face = rect.face_for(id, side);
+        let local = rect.to_local(tip);
+        let n = face.local_normal;
+        let t = Vec2::new(-n.y, n.x);
+        let half_n = face.local_point.dot(&n);
+        let half_t = rect.face_half_length(n);
+        let off = local.dot(&n) - half_n;
+        let along = local.dot(&t);
+        let pad = self.ctx.pad_radius;
+        if off >= 0.0 && off <= pad + MAX_GRASP_GAP && along.abs() <= half_t {
+            return Some(FaceRef {
+                object: id,
+                local_point: n * half_n + t * along,
+                local_normal: n,
+            });
+        }
+        let beyond = (along.abs() - half_t).max(0.0);
+        let distance = ((off.max(0.0)).powi(2) + beyond.powi(2)).sqrt() - pad;
+        self.state_error(Diagnostic::new(
+            Error::NotAtFace {
+                object: name.name.clone(),
+                arm: side.name(),
+                distance: distance.max(0.0),
+            },
+            name.span,
+        ));
+        None
+    }
+
+    fn check_grip(&mut self, id: ObjectId, force: f64, friction: f64, span: Span) {
+        let Some(mass) = self.mass(id) else { return };
+        let weight = mass * self.ctx.gravity;
+        if 2.0 * friction * force < weight {
+            self.diagnostics.push(Diagnostic::new(
+                Error::WeakGrip {
+                    object: self.object_name(id),
+                    force,
+                    friction,
+                    weight,
+                    needed: weight / (2.0 * friction),
+                },
+                span,
+            ));
+        }
+    }
+
+    pub(super) fn grasp(
+        &mut self,
+        id: ObjectId,
+        name: &Ident,
+        head_force: Option<(f64, Span)>,
+        tail: &Tail,
+        span: Span,
+        primitive: Option<Primitive>,
+    ) {
+        if let Some(h) = self.held {
+            if h.object == id {
+                let d = Diagnostic::new(
+                    Error::AlreadyHeld {
+                        object: name.name.clone(),
+                    },
+                    name.span,
+                )
+                .with_related(h.span, Role::GraspedHere);
+                self.state_error(d);
+            } else {
+                let held = self.object_name(h.object);
+                self.state_error(Diagnostic::new(Error::ArmsBusy { held }, name.span));
+            }
+            return;
+        }
+        let (Some(rect), Some(object)) = (self.rect(id), self.world.objects[id].as_ref()) else {
+            self.lost = true;
+            return;
+        };
+        let friction = tail.friction.or(object.friction).unwrap_or(FRICTION);
+        let weight = object.mass * self.ctx.gravity;
+        let (force, force_span) = match (head_force, tail.force) {
+            (Some(f), _) => f,
+            (None, Some((Force::Constant(f), s))) => (f, s),
+            (None, Some((Force::Ramp { .. }, s))) => {
+                self.diagnostics.push(Diagnostic::new(
+                    Error::ClauseNotAllowed {
+                        clause: "with force ramp",
+                        step: "grasp",
+                    },
+                    s,
+                ));
+                return;
+            }
+            (None, None) => (GRIP_SAFETY * weight / (2.0 * friction), span),
+        };
+        let approached = Side::BOTH
+            .iter()
+            .any(|s| self.faces[s.index()].is_some_and(|f| f.object == id));
+        let contacts = if approached {
+            let l = self.contact(id, &rect, Side::Left, name);
+            let r = self.contact(id, &rect, Side::Right, name);
+            l.zip(r)
+        } else {
+            let l = self.contact_quiet(id, &rect, Side::Left);
+            let r = self.contact_quiet(id, &rect, Side::Right);
+            if l.is_none() || r.is_none() {
+                self.state_error(Diagnostic::new(
+                    Error::NotApproached {
+                        object: name.name.clone(),
+                    },
+                    name.span,
+                ));
+            }
+            l.zip(r)
+        };
+        self.check_grip(id, force, friction, force_span);
+        let Some((l, r)) = contacts else {
+            self.lost = true;
+            return;
+        };
+        let contacts = [l, r];
+        for side in Side::BOTH {
+            let c = contacts[side.index()];
+            self.tips[side.index()] = Some(self.tip_goal(&rect, c, self.ctx.pad_radius).point);
+            self.faces[side.index()] = Some(c);
+        }
+        self.held = Some(Held {
+            object: id,
+            span,
+            force,
+            friction,
+            contacts,
+        });
+        let duration = tail.duration.map_or(GRASP_DURATION, |d| d.0);
+        self.push(
+            OpKind::Grasp {
+                object: id,
+                contacts,
+                force,
+                friction,
+            },
+            span,
+            primitive,
+            duration,
+        );
+    }
+
+    /// Like `contact`, without reporting.
+    fn contact_quiet(&mut self, id: ObjectId, rect: &Rect, side: Side) -> Option<FaceRef> {
+        let n = self.diagnostics.len();
+        let lost = self.lost;
+        self.lost = true;
+        let dummy = Ident {
+            name: String::new(),
+            span: Span::default(),
+        };
+        let c = self.contact(id, rect, side, &dummy);
+        self.lost = lost;
+        self.diagnostics.truncate(n);
+        c
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn carry_by(
+        &mut self,
+        id: ObjectId,
+        name: &Ident,
+        kind: CarryKind,
+        shift: Vec2,
+        turn: f64,
+        tail: &Tail,
+        span: Span,
+        primitive: Option<Primitive>,
+    ) {
+        let Some(from) = self.rect(id).map(|r| r.pose) else {
+            return;
+        };
+        let to = Pose {
+            position: from.position + shift,
+            angle: from.angle + turn,
+        };
+        self.carry(id, name, kind, to, None, tail, span, primitive);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn carry_to(
+        &mut self,
+        id: ObjectId,
+        name: &Ident,
+        kind: CarryKind,
+        point: Vec2,
+        turn: f64,
+        tail: &Tail,
+        span: Span,
+        primitive: Option<Primitive>,
+    ) {
+        let Some(from) = self.rect(id).map(|r| r.pose) else {
+            return;
+        };
+        let to = Pose {
+            position: point,
+            angle: from.angle + turn,
+        };
+        self.carry(id, name, kind, to, None, tail, span, primitive);
+    }
+
+    /// Moves the held object `id` to `to` along a path, tips following.
+    #[allow(clippy::too_many_arguments)]
+    fn carry(
+        &mut self,
+        id: ObjectId,
+        name: &Ident,
+        kind: CarryKind,
+        to: Pose,
+        fixture: Option<FixtureId>,
+        tail: &Tail,
+        span: Span,
+        primitive: Option<Primitive>,
+    ) {
+        let verb = match kind {
+            CarryKind::Lift => "lift",
+            CarryKind::Move => "move",
+            CarryKind::Rotate | CarryKind::Align => "rotate",
+            CarryKind::Place => "place",
+            CarryKind::Insert => "insert",
+        };
+        let Some(mut held) = self.holding(id, name, verb) else {
+            return;
+        };
+        let Some(rect) = self.rect(id) else { return };
+        let from = rect.pose;
+        let duration = tail.duration.map_or_else(
+            || motion_duration((to.position - from.position).norm(), to.angle - from.angle),
+            |d| d.0,
+        );
+        let force = match tail.force {
+            Some((Force::Constant(f), s)) => {
+                self.check_grip(id, f, held.friction, s);
+                ForceProfile::constant(f)
+            }
+            Some((Force::Ramp { from, to, over }, s)) => {
+                self.check_grip(id, from.min(to), held.friction, s);
+                if over > duration + 1e-12 {
+                    let mut d = Diagnostic::new(Error::RampTooLong { over, duration }, s);
+                    if let Some((_, ds)) = tail.duration {
+                        d = d.with_related(ds, Role::StepLastsHere);
+                    }
+                    self.diagnostics.push(d);
+                }
+                ForceProfile {
+                    start: from,
+                    end: to,
+                    ramp: over.min(duration),
+                }
+            }
+            None => ForceProfile::constant(held.force),
+        };
+        held.force = force.end;
+        let moved = Rect { pose: to, ..rect };
+        self.rects[id] = Some(moved);
+        for side in Side::BOTH {
+            let c = held.contacts[side.index()];
+            self.tips[side.index()] = Some(self.tip_goal(&moved, c, self.ctx.pad_radius).point);
+        }
+        self.held = Some(held);
+        self.push(
+            OpKind::Carry {
+                kind,
+                object: id,
+                from,
+                to,
+                path: tail.path.unwrap_or(PathKind::Quintic),
+                force,
+                fixture,
+            },
+            span,
+            primitive,
+            duration,
+        );
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn place(
+        &mut self,
+        id: ObjectId,
+        name: &Ident,
+        fixture: FixtureId,
+        fixture_name: &Ident,
+        tail: &Tail,
+        span: Span,
+        primitive: Option<Primitive>,
+    ) {
+        if self.holding(id, name, "place").is_none() {
+            return;
+        }
+        let (Some(rect), Some(shape)) = (self.rect(id), self.shapes[fixture]) else {
+            return;
+        };
+        let FixtureShape::Box { min, max } = shape else {
+            self.diagnostics.push(Diagnostic::new(
+                Error::PlaceOnHole {
+                    fixture: fixture_name.name.clone(),
+                },
+                fixture_name.span,
+            ));
+            return;
+        };
+        let x = rect.pose.position.x;
+        if x < min.x || x > max.x {
+            self.state_error(Diagnostic::new(
+                Error::OffFixture {
+                    object: name.name.clone(),
+                    fixture: fixture_name.name.clone(),
+                    x,
+                    min: min.x,
+                    max: max.x,
+                },
+                span,
+            ));
+            return;
+        }
+        let b = rect.bounds();
+        if b.min.y < max.y - REST_TOLERANCE {
+            self.state_error(Diagnostic::new(
+                Error::BelowTop {
+                    object: name.name.clone(),
+                    fixture: fixture_name.name.clone(),
+                },
+                span,
+            ));
+            return;
+        }
+        let t = tilt(rect.pose.angle);
+        if t.abs() > LEVEL_TOLERANCE {
+            self.diagnostics.push(Diagnostic::new(
+                Error::TiltedPlace {
+                    object: name.name.clone(),
+                    angle: t,
+                },
+                span,
+            ));
+        }
+        let drop = b.min.y - max.y;
+        let to = Pose {
+            position: rect.pose.position - Vec2::new(0.0, drop),
+            angle: rect.pose.angle,
+        };
+        self.check_clear(id, &Rect { pose: to, ..rect }, span, 0);
+        self.carry(
+            id,
+            name,
+            CarryKind::Place,
+            to,
+            Some(fixture),
+            tail,
+            span,
+            primitive,
+        );
+    }
+
+    /// The hole of fixture `hole`, with the checks every insertion makes:
+    /// the object fits and the depth does.
+    fn hole_for(
+        &mut self,
+        id: ObjectId,
+        name: &Ident,
+        hole: FixtureId,
+        hole_name: &Ident,
+        depth: f64,
+        span: Span,
+    ) -> Option<(Vec2, f64, f64)> {
+        let shape = self.shapes[hole]?;
+        let FixtureShape::Hole {
+            top_center,
+            width,
+            depth: hole_depth,
+        } = shape
+        else {
+            self.diagnostics.push(Diagnostic::new(
+                Error::NotAHole {
+                    fixture: hole_name.name.clone(),
+                },
+                hole_name.span,
+            ));
+            return None;
+        };
+        let rect = self.rect(id)?;
+        // Upright, the object's width across the hole.
+        let level = Rect {
+            pose: Pose {
+                angle: rect.pose.angle - tilt(rect.pose.angle),
+                ..rect.pose
+            },
+            ..rect
+        };
+        let b = level.bounds();
+        let object_width = b.max.x - b.min.x;
+        let mut ok = true;
+        if object_width >= width {
+            self.diagnostics.push(Diagnostic::new(
+                Error::HoleTooNarrow {
+                    object: name.name.clone(),
+                    width: object_width,
+                    hole: hole_name.name.clone(),
+                    hole_width: width,
+                },
+                span,
+            ));
+            ok = false;
+        }
+        if depth > hole_depth + 1e-12 {
+            self.diagnostics.push(Diagnostic::new(
+                Error::HoleTooShallow {
+                    depth,
+                    hole: hole_name.name.clone(),
+                    hole_depth,
+                },
+                span,
+            ));
+            ok = false;
+        }
+        ok.then_some((top_center, width - object_width, (b.max.y - b.min.y) / 2.0))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn insert(
+        &mut self,
+        id: ObjectId,
+        name: &Ident,
+        hole: FixtureId,
+        hole_name: &Ident,
+        depth: f64,
+        tail: &Tail,
+        span: Span,
+        primitive: Option<Primitive>,
+    ) {
+        if self.holding(id, name, "insert").is_none() {
+            return;
+        }
+        let Some((top, play, half_h)) = self.hole_for(id, name, hole, hole_name, depth, span)
+        else {
+            return;
+        };
+        let Some(rect) = self.rect(id) else { return };
+        let t = tilt(rect.pose.angle);
+        if t.abs() > LEVEL_TOLERANCE {
+            self.state_error(Diagnostic::new(
+                Error::Tilted {
+                    object: name.name.clone(),
+                    angle: t,
+                },
+                span,
+            ));
+            return;
+        }
+        let offset = (rect.pose.position.x - top.x).abs();
+        if offset > play / 2.0 {
+            self.state_error(Diagnostic::new(
+                Error::Misaligned {
+                    object: name.name.clone(),
+                    offset,
+                    allowed: play / 2.0,
+                },
+                span,
+            ));
+            return;
+        }
+        let to = Pose {
+            position: Vec2::new(rect.pose.position.x, top.y - depth + half_h),
+            angle: rect.pose.angle,
+        };
+        self.carry(
+            id,
+            name,
+            CarryKind::Insert,
+            to,
+            Some(hole),
+            tail,
+            span,
+            primitive,
+        );
+    }
+
+    pub(super) fn release(
+        &mut self,
+        id: ObjectId,
+        name: &Ident,
+        tail: &Tail,
+        span: Span,
+        primitive: Option<Primitive>,
+    ) {
+        let Some(held) = self.holding(id, name, "release") else {
+            return;
+        };
+        self.held = None;
+        let duration = tail.duration.map_or(RELEASE_DURATION, |d| d.0);
+        self.push(
+            OpKind::Release {
+                object: id,
+                force: held.force,
+            },
+            span,
+            primitive,
+            duration,
+        );
+        let Some(rect) = self.rect(id) else { return };
+        for side in Side::BOTH {
+            let c = held.contacts[side.index()];
+            let open = self.ctx.pad_radius + STANDOFF;
+            self.tips[side.index()] = Some(self.tip_goal(&rect, c, open).point);
+        }
+        // The object falls onto whatever is under it.
+        match self.support(id, &rect) {
+            Some((s, gap)) => {
+                if gap > DROP_WARNING {
+                    let onto = self.owner_name(s.owner);
+                    self.diagnostics.push(Diagnostic::new(
+                        Error::Floating {
+                            object: name.name.clone(),
+                            drop: Some((gap, onto)),
+                        },
+                        span,
+                    ));
+                }
+                let pose = Pose {
+                    position: rect.pose.position - Vec2::new(0.0, gap.max(0.0)),
+                    ..rect.pose
+                };
+                self.rects[id] = Some(Rect { pose, ..rect });
+            }
+            None => {
+                self.diagnostics.push(Diagnostic::new(
+                    Error::Floating {
+                        object: name.name.clone(),
+                        drop: None,
+                    },
+                    span,
+                ));
+                self.rects[id] = None;
+            }
+        }
+    }
+
+    pub(super) fn retreat(
+        &mut self,
+        arms: Arms,
+        by: f64,
+        tail: &Tail,
+        span: Span,
+        primitive: Option<Primitive>,
+    ) {
+        if let Some(h) = self.held {
+            let held = self.object_name(h.object);
+            self.state_error(Diagnostic::new(Error::ArmsBusy { held }, span));
+            return;
+        }
+        let sides: &[Side] = match arms {
+            Arms::Left => &[Side::Left],
+            Arms::Right => &[Side::Right],
+            Arms::Both => &Side::BOTH,
+        };
+        let mut goals = [None, None];
+        for &side in sides {
+            let i = side.index();
+            let Some(tip) = self.tips[i] else { continue };
+            // Straight back from the face the tip last touched, else up.
+            let dir = self.faces[i]
+                .and_then(|f| self.rect(f.object).map(|r| r.dir_to_world(f.local_normal)))
+                .unwrap_or(Vec2::new(0.0, 1.0));
+            goals[i] = Some(TipGoal {
+                point: tip + dir * by,
+                face: None,
+            });
+        }
+        self.move_tips(goals, span, tail, primitive, false);
+    }
+
+    /// Approach and grasp with both arms, as a primitive does for a free object.
+    fn take(&mut self, id: ObjectId, name: &Ident, tail: &Tail, span: Span, p: Primitive) -> bool {
+        if self.held.is_some_and(|h| h.object == id) {
+            return true;
+        }
+        let approach_tail = Tail::default();
+        self.approach(
+            Arms::Both,
+            super::super::eval::Value::Object(id),
+            name.span,
+            span,
+            &approach_tail,
+            Some(p),
+        );
+        let grasp_tail = Tail {
+            duration: None,
+            friction: tail.friction,
+            force: tail.force,
+            ..Tail::default()
+        };
+        self.grasp(id, name, None, &grasp_tail, span, Some(p));
+        self.held.is_some_and(|h| h.object == id)
+    }
+
+    /// A tail with only the force of the primitive's own clause.
+    fn force_only(tail: &Tail) -> Tail {
+        Tail {
+            force: tail.force.filter(|(f, _)| matches!(f, Force::Constant(_))),
+            ..Tail::default()
+        }
+    }
+
+    pub(super) fn pick_and_place(
+        &mut self,
+        id: ObjectId,
+        name: &Ident,
+        to: Vec2,
+        tail: &Tail,
+        span: Span,
+    ) {
+        let p = Primitive::PickAndPlace;
+        let Some(rect) = self.rect(id) else { return };
+        // The goal must be a resting place on a fixture.
+        let goal = Rect {
+            pose: Pose {
+                position: to,
+                angle: rect.pose.angle,
+            },
+            ..rect
+        };
+        let support = self
+            .support(id, &goal)
+            .filter(|(s, _)| s.owner < self.shapes.len());
+        let fixture = match support {
+            Some((s, gap)) if gap.abs() <= 0.01 => s.owner,
+            Some((s, gap)) => {
+                let fixture = self.owner_name(s.owner);
+                self.diagnostics.push(Diagnostic::new(
+                    Error::NotRestingAt {
+                        object: name.name.clone(),
+                        support: Some((fixture, to.y - gap)),
+                    },
+                    span,
+                ));
+                return;
+            }
+            None => {
+                self.diagnostics.push(Diagnostic::new(
+                    Error::NotRestingAt {
+                        object: name.name.clone(),
+                        support: None,
+                    },
+                    span,
+                ));
+                return;
+            }
+        };
+        if !self.take(id, name, tail, span, p) {
+            return;
+        }
+        let Some(rect) = self.rect(id) else { return };
+        let bottom = rect.bounds().min.y;
+        let goal_bottom = goal.bounds().min.y;
+        let transport = bottom.max(goal_bottom) + LIFT_CLEARANCE;
+        let none = Self::force_only(tail);
+        if transport > bottom + 1e-9 {
+            self.carry_by(
+                id,
+                name,
+                CarryKind::Lift,
+                Vec2::new(0.0, transport - bottom),
+                0.0,
+                &none,
+                span,
+                Some(p),
+            );
+        }
+        let above = Vec2::new(to.x, to.y + (transport - goal_bottom));
+        self.carry_to(
+            id,
+            name,
+            CarryKind::Move,
+            above,
+            0.0,
+            &Tail::default(),
+            span,
+            Some(p),
+        );
+        let fixture_name = Ident {
+            name: self.owner_name(fixture),
+            span,
+        };
+        self.place(
+            id,
+            name,
+            fixture,
+            &fixture_name,
+            &Tail::default(),
+            span,
+            Some(p),
+        );
+        self.release(id, name, &Tail::default(), span, Some(p));
+        self.retreat(
+            Arms::Both,
+            RETREAT_DISTANCE,
+            &Tail::default(),
+            span,
+            Some(p),
+        );
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn pin_in_hole(
+        &mut self,
+        id: ObjectId,
+        name: &Ident,
+        hole: FixtureId,
+        hole_name: &Ident,
+        depth: f64,
+        tail: &Tail,
+        span: Span,
+    ) {
+        let p = Primitive::PinInHole;
+        let Some((top, _, _)) = self.hole_for(id, name, hole, hole_name, depth, span) else {
+            return;
+        };
+        let resting = self.resting(id);
+        if !self.take(id, name, tail, span, p) {
+            return;
+        }
+        let none = Self::force_only(tail);
+        let Some(rect) = self.rect(id) else { return };
+        let bottom = rect.bounds().min.y;
+        let clear = top.y + HOLE_CLEARANCE;
+        if resting || bottom < clear {
+            let lift = (bottom + LIFT_CLEARANCE).max(clear) - bottom;
+            self.carry_by(
+                id,
+                name,
+                CarryKind::Lift,
+                Vec2::new(0.0, lift),
+                0.0,
+                &none,
+                span,
+                Some(p),
+            );
+        }
+        let Some(rect) = self.rect(id) else { return };
+        let half_now = rect.pose.position.y - rect.bounds().min.y;
+        let above = Vec2::new(top.x, clear + half_now);
+        self.carry_to(
+            id,
+            name,
+            CarryKind::Move,
+            above,
+            0.0,
+            &Tail::default(),
+            span,
+            Some(p),
+        );
+        // Align: turn upright above the hole, bottom at the clearance.
+        let Some(rect) = self.rect(id) else { return };
+        let turn = -tilt(rect.pose.angle);
+        let level = Rect {
+            pose: Pose {
+                angle: rect.pose.angle + turn,
+                ..rect.pose
+            },
+            ..rect
+        };
+        let half_level = level.pose.position.y - level.bounds().min.y;
+        let aligned = Pose {
+            position: Vec2::new(top.x, clear + half_level),
+            angle: rect.pose.angle + turn,
+        };
+        self.carry(
+            id,
+            name,
+            CarryKind::Align,
+            aligned,
+            None,
+            &Tail::default(),
+            span,
+            Some(p),
+        );
+        let insert_tail = Self::force_only(tail);
+        self.insert(
+            id,
+            name,
+            hole,
+            hole_name,
+            depth,
+            &insert_tail,
+            span,
+            Some(p),
+        );
+        self.release(id, name, &Tail::default(), span, Some(p));
+        self.retreat(
+            Arms::Both,
+            RETREAT_DISTANCE,
+            &Tail::default(),
+            span,
+            Some(p),
+        );
+    }
+
+    pub(super) fn rotate_translate(
+        &mut self,
+        id: ObjectId,
+        name: &Ident,
+        to: Vec2,
+        by: f64,
+        tail: &Tail,
+        span: Span,
+    ) {
+        let p = Primitive::RotateTranslate;
+        let resting = self.resting(id);
+        if !self.take(id, name, tail, span, p) {
+            return;
+        }
+        if resting {
+            let none = Self::force_only(tail);
+            self.carry_by(
+                id,
+                name,
+                CarryKind::Lift,
+                Vec2::new(0.0, LIFT_CLEARANCE),
+                0.0,
+                &none,
+                span,
+                Some(p),
+            );
+        }
+        let motion = Tail {
+            duration: tail.duration,
+            path: tail.path,
+            force: tail.force,
+            ..Tail::default()
+        };
+        self.carry_to(id, name, CarryKind::Move, to, by, &motion, span, Some(p));
+    }
+}

@@ -1,0 +1,264 @@
+//! What Level I hands down: a checked script decoded into SI units, with every
+//! name resolved, every default filled in, and every generic primitive
+//! (`pick_and_place`, `pin_in_hole`, `rotate_translate`) expanded into the
+//! operations it stands for. Each operation keeps the span of the step it
+//! came from, so that later levels can report against the line the user wrote.
+
+use nalgebra::Vector2;
+
+use super::span::Span;
+
+pub type Vec2 = Vector2<f64>;
+
+/// Index of an object in [`Program::objects`].
+pub type ObjectId = usize;
+/// Index of a fixture in [`Program::fixtures`].
+pub type FixtureId = usize;
+
+/// A planar pose: position of the centre (m) and angle (rad, counterclockwise).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    pub position: Vec2,
+    pub angle: f64,
+}
+
+impl Pose {
+    pub fn new(x: f64, y: f64, angle: f64) -> Pose {
+        Pose {
+            position: Vec2::new(x, y),
+            angle,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Program {
+    /// `robot "path"` as written, if given (relative to the script's folder).
+    pub robot: Option<(String, Span)>,
+    pub objects: Vec<Object>,
+    pub fixtures: Vec<Fixture>,
+    pub settings: super::settings::Settings,
+    pub tasks: Vec<Task>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Object {
+    pub name: String,
+    pub span: Span,
+    /// Width (along the object's x axis) and height, m.
+    pub width: f64,
+    pub height: f64,
+    /// kg.
+    pub mass: f64,
+    /// Tip–object friction coefficient, if the object declares one.
+    pub friction: Option<f64>,
+    /// Where it starts, resting where it is put.
+    pub pose: Pose,
+    /// The `at` position as written, for reports about where it starts.
+    pub at_span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fixture {
+    pub name: String,
+    pub span: Span,
+    pub shape: FixtureShape,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FixtureShape {
+    /// A solid axis-aligned rectangle.
+    Box { min: Vec2, max: Vec2 },
+    /// A socket: `top_center` is the middle of the opening.
+    Hole {
+        top_center: Vec2,
+        width: f64,
+        depth: f64,
+    },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Task {
+    pub name: String,
+    pub span: Span,
+    pub ops: Vec<Op>,
+}
+
+/// Left or right arm; index 0 is left.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    Left,
+    Right,
+}
+
+impl Side {
+    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
+
+    pub fn index(self) -> usize {
+        match self {
+            Side::Left => 0,
+            Side::Right => 1,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        }
+    }
+}
+
+/// Which generic primitive an operation was expanded from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Primitive {
+    PickAndPlace,
+    PinInHole,
+    RotateTranslate,
+}
+
+/// One operation of a task, in the order they run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Op {
+    pub kind: OpKind,
+    /// The step it came from.
+    pub span: Span,
+    pub primitive: Option<Primitive>,
+    /// Seconds.
+    pub duration: f64,
+}
+
+/// A tip's goal: the pad centre position, and the object face it is set to
+/// grasp, if any.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TipGoal {
+    pub point: Vec2,
+    pub face: Option<FaceRef>,
+}
+
+/// A face of an object: the contact point in the object's own frame, and
+/// the outward normal in the object's frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FaceRef {
+    pub object: ObjectId,
+    pub local_point: Vec2,
+    pub local_normal: Vec2,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PathKind {
+    /// Fifth-order polynomial, at rest at both ends.
+    Quintic,
+    /// The exponential path of eqs. (23)–(24): x(t) = x_f + (x_0 − x_f)·e^(−α t^m)
+    /// on x and the angle, and (β, n) on y.
+    Exponential {
+        alpha: f64,
+        m: f64,
+        beta: f64,
+        n: f64,
+    },
+}
+
+/// Squeeze force of the grasp over one operation: `start` at its beginning,
+/// changing linearly to `end` over `ramp` seconds, then held.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceProfile {
+    pub start: f64,
+    pub end: f64,
+    pub ramp: f64,
+}
+
+impl ForceProfile {
+    pub fn constant(force: f64) -> ForceProfile {
+        ForceProfile {
+            start: force,
+            end: force,
+            ramp: 0.0,
+        }
+    }
+
+    /// Squeeze at time `t` after the start of the operation.
+    pub fn at(&self, t: f64) -> f64 {
+        if self.ramp <= 0.0 || t >= self.ramp {
+            self.end
+        } else {
+            self.start + (self.end - self.start) * (t / self.ramp).max(0.0)
+        }
+    }
+
+    pub fn min(&self) -> f64 {
+        self.start.min(self.end)
+    }
+}
+
+/// What a carrying operation is, for reports (all move the held object).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CarryKind {
+    Lift,
+    Move,
+    Rotate,
+    Place,
+    Align,
+    Insert,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum OpKind {
+    /// Each arm that is named moves its tip on its own (open chain).
+    Approach {
+        tips: [Option<TipGoal>; 2],
+    },
+    /// Both tips close onto their faces and squeeze up to `force`.
+    Grasp {
+        object: ObjectId,
+        contacts: [FaceRef; 2],
+        force: f64,
+        friction: f64,
+    },
+    /// The held object follows a pose path; both tips follow it at their grasp
+    /// offsets (closed chain).
+    Carry {
+        kind: CarryKind,
+        object: ObjectId,
+        from: Pose,
+        to: Pose,
+        path: PathKind,
+        force: ForceProfile,
+        /// The fixture a place or insert ends on or in.
+        fixture: Option<FixtureId>,
+    },
+    /// The squeeze falls to zero and the tips open by the standoff.
+    Release {
+        object: ObjectId,
+        force: f64,
+    },
+    /// Each arm that is named moves its tip away.
+    Retreat {
+        tips: [Option<TipGoal>; 2],
+    },
+    Wait,
+}
+
+impl OpKind {
+    /// A short name for tables: `approach`, `grasp`, `lift`, ...
+    pub fn name(&self) -> &'static str {
+        match self {
+            OpKind::Approach { .. } => "approach",
+            OpKind::Grasp { .. } => "grasp",
+            OpKind::Carry { kind, .. } => match kind {
+                CarryKind::Lift => "lift",
+                CarryKind::Move => "move",
+                CarryKind::Rotate => "rotate",
+                CarryKind::Place => "place",
+                CarryKind::Align => "align",
+                CarryKind::Insert => "insert",
+            },
+            OpKind::Release { .. } => "release",
+            OpKind::Retreat { .. } => "retreat",
+            OpKind::Wait => "wait",
+        }
+    }
+}

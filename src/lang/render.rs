@@ -1,0 +1,221 @@
+//! Presenting diagnostics: as miette reports (for people, drawn by
+//! `crate::report`) and as JSON (for editors and CI). Both read the same data
+//! and the same wording.
+
+use std::fmt;
+
+use miette::{LabeledSpan, NamedSource, SourceCode};
+use serde::Serialize;
+
+use super::diag::{Diagnostic, Severity};
+use super::span::LineIndex;
+use super::wording::{self, Wording};
+
+/// A script's text under the name it is reported with.
+pub struct SourceFile {
+    pub name: String,
+    pub text: String,
+    source: NamedSource<String>,
+    lines: LineIndex,
+}
+
+impl SourceFile {
+    pub fn new(name: impl Into<String>, text: impl Into<String>) -> SourceFile {
+        let name = name.into();
+        let text = text.into();
+        SourceFile {
+            source: NamedSource::new(name.clone(), text.clone()),
+            lines: LineIndex::new(&text),
+            name,
+            text,
+        }
+    }
+
+    /// 1-based line and column of a byte offset.
+    pub fn line_col(&self, offset: usize) -> (usize, usize) {
+        self.lines.line_col(&self.text, offset)
+    }
+
+    pub fn line(&self, offset: usize) -> usize {
+        self.lines.line(offset)
+    }
+}
+
+/// One diagnostic with its source, as a `miette::Diagnostic`.
+pub struct Report<'a> {
+    file: &'a SourceFile,
+    diagnostic: &'a Diagnostic,
+    wording: Wording,
+}
+
+impl<'a> Report<'a> {
+    pub fn new(file: &'a SourceFile, diagnostic: &'a Diagnostic) -> Report<'a> {
+        Report {
+            file,
+            diagnostic,
+            wording: wording::describe(&diagnostic.error),
+        }
+    }
+}
+
+impl Report<'_> {
+    /// A file that could not be read has no text to point into.
+    fn has_source(&self) -> bool {
+        !self.file.text.is_empty() || !self.diagnostic.span.is_empty()
+    }
+}
+
+impl fmt::Debug for Report<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Report")
+            .field("diagnostic", self.diagnostic)
+            .finish()
+    }
+}
+
+impl fmt::Display for Report<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.wording.message)
+    }
+}
+
+impl std::error::Error for Report<'_> {}
+
+impl miette::Diagnostic for Report<'_> {
+    fn code<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        Some(Box::new(self.diagnostic.error.code()))
+    }
+
+    fn severity(&self) -> Option<miette::Severity> {
+        Some(match self.diagnostic.severity() {
+            Severity::Error => miette::Severity::Error,
+            Severity::Warning => miette::Severity::Warning,
+        })
+    }
+
+    fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        self.wording
+            .help
+            .as_ref()
+            .map(|h| Box::new(h) as Box<dyn fmt::Display>)
+    }
+
+    fn source_code(&self) -> Option<&dyn SourceCode> {
+        self.has_source()
+            .then_some(&self.file.source as &dyn SourceCode)
+    }
+
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        if !self.has_source() {
+            return None;
+        }
+        let label = (!self.wording.label.is_empty()).then(|| self.wording.label.clone());
+        let primary = LabeledSpan::new_primary_with_span(label, self.diagnostic.span);
+        let related =
+            self.diagnostic.related.iter().map(|r| {
+                LabeledSpan::new_with_span(Some(wording::role(r.role).to_string()), r.span)
+            });
+        Some(Box::new(std::iter::once(primary).chain(related)))
+    }
+}
+
+/// Counts of a list of diagnostics.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct Counts {
+    pub errors: usize,
+    pub warnings: usize,
+}
+
+impl Counts {
+    pub fn of(diagnostics: &[Diagnostic]) -> Counts {
+        let errors = diagnostics.iter().filter(|d| d.is_error()).count();
+        Counts {
+            errors,
+            warnings: diagnostics.len() - errors,
+        }
+    }
+}
+
+impl fmt::Display for Counts {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
+        match (self.errors, self.warnings) {
+            (0, 0) => write!(f, "no problems"),
+            (e, 0) => write!(f, "{}", plural(e, "error")),
+            (0, w) => write!(f, "{}", plural(w, "warning")),
+            (e, w) => write!(f, "{} and {}", plural(e, "error"), plural(w, "warning")),
+        }
+    }
+}
+
+/// The JSON form of one diagnostic: a stable wire type for editors and CI.
+#[derive(Debug, Clone, Serialize)]
+pub struct JsonDiagnostic {
+    pub file: String,
+    pub code: &'static str,
+    pub severity: Severity,
+    pub message: String,
+    pub label: String,
+    pub help: Option<String>,
+    /// 1-based line of the start of the span.
+    pub line: usize,
+    /// 1-based column (in characters) of the start of the span.
+    pub column: usize,
+    pub end_line: usize,
+    pub end_column: usize,
+    pub related: Vec<JsonRelated>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct JsonRelated {
+    pub line: usize,
+    pub column: usize,
+    pub label: &'static str,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct JsonReport {
+    pub diagnostics: Vec<JsonDiagnostic>,
+    pub errors: usize,
+    pub warnings: usize,
+}
+
+pub fn to_json(file: &SourceFile, diagnostics: &[Diagnostic]) -> JsonReport {
+    let counts = Counts::of(diagnostics);
+    JsonReport {
+        diagnostics: diagnostics
+            .iter()
+            .map(|d| {
+                let wording = wording::describe(&d.error);
+                let (line, column) = file.line_col(d.span.start as usize);
+                let (end_line, end_column) = file.line_col(d.span.end as usize);
+                JsonDiagnostic {
+                    file: file.name.clone(),
+                    code: d.error.code(),
+                    severity: d.severity(),
+                    message: wording.message,
+                    label: wording.label,
+                    help: wording.help,
+                    line,
+                    column,
+                    end_line,
+                    end_column,
+                    related: d
+                        .related
+                        .iter()
+                        .map(|r| {
+                            let (line, column) = file.line_col(r.span.start as usize);
+                            JsonRelated {
+                                line,
+                                column,
+                                label: wording::role(r.role),
+                            }
+                        })
+                        .collect(),
+                }
+            })
+            .collect(),
+        errors: counts.errors,
+        warnings: counts.warnings,
+    }
+}

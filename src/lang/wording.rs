@@ -1,0 +1,687 @@
+//! The words of every diagnostic: a message, a label for the span, and a help
+//! line that says what to write instead. Kept apart from the error data in
+//! `diag.rs` so that the data can be tested and serialized without prose.
+
+use super::diag::{Bound, Error, Found, NameKind, Role, Shape};
+use super::units::{Dim, UNIT_SYMBOLS};
+
+pub struct Wording {
+    pub message: String,
+    pub label: String,
+    pub help: Option<String>,
+}
+
+fn w(message: impl Into<String>, label: impl Into<String>, help: Option<String>) -> Wording {
+    Wording {
+        message: message.into(),
+        label: label.into(),
+        help,
+    }
+}
+
+/// Formats an SI value in the unit a user of that dimension would read.
+pub fn quantity(value: f64, dim: Dim) -> String {
+    let v = value;
+    match dim {
+        d if d == Dim::LENGTH => {
+            if v.abs() < 1.0 && v != 0.0 {
+                format!("{} cm", round(v * 100.0, 2))
+            } else {
+                format!("{} m", round(v, 3))
+            }
+        }
+        d if d == Dim::ANGLE => format!("{} deg", round(v.to_degrees(), 2)),
+        d if d == Dim::TIME => {
+            if v.abs() < 0.1 && v != 0.0 {
+                format!("{} ms", round(v * 1000.0, 3))
+            } else {
+                format!("{} s", round(v, 3))
+            }
+        }
+        d if d == Dim::FORCE => format!("{} N", round(v, 2)),
+        d if d == Dim::MASS => format!("{} kg", round(v, 3)),
+        d if d == Dim::FREQUENCY => format!("{} Hz", round(v, 3)),
+        d if d == Dim::STIFFNESS => format!("{} N/m", round(v, 1)),
+        d if d == Dim::SPEED => format!("{} m/s", round(v, 3)),
+        d if d == Dim::ANGULAR_SPEED => format!("{} deg/s", round(v.to_degrees(), 2)),
+        d if d == Dim::PLAIN => round(v, 4),
+        d => format!("{} {d}", round(v, 4)),
+    }
+}
+
+/// A number with at most `digits` decimals and no trailing zeros.
+fn round(v: f64, digits: usize) -> String {
+    let s = format!("{v:.digits$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" { "0".to_string() } else { s }
+}
+
+fn length(v: f64) -> String {
+    quantity(v, Dim::LENGTH)
+}
+
+fn force(v: f64) -> String {
+    quantity(v, Dim::FORCE)
+}
+
+fn name_kind(kind: NameKind) -> &'static str {
+    match kind {
+        NameKind::Value => "value",
+        NameKind::Object => "object",
+        NameKind::Fixture => "fixture",
+        NameKind::Task => "task",
+        NameKind::Controller => "controller",
+        NameKind::Sensor => "sensor",
+    }
+}
+
+fn article(kind: NameKind) -> &'static str {
+    match kind {
+        NameKind::Object => "an object",
+        NameKind::Value => "a value",
+        NameKind::Fixture => "a fixture",
+        NameKind::Task => "a task",
+        NameKind::Controller => "a controller",
+        NameKind::Sensor => "a sensor",
+    }
+}
+
+fn shape(s: Shape) -> String {
+    match s {
+        Shape::Quantity(d) => d.describe(),
+        Shape::Point => "a point".into(),
+        Shape::Object => "an object".into(),
+        Shape::Fixture => "a fixture".into(),
+        Shape::Word => "a word".into(),
+    }
+}
+
+fn example(s: Shape) -> String {
+    match s {
+        Shape::Quantity(d) if d == Dim::LENGTH => "`8 cm`".into(),
+        Shape::Quantity(d) if d == Dim::MASS => "`0.5 kg`".into(),
+        Shape::Quantity(d) if d == Dim::TIME => "`2 s`".into(),
+        Shape::Quantity(d) if d == Dim::ANGLE => "`30 deg`".into(),
+        Shape::Quantity(d) if d == Dim::FORCE => "`12 N`".into(),
+        Shape::Quantity(d) if d == Dim::FREQUENCY => "`1 kHz`".into(),
+        Shape::Quantity(d) if d == Dim::STIFFNESS => "`2000 N/m`".into(),
+        Shape::Quantity(d) if d == Dim::SPEED => "`0.25 m/s`".into(),
+        Shape::Quantity(d) if d == Dim::PLAIN => "`0.5`".into(),
+        Shape::Quantity(d) => format!("a value in {}", d.example_units()),
+        Shape::Point => "`(0.3 m, -0.6 m)` or `crate.top`".into(),
+        Shape::Object => "the name of an object".into(),
+        Shape::Fixture => "the name of a fixture".into(),
+        Shape::Word => "one of the words listed for this setting".into(),
+    }
+}
+
+fn list(items: &[&str]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => (*one).to_string(),
+        [init @ .., last] => format!("{} or {}", init.join(", "), last),
+    }
+}
+
+fn ticks(items: &[&str]) -> String {
+    let quoted: Vec<String> = items.iter().map(|s| format!("`{s}`")).collect();
+    let refs: Vec<&str> = quoted.iter().map(String::as_str).collect();
+    list(&refs)
+}
+
+fn did_you_mean(s: &Option<String>) -> Option<String> {
+    s.as_ref().map(|s| format!("did you mean `{s}`?"))
+}
+
+pub fn role(role: Role) -> &'static str {
+    match role {
+        Role::FirstDefined => "first defined here",
+        Role::FirstGiven => "first given here",
+        Role::GraspedHere => "grasped here",
+        Role::ReleasedHere => "released here",
+        Role::DefinedHere => "defined here",
+        Role::StepLastsHere => "the step's duration",
+    }
+}
+
+pub fn describe(error: &Error) -> Wording {
+    match error {
+        Error::Read { path, reason } => w(
+            format!("cannot read `{path}`: {reason}"),
+            "",
+            Some("give the path of a .task file, or `-` to read standard input".into()),
+        ),
+        Error::NotUtf8 => w(
+            "the file is not UTF-8 text",
+            "this byte is not valid UTF-8",
+            Some("save the script as UTF-8 text".into()),
+        ),
+        Error::TooLarge { bytes, limit } => w(
+            format!("the script is {bytes} bytes long, more than the limit of {limit} bytes"),
+            "the script starts here",
+            Some("split the work into several scripts".into()),
+        ),
+        Error::TooDeep { limit } => w(
+            format!("parentheses are nested more than {limit} deep"),
+            "this one is too deep",
+            Some("name a part of the expression with `let` and use the name".into()),
+        ),
+        Error::Unexpected { expected, found } => unexpected(expected, found),
+        Error::UnknownUnit { word, suggestion } => w(
+            format!("unknown unit `{word}`"),
+            "not a unit duet knows",
+            Some(match suggestion {
+                Some(u) => format!("write `{}`", u.symbol()),
+                None => format!("units are: {UNIT_SYMBOLS}"),
+            }),
+        ),
+        Error::KeywordAsName { word } => w(
+            format!("`{word}` is a keyword and cannot be used as a name"),
+            "keyword",
+            Some(format!("choose another name, e.g. `{word}_1`")),
+        ),
+        Error::StepOutsideTask { word } => w(
+            format!("`{word}` is a step, and steps belong inside a task"),
+            "step outside a task",
+            Some("put the step inside `task NAME { ... }`".into()),
+        ),
+        Error::UnknownKeyword { word, suggestion } => w(
+            format!("unknown keyword `{word}`"),
+            "not a keyword",
+            suggestion.map(|s| format!("did you mean `{s}`?")),
+        ),
+        Error::NumberNotFinite => w(
+            "this number is too large",
+            "not a finite number",
+            Some("numbers must be below 1.8e308; check the exponent".into()),
+        ),
+        Error::Unclosed => w(
+            "this `{` is never closed",
+            "unclosed `{`",
+            Some("add a `}` on a line of its own after the last line of the block".into()),
+        ),
+        Error::UnknownName {
+            name,
+            expected,
+            suggestion,
+        } => w(
+            format!("unknown {} `{name}`", name_kind(*expected)),
+            format!("no {} is called `{name}`", name_kind(*expected)),
+            did_you_mean(suggestion).or_else(|| {
+                Some(format!(
+                    "define it first, e.g. with `{}`",
+                    match expected {
+                        NameKind::Object => "object NAME { ... }",
+                        NameKind::Fixture => "fixture NAME { ... }",
+                        _ => "let NAME = ...",
+                    }
+                ))
+            }),
+        ),
+        Error::DuplicateName { name, kind } => w(
+            format!("`{name}` is defined twice"),
+            format!("this {} has the same name", name_kind(*kind)),
+            Some("give it another name".into()),
+        ),
+        Error::WrongKind {
+            name,
+            found,
+            expected,
+        } => w(
+            format!(
+                "`{name}` is {}, not {}",
+                article(*found),
+                article(*expected)
+            ),
+            format!("expected {}", article(*expected)),
+            Some(format!("name {} here", article(*expected))),
+        ),
+        Error::DefinedLater { name } => w(
+            format!("`{name}` is used before it is defined"),
+            "used here",
+            Some(format!("move the definition of `{name}` above this line")),
+        ),
+        Error::UnknownMember {
+            base,
+            member,
+            valid,
+            suggestion,
+        } => w(
+            format!("`{base}` has no point called `{member}`"),
+            "unknown point",
+            Some(match suggestion {
+                Some(s) => format!("did you mean `{base}.{s}`? the points are {}", ticks(valid)),
+                None => format!("the points are {}", ticks(valid)),
+            }),
+        ),
+        Error::UnknownBlock {
+            kind,
+            name,
+            valid,
+            suggestion,
+        } => w(
+            format!("unknown {kind} `{name}`"),
+            format!("not a {kind}"),
+            Some(match suggestion {
+                Some(s) => format!("did you mean `{s}`?"),
+                None => format!("the {kind}s are {}", ticks(valid)),
+            }),
+        ),
+        Error::UnknownSetting {
+            block,
+            key,
+            valid,
+            suggestion,
+        } => w(
+            format!("`{block}` has no setting `{key}`"),
+            "unknown setting",
+            Some(match suggestion {
+                Some(s) => format!("did you mean `{s}`?"),
+                None => format!("its settings are {}", ticks(valid)),
+            }),
+        ),
+        Error::UnknownChoice {
+            setting,
+            word,
+            valid,
+        } => w(
+            format!("`{word}` is not a choice for `{setting}`"),
+            "unknown choice",
+            Some(format!("write {}", ticks(valid))),
+        ),
+        Error::UnknownPathArg { name, suggestion } => w(
+            format!("an exponential path has no parameter `{name}`"),
+            "unknown parameter",
+            Some(match suggestion {
+                Some(s) => format!("did you mean `{s}`?"),
+                None => "its parameters are `alpha`, `m`, `beta` and `n`".into(),
+            }),
+        ),
+        Error::Mismatch {
+            context,
+            expected,
+            found,
+        } => {
+            let help = match (expected, found) {
+                (Shape::Quantity(_), Shape::Quantity(f)) if *f == Dim::PLAIN => {
+                    format!("add a unit: {}", example(*expected))
+                }
+                (Shape::Point, Shape::Quantity(f)) if *f == Dim::LENGTH => {
+                    "a point is two lengths `(x, y)`: did you forget the comma?".into()
+                }
+                _ => format!("write {}", example(*expected)),
+            };
+            w(
+                format!(
+                    "{context} must be {}, but this is {}",
+                    shape(*expected),
+                    shape(*found)
+                ),
+                format!("this is {}", shape(*found)),
+                Some(help),
+            )
+        }
+        Error::Operands { op, left, right } => w(
+            format!(
+                "cannot {} {} and {}",
+                match *op {
+                    "+" => "add",
+                    "-" => "subtract",
+                    "*" => "multiply",
+                    _ => "divide",
+                },
+                shape(*left),
+                shape(*right)
+            ),
+            format!("`{op}` between {} and {}", shape(*left), shape(*right)),
+            Some("both sides of `+` and `-` must be of the same kind".into()),
+        ),
+        Error::OutOfRange {
+            context,
+            value,
+            dim,
+            bound,
+        } => {
+            let rule = match bound {
+                Bound::Positive => "greater than zero".to_string(),
+                Bound::NonNegative => "zero or more".to_string(),
+                Bound::Fraction => "greater than 0 and at most 1".to_string(),
+                Bound::Between(a, b) => {
+                    format!("between {} and {}", quantity(*a, *dim), quantity(*b, *dim))
+                }
+            };
+            w(
+                format!("{context} must be {rule}, but it is {}", quantity(*value, *dim)),
+                "out of range",
+                Some(format!("give {context} {rule}")),
+            )
+        }
+        Error::ValueNotFinite { context } => w(
+            format!("{context} is not a finite number"),
+            "this evaluates to infinity or NaN",
+            Some("check for a division by zero or a huge exponent".into()),
+        ),
+        Error::MissingProp { owner, prop } => w(
+            format!("{owner} has no `{prop}`"),
+            format!("`{prop}` missing"),
+            Some(format!(
+                "add `{}`",
+                match *prop {
+                    "size" => "size 8 cm x 12 cm",
+                    "mass" => "mass 0.5 kg",
+                    "at" => "at (0.2 m, -0.7 m)",
+                    "width" => "width 5 cm",
+                    "depth" => "depth 6 cm",
+                    other => other,
+                }
+            )),
+        ),
+        Error::DuplicateProp { prop } => w(
+            format!("`{prop}` is given twice"),
+            "given again here",
+            Some(format!("keep one `{prop}`")),
+        ),
+        Error::ClauseNotAllowed { clause, step } => w(
+            format!("`{clause}` does not apply to `{step}`"),
+            "not allowed here",
+            Some(format!("remove `{clause}` from this step")),
+        ),
+        Error::DuplicateClause { clause } => w(
+            format!("`{clause}` is given twice in one step"),
+            "given again here",
+            Some(format!("keep one `{clause}`")),
+        ),
+        Error::DuplicateBlock { block } => w(
+            format!("`{block}` is given twice"),
+            "second block",
+            Some("merge the two blocks into one".into()),
+        ),
+        Error::ControlRate {
+            step,
+            control_period,
+        } => w(
+            format!(
+                "the control period ({}) is not a whole number of simulation steps ({})",
+                quantity(*control_period, Dim::TIME),
+                quantity(*step, Dim::TIME)
+            ),
+            "control rate",
+            Some("choose a control rate whose period is a multiple of the step, e.g. step 0.1 ms with control 1 kHz".into()),
+        ),
+        Error::BothArmsOnePoint => w(
+            "both arms cannot approach the same point",
+            "one point for two arms",
+            Some("approach an object with `both`, or give each arm its own point".into()),
+        ),
+        Error::NoTask => w(
+            "no task defined",
+            "the script has no `task`",
+            Some("add `task NAME { ... }` with the steps to run".into()),
+        ),
+        Error::EmptyTask { name } => w(
+            format!("task `{name}` has no steps"),
+            "empty task",
+            Some("add steps, or remove the task".into()),
+        ),
+        Error::RobotFile { path, reason } => w(
+            format!("cannot load robot file `{path}`: {reason}"),
+            "robot file",
+            Some("fix the robot file, or remove this line to use the built-in dual arm".into()),
+        ),
+        Error::NotHeld { object, step } => w(
+            format!("cannot {step} `{object}`: the arms are not holding it"),
+            "not held here",
+            Some(format!("grasp it first: `grasp {object}`")),
+        ),
+        Error::AlreadyHeld { object } => w(
+            format!("`{object}` is already held"),
+            "already held",
+            Some("remove this grasp, or release first".into()),
+        ),
+        Error::ArmsBusy { held } => w(
+            format!("the arms are holding `{held}`"),
+            "arms busy",
+            Some(format!("release `{held}` first")),
+        ),
+        Error::NotAtFace {
+            object,
+            arm,
+            distance,
+        } => w(
+            format!(
+                "the {arm} arm is {} away from its face of `{object}`",
+                length(*distance)
+            ),
+            "too far to grasp",
+            Some(format!(
+                "approach the face first: `approach {arm} to {object}.{arm}`"
+            )),
+        ),
+        Error::NotApproached { object } => w(
+            format!("the arms have not approached `{object}`"),
+            "grasp without approach",
+            Some(format!(
+                "add `approach both to {object}` before, or use `pick_and_place`"
+            )),
+        ),
+        Error::WeakGrip {
+            object,
+            force,
+            friction,
+            weight,
+            needed,
+        } => w(
+            format!(
+                "the grip cannot carry `{object}`: 2·μ·F = 2 × {} × {} = {} is less than its weight {}",
+                round(*friction, 3),
+                force_str(*force),
+                force_str(2.0 * friction * force),
+                force_str(*weight)
+            ),
+            "grip too weak",
+            Some(format!(
+                "squeeze with at least {} (or raise the friction)",
+                force_str(*needed)
+            )),
+        ),
+        Error::Overlap {
+            object,
+            other,
+            depth,
+        } => w(
+            format!("`{object}` overlaps `{other}` by {}", length(*depth)),
+            "overlapping",
+            Some(format!("move `{object}` so that it does not overlap `{other}`")),
+        ),
+        Error::Floating { object, drop } => match drop {
+            Some((d, onto)) => w(
+                format!("`{object}` is {} above `{onto}` and will fall", length(*d)),
+                "nothing holds it here",
+                Some(format!("set it down on `{onto}`")),
+            ),
+            None => w(
+                format!("nothing is under `{object}`: it will fall"),
+                "nothing under it",
+                Some("put it on a fixture or another object".into()),
+            ),
+        },
+        Error::OffFixture {
+            object,
+            fixture,
+            x,
+            min,
+            max,
+        } => w(
+            format!(
+                "`{object}` is at x = {}, which is not over `{fixture}` (x from {} to {})",
+                length(*x),
+                length(*min),
+                length(*max)
+            ),
+            "not over the fixture",
+            Some(format!("move `{object}` over `{fixture}` first")),
+        ),
+        Error::NotRestingAt { object, support } => match support {
+            Some((fixture, y)) => w(
+                format!("`{object}` would not rest on `{fixture}` at this point"),
+                "not a resting place",
+                Some(format!(
+                    "resting on `{fixture}`, the centre of `{object}` is at y = {}",
+                    length(*y)
+                )),
+            ),
+            None => w(
+                format!("there is nothing under this point to set `{object}` down on"),
+                "nothing under it",
+                Some("choose a point over a fixture".into()),
+            ),
+        },
+        Error::BelowTop { object, fixture } => w(
+            format!("`{object}` is already below the top of `{fixture}`"),
+            "below the surface",
+            Some(format!("lift `{object}` above `{fixture}` first")),
+        ),
+        Error::PlaceOnHole { fixture } => w(
+            format!("`{fixture}` is a hole: things go into it, not on it"),
+            "a hole",
+            Some(format!("use `insert OBJECT into {fixture} depth D`")),
+        ),
+        Error::NotAHole { fixture } => w(
+            format!("`{fixture}` is a box, not a hole"),
+            "not a hole",
+            Some(format!("use `place OBJECT on {fixture}`, or name a hole fixture")),
+        ),
+        Error::HoleTooNarrow {
+            object,
+            width,
+            hole,
+            hole_width,
+        } => w(
+            format!(
+                "`{object}` is {} wide and does not fit into `{hole}`, which is {} wide",
+                length(*width),
+                length(*hole_width)
+            ),
+            "too narrow",
+            Some("use a narrower object or a wider hole".into()),
+        ),
+        Error::HoleTooShallow {
+            depth,
+            hole,
+            hole_depth,
+        } => w(
+            format!(
+                "the insertion depth {} is deeper than `{hole}` ({})",
+                length(*depth),
+                length(*hole_depth)
+            ),
+            "too deep",
+            Some(format!("insert at most {}", length(*hole_depth))),
+        ),
+        Error::Misaligned {
+            object,
+            offset,
+            allowed,
+        } => w(
+            format!(
+                "`{object}` is {} off the axis of the hole (at most {} fits)",
+                length(*offset),
+                length(*allowed)
+            ),
+            "not above the hole",
+            Some(format!(
+                "move `{object}` above the hole first, or use `pin_in_hole`"
+            )),
+        ),
+        Error::Tilted { object, angle } => w(
+            format!(
+                "`{object}` is turned by {} and will jam in the hole",
+                quantity(*angle, Dim::ANGLE)
+            ),
+            "tilted",
+            Some(format!("rotate it upright first: `rotate {object} by ...`")),
+        ),
+        Error::TiltedPlace { object, angle } => w(
+            format!(
+                "`{object}` is set down turned by {} and rests on one corner",
+                quantity(*angle, Dim::ANGLE)
+            ),
+            "tilted",
+            Some("rotate it level before placing it".into()),
+        ),
+        Error::RampTooLong { over, duration } => w(
+            format!(
+                "the force ramp takes {} but the step lasts {}",
+                quantity(*over, Dim::TIME),
+                quantity(*duration, Dim::TIME)
+            ),
+            "ramp longer than the step",
+            Some("shorten the ramp or lengthen the step with `in`".into()),
+        ),
+    }
+}
+
+fn force_str(v: f64) -> String {
+    force(v)
+}
+
+fn unexpected(expected: &[&'static str], found: &Found) -> Wording {
+    let found_text = match found {
+        Found::Token(t) => format!("`{t}`"),
+        Found::EndOfLine => "the end of the line".into(),
+        Found::EndOfFile => "the end of the file".into(),
+    };
+    let ends_line = expected.contains(&"the end of the line");
+    let others: Vec<&str> = expected
+        .iter()
+        .copied()
+        .filter(|e| *e != "the end of the line")
+        .collect();
+    if ends_line && !matches!(found, Found::EndOfLine | Found::EndOfFile) {
+        return w(
+            format!("unexpected {found_text}"),
+            "expected the end of the line here",
+            Some(if others.is_empty() {
+                "remove it, or start a new line".into()
+            } else {
+                format!("this line may go on only with {}", list(&others))
+            }),
+        );
+    }
+    let shown: Vec<&str> = if ends_line {
+        others.clone()
+    } else {
+        expected.to_vec()
+    };
+    w(
+        format!("expected {}, found {found_text}", list(&shown)),
+        format!("expected {}", list(&shown)),
+        if shown.contains(&"a value") {
+            Some(
+                "a value is a number with a unit (`2 s`, `8 cm`), a point `(x, y)`, or a name"
+                    .into(),
+            )
+        } else {
+            None
+        },
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantities_print_in_readable_units() {
+        assert_eq!(quantity(0.06, Dim::LENGTH), "6 cm");
+        assert_eq!(quantity(-0.625, Dim::LENGTH), "-62.5 cm");
+        assert_eq!(quantity(1.5, Dim::LENGTH), "1.5 m");
+        assert_eq!(quantity(0.0001, Dim::TIME), "0.1 ms");
+        assert_eq!(quantity(std::f64::consts::FRAC_PI_6, Dim::ANGLE), "30 deg");
+        assert_eq!(quantity(2.943, Dim::FORCE), "2.94 N");
+    }
+}
