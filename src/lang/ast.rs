@@ -241,6 +241,21 @@ impl StepKind {
     }
 }
 
+/// The clauses (as [`ClauseKind::name`] gives them) that the step starting
+/// with `keyword` takes.
+pub fn allowed_clauses(keyword: &str) -> &'static [&'static str] {
+    match keyword {
+        "approach" | "retreat" => &["in", "path"],
+        "grasp" => &["in", "with force", "friction"],
+        "lift" | "rotate" | "place" | "insert" => &["in", "path", "with force"],
+        "move" => &["rotate", "in", "path", "with force"],
+        "release" => &["in"],
+        "pick_and_place" | "pin_in_hole" => &["with force", "friction"],
+        "rotate_translate" => &["in", "path", "with force", "friction"],
+        _ => &[],
+    }
+}
+
 /// The optional tail of a step: `in 2 s`, `rotate 30 deg`, `path quintic`,
 /// `with force 14 N`, `friction 0.5`.
 #[derive(Debug, Clone, PartialEq)]

@@ -38,6 +38,12 @@ pub fn check_with(
     robot: impl FnOnce(Option<&str>, Span) -> Result<Context, Diagnostic>,
 ) -> Checked {
     let parsed = syntax::parse(source);
+    if parsed.fatal {
+        return Checked {
+            program: None,
+            diagnostics: parsed.diagnostics,
+        };
+    }
     let mut diagnostics = parsed.diagnostics;
     let world = resolve::resolve(&parsed.script, &mut diagnostics);
     let (path, span) = match &world.robot {

@@ -202,6 +202,9 @@ pub enum Error {
         context: &'static str,
         expected: Shape,
         found: Shape,
+        /// The number written, when a plain number stands where a quantity
+        /// belongs (the help then adds the unit to it).
+        plain: Option<f64>,
     },
     Operands {
         op: &'static str,

@@ -320,11 +320,16 @@ impl Eval<'_> {
             Value::Poison => None,
             other => {
                 let found = other.shape().unwrap_or(Shape::Word);
+                let plain = match other {
+                    Value::Scalar(v, d) if d == Dim::PLAIN => Some(v),
+                    _ => None,
+                };
                 self.report(
                     Error::Mismatch {
                         context,
                         expected: Shape::Quantity(dim),
                         found,
+                        plain,
                     },
                     e.span,
                 );
@@ -356,6 +361,7 @@ impl Eval<'_> {
                         context,
                         expected: Shape::Point,
                         found,
+                        plain: None,
                     },
                     e.span,
                 );

@@ -35,6 +35,9 @@ struct TaskParser;
 pub struct Parsed {
     pub script: Script,
     pub diagnostics: Vec<Diagnostic>,
+    /// The input was refused before parsing (nesting too deep): there is no
+    /// tree to check.
+    pub fatal: bool,
 }
 
 /// Parses a whole script. Never panics on any input.
@@ -43,6 +46,7 @@ pub fn parse(source: &str) -> Parsed {
         return Parsed {
             script: Script::default(),
             diagnostics: vec![d],
+            fatal: true,
         };
     }
     let mut builder = Builder {
@@ -65,6 +69,7 @@ pub fn parse(source: &str) -> Parsed {
     Parsed {
         script,
         diagnostics: builder.diagnostics,
+        fatal: false,
     }
 }
 
@@ -223,7 +228,7 @@ impl Builder {
                 let mut settings = Vec::new();
                 for p in inner.filter(|p| !is_token(p.as_rule())) {
                     match p.as_rule() {
-                        Rule::ident => name = Some(ident(p)),
+                        Rule::block_name => name = Some(ident(p)),
                         _ => {
                             let span = span_of(&p);
                             let mut kv = p.into_inner();
@@ -691,7 +696,7 @@ fn token_name(rule: Rule) -> Option<&'static str> {
         Rule::item_alone | Rule::script => "an item (`object`, `fixture`, `task`, `let`, ...)",
         Rule::step | Rule::step_alone => "a step",
         Rule::expr => "a value",
-        Rule::ident | Rule::name | Rule::task_name => "a name",
+        Rule::ident | Rule::name | Rule::task_name | Rule::block_name => "a name",
         Rule::member => "a point name such as `left`",
         Rule::unit => "a unit",
         Rule::number | Rule::quantity => "a number",
@@ -858,6 +863,18 @@ fn syntax_error(
             }
         }
     }
+    // After a whole step, offer only the clauses that step takes.
+    if rules.contains(&Rule::EOI) {
+        let chunk = &source[offset..(offset + len).min(source.len())];
+        let step = chunk.split_whitespace().next().unwrap_or("");
+        if STEP_KEYWORDS.contains(&step) {
+            let allowed = allowed_clauses(step);
+            expected.retain(|e| match clause_of_token(e) {
+                Some(c) => allowed.contains(&c),
+                None => true,
+            });
+        }
+    }
     let (found, found_span) = found_at(source, pos);
     let word = match &found {
         Found::Token(t) if t.chars().all(|c| c.is_alphanumeric() || c == '_') => Some(t.clone()),
@@ -872,7 +889,7 @@ fn syntax_error(
             };
             return Diagnostic::new(error, found_span);
         }
-        if is_keyword(word) && expected.contains(&"a name") {
+        if is_keyword(word) && (expected.contains(&"a name") || expected.contains(&"a value")) {
             return Diagnostic::new(Error::KeywordAsName { word: word.clone() }, found_span);
         }
         if STEP_KEYWORDS.contains(&word.as_str()) && rules.contains(&Rule::item_alone) {
@@ -908,6 +925,18 @@ fn syntax_error(
         expected.push("something else");
     }
     Diagnostic::new(Error::Unexpected { expected, found }, found_span)
+}
+
+/// The clause a clause keyword starts, as `allowed_clauses` names it.
+fn clause_of_token(token: &str) -> Option<&'static str> {
+    Some(match token {
+        "`in`" => "in",
+        "`rotate`" => "rotate",
+        "`path`" => "path",
+        "`with`" | "`with force`" => "with force",
+        "`friction`" => "friction",
+        _ => return None,
+    })
 }
 
 /// What stands at `pos`: a word, a number, one character, or the end of the

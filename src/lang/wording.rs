@@ -119,6 +119,22 @@ fn example(s: Shape) -> String {
     }
 }
 
+/// The unit a help line suggests for a bare number of dimension `d`.
+fn unit_for(d: Dim) -> &'static str {
+    match d {
+        d if d == Dim::LENGTH => "cm",
+        d if d == Dim::MASS => "kg",
+        d if d == Dim::TIME => "s",
+        d if d == Dim::ANGLE => "deg",
+        d if d == Dim::FORCE => "N",
+        d if d == Dim::FREQUENCY => "Hz",
+        d if d == Dim::STIFFNESS => "N/m",
+        d if d == Dim::SPEED => "m/s",
+        d if d == Dim::ANGULAR_SPEED => "deg/s",
+        _ => "",
+    }
+}
+
 fn list(items: &[&str]) -> String {
     match items {
         [] => String::new(),
@@ -209,8 +225,14 @@ pub fn describe(error: &Error) -> Wording {
             expected,
             suggestion,
         } => w(
-            format!("unknown {} `{name}`", name_kind(*expected)),
-            format!("no {} is called `{name}`", name_kind(*expected)),
+            match expected {
+                NameKind::Value => format!("unknown name `{name}`"),
+                kind => format!("unknown {} `{name}`", name_kind(*kind)),
+            },
+            match expected {
+                NameKind::Value => format!("nothing is called `{name}`"),
+                kind => format!("no {} is called `{name}`", name_kind(*kind)),
+            },
             did_you_mean(suggestion).or_else(|| {
                 Some(format!(
                     "define it first, e.g. with `{}`",
@@ -305,12 +327,13 @@ pub fn describe(error: &Error) -> Wording {
             context,
             expected,
             found,
+            plain,
         } => {
-            let help = match (expected, found) {
-                (Shape::Quantity(_), Shape::Quantity(f)) if *f == Dim::PLAIN => {
-                    format!("add a unit: {}", example(*expected))
+            let help = match (expected, found, plain) {
+                (Shape::Quantity(d), _, Some(v)) if *d != Dim::PLAIN => {
+                    format!("add a unit: `{} {}`", round(*v, 6), unit_for(*d))
                 }
-                (Shape::Point, Shape::Quantity(f)) if *f == Dim::LENGTH => {
+                (Shape::Point, Shape::Quantity(f), _) if *f == Dim::LENGTH => {
                     "a point is two lengths `(x, y)`: did you forget the comma?".into()
                 }
                 _ => format!("write {}", example(*expected)),

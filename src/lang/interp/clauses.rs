@@ -1,7 +1,7 @@
 //! The tail of a step (`in`, `rotate`, `path`, `with force`, `friction`):
 //! which step takes which clause, and their values in SI.
 
-use super::super::ast::{Clause, ClauseKind, ForceSpec, PathSpec, Step, StepKind};
+use super::super::ast::{Clause, ClauseKind, ForceSpec, PathSpec, Step, allowed_clauses};
 use super::super::diag::{Bound, Diagnostic, Error, Role};
 use super::super::program::PathKind;
 use super::super::span::Span;
@@ -25,26 +25,9 @@ pub(super) enum Force {
     Ramp { from: f64, to: f64, over: f64 },
 }
 
-/// Clause names as `ClauseKind::name` gives them, allowed per step.
-fn allowed(step: &StepKind) -> &'static [&'static str] {
-    match step {
-        StepKind::Approach { .. } | StepKind::Retreat { .. } => &["in", "path"],
-        StepKind::Grasp { .. } => &["in", "with force", "friction"],
-        StepKind::Lift { .. }
-        | StepKind::Rotate { .. }
-        | StepKind::Place { .. }
-        | StepKind::Insert { .. } => &["in", "path", "with force"],
-        StepKind::Move { .. } => &["rotate", "in", "path", "with force"],
-        StepKind::Release { .. } => &["in"],
-        StepKind::Wait { .. } | StepKind::Broken => &[],
-        StepKind::PickAndPlace { .. } | StepKind::PinInHole { .. } => &["with force", "friction"],
-        StepKind::RotateTranslate { .. } => &["in", "path", "with force", "friction"],
-    }
-}
-
 impl Interp<'_, '_> {
     pub(super) fn tail(&mut self, step: &Step) -> Tail {
-        let allowed = allowed(&step.kind);
+        let allowed = allowed_clauses(step.kind.keyword());
         let mut tail = Tail::default();
         let mut seen: Vec<(&'static str, Span)> = Vec::new();
         for c in &step.clauses {
@@ -88,14 +71,14 @@ impl Interp<'_, '_> {
             }
             ClauseKind::Force(ForceSpec::Constant(e)) => {
                 tail.force = self
-                    .eval(|v| v.bounded(e, Dim::FORCE, Bound::Positive, "a squeeze force"))
+                    .eval(|v| v.bounded(e, Dim::FORCE, Bound::Positive, "the grip force"))
                     .map(|f| (Force::Constant(f), e.span));
             }
             ClauseKind::Force(ForceSpec::Ramp { from, to, over }) => {
                 let (a, b, t) = self.eval(|v| {
                     (
-                        v.bounded(from, Dim::FORCE, Bound::Positive, "a squeeze force"),
-                        v.bounded(to, Dim::FORCE, Bound::Positive, "a squeeze force"),
+                        v.bounded(from, Dim::FORCE, Bound::Positive, "the grip force"),
+                        v.bounded(to, Dim::FORCE, Bound::Positive, "the grip force"),
                         v.bounded(over, Dim::TIME, Bound::Positive, "a ramp duration"),
                     )
                 });
@@ -144,8 +127,9 @@ impl Interp<'_, '_> {
             values[i] = self.eval(|v| v.bounded(&a.value, Dim::PLAIN, Bound::Positive, context));
             ok &= values[i].is_some();
         }
+        // A misspelt parameter is reported once, not also as missing.
         for prop in ["alpha", "m"] {
-            if !seen.iter().any(|(n, _)| *n == prop) {
+            if ok && !seen.iter().any(|(n, _)| *n == prop) {
                 self.diagnostics.push(Diagnostic::new(
                     Error::MissingProp {
                         owner: "an exponential path".into(),

@@ -201,7 +201,7 @@ impl Interp<'_, '_> {
                             f,
                             super::units::Dim::FORCE,
                             super::diag::Bound::Positive,
-                            "a squeeze force",
+                            "the grip force",
                         )
                     })
                     .map(|v| (v, f.span))
@@ -222,7 +222,7 @@ impl Interp<'_, '_> {
                         by,
                         super::units::Dim::LENGTH,
                         super::diag::Bound::Positive,
-                        "a lift",
+                        "the lift height",
                     )
                 });
                 let Some(id) = self.object(object) else {
@@ -433,6 +433,7 @@ impl Interp<'_, '_> {
                         context: "the target of an approach",
                         expected: super::diag::Shape::Point,
                         found,
+                        plain: None,
                     },
                     target_span,
                 ));

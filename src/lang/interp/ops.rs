@@ -101,7 +101,7 @@ impl Interp<'_, '_> {
 
     /// Reports every fixture and object that `rect` (object `id`) overlaps;
     /// of the other objects only those numbered from `others_from` on.
-    fn check_clear(&mut self, id: ObjectId, rect: &Rect, span: Span, others_from: usize) {
+    fn check_clear(&mut self, id: ObjectId, rect: &Rect, span: Span, others_from: usize) -> bool {
         let corners = rect.corners();
         let mut hits: Vec<(String, f64)> = Vec::new();
         for (i, shape) in self.shapes.iter().enumerate() {
@@ -123,6 +123,7 @@ impl Interp<'_, '_> {
             }
         }
         let object = self.object_name(id);
+        let clear = hits.is_empty();
         for (other, depth) in hits {
             self.state_error(Diagnostic::new(
                 Error::Overlap {
@@ -133,6 +134,7 @@ impl Interp<'_, '_> {
                 span,
             ));
         }
+        clear
     }
 
     /// Objects start resting where they are put: not inside anything, not
@@ -145,8 +147,10 @@ impl Interp<'_, '_> {
             };
             let span = object.at_span;
             // Each pair of objects once.
-            self.check_clear(id, &rect, span, id + 1);
-            self.check_floating(id, &rect, span);
+            // Something put inside another thing is not also "floating".
+            if self.check_clear(id, &rect, span, id + 1) {
+                self.check_floating(id, &rect, span);
+            }
         }
     }
 
@@ -616,7 +620,7 @@ impl Interp<'_, '_> {
             position: rect.pose.position - Vec2::new(0.0, drop),
             angle: rect.pose.angle,
         };
-        self.check_clear(id, &Rect { pose: to, ..rect }, span, 0);
+        let _ = self.check_clear(id, &Rect { pose: to, ..rect }, span, 0);
         self.carry(
             id,
             name,
