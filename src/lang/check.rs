@@ -70,3 +70,19 @@ pub fn check_with(
         diagnostics,
     }
 }
+
+/// The body of the `parse_check` fuzz target (fuzz/), also replayed over its
+/// corpus by the tests: any bytes are read as a script and checked; panics
+/// if a reported span falls outside the input.
+pub fn fuzz_one(data: &[u8]) {
+    let (text, diagnostics) = match super::source::from_bytes("fuzz.task".into(), data.to_vec()) {
+        Ok(loaded) => {
+            let checked = check(&loaded.text, Context::default());
+            (loaded.text, checked.diagnostics)
+        }
+        Err(e) => (e.text, vec![e.diagnostic]),
+    };
+    if let Err(e) = diag::validate_spans(&text, &diagnostics) {
+        panic!("{e}");
+    }
+}

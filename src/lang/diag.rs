@@ -424,3 +424,26 @@ pub fn sort(diagnostics: &mut [Diagnostic]) {
         (a.span.start, a.span.end, a.severity()).cmp(&(b.span.start, b.span.end, b.severity()))
     });
 }
+
+/// Checks that every span of `diagnostics` lies inside `source` and on
+/// character boundaries; the error names the first one that does not.
+pub fn validate_spans(source: &str, diagnostics: &[Diagnostic]) -> Result<(), String> {
+    for d in diagnostics {
+        let spans = std::iter::once(d.span).chain(d.related.iter().map(|r| r.span));
+        for s in spans {
+            let (a, b) = (s.start as usize, s.end as usize);
+            if a > b
+                || b > source.len()
+                || !source.is_char_boundary(a)
+                || !source.is_char_boundary(b)
+            {
+                return Err(format!(
+                    "span {a}..{b} of {} is not inside the {}-byte source",
+                    d.error.code(),
+                    source.len()
+                ));
+            }
+        }
+    }
+    Ok(())
+}

@@ -24,9 +24,15 @@ pub struct LoadError {
     pub diagnostic: Diagnostic,
 }
 
-/// Reads `path`, or standard input when `path` is `-`.
+/// Reads `path`, or standard input when `path` is `-` (reported as
+/// `<stdin>`).
 pub fn load(path: &Path) -> Result<Loaded, Box<LoadError>> {
-    let name = path.display().to_string();
+    let stdin = path.as_os_str() == "-";
+    let name = if stdin {
+        "<stdin>".to_string()
+    } else {
+        path.display().to_string()
+    };
     let fail = |reason: String| {
         Box::new(LoadError {
             name: name.clone(),
@@ -43,7 +49,7 @@ pub fn load(path: &Path) -> Result<Loaded, Box<LoadError>> {
     let mut bytes = Vec::new();
     // One byte past the limit tells a file at the limit from one beyond it.
     let limit = MAX_SOURCE_BYTES as u64 + 1;
-    let read = if path.as_os_str() == "-" {
+    let read = if stdin {
         std::io::stdin().lock().take(limit).read_to_end(&mut bytes)
     } else {
         match std::fs::metadata(path) {

@@ -12,11 +12,8 @@
 
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::sync::LazyLock;
-
 use pest::Parser;
 use pest::iterators::{Pair, Pairs};
-use pest::pratt_parser::{Assoc, Op, PrattParser};
 
 use super::ast::*;
 use super::diag::{Diagnostic, Error, Found};
@@ -78,23 +75,60 @@ struct Builder {
 }
 
 /// The span of a pair without the whitespace and comments pest leaves at
-/// the end of a rule that ends in an optional or repeated part: the rule
-/// really ends where its last descendant ends.
+/// the end of a rule that ends in an optional or repeated part.
 fn span_of(pair: &Pair<'_, Rule>) -> Span {
     let start = pair.as_span().start();
-    let mut end = pair.as_span().end();
-    let mut last = pair.clone().into_inner().last();
-    while let Some(p) = last {
-        end = p.as_span().end();
-        last = p.into_inner().last();
+    Span::new(start, start + trimmed_len(pair.as_str()))
+}
+
+/// The length of `text` without trailing blanks and comments. A `#` starts a
+/// comment unless it is inside a string (strings are the only other place a
+/// `#` can stand).
+fn trimmed_len(text: &str) -> usize {
+    let blank = [' ', '\t', '\r', '\n'];
+    let mut t = text.trim_end_matches(blank);
+    if !t.as_bytes().contains(&b'#') {
+        return t.len();
     }
-    Span::new(start, end.max(start))
+    loop {
+        let line_start = t.rfind('\n').map_or(0, |i| i + 1);
+        let mut in_string = false;
+        let mut escaped = false;
+        let mut comment = None;
+        for (i, c) in t[line_start..].char_indices() {
+            match c {
+                _ if escaped => escaped = false,
+                '\\' if in_string => escaped = true,
+                '"' => in_string = !in_string,
+                '#' if !in_string => {
+                    comment = Some(line_start + i);
+                    break;
+                }
+                _ => {}
+            }
+        }
+        match comment {
+            Some(i) => t = t[..i].trim_end_matches(blank),
+            None => return t.len(),
+        }
+    }
+}
+
+/// Whether a name is a reserved word (task and block names may be any word).
+fn pair_is_reserved(id: &Ident) -> bool {
+    is_keyword(&id.name)
+}
+
+/// The span of a token-like pair (an atomic rule: nothing trails it).
+fn leaf_span(pair: &Pair<'_, Rule>) -> Span {
+    let s = pair.as_span();
+    Span::new(s.start(), s.end())
 }
 
 fn ident(pair: Pair<'_, Rule>) -> Ident {
     Ident {
         name: pair.as_str().to_string(),
-        span: span_of(&pair),
+        span: leaf_span(&pair),
     }
 }
 
@@ -115,6 +149,25 @@ fn is_token(rule: Rule) -> bool {
             | Rule::arrow
             | Rule::EOI
     ) || is_keyword_rule(rule)
+}
+
+fn is_step_keyword_rule(rule: Rule) -> bool {
+    matches!(
+        rule,
+        Rule::kw_approach
+            | Rule::kw_grasp
+            | Rule::kw_lift
+            | Rule::kw_move
+            | Rule::kw_rotate
+            | Rule::kw_place
+            | Rule::kw_insert
+            | Rule::kw_release
+            | Rule::kw_retreat
+            | Rule::kw_wait
+            | Rule::kw_pick_and_place
+            | Rule::kw_pin_in_hole
+            | Rule::kw_rotate_translate
+    )
 }
 
 fn is_keyword_rule(rule: Rule) -> bool {
@@ -167,6 +220,22 @@ fn is_keyword_rule(rule: Rule) -> bool {
 }
 
 impl Builder {
+    /// A name; keywords are refused (and reported) but kept, so that the
+    /// rest of the item is still checked.
+    fn name(&mut self, pair: Pair<'_, Rule>) -> Ident {
+        let reservable = pair.as_rule() == Rule::ident;
+        let id = ident(pair);
+        if reservable && pair_is_reserved(&id) {
+            self.diagnostics.push(Diagnostic::new(
+                Error::KeywordAsName {
+                    word: id.name.clone(),
+                },
+                id.span,
+            ));
+        }
+        id
+    }
+
     fn script(&mut self, pair: Pair<'_, Rule>) -> Script {
         let mut items = Vec::new();
         for p in pair.into_inner() {
@@ -191,13 +260,13 @@ impl Builder {
         let mut inner = pair.into_inner();
         Some(match rule {
             Rule::let_item => {
-                let name = ident(next_node(&mut inner)?);
+                let name = self.name(next_node(&mut inner)?);
                 let value = self.expr(next_node(&mut inner)?)?;
                 Item::Let(Let { name, value, span })
             }
             Rule::robot_item => {
                 let string = next_node(&mut inner)?;
-                let path_span = span_of(&string);
+                let path_span = leaf_span(&string);
                 let text = string.into_inner().next().map(|p| p.as_str()).unwrap_or("");
                 Item::Robot(RobotDecl {
                     path: Spanned::new(unescape(text), path_span),
@@ -205,7 +274,7 @@ impl Builder {
                 })
             }
             Rule::object_item => {
-                let name = ident(next_node(&mut inner)?);
+                let name = self.name(next_node(&mut inner)?);
                 let mut props = Vec::new();
                 for p in inner.filter(|p| !is_token(p.as_rule())) {
                     props.push(self.object_prop(p)?);
@@ -213,7 +282,7 @@ impl Builder {
                 Item::Object(ObjectDecl { name, props, span })
             }
             Rule::fixture_item => {
-                let name = ident(next_node(&mut inner)?);
+                let name = self.name(next_node(&mut inner)?);
                 let shape = self.fixture_shape(next_node(&mut inner)?)?;
                 Item::Fixture(FixtureDecl { name, shape, span })
             }
@@ -223,7 +292,7 @@ impl Builder {
                     Rule::sensor_item => BlockKind::Sensor,
                     _ => BlockKind::Sim,
                 };
-                let keyword = span_of(&inner.next()?);
+                let keyword = leaf_span(&inner.next()?);
                 let mut name = None;
                 let mut settings = Vec::new();
                 for p in inner.filter(|p| !is_token(p.as_rule())) {
@@ -232,7 +301,7 @@ impl Builder {
                         _ => {
                             let span = span_of(&p);
                             let mut kv = p.into_inner();
-                            let key = ident(kv.next()?);
+                            let key = self.name(kv.next()?);
                             let value = self.expr(kv.next()?)?;
                             settings.push(Setting { key, value, span });
                         }
@@ -247,7 +316,7 @@ impl Builder {
                 })
             }
             Rule::task_item => {
-                let name = ident(next_node(&mut inner)?);
+                let name = self.name(next_node(&mut inner)?);
                 let mut steps = Vec::new();
                 for p in inner.filter(|p| !is_token(p.as_rule())) {
                     match p.as_rule() {
@@ -273,7 +342,7 @@ impl Builder {
         let span = span_of(&pair);
         let rule = pair.as_rule();
         let mut inner = pair.into_inner();
-        let keyword = span_of(&inner.next()?);
+        let keyword = leaf_span(&inner.next()?);
         let kind = match rule {
             Rule::size_prop => ObjectPropKind::Size {
                 width: self.expr(next_node(&mut inner)?)?,
@@ -308,7 +377,7 @@ impl Builder {
                         _ => HolePropKind::Depth,
                     };
                     let mut kv = p.into_inner();
-                    let keyword = span_of(&kv.next()?);
+                    let keyword = leaf_span(&kv.next()?);
                     let value = self.expr(next_node(&mut kv)?)?;
                     props.push(HoleProp {
                         kind,
@@ -328,7 +397,7 @@ impl Builder {
         let span = span_of(&pair);
         let rule = pair.as_rule();
         let mut inner = pair.into_inner();
-        let keyword = span_of(&inner.next()?);
+        let keyword = leaf_span(&inner.next()?);
         let mut nodes: Vec<Pair<'_, Rule>> = inner.filter(|p| !is_token(p.as_rule())).collect();
         // Clauses come last, after the fixed head of the step.
         let split = nodes
@@ -343,35 +412,35 @@ impl Builder {
                 target: self.expr(head.next()?)?,
             },
             Rule::grasp => StepKind::Grasp {
-                object: ident(head.next()?),
+                object: self.name(head.next()?),
                 force: match head.next() {
                     Some(p) => Some(self.expr(p)?),
                     None => None,
                 },
             },
             Rule::lift => StepKind::Lift {
-                object: ident(head.next()?),
+                object: self.name(head.next()?),
                 by: self.expr(head.next()?)?,
             },
             Rule::move_step => StepKind::Move {
-                object: ident(head.next()?),
+                object: self.name(head.next()?),
                 to: self.expr(head.next()?)?,
             },
             Rule::rotate_step => StepKind::Rotate {
-                object: ident(head.next()?),
+                object: self.name(head.next()?),
                 by: self.expr(head.next()?)?,
             },
             Rule::place => StepKind::Place {
-                object: ident(head.next()?),
-                on: ident(head.next()?),
+                object: self.name(head.next()?),
+                on: self.name(head.next()?),
             },
             Rule::insert => StepKind::Insert {
-                object: ident(head.next()?),
-                into: ident(head.next()?),
+                object: self.name(head.next()?),
+                into: self.name(head.next()?),
                 depth: self.expr(head.next()?)?,
             },
             Rule::release => StepKind::Release {
-                object: ident(head.next()?),
+                object: self.name(head.next()?),
             },
             Rule::retreat => StepKind::Retreat {
                 arms: arms(head.next()?),
@@ -384,16 +453,16 @@ impl Builder {
                 time: self.expr(head.next()?)?,
             },
             Rule::pick_and_place => StepKind::PickAndPlace {
-                object: ident(head.next()?),
+                object: self.name(head.next()?),
                 to: self.expr(head.next()?)?,
             },
             Rule::pin_in_hole => StepKind::PinInHole {
-                object: ident(head.next()?),
-                into: ident(head.next()?),
+                object: self.name(head.next()?),
+                into: self.name(head.next()?),
                 depth: self.expr(head.next()?)?,
             },
             Rule::rotate_translate => StepKind::RotateTranslate {
-                object: ident(head.next()?),
+                object: self.name(head.next()?),
                 to: self.expr(head.next()?)?,
                 by: self.expr(head.next()?)?,
             },
@@ -415,7 +484,7 @@ impl Builder {
         let span = span_of(&pair);
         let rule = pair.as_rule();
         let mut inner = pair.into_inner();
-        let keyword = span_of(&inner.next()?);
+        let keyword = leaf_span(&inner.next()?);
         let kind = match rule {
             Rule::in_clause => ClauseKind::In(self.expr(next_node(&mut inner)?)?),
             Rule::rotate_clause => ClauseKind::Rotate(self.expr(next_node(&mut inner)?)?),
@@ -428,7 +497,7 @@ impl Builder {
                         let mut args = Vec::new();
                         for arg in p.into_inner().filter(|a| a.as_rule() == Rule::path_arg) {
                             let mut kv = arg.into_inner();
-                            let name = ident(kv.next()?);
+                            let name = self.name(kv.next()?);
                             let value = self.expr(kv.next()?)?;
                             args.push(PathArg { name, value });
                         }
@@ -496,7 +565,7 @@ impl Builder {
                     .find(|p| matches!(p.as_rule(), Rule::ident | Rule::task_name))
                     .map(|p| Ident {
                         name: p.as_str().to_string(),
-                        span: span_of(&p).shifted(start),
+                        span: leaf_span(&p).shifted(start),
                     });
                 (keyword, name)
             }
@@ -577,114 +646,169 @@ fn arms(pair: Pair<'_, Rule>) -> Spanned<Arms> {
         "right" => Arms::Right,
         _ => Arms::Both,
     };
-    Spanned::new(arms, span_of(&pair))
+    Spanned::new(arms, leaf_span(&pair))
 }
 
 fn unescape(text: &str) -> String {
     text.replace("\\\"", "\"").replace("\\\\", "\\")
 }
 
-static PRATT: LazyLock<PrattParser<Rule>> = LazyLock::new(|| {
-    PrattParser::new()
-        .op(Op::infix(Rule::add, Assoc::Left) | Op::infix(Rule::sub, Assoc::Left))
-        .op(Op::infix(Rule::mul, Assoc::Left) | Op::infix(Rule::div, Assoc::Left))
-        .op(Op::prefix(Rule::neg))
-});
-
 fn primary(pair: Pair<'_, Rule>) -> Result<Expr, Diagnostic> {
     let span = span_of(&pair);
     let rule = pair.as_rule();
     let kind = match rule {
         Rule::quantity => {
-            let mut inner = pair.into_inner();
-            let number = inner
-                .next()
-                .ok_or_else(|| Diagnostic::new(Error::NumberNotFinite, span))?;
-            let number_span = span_of(&number);
+            let (number, unit) = split_quantity(pair.as_str());
+            let start = span.start as usize;
+            let number_span = Span::new(start, start + number.len());
             let value: f64 = number
-                .as_str()
                 .parse()
                 .map_err(|_| Diagnostic::new(Error::NumberNotFinite, number_span))?;
             if !value.is_finite() {
                 return Err(Diagnostic::new(Error::NumberNotFinite, number_span));
             }
-            let unit = match inner.next() {
-                Some(u) => {
-                    let unit = Unit::from_symbol(u.as_str()).ok_or_else(|| {
+            let unit = match unit {
+                Some((at, symbol)) => {
+                    let unit_span = Span::new(start + at, start + at + symbol.len());
+                    let unit = Unit::from_symbol(symbol).ok_or_else(|| {
                         Diagnostic::new(
                             Error::UnknownUnit {
-                                word: u.as_str().to_string(),
+                                word: symbol.to_string(),
                                 suggestion: None,
                             },
-                            span_of(&u),
+                            unit_span,
                         )
                     })?;
-                    Some(Spanned::new(unit, span_of(&u)))
+                    Some(Spanned::new(unit, unit_span))
                 }
                 None => None,
             };
             ExprKind::Number { value, unit }
         }
-        Rule::point => {
+        Rule::group => {
             let mut inner = pair.into_inner().filter(|p| p.as_rule() == Rule::expr);
-            let (Some(x), Some(y)) = (inner.next(), inner.next()) else {
-                unreachable!("grammar: a point has two coordinates")
-            };
-            ExprKind::Point(Box::new(build_expr(x)?), Box::new(build_expr(y)?))
-        }
-        Rule::paren => {
-            let Some(e) = pair.into_inner().find(|p| p.as_rule() == Rule::expr) else {
+            let Some(first) = inner.next() else {
                 unreachable!("grammar: parentheses hold an expression")
             };
-            return build_expr(e).map(|e| Expr { span, ..e });
-        }
-        Rule::anchor => {
-            let mut inner = pair.into_inner();
-            let (Some(base), Some(member)) = (inner.next(), inner.next()) else {
-                unreachable!("grammar: an anchor is `name.member`")
-            };
-            ExprKind::Anchor {
-                base: ident(base),
-                member: ident(member),
+            match inner.next() {
+                Some(second) => {
+                    ExprKind::Point(Box::new(build_expr(first)?), Box::new(build_expr(second)?))
+                }
+                None => return build_expr(first).map(|e| Expr { span, ..e }),
             }
         }
         Rule::name => {
-            let Some(i) = pair.into_inner().next() else {
-                unreachable!("grammar: a name holds an identifier")
+            let text = pair.as_str();
+            let start = span.start as usize;
+            let (base, member) = match text.split_once('.') {
+                Some((b, m)) => (b, Some(m)),
+                None => (text, None),
             };
-            ExprKind::Name(ident(i))
+            let base = Ident {
+                name: base.to_string(),
+                span: Span::new(start, start + base.len()),
+            };
+            if pair_is_reserved(&base) {
+                let word = base.name.clone();
+                return Err(Diagnostic::new(Error::KeywordAsName { word }, base.span));
+            }
+            match member {
+                Some(m) => {
+                    let at = start + base.name.len() + 1;
+                    ExprKind::Anchor {
+                        base,
+                        member: Ident {
+                            name: m.to_string(),
+                            span: Span::new(at, at + m.len()),
+                        },
+                    }
+                }
+                None => ExprKind::Name(base),
+            }
+        }
+        Rule::neg => {
+            let Some(inner) = pair.into_inner().next() else {
+                unreachable!("grammar: a minus sign has an operand")
+            };
+            ExprKind::Neg(Box::new(primary(inner)?))
         }
         _ => unreachable!("grammar: not a primary: {rule:?}"),
     };
     Ok(Expr { kind, span })
 }
 
-/// Orders the flat operator list of an `expr` pair by precedence. Nesting
+/// Splits the text of a `quantity` into its number and, if written, its
+/// unit with the unit's offset (the grammar guarantees the shape).
+fn split_quantity(text: &str) -> (&str, Option<(usize, &str)>) {
+    let b = text.as_bytes();
+    let mut i = usize::from(b.first() == Some(&b'-'));
+    while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.') {
+        i += 1;
+    }
+    // An exponent: e, an optional sign, digits.
+    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+        let mut j = i + 1;
+        if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
+            j += 1;
+        }
+        if j < b.len() && b[j].is_ascii_digit() {
+            while j < b.len() && b[j].is_ascii_digit() {
+                j += 1;
+            }
+            i = j;
+        }
+    }
+    let rest = &text[i..];
+    let unit = rest.trim_start_matches([' ', '\t']);
+    if unit.is_empty() {
+        (&text[..i], None)
+    } else {
+        (&text[..i], Some((text.len() - unit.len(), unit)))
+    }
+}
+
+/// Orders the flat list `primary (op primary)*` of an `expr` pair by
+/// precedence: `*` and `/` before `+` and `-`, each left to right. Nesting
 /// depth is bounded by `limits::check_nesting`, which runs before pest.
 fn build_expr(pair: Pair<'_, Rule>) -> Result<Expr, Diagnostic> {
-    PRATT
-        .map_primary(primary)
-        .map_prefix(|op, rhs| {
-            let rhs = rhs?;
-            Ok(Expr {
-                span: span_of(&op).to(rhs.span),
-                kind: ExprKind::Neg(Box::new(rhs)),
-            })
-        })
-        .map_infix(|lhs, op, rhs| {
-            let (lhs, rhs) = (lhs?, rhs?);
-            let op = match op.as_rule() {
-                Rule::add => BinOp::Add,
-                Rule::sub => BinOp::Sub,
-                Rule::mul => BinOp::Mul,
-                _ => BinOp::Div,
-            };
-            Ok(Expr {
-                span: lhs.span.to(rhs.span),
-                kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
-            })
-        })
-        .parse(pair.into_inner())
+    fn join(op: BinOp, l: Expr, r: Expr) -> Expr {
+        Expr {
+            span: l.span.to(r.span),
+            kind: ExprKind::Binary(op, Box::new(l), Box::new(r)),
+        }
+    }
+    let mut parts = pair.into_inner();
+    let Some(first) = parts.next() else {
+        unreachable!("grammar: an expression has a first operand")
+    };
+    // `product` is the run of `*` and `/` being built; `sum` what comes
+    // before it, with the `+` or `-` that joins them.
+    let mut product = primary(first)?;
+    let mut sum: Option<(Expr, BinOp)> = None;
+    while let (Some(op), Some(operand)) = (parts.next(), parts.next()) {
+        let rhs = primary(operand)?;
+        let op = match op.as_str() {
+            "+" => BinOp::Add,
+            "-" => BinOp::Sub,
+            "*" => BinOp::Mul,
+            _ => BinOp::Div,
+        };
+        match op {
+            BinOp::Mul | BinOp::Div => product = join(op, product, rhs),
+            BinOp::Add | BinOp::Sub => {
+                let left = match sum.take() {
+                    Some((l, lop)) => join(lop, l, product),
+                    None => product,
+                };
+                sum = Some((left, op));
+                product = rhs;
+            }
+        }
+    }
+    Ok(match sum {
+        Some((l, op)) => join(op, l, product),
+        None => product,
+    })
 }
 
 // ---------------------------------------------------------------- errors
@@ -696,8 +820,8 @@ fn token_name(rule: Rule) -> Option<&'static str> {
         Rule::item_alone | Rule::script => "an item (`object`, `fixture`, `task`, `let`, ...)",
         Rule::step | Rule::step_alone => "a step",
         Rule::expr => "a value",
-        Rule::ident | Rule::name | Rule::task_name | Rule::block_name => "a name",
-        Rule::member => "a point name such as `left`",
+        Rule::ident | Rule::task_name | Rule::block_name => "a name",
+        Rule::name => "a value",
         Rule::unit => "a unit",
         Rule::number | Rule::quantity => "a number",
         Rule::string => "a quoted file path",
@@ -719,7 +843,6 @@ fn token_name(rule: Rule) -> Option<&'static str> {
         Rule::exponential => "`exponential(...)`",
         Rule::path_arg => "a path parameter such as `alpha 4`",
         Rule::ramp => "`ramp`",
-        Rule::point => "a point `(x, y)`",
         Rule::lbrace => "`{`",
         Rule::rbrace => "`}`",
         Rule::lparen => "`(`",
@@ -728,7 +851,7 @@ fn token_name(rule: Rule) -> Option<&'static str> {
         Rule::equals => "`=`",
         Rule::arrow => "`->`",
         Rule::EOI => "the end of the line",
-        Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::neg => return None,
+        Rule::op | Rule::neg => return None,
         other => {
             let name = format!("{other:?}");
             return name.strip_prefix("kw_").map(keyword_name);
@@ -855,6 +978,13 @@ fn syntax_error(
         pest::error::ErrorVariant::ParsingError { positives, .. } => positives.clone(),
         pest::error::ErrorVariant::CustomError { .. } => Vec::new(),
     };
+    // At the start of a step, a keyword tried after its first letter matched
+    // stands for "a step" (see the grammar's `step`).
+    let mut rules = rules;
+    if rules.iter().any(|r| is_step_keyword_rule(*r)) {
+        rules.retain(|r| !is_step_keyword_rule(*r));
+        rules.push(Rule::step);
+    }
     let mut expected: Vec<&'static str> = Vec::new();
     for r in &rules {
         if let Some(n) = token_name(*r) {
@@ -873,6 +1003,14 @@ fn syntax_error(
                 Some(c) => allowed.contains(&c),
                 None => true,
             });
+            // The grammar looks ahead before it tries a clause, so the
+            // clauses are not among pest's attempts: name them here.
+            for c in allowed {
+                let token = clause_token(c);
+                if !expected.contains(&token) {
+                    expected.push(token);
+                }
+            }
         }
     }
     let (found, found_span) = found_at(source, pos);
@@ -939,6 +1077,17 @@ fn clause_of_token(token: &str) -> Option<&'static str> {
     })
 }
 
+/// How a clause is named in "expected ...".
+fn clause_token(clause: &str) -> &'static str {
+    match clause {
+        "in" => "`in`",
+        "rotate" => "`rotate`",
+        "path" => "`path`",
+        "with force" => "`with force`",
+        _ => "`friction`",
+    }
+}
+
 /// What stands at `pos`: a word, a number, one character, or the end of the
 /// line or file.
 fn found_at(source: &str, pos: usize) -> (Found, Span) {
@@ -998,4 +1147,47 @@ fn unclosed_brace(text: &str) -> Option<usize> {
         }
     }
     open.first().copied()
+}
+
+#[cfg(test)]
+#[allow(clippy::panic, clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trailing_blanks_and_comments_are_not_part_of_a_span() {
+        assert_eq!(trimmed_len("wait 1 s  "), 8);
+        assert_eq!(trimmed_len("wait 1 s  # pause\n  # more\n"), 8);
+        assert_eq!(trimmed_len("robot \"a#b.toml\""), 16);
+        assert_eq!(trimmed_len("robot \"a#b.toml\" # c"), 16);
+        assert_eq!(trimmed_len("x {\n  # inside\n}"), 16);
+    }
+
+    #[test]
+    fn quantities_split_into_number_and_unit() {
+        assert_eq!(split_quantity("12"), ("12", None));
+        assert_eq!(split_quantity("-0.9 m"), ("-0.9", Some((5, "m"))));
+        assert_eq!(split_quantity("1e-3 s"), ("1e-3", Some((5, "s"))));
+        assert_eq!(split_quantity("10 /s"), ("10", Some((3, "/s"))));
+        assert_eq!(split_quantity("5cm"), ("5", Some((1, "cm"))));
+        assert_eq!(split_quantity(".5\tkHz"), (".5", Some((3, "kHz"))));
+    }
+
+    #[test]
+    fn operators_bind_by_precedence() {
+        let p = parse("let a = 1 m + 2 m * 3 - 4 m / 2\ntask t {\n  wait 1 s\n}\n");
+        assert!(p.diagnostics.is_empty());
+        let Some(Item::Let(l)) = p.script.items.first() else {
+            panic!("a let")
+        };
+        // ((1 + (2 * 3)) - (4 / 2))
+        let ExprKind::Binary(BinOp::Sub, sum, quotient) = &l.value.kind else {
+            panic!("subtraction at the top: {:?}", l.value.kind)
+        };
+        assert!(matches!(quotient.kind, ExprKind::Binary(BinOp::Div, ..)));
+        let ExprKind::Binary(BinOp::Add, _, product) = &sum.kind else {
+            panic!("addition on the left")
+        };
+        assert!(matches!(product.kind, ExprKind::Binary(BinOp::Mul, ..)));
+    }
 }

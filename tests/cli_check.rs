@@ -1,0 +1,145 @@
+//! `duet check` as a user runs it: exit codes, standard input, JSON output,
+//! files that cannot be read.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn duet(args: &[&str], stdin: Option<&[u8]>) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_duet"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn duet");
+    let mut input = child.stdin.take().expect("stdin");
+    if let Some(bytes) = stdin {
+        input.write_all(bytes).expect("write stdin");
+    }
+    drop(input);
+    let out = child.wait_with_output().expect("wait");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+const BAD: &str = "\
+object crate {
+  size 8 cm x 12 cm
+  mass 0.5 kg
+  at (0.22 m, -0.70 m)
+}
+task t {
+  grasp crat
+  wait 3 kg
+}
+";
+
+#[test]
+fn exit_codes_are_0_clean_1_errors_2_usage() {
+    assert_eq!(duet(&["check", "tasks/pick_and_place.task"], None).0, 0);
+    assert_eq!(
+        duet(&["check", "tests/golden/check/fail/grip_weak.task"], None).0,
+        1
+    );
+    assert_eq!(
+        duet(
+            &["check", "--format", "xml", "tasks/pick_and_place.task"],
+            None
+        )
+        .0,
+        2
+    );
+    assert_eq!(duet(&["check"], None).0, 2);
+    assert_eq!(duet(&["frobnicate"], None).0, 2);
+}
+
+#[test]
+fn warnings_alone_do_not_fail() {
+    let (code, _, err) = duet(
+        &[
+            "--color",
+            "never",
+            "check",
+            "tests/golden/check/pass/warning_floating.task",
+        ],
+        None,
+    );
+    assert_eq!(code, 0);
+    assert!(err.contains("4 warnings"), "{err}");
+}
+
+#[test]
+fn dash_reads_standard_input() {
+    let script = std::fs::read("tasks/pin_in_hole.task").expect("read");
+    let (code, _, err) = duet(&["check", "-"], Some(&script));
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = duet(&["--color", "never", "check", "-"], Some(BAD.as_bytes()));
+    assert_eq!(code, 1);
+    assert!(err.contains("<stdin>:7:9"), "{err}");
+}
+
+#[test]
+fn json_lists_every_diagnostic_with_position_and_help() {
+    let (code, out, err) = duet(&["check", "--format", "json", "-"], Some(BAD.as_bytes()));
+    assert_eq!(code, 1);
+    assert!(err.is_empty(), "JSON mode keeps stderr quiet: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    let ds = v["diagnostics"].as_array().expect("diagnostics");
+    assert_eq!(v["errors"], 2);
+    assert_eq!(v["warnings"], 1);
+    assert_eq!(ds.len(), 3);
+    // Sorted by position: the crate floats (no table under it) on line 4.
+    assert_eq!(ds[0]["code"], "duet::place::floating");
+    assert_eq!(ds[0]["severity"], "warning");
+    assert_eq!(ds[0]["line"], 4);
+    assert_eq!(ds[1]["code"], "duet::name::unknown");
+    assert_eq!(ds[1]["severity"], "error");
+    assert_eq!(ds[1]["line"], 7);
+    assert_eq!(ds[1]["column"], 9);
+    assert_eq!(ds[1]["end_column"], 13);
+    assert_eq!(ds[1]["help"], "did you mean `crate`?");
+    assert_eq!(ds[2]["code"], "duet::unit::mismatch");
+    assert_eq!(ds[2]["line"], 8);
+    assert!(
+        ds[2]["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("a mass"))
+    );
+}
+
+#[test]
+fn unreadable_inputs_are_errors_not_panics() {
+    let (code, _, err) = duet(&["--color", "never", "check", "no/such.task"], None);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("cannot read `no/such.task`: no such file"),
+        "{err}"
+    );
+    let (code, _, err) = duet(&["--color", "never", "check", "tasks"], None);
+    assert_eq!(code, 1);
+    assert!(err.contains("it is a directory"), "{err}");
+    let (code, _, err) = duet(
+        &["--color", "never", "check", "-"],
+        Some(b"\xff\xfe\x00garbage"),
+    );
+    assert_eq!(code, 1);
+    assert!(err.contains("not UTF-8"), "{err}");
+    let (code, _, err) = duet(&["--color", "never", "check", "-"], Some(b""));
+    assert_eq!(code, 1);
+    assert!(err.contains("no task defined"), "{err}");
+}
+
+#[test]
+fn colour_is_off_unless_asked_for() {
+    let (_, _, plain) = duet(&["check", "-"], Some(BAD.as_bytes()));
+    assert!(
+        !plain.contains('\u{1b}'),
+        "no escape codes when stderr is not a terminal"
+    );
+    let (_, _, coloured) = duet(&["--color", "always", "check", "-"], Some(BAD.as_bytes()));
+    assert!(coloured.contains('\u{1b}'));
+}

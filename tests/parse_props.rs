@@ -1,0 +1,195 @@
+//! Properties of the front end on arbitrary input: parsing and checking never
+//! panic, and every span they report lies inside the input, on character
+//! boundaries.
+
+use duet::lang::ast::visit_spans;
+use duet::lang::diag::validate_spans;
+use duet::lang::{Context, check, source, syntax};
+use proptest::prelude::*;
+
+/// Checks `text` and asserts that every span is valid.
+fn check_spans(text: &str) {
+    let parsed = syntax::parse(text);
+    validate_spans(text, &parsed.diagnostics).unwrap();
+    visit_spans(&parsed.script, &mut |s| {
+        let (a, b) = (s.start as usize, s.end as usize);
+        assert!(
+            a <= b && b <= text.len(),
+            "AST span {a}..{b} outside {}",
+            text.len()
+        );
+        assert!(text.is_char_boundary(a) && text.is_char_boundary(b));
+    });
+    let checked = check(text, Context::default());
+    validate_spans(text, &checked.diagnostics).unwrap();
+    // A clean program must really be clean.
+    assert_eq!(checked.program.is_some(), !checked.has_errors());
+}
+
+/// Pieces of the language, so that random sequences get deep into the grammar.
+const TOKENS: &[&str] = &[
+    "task",
+    "t",
+    "{",
+    "}",
+    "\n",
+    "\n",
+    "\n",
+    " ",
+    " ",
+    "object",
+    "crate",
+    "fixture",
+    "table",
+    "box",
+    "from",
+    "to",
+    "hole",
+    "at",
+    "width",
+    "depth",
+    "size",
+    "x",
+    "mass",
+    "let",
+    "=",
+    "approach",
+    "both",
+    "left",
+    "right",
+    "grasp",
+    "with",
+    "friction",
+    "lift",
+    "by",
+    "move",
+    "rotate",
+    "place",
+    "on",
+    "insert",
+    "into",
+    "release",
+    "retreat",
+    "wait",
+    "in",
+    "pick_and_place",
+    "pin_in_hole",
+    "rotate_translate",
+    "path",
+    "quintic",
+    "exponential",
+    "alpha",
+    "m",
+    "force",
+    "ramp",
+    "->",
+    "over",
+    "(",
+    ")",
+    ",",
+    "+",
+    "-",
+    "*",
+    "/",
+    ".",
+    "left",
+    "top",
+    "0.2",
+    "-0.7",
+    "12",
+    "1e3",
+    "1e999",
+    "0",
+    "m",
+    "cm",
+    "mm",
+    "s",
+    "ms",
+    "N",
+    "kg",
+    "g",
+    "deg",
+    "rad",
+    "Hz",
+    "kHz",
+    "/s",
+    "N/m",
+    "#",
+    "# note\n",
+    "\"r.toml\"",
+    "robot",
+    "controller",
+    "vss",
+    "surface",
+    "boundary",
+    "sensor",
+    "sim",
+    "step",
+    "control",
+    "é",
+    "\t",
+    "\r\n",
+    "\u{feff}",
+];
+
+/// The acceptance scripts, for mutation.
+fn scripts() -> Vec<String> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tasks");
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "task") {
+            out.push(std::fs::read_to_string(p).unwrap());
+        }
+    }
+    out.sort();
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    #[test]
+    fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        match source::from_bytes("fuzz.task".into(), bytes) {
+            Ok(loaded) => check_spans(&loaded.text),
+            Err(e) => validate_spans(&e.text, std::slice::from_ref(&e.diagnostic)).unwrap(),
+        }
+    }
+
+    #[test]
+    fn random_text_never_panics(text in "\\PC{0,300}") {
+        check_spans(&text);
+    }
+
+    #[test]
+    fn token_soup_never_panics(tokens in proptest::collection::vec(proptest::sample::select(TOKENS), 0..120)) {
+        let text: String = tokens.iter().map(|t| format!("{t} ")).collect();
+        check_spans(&text);
+    }
+
+    #[test]
+    fn mutated_scripts_never_panic(
+        which in 0usize..4,
+        cuts in proptest::collection::vec((any::<prop::sample::Index>(), 0usize..8, proptest::sample::select(TOKENS)), 1..6),
+    ) {
+        let mut text = scripts()[which].clone();
+        for (at, len, insert) in cuts {
+            let mut i = at.index(text.len() + 1);
+            while !text.is_char_boundary(i) { i -= 1; }
+            let mut j = (i + len).min(text.len());
+            while !text.is_char_boundary(j) { j -= 1; }
+            text.replace_range(i..j, insert);
+        }
+        check_spans(&text);
+    }
+}
+
+#[test]
+fn acceptance_scripts_have_valid_spans_and_check_clean() {
+    for s in scripts() {
+        check_spans(&s);
+        let checked = check(&s, Context::default());
+        assert!(checked.diagnostics.is_empty(), "{:?}", checked.diagnostics);
+    }
+}
