@@ -1,1 +1,103 @@
-fn main() {}
+//! Cost of one plant step with every kind of contact active: both tips
+//! squeezing an object that rests on a table. Also one semi-implicit Euler
+//! step and one forward-dynamics call of one arm.
+//!
+//! The step works on fixed-size state and never allocates; the setup clones
+//! the plant outside the timed part.
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use nalgebra::{Vector2, Vector3};
+use std::hint::black_box;
+
+use duet::model::{ArmModel, Elbow, TipPose};
+use duet::plant::{ArmState, FixtureBox, Integrator, ObjectSpec, Plant};
+use duet::robot::{ArmSide, Robot};
+
+/// Object 0.1 m square at (0.3, −0.7) on a table whose top is 0.5 mm above
+/// the object's bottom; each tip 1 mm into one side of the object.
+fn squeeze() -> Plant {
+    let robot = Robot::dual_planar();
+    let centre = Vector2::new(0.3, -0.7);
+    let object = ObjectSpec::new("block", 0.1, 0.1, 0.5, centre, 0.0);
+    let table = FixtureBox::slab(Vector2::new(0.3, -0.7495), 0.4, 0.05);
+    let mut plant = match Plant::new(&robot, &[object], &[table]) {
+        Ok(plant) => plant,
+        Err(e) => panic!("bench scene: {e}"),
+    };
+    let pad = robot.contact.pad_radius;
+    let poses = [
+        (
+            ArmSide::Left,
+            TipPose::new(0.25 - pad + 0.001, -0.7, std::f64::consts::FRAC_PI_2),
+        ),
+        (
+            ArmSide::Right,
+            TipPose::new(0.35 + pad - 0.001, -0.7, -std::f64::consts::FRAC_PI_2),
+        ),
+    ];
+    for (side, pose) in poses {
+        let model = ArmModel::of(&robot, side);
+        let theta = match model.inverse_kinematics(&pose, Elbow::default_for(side)) {
+            Ok(theta) => theta,
+            Err(e) => panic!("bench scene: {e}"),
+        };
+        plant.set_arm(
+            side,
+            ArmState {
+                theta,
+                omega: Vector3::new(0.1, -0.2, 0.3),
+            },
+        );
+        let hold = model.gravity_torque(&theta);
+        if let Err(e) = plant.set_torques(side, hold) {
+            panic!("bench scene: {e}");
+        }
+    }
+    plant
+}
+
+fn bench(c: &mut Criterion) {
+    let plant = squeeze();
+    let sensors = plant.tip_sensors();
+    assert!(
+        sensors[0].in_contact() && sensors[1].in_contact(),
+        "both tips must touch"
+    );
+    assert!(plant.energy().elastic > 0.0, "contacts must be loaded");
+
+    c.bench_function(
+        "plant rk4 step (2 arms, object, tips + table contacts)",
+        |b| {
+            b.iter_batched_ref(
+                || plant.clone(),
+                |p| black_box(p.step(black_box(1e-4))),
+                BatchSize::SmallInput,
+            )
+        },
+    );
+    let euler = plant.clone().with_integrator(Integrator::SemiImplicitEuler);
+    c.bench_function("plant semi-implicit Euler step (same scene)", |b| {
+        b.iter_batched_ref(
+            || euler.clone(),
+            |p| black_box(p.step(black_box(1e-4))),
+            BatchSize::SmallInput,
+        )
+    });
+    let model = ArmModel::of(&Robot::dual_planar(), ArmSide::Left);
+    let theta = Vector3::new(0.3, -0.5, 1.2);
+    let omega = Vector3::new(0.5, -1.0, 2.0);
+    let torque = Vector3::new(10.0, -5.0, 1.0);
+    c.bench_function("arm forward dynamics", |b| {
+        b.iter(|| {
+            model.forward_dynamics(
+                black_box(&theta),
+                black_box(&omega),
+                black_box(&torque),
+                None,
+            )
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

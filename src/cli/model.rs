@@ -1,10 +1,163 @@
-//! `duet model`: evaluate one arm's kinematics and dynamics at a state.
+//! `duet model`: evaluate one arm's kinematics and dynamics at a state and
+//! print them as JSON (fields and coordinates: `docs/dynamics.md`).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use miette::{Diagnostic, NamedSource, SourceSpan};
+use nalgebra::{Matrix3, Vector3};
+use serde::Serialize;
+use thiserror::Error;
 
 use super::{Context, ExitStatus};
+use duet::model::{ArmModel, TipPose};
+use duet::robot::{ArmSide, Robot};
 
 #[derive(Debug, clap::Args)]
-pub struct ModelArgs {}
+pub struct ModelArgs {
+    /// Robot file (TOML, see docs/robot.md); the built-in dual arm if absent.
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// Which arm to evaluate.
+    #[arg(long, value_enum)]
+    pub arm: Side,
+    /// Absolute link angles θ1,θ2,θ3 in rad, counterclockwise from the
+    /// downward vertical.
+    #[arg(long, value_name = "A,B,C", allow_hyphen_values = true)]
+    pub theta: String,
+    /// Angular velocities of the links, rad/s [default: 0,0,0].
+    #[arg(long, value_name = "A,B,C", allow_hyphen_values = true)]
+    pub omega: Option<String>,
+    /// Joint torques T1,T2,T3, N·m [default: 0,0,0].
+    #[arg(long, value_name = "A,B,C", allow_hyphen_values = true)]
+    pub torque: Option<String>,
+}
 
-pub fn run(_ctx: &Context, _args: &ModelArgs) -> ExitStatus {
-    ExitStatus::Failure
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Side {
+    Left,
+    Right,
+}
+
+impl From<Side> for ArmSide {
+    fn from(side: Side) -> ArmSide {
+        match side {
+            Side::Left => ArmSide::Left,
+            Side::Right => ArmSide::Right,
+        }
+    }
+}
+
+/// A comma list on the command line that is not three finite numbers.
+#[derive(Debug, Error, Diagnostic)]
+#[error("--{flag} needs three numbers separated by commas: {problem}")]
+#[diagnostic(
+    code(duet::model::argument),
+    help("for example --{flag} 0.3,-0.2,1 or --{flag}=-0.3,0.2,1")
+)]
+struct ListError {
+    flag: &'static str,
+    problem: String,
+    #[source_code]
+    src: Arc<NamedSource<String>>,
+    #[label("{problem}")]
+    span: SourceSpan,
+}
+
+/// Parses `A,B,C` into three finite numbers.
+fn parse_triple(flag: &'static str, text: &str) -> Result<Vector3<f64>, ListError> {
+    let error = |problem: String, span: std::ops::Range<usize>| ListError {
+        flag,
+        problem,
+        src: Arc::new(NamedSource::new(format!("--{flag}"), text.to_string())),
+        span: span.into(),
+    };
+    let mut values = Vec::with_capacity(3);
+    let mut start = 0;
+    for item in text.split(',') {
+        let span = start..start + item.len();
+        start += item.len() + 1;
+        let word = item.trim();
+        match word.parse::<f64>() {
+            Ok(v) if v.is_finite() => values.push(v),
+            Ok(_) => return Err(error(format!("`{word}` is not a finite number"), span)),
+            Err(_) if word.is_empty() => {
+                return Err(error("a number is missing".to_string(), span));
+            }
+            Err(_) => return Err(error(format!("`{word}` is not a number"), span)),
+        }
+    }
+    match values[..] {
+        [a, b, c] => Ok(Vector3::new(a, b, c)),
+        _ => Err(error(
+            format!("found {} numbers", values.len()),
+            0..text.len(),
+        )),
+    }
+}
+
+#[derive(Serialize)]
+struct Output {
+    arm: ArmSide,
+    theta: [f64; 3],
+    omega: [f64; 3],
+    torque: [f64; 3],
+    theta_ddot: [f64; 3],
+    tip: TipPose,
+    jacobian: [[f64; 3]; 3],
+    mass_matrix: [[f64; 3]; 3],
+    gravity_torque: [f64; 3],
+}
+
+fn array(v: &Vector3<f64>) -> [f64; 3] {
+    [v[0], v[1], v[2]]
+}
+
+/// Row-major: `rows[i][j]` is the entry in row i, column j.
+fn rows(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
+    [0, 1, 2].map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]])
+}
+
+fn evaluate(args: &ModelArgs) -> Result<Output, Box<dyn Diagnostic + Send + Sync>> {
+    let theta = parse_triple("theta", &args.theta)?;
+    let zero = "0,0,0";
+    let omega = parse_triple("omega", args.omega.as_deref().unwrap_or(zero))?;
+    let torque = parse_triple("torque", args.torque.as_deref().unwrap_or(zero))?;
+    let robot = match &args.robot {
+        Some(path) => Robot::load(path)?,
+        None => Robot::dual_planar(),
+    };
+    let side = ArmSide::from(args.arm);
+    let model = ArmModel::of(&robot, side);
+    Ok(Output {
+        arm: side,
+        theta: array(&theta),
+        omega: array(&omega),
+        torque: array(&torque),
+        theta_ddot: array(&model.forward_dynamics(&theta, &omega, &torque, None)),
+        tip: model.tip_pose(&theta),
+        jacobian: rows(&model.jacobian(&theta)),
+        mass_matrix: rows(&model.mass_matrix(&theta)),
+        gravity_torque: array(&model.gravity_torque(&theta)),
+    })
+}
+
+pub fn run(ctx: &Context, args: &ModelArgs) -> ExitStatus {
+    let output = match evaluate(args) {
+        Ok(output) => output,
+        Err(diagnostic) => {
+            eprint!("{}", duet::report::render(diagnostic.as_ref(), ctx.style()));
+            return ExitStatus::Failure;
+        }
+    };
+    match serde_json::to_string_pretty(&output) {
+        Ok(json) => {
+            println!("{json}");
+            ExitStatus::Success
+        }
+        Err(e) => {
+            eprintln!("error: cannot write the model as JSON: {e}");
+            ExitStatus::Failure
+        }
+    }
 }

@@ -1,1 +1,451 @@
-//! The simulated dual arm: two arms, the held object, contacts, integrator.
+//! The simulated dual arm: both arms, the objects, the fixtures, every
+//! contact between them, the integrator, and what the sensors read.
+//!
+//! A [`Plant`] is built once from a robot and the script's objects and
+//! fixtures; its storage is fixed then (at most [`MAX_OBJECTS`] objects and
+//! [`MAX_FIXTURES`] boxes), so [`Plant::step`] never allocates. Controllers
+//! set joint torques ([`Plant::set_torques`], saturated at the actuator
+//! limits), step, and read the joint states, the tip force sensors and the
+//! objects. Any non-finite or exploding value stops the run with a
+//! [`SimError`] that names it. Models and defaults: `docs/dynamics.md`.
+
+mod body;
+mod contact;
+mod error;
+mod eval;
+mod integrate;
+
+pub use body::{BodyState, FixtureBox, HOLE_FLOOR_THICKNESS, HOLE_RIM_WIDTH, ObjectSpec};
+pub use error::{PlantError, Quantity, STATE_LIMIT, SimError, Subject};
+pub use eval::ArmState;
+pub use integrate::Integrator;
+
+use nalgebra::{Vector2, Vector3};
+
+use crate::model::ArmModel;
+use crate::robot::{ArmSide, ContactParams, Robot};
+use eval::{BodyParams, Extras, Scene, State};
+
+/// Most objects a plant holds.
+pub const MAX_OBJECTS: usize = 8;
+/// Most fixture boxes a plant holds (a hole is three).
+pub const MAX_FIXTURES: usize = 24;
+
+/// What one tip's force sensor reads: the force the objects exert on the tip.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TipSensor {
+    /// The object the tip presses on hardest, if it touches any.
+    pub object: Option<usize>,
+    /// Normal force of that contact, N (≥ 0; pushes the tip out of the object).
+    pub normal: f64,
+    /// Tangential (friction) force of that contact along t, N, where t is the
+    /// normal direction turned by +90°.
+    pub tangential: f64,
+    /// Unit normal of that contact, out of the object toward the tip (world).
+    pub normal_direction: Vector2<f64>,
+    /// Sum of all contact forces on the tip, world frame, N.
+    pub force: Vector2<f64>,
+}
+
+impl TipSensor {
+    pub fn in_contact(&self) -> bool {
+        self.object.is_some()
+    }
+}
+
+/// The plant's energy, J. Potential energy is zero at y = 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Energy {
+    pub kinetic: f64,
+    pub potential: f64,
+    /// Stored in the compressed contact springs.
+    pub elastic: f64,
+}
+
+impl Energy {
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.potential + self.elastic
+    }
+}
+
+/// Power flows, W: d(energy)/dt = actuator − dissipated.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Power {
+    /// Σ T_j·q̇_j over both arms, with the saturated torques.
+    pub actuator: f64,
+    /// Joint friction, contact damping and sliding friction (≥ 0).
+    pub dissipated: f64,
+}
+
+/// The simulated plant.
+#[derive(Debug, Clone)]
+pub struct Plant {
+    scene: Scene,
+    names: Vec<String>,
+    state: State,
+    time: f64,
+    torques: [Vector3<f64>; 2],
+    saturated: [[bool; 3]; 2],
+    integrator: Integrator,
+}
+
+fn check_object(spec: &ObjectSpec) -> Result<(), PlantError> {
+    let invalid = |field, rule, value| PlantError::InvalidObject {
+        name: spec.name.clone(),
+        field,
+        rule,
+        value,
+    };
+    for (field, value) in [
+        ("width", spec.width),
+        ("height", spec.height),
+        ("mass", spec.mass),
+    ] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(invalid(field, "a positive finite number", value));
+        }
+    }
+    let s = &spec.state;
+    let pose = [
+        ("x", s.position.x),
+        ("y", s.position.y),
+        ("angle", s.angle),
+        ("x velocity", s.velocity.x),
+        ("y velocity", s.velocity.y),
+        ("angular velocity", s.omega),
+    ];
+    for (field, value) in pose {
+        if !value.is_finite() {
+            return Err(invalid(field, "finite", value));
+        }
+    }
+    Ok(())
+}
+
+fn check_friction(mu: f64) -> Result<(), PlantError> {
+    if mu.is_finite() && mu >= 0.0 {
+        Ok(())
+    } else {
+        Err(PlantError::InvalidFriction { value: mu })
+    }
+}
+
+impl Plant {
+    /// A plant with both arms hanging still (θ = 0), the objects at their
+    /// initial states and the fixtures in place, integrating with RK4.
+    pub fn new(
+        robot: &Robot,
+        objects: &[ObjectSpec],
+        fixtures: &[FixtureBox],
+    ) -> Result<Plant, PlantError> {
+        if objects.len() > MAX_OBJECTS {
+            return Err(PlantError::TooManyObjects {
+                count: objects.len(),
+                max: MAX_OBJECTS,
+            });
+        }
+        if fixtures.len() > MAX_FIXTURES {
+            return Err(PlantError::TooManyFixtures {
+                count: fixtures.len(),
+                max: MAX_FIXTURES,
+            });
+        }
+        let mut state = State::default();
+        let mut bodies = [BodyParams::default(); MAX_OBJECTS];
+        for (i, spec) in objects.iter().enumerate() {
+            check_object(spec)?;
+            let half = Vector2::new(spec.width / 2.0, spec.height / 2.0);
+            bodies[i] = BodyParams {
+                half,
+                mass: spec.mass,
+                inertia: spec.inertia(),
+                radius: half.norm(),
+            };
+            state.bodies[i] = spec.state;
+        }
+        let mut boxes = [FixtureBox::new(Vector2::zeros(), Vector2::zeros()); MAX_FIXTURES];
+        for (i, fixture) in fixtures.iter().enumerate() {
+            if !fixture.is_valid() {
+                return Err(PlantError::InvalidFixture {
+                    index: i,
+                    min: [fixture.min.x, fixture.min.y],
+                    max: [fixture.max.x, fixture.max.y],
+                });
+            }
+            boxes[i] = *fixture;
+        }
+        let scene = Scene {
+            models: [
+                ArmModel::of(robot, ArmSide::Left),
+                ArmModel::of(robot, ArmSide::Right),
+            ],
+            bodies,
+            n_bodies: objects.len(),
+            fixtures: boxes,
+            n_fixtures: fixtures.len(),
+            contact: robot.contact,
+            gravity: robot.gravity,
+            grip: [[robot.contact.grip_friction; MAX_OBJECTS]; 2],
+        };
+        Ok(Plant {
+            scene,
+            names: objects.iter().map(|o| o.name.clone()).collect(),
+            state,
+            time: 0.0,
+            torques: [Vector3::zeros(); 2],
+            saturated: [[false; 3]; 2],
+            integrator: Integrator::Rk4,
+        })
+    }
+
+    pub fn with_integrator(mut self, integrator: Integrator) -> Plant {
+        self.integrator = integrator;
+        self
+    }
+
+    pub fn set_integrator(&mut self, integrator: Integrator) {
+        self.integrator = integrator;
+    }
+
+    pub fn integrator(&self) -> Integrator {
+        self.integrator
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn model(&self, side: ArmSide) -> &ArmModel {
+        &self.scene.models[side.index()]
+    }
+
+    pub fn contact_params(&self) -> &ContactParams {
+        &self.scene.contact
+    }
+
+    pub fn gravity(&self) -> f64 {
+        self.scene.gravity
+    }
+
+    pub fn arm(&self, side: ArmSide) -> ArmState {
+        self.state.arms[side.index()]
+    }
+
+    /// Puts an arm in a state. Not checked here: the next [`Plant::step`]
+    /// reports a non-finite value by name.
+    pub fn set_arm(&mut self, side: ArmSide, state: ArmState) {
+        self.state.arms[side.index()] = state;
+    }
+
+    pub fn object_count(&self) -> usize {
+        self.scene.n_bodies
+    }
+
+    pub fn object(&self, index: usize) -> Option<BodyState> {
+        (index < self.scene.n_bodies).then(|| self.state.bodies[index])
+    }
+
+    pub fn object_name(&self, index: usize) -> Option<&str> {
+        self.names.get(index).map(String::as_str)
+    }
+
+    pub fn object_index(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    /// Puts an object in a state (checked like [`Plant::set_arm`], at the next step).
+    pub fn set_object(&mut self, index: usize, state: BodyState) -> Result<(), PlantError> {
+        self.object_slot(index)?;
+        self.state.bodies[index] = state;
+        Ok(())
+    }
+
+    fn object_slot(&self, index: usize) -> Result<(), PlantError> {
+        if index < self.scene.n_bodies {
+            Ok(())
+        } else {
+            Err(PlantError::NoSuchObject {
+                index,
+                count: self.scene.n_bodies,
+            })
+        }
+    }
+
+    /// The μ of a grasp: friction between one tip and one object.
+    pub fn set_grip_friction(
+        &mut self,
+        side: ArmSide,
+        object: usize,
+        mu: f64,
+    ) -> Result<(), PlantError> {
+        self.object_slot(object)?;
+        check_friction(mu)?;
+        self.scene.grip[side.index()][object] = mu;
+        Ok(())
+    }
+
+    pub fn grip_friction(&self, side: ArmSide, object: usize) -> Option<f64> {
+        (object < self.scene.n_bodies).then(|| self.scene.grip[side.index()][object])
+    }
+
+    /// Commands joint torques for the following steps. Each is clamped to its
+    /// actuator's limit, as the physical actuator would; the result says which
+    /// were. A non-finite torque is an error and leaves the command unchanged.
+    pub fn set_torques(
+        &mut self,
+        side: ArmSide,
+        torque: Vector3<f64>,
+    ) -> Result<[bool; 3], SimError> {
+        let a = side.index();
+        if let Some(j) = torque.iter().position(|t| !t.is_finite()) {
+            return Err(SimError::NonFinite {
+                quantity: Quantity::Torque,
+                subject: Subject::Arm { side, link: j + 1 },
+                time: self.time,
+                value: torque[j],
+            });
+        }
+        let limits = self.scene.models[a].torque_limits();
+        let mut saturated = [false; 3];
+        for j in 0..3 {
+            saturated[j] = torque[j].abs() > limits[j];
+            self.torques[a][j] = torque[j].clamp(-limits[j], limits[j]);
+        }
+        self.saturated[a] = saturated;
+        Ok(saturated)
+    }
+
+    /// The torques the actuators apply (after saturation).
+    pub fn applied_torques(&self, side: ArmSide) -> Vector3<f64> {
+        self.torques[side.index()]
+    }
+
+    /// Which joints the last [`Plant::set_torques`] clamped.
+    pub fn saturated(&self, side: ArmSide) -> [bool; 3] {
+        self.saturated[side.index()]
+    }
+
+    /// Advances the simulation by `dt` seconds with the commanded torques held.
+    /// On error the state is left as it was before the step.
+    pub fn step(&mut self, dt: f64) -> Result<(), SimError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(SimError::InvalidStep { dt });
+        }
+        self.check(&self.state, self.time)?;
+        let next = self
+            .integrator
+            .advance(&self.scene, &self.state, &self.torques, dt);
+        let time = self.time + dt;
+        self.check(&next, time)?;
+        self.state = next;
+        self.time = time;
+        Ok(())
+    }
+
+    /// The first non-finite or exploding value of a state, named.
+    fn check(&self, state: &State, time: f64) -> Result<(), SimError> {
+        let bad = |v: f64| v.is_nan() || v.abs() > STATE_LIMIT;
+        for side in ArmSide::BOTH {
+            let arm = &state.arms[side.index()];
+            for (quantity, values) in [
+                (Quantity::Angle, &arm.theta),
+                (Quantity::AngularVelocity, &arm.omega),
+            ] {
+                if let Some(j) = values.iter().position(|v| bad(*v)) {
+                    return Err(SimError::NonFinite {
+                        quantity,
+                        subject: Subject::Arm { side, link: j + 1 },
+                        time,
+                        value: values[j],
+                    });
+                }
+            }
+        }
+        for (index, body) in state.bodies[..self.scene.n_bodies].iter().enumerate() {
+            let values = [
+                (Quantity::PositionX, body.position.x),
+                (Quantity::PositionY, body.position.y),
+                (Quantity::ObjectAngle, body.angle),
+                (Quantity::VelocityX, body.velocity.x),
+                (Quantity::VelocityY, body.velocity.y),
+                (Quantity::ObjectAngularVelocity, body.omega),
+            ];
+            if let Some((quantity, value)) = values.into_iter().find(|(_, v)| bad(*v)) {
+                return Err(SimError::NonFinite {
+                    quantity,
+                    subject: Subject::Object {
+                        index,
+                        name: self.names.get(index).cloned().unwrap_or_default(),
+                    },
+                    time,
+                    value,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn extras(&self) -> Extras {
+        let mut extras = Extras::default();
+        self.scene
+            .rates::<true>(&self.state, &self.torques, &mut extras);
+        extras
+    }
+
+    /// What the tip force sensor of one arm reads now.
+    pub fn tip_sensor(&self, side: ArmSide) -> TipSensor {
+        self.extras().tips[side.index()]
+    }
+
+    /// Both tip sensors from one evaluation.
+    pub fn tip_sensors(&self) -> [TipSensor; 2] {
+        self.extras().tips
+    }
+
+    /// Absolute-angle accelerations of both arms now, with the commanded
+    /// torques and every contact.
+    pub fn accelerations(&self) -> [Vector3<f64>; 2] {
+        let rates = self
+            .scene
+            .rates::<false>(&self.state, &self.torques, &mut Extras::default());
+        [rates.arms[0].omega, rates.arms[1].omega]
+    }
+
+    pub fn energy(&self) -> Energy {
+        let g = self.scene.gravity;
+        let mut energy = Energy {
+            elastic: self.extras().elastic,
+            ..Energy::default()
+        };
+        for (model, arm) in self.scene.models.iter().zip(&self.state.arms) {
+            energy.kinetic += model.kinetic_energy(&arm.theta, &arm.omega);
+            energy.potential += model.potential_energy(&arm.theta);
+        }
+        for (body, s) in self
+            .scene
+            .bodies
+            .iter()
+            .zip(&self.state.bodies[..self.scene.n_bodies])
+        {
+            energy.kinetic += 0.5 * body.mass * s.velocity.norm_squared()
+                + 0.5 * body.inertia * s.omega * s.omega;
+            energy.potential += body.mass * g * s.position.y;
+        }
+        energy
+    }
+
+    pub fn power(&self) -> Power {
+        let mut power = Power {
+            dissipated: self.extras().dissipated,
+            ..Power::default()
+        };
+        for (a, (model, arm)) in self.scene.models.iter().zip(&self.state.arms).enumerate() {
+            power.actuator += ArmModel::joint_power(&self.torques[a], &arm.omega);
+            // Friction torque times joint rate is the (negative) friction power.
+            power.dissipated -=
+                ArmModel::joint_power(&model.friction_torque(&arm.omega), &arm.omega);
+        }
+        power
+    }
+}

@@ -1,0 +1,357 @@
+//! Reading a robot file: TOML into span-carrying raw types, then every number
+//! validated into a [`Robot`], with diagnostics that point into the file.
+//!
+//! Problems are collected, not stopped at, so one run reports every bad value.
+
+use std::sync::Arc;
+
+use miette::{Diagnostic, LabeledSpan, NamedSource, SourceSpan};
+use nalgebra::Vector2;
+use serde::Deserialize;
+use thiserror::Error;
+use toml::Spanned;
+
+use super::{Arm, ContactParams, JointLimits, Link, Robot, STANDARD_GRAVITY};
+
+/// Why a robot file could not be used.
+#[derive(Debug, Error, Diagnostic)]
+pub enum RobotFileError {
+    #[error("cannot read robot file {path}")]
+    #[diagnostic(code(duet::robot::io))]
+    Io {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("robot file {name}, line {line}, column {column}: {message}")]
+    #[diagnostic(
+        code(duet::robot::syntax),
+        help("docs/robot.md lists every field of a robot file")
+    )]
+    Syntax {
+        name: String,
+        line: usize,
+        column: usize,
+        message: String,
+        #[source_code]
+        src: Arc<NamedSource<String>>,
+        #[label("{message}")]
+        span: Option<SourceSpan>,
+    },
+    #[error("robot file {name} has {} invalid value{}", problems.len(), if problems.len() == 1 { "" } else { "s" })]
+    #[diagnostic(
+        code(duet::robot::invalid),
+        help(
+            "lengths, masses, inertias and torque limits must be positive finite numbers; see docs/robot.md"
+        )
+    )]
+    Invalid {
+        name: String,
+        problems: Vec<RobotProblem>,
+        #[source_code]
+        src: Arc<NamedSource<String>>,
+        #[label(collection)]
+        labels: Vec<LabeledSpan>,
+    },
+}
+
+/// One invalid value: where it is in the file and what is wrong with it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotProblem {
+    /// Byte range in the file.
+    pub span: std::ops::Range<usize>,
+    /// 1-based line and column (in characters) of the start of the span.
+    pub line: usize,
+    pub column: usize,
+    pub message: String,
+}
+
+impl RobotFileError {
+    /// The invalid values, in file order (empty for I/O and syntax errors).
+    pub fn problems(&self) -> &[RobotProblem] {
+        match self {
+            RobotFileError::Invalid { problems, .. } => problems,
+            _ => &[],
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRobot {
+    gravity: Option<Spanned<f64>>,
+    #[serde(default)]
+    contact: RawContact,
+    left: RawArm,
+    right: RawArm,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawContact {
+    pad_radius: Option<Spanned<f64>>,
+    tip_stiffness: Option<Spanned<f64>>,
+    tip_damping: Option<Spanned<f64>>,
+    grip_friction: Option<Spanned<f64>>,
+    surface_stiffness: Option<Spanned<f64>>,
+    surface_damping: Option<Spanned<f64>>,
+    surface_friction: Option<Spanned<f64>>,
+    slip_velocity: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawArm {
+    base: [Spanned<f64>; 2],
+    links: Spanned<Vec<RawLink>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLink {
+    length: Spanned<f64>,
+    com: Spanned<f64>,
+    mass: Spanned<f64>,
+    inertia: Spanned<f64>,
+    torque_limit: Spanned<f64>,
+    friction: Option<Spanned<f64>>,
+    limits: Option<Spanned<[Spanned<f64>; 2]>>,
+}
+
+/// What a number must be.
+#[derive(Clone, Copy)]
+enum Rule {
+    Finite,
+    Positive,
+    NonNegative,
+}
+
+struct Checker<'s> {
+    source: &'s str,
+    problems: Vec<RobotProblem>,
+}
+
+impl Checker<'_> {
+    fn problem(&mut self, span: std::ops::Range<usize>, message: String) {
+        let (line, column) = line_column(self.source, span.start);
+        self.problems.push(RobotProblem {
+            span,
+            line,
+            column,
+            message,
+        });
+    }
+
+    fn number(&mut self, value: &Spanned<f64>, what: &str, rule: Rule) -> f64 {
+        let v = *value.get_ref();
+        let bad = if !v.is_finite() {
+            Some("must be a finite number")
+        } else {
+            match rule {
+                Rule::Finite => None,
+                Rule::Positive if v <= 0.0 => Some("must be positive"),
+                Rule::NonNegative if v < 0.0 => Some("must not be negative"),
+                _ => None,
+            }
+        };
+        if let Some(why) = bad {
+            self.problem(value.span(), format!("{what} {why}, found {v}"));
+        }
+        v
+    }
+
+    fn optional(
+        &mut self,
+        value: &Option<Spanned<f64>>,
+        what: &str,
+        rule: Rule,
+        default: f64,
+    ) -> f64 {
+        match value {
+            Some(v) => self.number(v, what, rule),
+            None => default,
+        }
+    }
+
+    fn contact(&mut self, raw: &RawContact) -> ContactParams {
+        let d = ContactParams::default();
+        use Rule::{NonNegative, Positive};
+        ContactParams {
+            pad_radius: self.optional(&raw.pad_radius, "pad_radius", Positive, d.pad_radius),
+            tip_stiffness: self.optional(
+                &raw.tip_stiffness,
+                "tip_stiffness",
+                Positive,
+                d.tip_stiffness,
+            ),
+            tip_damping: self.optional(&raw.tip_damping, "tip_damping", NonNegative, d.tip_damping),
+            grip_friction: self.optional(
+                &raw.grip_friction,
+                "grip_friction",
+                NonNegative,
+                d.grip_friction,
+            ),
+            surface_stiffness: self.optional(
+                &raw.surface_stiffness,
+                "surface_stiffness",
+                Positive,
+                d.surface_stiffness,
+            ),
+            surface_damping: self.optional(
+                &raw.surface_damping,
+                "surface_damping",
+                NonNegative,
+                d.surface_damping,
+            ),
+            surface_friction: self.optional(
+                &raw.surface_friction,
+                "surface_friction",
+                NonNegative,
+                d.surface_friction,
+            ),
+            slip_velocity: self.optional(
+                &raw.slip_velocity,
+                "slip_velocity",
+                Positive,
+                d.slip_velocity,
+            ),
+        }
+    }
+
+    fn arm(&mut self, raw: &RawArm, side: &str) -> Arm {
+        let base = Vector2::new(
+            self.number(&raw.base[0], "base x", Rule::Finite),
+            self.number(&raw.base[1], "base y", Rule::Finite),
+        );
+        let placeholder = Link {
+            length: 1.0,
+            com: 0.5,
+            mass: 1.0,
+            inertia: 1.0,
+            torque_limit: 1.0,
+            friction: 0.0,
+            limits: None,
+        };
+        let mut links = [placeholder; 3];
+        let raw_links = raw.links.get_ref();
+        if raw_links.len() != 3 {
+            self.problem(
+                raw.links.span(),
+                format!(
+                    "the {side} arm must have exactly 3 links, found {}",
+                    raw_links.len()
+                ),
+            );
+        }
+        for (link, raw_link) in links.iter_mut().zip(raw_links) {
+            *link = self.link(raw_link);
+        }
+        Arm { base, links }
+    }
+
+    fn link(&mut self, raw: &RawLink) -> Link {
+        use Rule::{NonNegative, Positive};
+        let length = self.number(&raw.length, "length", Positive);
+        let com = self.number(&raw.com, "com", NonNegative);
+        if com.is_finite() && length.is_finite() && com > length {
+            self.problem(
+                raw.com.span(),
+                format!("com must lie on the link (at most its length {length}), found {com}"),
+            );
+        }
+        let limits = raw.limits.as_ref().map(|spanned| {
+            let [lo, hi] = spanned.get_ref();
+            let min = self.number(lo, "lower joint limit", Rule::Finite);
+            let max = self.number(hi, "upper joint limit", Rule::Finite);
+            if min.is_finite() && max.is_finite() && min >= max {
+                self.problem(
+                    spanned.span(),
+                    format!("joint limits must be [min, max] with min < max, found [{min}, {max}]"),
+                );
+            }
+            JointLimits { min, max }
+        });
+        Link {
+            length,
+            com,
+            mass: self.number(&raw.mass, "mass", Positive),
+            inertia: self.number(&raw.inertia, "inertia", Positive),
+            torque_limit: self.number(&raw.torque_limit, "torque_limit", Positive),
+            friction: self.optional(&raw.friction, "friction", NonNegative, 0.0),
+            limits,
+        }
+    }
+}
+
+/// 1-based line and character column of a byte offset.
+fn line_column(source: &str, offset: usize) -> (usize, usize) {
+    let before = source.get(..offset.min(source.len())).unwrap_or(source);
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = before.get(line_start..).map_or(0, |s| s.chars().count()) + 1;
+    (line, column)
+}
+
+pub(super) fn parse(source: &str, name: &str) -> Result<Robot, RobotFileError> {
+    let named = || Arc::new(NamedSource::new(name, source.to_string()).with_language("TOML"));
+    let raw: RawRobot = toml::from_str(source).map_err(|e| {
+        let span = e.span();
+        let (line, column) = line_column(source, span.as_ref().map_or(0, |s| s.start));
+        RobotFileError::Syntax {
+            name: name.to_string(),
+            line,
+            column,
+            // serde names Rust types; a robot file speaks of numbers.
+            message: e
+                .message()
+                .trim()
+                .replace("expected f64", "expected a number"),
+            src: named(),
+            span: span.map(|s| SourceSpan::from(s.start..s.end)),
+        }
+    })?;
+
+    let mut checker = Checker {
+        source,
+        problems: Vec::new(),
+    };
+    let gravity = checker.optional(&raw.gravity, "gravity", Rule::NonNegative, STANDARD_GRAVITY);
+    let contact = checker.contact(&raw.contact);
+    let left = checker.arm(&raw.left, "left");
+    let right = checker.arm(&raw.right, "right");
+
+    if checker.problems.is_empty() {
+        return Ok(Robot {
+            gravity,
+            contact,
+            left,
+            right,
+        });
+    }
+    let mut problems = checker.problems;
+    problems.sort_by_key(|p| p.span.start);
+    let labels = problems
+        .iter()
+        .map(|p| LabeledSpan::new_with_span(Some(p.message.clone()), p.span.clone()))
+        .collect();
+    Err(RobotFileError::Invalid {
+        name: name.to_string(),
+        problems,
+        src: named(),
+        labels,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_and_column_count_from_one() {
+        let src = "a = 1\nbé = 2\n";
+        assert_eq!(line_column(src, 0), (1, 1));
+        assert_eq!(line_column(src, 6), (2, 1));
+        // 'é' is two bytes but one column.
+        assert_eq!(line_column(src, 9), (2, 3));
+    }
+}
