@@ -14,7 +14,8 @@ use thiserror::Error;
 use super::{ArmModel, TipPose};
 use crate::robot::ArmSide;
 
-/// Which of the two inverse-kinematics solutions: the sign of q2 = θ2 − θ1.
+/// Which of the two inverse-kinematics solutions: the sign of the relative
+/// elbow angle q2 = θ2 − θ1, taken in (−π, π].
 ///
 /// For an arm reaching down, `Positive` puts the elbow on the −x side of the
 /// line from the base to the wrist, `Negative` on the +x side.
@@ -37,9 +38,10 @@ impl Elbow {
         }
     }
 
-    /// The elbow a configuration is in (q2 = 0 counts as `Positive`).
+    /// The elbow a configuration is in: the sign of sin(θ2 − θ1), so whole
+    /// turns between the links do not count (aligned links count as `Positive`).
     pub fn of(theta: &Vector3<f64>) -> Elbow {
-        if theta[1] - theta[0] >= 0.0 {
+        if super::sin_cos(theta[1] - theta[0]).0 >= 0.0 {
             Elbow::Positive
         } else {
             Elbow::Negative

@@ -253,7 +253,7 @@ impl Checker<'_> {
         use Rule::{NonNegative, Positive};
         let length = self.number(&raw.length, "length", Positive);
         let com = self.number(&raw.com, "com", NonNegative);
-        if com.is_finite() && length.is_finite() && com > length {
+        if com.is_finite() && length.is_finite() && length > 0.0 && com > length {
             self.problem(
                 raw.com.span(),
                 format!("com must lie on the link (at most its length {length}), found {com}"),
