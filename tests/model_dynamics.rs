@@ -20,7 +20,11 @@ impl Rng {
     }
 
     fn vector(&mut self, lo: f64, hi: f64) -> Vector3<f64> {
-        Vector3::new(self.uniform(lo, hi), self.uniform(lo, hi), self.uniform(lo, hi))
+        Vector3::new(
+            self.uniform(lo, hi),
+            self.uniform(lo, hi),
+            self.uniform(lo, hi),
+        )
     }
 }
 
@@ -34,7 +38,11 @@ fn models() -> [(ArmSide, ArmModel, Arm); 2] {
 fn com_jacobian(arm: &Arm, theta: &Vector3<f64>, j: usize) -> Matrix2x3<f64> {
     let mut jac = Matrix2x3::zeros();
     for k in 0..=j {
-        let lever = if k < j { arm.links[k].length } else { arm.links[j].com };
+        let lever = if k < j {
+            arm.links[k].length
+        } else {
+            arm.links[j].com
+        };
         jac[(0, k)] = lever * theta[k].cos();
         jac[(1, k)] = lever * theta[k].sin();
     }
@@ -63,12 +71,26 @@ fn a_single_link_is_a_compound_pendulum() {
     let l = robot.left.links[0];
     for theta1 in [0.3, 1.0, -2.0, 3.0] {
         let theta = Vector3::new(theta1, theta1 + 0.4, theta1 - 0.2);
-        let acc = model.forward_dynamics(&theta, &Vector3::new(2.0, -1.0, 0.5), &Vector3::zeros(), None);
+        let acc = model.forward_dynamics(
+            &theta,
+            &Vector3::new(2.0, -1.0, 0.5),
+            &Vector3::zeros(),
+            None,
+        );
         let pendulum = -l.mass * 9.81 * l.com * theta1.sin() / (l.inertia + l.mass * l.com * l.com);
-        assert!((acc[0] - pendulum).abs() < 1e-9 * pendulum.abs(), "{} vs {pendulum}", acc[0]);
+        assert!(
+            (acc[0] - pendulum).abs() < 1e-9 * pendulum.abs(),
+            "{} vs {pendulum}",
+            acc[0]
+        );
     }
     // A torque at joint 1 alone drives it like a pendulum's pivot torque.
-    let acc = model.forward_dynamics(&Vector3::zeros(), &Vector3::zeros(), &Vector3::new(2.0, 0.0, 0.0), None);
+    let acc = model.forward_dynamics(
+        &Vector3::zeros(),
+        &Vector3::zeros(),
+        &Vector3::new(2.0, 0.0, 0.0),
+        None,
+    );
     assert!((acc[0] - 2.0 / (l.inertia + l.mass * l.com * l.com)).abs() < 1e-9);
 }
 
@@ -77,7 +99,11 @@ fn mass_matrix_is_symmetric_positive_definite_and_matches_the_geometry() {
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let mut worst = 0.0f64;
     for (_, model, arm) in models() {
-        let smallest_inertia = arm.links.iter().map(|l| l.inertia).fold(f64::INFINITY, f64::min);
+        let smallest_inertia = arm
+            .links
+            .iter()
+            .map(|l| l.inertia)
+            .fold(f64::INFINITY, f64::min);
         for _ in 0..500 {
             let theta = rng.vector(-10.0, 10.0);
             let m = model.mass_matrix(&theta);
@@ -88,7 +114,10 @@ fn mass_matrix_is_symmetric_positive_definite_and_matches_the_geometry() {
             worst = worst.max((m - independent_mass_matrix(&arm, &theta)).amax());
         }
     }
-    assert!(worst < 1e-14, "mass matrix differs from Σ m JᵀJ + J by {worst}");
+    assert!(
+        worst < 1e-14,
+        "mass matrix differs from Σ m JᵀJ + J by {worst}"
+    );
 }
 
 #[test]
@@ -100,20 +129,33 @@ fn bias_is_the_lagrangian_derivative() {
             let theta = rng.vector(-3.0, 3.0);
             let omega = rng.vector(-4.0, 4.0);
             // c = Ṁω − ∂T/∂θ, both by central differences.
-            let m_dot = (model.mass_matrix(&(theta + h * omega)) - model.mass_matrix(&(theta - h * omega))) / (2.0 * h);
+            let m_dot = (model.mass_matrix(&(theta + h * omega))
+                - model.mass_matrix(&(theta - h * omega)))
+                / (2.0 * h);
             let mut grad_t = Vector3::zeros();
             let mut grad_v = Vector3::zeros();
             for k in 0..3 {
                 let mut e = Vector3::zeros();
                 e[k] = h;
-                grad_t[k] = (model.kinetic_energy(&(theta + e), &omega) - model.kinetic_energy(&(theta - e), &omega))
+                grad_t[k] = (model.kinetic_energy(&(theta + e), &omega)
+                    - model.kinetic_energy(&(theta - e), &omega))
                     / (2.0 * h);
-                grad_v[k] = (model.potential_energy(&(theta + e)) - model.potential_energy(&(theta - e))) / (2.0 * h);
+                grad_v[k] = (model.potential_energy(&(theta + e))
+                    - model.potential_energy(&(theta - e)))
+                    / (2.0 * h);
             }
             let bias = model.bias(&theta, &omega);
             let coriolis = m_dot * omega - grad_t;
-            assert!((bias.coriolis - coriolis).amax() < 1e-6, "{} vs {coriolis}", bias.coriolis);
-            assert!((bias.gravity - grad_v).amax() < 1e-6, "{} vs {grad_v}", bias.gravity);
+            assert!(
+                (bias.coriolis - coriolis).amax() < 1e-6,
+                "{} vs {coriolis}",
+                bias.coriolis
+            );
+            assert!(
+                (bias.gravity - grad_v).amax() < 1e-6,
+                "{} vs {grad_v}",
+                bias.gravity
+            );
         }
     }
 }
@@ -172,7 +214,10 @@ fn tip_wrench_enters_as_jacobian_transpose_like_eq_21() {
         &Vector3::zeros(),
         Some(&wrench),
     )) - model.bias(&theta, &Vector3::zeros()).gravity;
-    assert!((generalized + expected).amax() < 1e-12, "{generalized} vs −{expected}");
+    assert!(
+        (generalized + expected).amax() < 1e-12,
+        "{generalized} vs −{expected}"
+    );
 }
 
 #[test]
@@ -187,7 +232,8 @@ fn energy_is_half_omega_m_omega_plus_height() {
         let e: Vector2<f64> = Vector2::new(theta[j].sin(), -theta[j].cos());
         let com = joint + arm.links[j].com * e;
         let v = com_jacobian(&arm, &theta, j) * omega;
-        kinetic += 0.5 * arm.links[j].mass * v.norm_squared() + 0.5 * arm.links[j].inertia * omega[j] * omega[j];
+        kinetic += 0.5 * arm.links[j].mass * v.norm_squared()
+            + 0.5 * arm.links[j].inertia * omega[j] * omega[j];
         potential += arm.links[j].mass * 9.81 * com.y;
         joint += arm.links[j].length * e;
     }

@@ -55,11 +55,15 @@ fn jacobian_matches_finite_differences() {
             for k in 0..3 {
                 let mut e = Vector3::zeros();
                 e[k] = h;
-                let column = (m.tip_pose(&(theta + e)).to_vector() - m.tip_pose(&(theta - e)).to_vector()) / (2.0 * h);
+                let column = (m.tip_pose(&(theta + e)).to_vector()
+                    - m.tip_pose(&(theta - e)).to_vector())
+                    / (2.0 * h);
                 worst = worst.max((column - jac.column(k)).amax());
             }
             // J̇·ω as the rate of J·ω along ω.
-            let jdot = (m.jacobian(&(theta + h * omega)) - m.jacobian(&(theta - h * omega))) / (2.0 * h) * omega;
+            let jdot = (m.jacobian(&(theta + h * omega)) - m.jacobian(&(theta - h * omega)))
+                / (2.0 * h)
+                * omega;
             assert!((jdot - m.jacobian_dot_omega(&theta, &omega)).amax() < 1e-7);
         }
     }
@@ -140,8 +144,16 @@ fn default_elbows_point_away_from_each_other_over_the_shared_workspace() {
         for k in 0..=7 {
             let centre = Vector2::new(0.05 + 0.05 * i as f64, -0.55 - 0.05 * k as f64);
             let poses = [
-                (ArmSide::Left, left, TipPose::new(centre.x - 0.03, centre.y, std::f64::consts::FRAC_PI_2)),
-                (ArmSide::Right, right, TipPose::new(centre.x + 0.03, centre.y, -std::f64::consts::FRAC_PI_2)),
+                (
+                    ArmSide::Left,
+                    left,
+                    TipPose::new(centre.x - 0.03, centre.y, std::f64::consts::FRAC_PI_2),
+                ),
+                (
+                    ArmSide::Right,
+                    right,
+                    TipPose::new(centre.x + 0.03, centre.y, -std::f64::consts::FRAC_PI_2),
+                ),
             ];
             for (side, m, pose) in poses {
                 let Ok(theta) = m.inverse_kinematics(&pose, Elbow::default_for(side)) else {
@@ -179,7 +191,11 @@ fn singularity_measure_is_the_normalized_jacobian_determinant() {
         }
         // Stretched straight: singular.
         assert!(m.singularity_measure(&Vector3::new(0.4, 0.4, 1.0)) < 1e-15);
-        assert!((m.singularity_measure(&Vector3::new(0.0, std::f64::consts::FRAC_PI_2, 0.0)) - 1.0).abs() < 1e-15);
+        assert!(
+            (m.singularity_measure(&Vector3::new(0.0, std::f64::consts::FRAC_PI_2, 0.0)) - 1.0)
+                .abs()
+                < 1e-15
+        );
     }
 }
 
@@ -190,7 +206,10 @@ fn joint_angles_are_relative_and_limits_apply_to_them() {
     assert_eq!(q, Vector3::new(0.5, 0.75, -0.5));
     assert_eq!(ArmModel::absolute_angles(&q), theta);
     let mut robot = Robot::dual_planar();
-    robot.left.links[2].limits = Some(duet::robot::JointLimits { min: -0.4, max: 0.4 });
+    robot.left.links[2].limits = Some(duet::robot::JointLimits {
+        min: -0.4,
+        max: 0.4,
+    });
     let m = ArmModel::of(&robot, ArmSide::Left);
     match m.check_limits(&theta) {
         Err(e) => assert_eq!((e.joint, e.angle, e.min, e.max), (3, -0.5, -0.4, 0.4)),

@@ -32,9 +32,18 @@ fn rest_energy() -> f64 {
 #[test]
 fn passive_arms_keep_their_energy_for_ten_seconds() {
     let starts = [
-        (state([1.0, -0.5, 2.0], [0.0, 1.0, -2.0]), state([-0.8, 0.3, 1.5], [1.0, 0.0, 3.0])),
-        (state([2.5, 2.0, -1.0], [0.0, 0.0, 0.0]), state([0.1, -2.8, 0.4], [-2.0, 1.5, 0.0])),
-        (state([0.2, 0.3, 0.1], [0.5, -0.5, 0.5]), state([3.0, 0.0, -3.0], [0.0, 2.0, -4.0])),
+        (
+            state([1.0, -0.5, 2.0], [0.0, 1.0, -2.0]),
+            state([-0.8, 0.3, 1.5], [1.0, 0.0, 3.0]),
+        ),
+        (
+            state([2.5, 2.0, -1.0], [0.0, 0.0, 0.0]),
+            state([0.1, -2.8, 0.4], [-2.0, 1.5, 0.0]),
+        ),
+        (
+            state([0.2, 0.3, 0.1], [0.5, -0.5, 0.5]),
+            state([3.0, 0.0, -3.0], [0.0, 2.0, -4.0]),
+        ),
     ];
     let floor = rest_energy();
     for (left, right) in starts {
@@ -50,7 +59,10 @@ fn passive_arms_keep_their_energy_for_ten_seconds() {
         // Relative to the energy above the resting state, the part that moves.
         let drift = worst / (e0 - floor);
         eprintln!("relative energy drift {drift:e}");
-        assert!(drift < 1e-6, "relative energy drift {drift:e} from {left:?}, {right:?}");
+        assert!(
+            drift < 1e-6,
+            "relative energy drift {drift:e} from {left:?}, {right:?}"
+        );
         assert!((plant.time() - 10.0).abs() < 1e-9);
     }
 }
@@ -68,7 +80,12 @@ fn final_state(integrator: Integrator, dt: f64, t: f64) -> nalgebra::SVector<f64
     }
     let [l, r] = ArmSide::BOTH.map(|side| plant.arm(side));
     nalgebra::SVector::<f64, 12>::from_iterator(
-        l.theta.iter().chain(&l.omega).chain(&r.theta).chain(&r.omega).copied(),
+        l.theta
+            .iter()
+            .chain(&l.omega)
+            .chain(&r.theta)
+            .chain(&r.omega)
+            .copied(),
     )
 }
 
@@ -112,5 +129,8 @@ fn semi_implicit_euler_drifts_more_than_rk4() {
         worst
     };
     let (rk4, euler) = (run(Integrator::Rk4), run(Integrator::SemiImplicitEuler));
-    assert!(rk4 * 100.0 < euler, "RK4 drift {rk4:e} J, Euler {euler:e} J");
+    assert!(
+        rk4 * 100.0 < euler,
+        "RK4 drift {rk4:e} J, Euler {euler:e} J"
+    );
 }

@@ -60,7 +60,13 @@ fn optional_fields_and_integers_are_accepted() {
     let link = robot.left.links[0];
     assert_eq!(link.mass, 4.0);
     assert_eq!(link.friction, 0.2);
-    assert_eq!(link.limits, Some(JointLimits { min: -1.5, max: 2.0 }));
+    assert_eq!(
+        link.limits,
+        Some(JointLimits {
+            min: -1.5,
+            max: 2.0
+        })
+    );
     assert_eq!(robot.gravity, 0.0);
 }
 
@@ -69,9 +75,15 @@ fn contact_table_may_be_omitted_or_overridden() {
     let start = SHIPPED.find("[contact]").unwrap_or(0);
     let end = SHIPPED.find("[left]").unwrap_or(0);
     let without = format!("{}{}", &SHIPPED[..start], &SHIPPED[end..]);
-    assert_eq!(parse(&without).map(|r| r.contact).ok(), Some(Robot::dual_planar().contact));
+    assert_eq!(
+        parse(&without).map(|r| r.contact).ok(),
+        Some(Robot::dual_planar().contact)
+    );
     let stiffer = edited("tip_stiffness = 2.0e4", "tip_stiffness = 5e4");
-    assert_eq!(parse(&stiffer).map(|r| r.contact.tip_stiffness).ok(), Some(5e4));
+    assert_eq!(
+        parse(&stiffer).map(|r| r.contact.tip_stiffness).ok(),
+        Some(5e4)
+    );
 }
 
 #[test]
@@ -83,7 +95,11 @@ fn a_negative_mass_is_reported_at_its_line_and_column() {
     let line = SHIPPED.lines().position(|l| l == "mass = 3.0").unwrap_or(0) + 1;
     assert_eq!((problems[0].line, problems[0].column), (line, 8));
     assert_eq!(&src[problems[0].span.clone()], "-3.0");
-    assert!(problems[0].message.contains("mass must be positive"), "{}", problems[0].message);
+    assert!(
+        problems[0].message.contains("mass must be positive"),
+        "{}",
+        problems[0].message
+    );
 }
 
 #[test]
@@ -99,17 +115,29 @@ fn every_invalid_value_is_reported_in_file_order() {
     assert!(messages[1].starts_with("length must be positive"));
     assert!(messages[2].starts_with("torque_limit must be a finite number"));
     assert!(messages[3].starts_with("inertia must be a finite number"));
-    assert!(err.problems().windows(2).all(|w| w[0].span.start < w[1].span.start));
+    assert!(
+        err.problems()
+            .windows(2)
+            .all(|w| w[0].span.start < w[1].span.start)
+    );
 }
 
 #[test]
 fn geometry_rules_are_checked() {
     let err = invalid(&edited("com = 0.10", "com = 0.3"));
-    assert!(err.problems()[0].message.contains("com must lie on the link"));
+    assert!(
+        err.problems()[0]
+            .message
+            .contains("com must lie on the link")
+    );
     let err = invalid(&edited("mass = 1.0", "mass = 1.0\nlimits = [1.0, -1.0]"));
     assert!(err.problems()[0].message.contains("min < max"));
     let err = invalid(&SHIPPED.replacen("gravity = 9.81", "gravity = -9.81", 1));
-    assert!(err.problems()[0].message.contains("gravity must not be negative"));
+    assert!(
+        err.problems()[0]
+            .message
+            .contains("gravity must not be negative")
+    );
 }
 
 #[test]
@@ -117,7 +145,11 @@ fn an_arm_needs_exactly_three_links() {
     let cut = SHIPPED.rfind("[[right.links]]").unwrap_or(0);
     let err = invalid(&SHIPPED[..cut]);
     assert_eq!(err.problems().len(), 1);
-    assert!(err.problems()[0].message.contains("exactly 3 links, found 2"));
+    assert!(
+        err.problems()[0]
+            .message
+            .contains("exactly 3 links, found 2")
+    );
 }
 
 #[test]
@@ -137,7 +169,9 @@ fn syntax_errors_say_where_and_what_was_expected() {
         other => panic!("expected a syntax error, got {other:?}"),
     }
     match invalid(&edited("inertia = 0.040", "inertia = 0.040\nmas = 2")) {
-        RobotFileError::Syntax { message, .. } => assert!(message.contains("unknown field `mas`"), "{message}"),
+        RobotFileError::Syntax { message, .. } => {
+            assert!(message.contains("unknown field `mas`"), "{message}")
+        }
         other => panic!("expected a syntax error, got {other:?}"),
     }
     match invalid("gravity = [") {

@@ -65,7 +65,7 @@ impl std::fmt::Display for Subject {
 /// Why a simulation step failed.
 #[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
 pub enum SimError {
-    #[error("the simulation stopped at t = {time} s: the {quantity} of {subject} is {value}")]
+    #[error("the simulation stopped at t = {time:.6} s: the {quantity} of {subject} is {value}")]
     #[diagnostic(
         code(duet::sim::nonfinite),
         help(

@@ -1,0 +1,89 @@
+//! A plant step never touches the heap: counted with a global allocator
+//! in this test binary of its own, per thread, so that the test harness's
+//! own threads do not count.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use nalgebra::{Vector2, Vector3};
+
+use duet::plant::{ArmState, FixtureBox, Integrator, ObjectSpec, Plant};
+use duet::robot::{ArmSide, Robot};
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        // try_with: a thread being torn down has no counter left.
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System.alloc` with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn stepping_a_stack_on_a_table_and_reading_sensors_does_not_allocate() {
+    let robot = Robot::dual_planar();
+    let blocks = [
+        ObjectSpec::new("a", 0.1, 0.1, 0.5, Vector2::new(0.3, -0.7), 0.0),
+        ObjectSpec::new("b", 0.05, 0.05, 0.2, Vector2::new(0.3, -0.626), 0.1),
+    ];
+    let mut fixtures = vec![FixtureBox::slab(Vector2::new(0.3, -0.7495), 0.4, 0.05)];
+    fixtures.extend(FixtureBox::hole(Vector2::new(0.1, -0.75), 0.05, 0.05));
+    let mut plant = Plant::new(&robot, &blocks, &fixtures).unwrap_or_else(|e| panic!("{e}"));
+    for side in ArmSide::BOTH {
+        plant.set_arm(
+            side,
+            ArmState {
+                theta: Vector3::new(0.2, 0.4, 0.6),
+                omega: Vector3::new(0.1, 0.0, -0.1),
+            },
+        );
+    }
+    let mut steps = 0;
+    // The counter itself works: a Vec allocates.
+    let probe = allocations();
+    let boxed = std::hint::black_box(vec![1u8; 16]);
+    assert_eq!(allocations() - probe, 1);
+    drop(boxed);
+    let before = allocations();
+    for integrator in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
+        plant.set_integrator(integrator);
+        for _ in 0..1000 {
+            if plant
+                .set_torques(ArmSide::Left, Vector3::new(1.0, 2.0, 3.0))
+                .is_ok()
+                && plant.step(1e-4).is_ok()
+            {
+                steps += 1;
+            }
+            let _ = plant.tip_sensors();
+            let _ = plant.energy();
+            let _ = plant.power();
+        }
+    }
+    let after = allocations();
+    assert_eq!(steps, 2000);
+    assert_eq!(
+        after - before,
+        0,
+        "{} allocations in 2000 steps",
+        after - before
+    );
+}
