@@ -2,16 +2,20 @@
 //! squeezing an object that rests on a table. Also one semi-implicit Euler
 //! step and one forward-dynamics call of one arm.
 //!
-//! The step works on fixed-size state and never allocates; the setup clones
-//! the plant outside the timed part.
+//! The step works on fixed-size state and never allocates
+//! (tests/plant_alloc.rs counts). One plant steps in a loop, put back to the
+//! scene every RESET steps so that every contact stays active.
 
-use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Vector2, Vector3};
 use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 use duet::model::{ArmModel, Elbow, TipPose};
 use duet::plant::{ArmState, FixtureBox, Integrator, ObjectSpec, Plant};
 use duet::robot::{ArmSide, Robot};
+
+const TABLE_TOP: f64 = -0.7495;
 
 /// Object 0.1 m square at (0.3, −0.7) on a table whose top is 0.5 mm above
 /// the object's bottom; each tip 1 mm into one side of the object.
@@ -19,7 +23,7 @@ fn squeeze() -> Plant {
     let robot = Robot::dual_planar();
     let centre = Vector2::new(0.3, -0.7);
     let object = ObjectSpec::new("block", 0.1, 0.1, 0.5, centre, 0.0);
-    let table = FixtureBox::slab(Vector2::new(0.3, -0.7495), 0.4, 0.05);
+    let table = FixtureBox::slab(Vector2::new(0.3, TABLE_TOP), 0.4, 0.05);
     let mut plant = match Plant::new(&robot, &[object], &[table]) {
         Ok(plant) => plant,
         Err(e) => panic!("bench scene: {e}"),
@@ -56,32 +60,46 @@ fn squeeze() -> Plant {
     plant
 }
 
+const RESET: u64 = 50;
+const STEP: f64 = 1e-4;
+
+/// Times `iters` steps of `scene`, resetting it every RESET steps; the reset
+/// is a copy of fixed-size state, about 1/RESET of the time.
+fn steps(scene: &Plant, iters: u64) -> Duration {
+    let mut plant = scene.clone();
+    let start = Instant::now();
+    for i in 0..iters {
+        if i % RESET == 0 {
+            plant.clone_from(scene);
+        }
+        let _ = black_box(plant.step(black_box(STEP)));
+    }
+    start.elapsed()
+}
+
 fn bench(c: &mut Criterion) {
     let plant = squeeze();
-    let sensors = plant.tip_sensors();
-    assert!(
-        sensors[0].in_contact() && sensors[1].in_contact(),
-        "both tips must touch"
-    );
-    assert!(plant.energy().elastic > 0.0, "contacts must be loaded");
+    let mut later = plant.clone();
+    for _ in 0..RESET {
+        let _ = later.step(STEP);
+    }
+    for p in [&plant, &later] {
+        let sensors = p.tip_sensors();
+        assert!(
+            sensors[0].in_contact() && sensors[1].in_contact(),
+            "both tips must touch"
+        );
+        let bottom = p.object(0).map_or(f64::NAN, |o| o.position.y - 0.05);
+        assert!(bottom < TABLE_TOP, "the block must press on the table");
+    }
 
     c.bench_function(
         "plant rk4 step (2 arms, object, tips + table contacts)",
-        |b| {
-            b.iter_batched_ref(
-                || plant.clone(),
-                |p| black_box(p.step(black_box(1e-4))),
-                BatchSize::SmallInput,
-            )
-        },
+        |b| b.iter_custom(|iters| steps(&plant, iters)),
     );
     let euler = plant.clone().with_integrator(Integrator::SemiImplicitEuler);
     c.bench_function("plant semi-implicit Euler step (same scene)", |b| {
-        b.iter_batched_ref(
-            || euler.clone(),
-            |p| black_box(p.step(black_box(1e-4))),
-            BatchSize::SmallInput,
-        )
+        b.iter_custom(|iters| steps(&euler, iters))
     });
     let model = ArmModel::of(&Robot::dual_planar(), ArmSide::Left);
     let theta = Vector3::new(0.3, -0.5, 1.2);

@@ -42,18 +42,20 @@ pub struct Terms {
 /// finite inputs give finite outputs.
 #[inline]
 pub(crate) fn solve_spd3(m: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
-    let d1 = m[(0, 0)];
-    let l21 = m[(1, 0)] / d1;
-    let l31 = m[(2, 0)] / d1;
+    // Three reciprocals instead of six divisions.
+    let r1 = 1.0 / m[(0, 0)];
+    let l21 = m[(1, 0)] * r1;
+    let l31 = m[(2, 0)] * r1;
     let d2 = m[(1, 1)] - l21 * m[(1, 0)];
-    let l32 = (m[(2, 1)] - l31 * m[(1, 0)]) / d2;
-    let d3 = m[(2, 2)] - l31 * m[(2, 0)] - l32 * l32 * d2;
+    let r2 = 1.0 / d2;
+    let l32 = (m[(2, 1)] - l31 * m[(1, 0)]) * r2;
+    let r3 = 1.0 / (m[(2, 2)] - l31 * m[(2, 0)] - l32 * l32 * d2);
     let y1 = b[0];
     let y2 = b[1] - l21 * y1;
     let y3 = b[2] - l31 * y1 - l32 * y2;
-    let x3 = y3 / d3;
-    let x2 = y2 / d2 - l32 * x3;
-    let x1 = y1 / d1 - l21 * x2 - l31 * x3;
+    let x3 = y3 * r3;
+    let x2 = y2 * r2 - l32 * x3;
+    let x1 = y1 * r1 - l21 * x2 - l31 * x3;
     Vector3::new(x1, x2, x3)
 }
 
@@ -109,7 +111,13 @@ impl ArmModel {
     /// Mass matrix, bias, Jacobian and tip position at one state.
     #[inline]
     pub fn terms(&self, theta: &Vector3<f64>, omega: &Vector3<f64>) -> Terms {
-        let trig = Trig::new(theta);
+        self.terms_trig(&Trig::new(theta), omega)
+    }
+
+    /// [`ArmModel::terms`] from precomputed sines and cosines of θ.
+    #[inline]
+    pub fn terms_trig(&self, trig: &Trig, omega: &Vector3<f64>) -> Terms {
+        let trig = *trig;
         Terms {
             trig,
             mass: self.mass_matrix_trig(&trig),

@@ -148,6 +148,32 @@ impl Trig {
         }
     }
 
+    /// The sines and cosines at `theta` from those at a nearby `base`
+    /// (`self`): for each angle within 1/64 rad of its base, by the angle-sum
+    /// formula with the short series of sin δ and cos δ, which are exact to
+    /// double precision there; farther angles get a full [`sin_cos`]. RK4's
+    /// stages sit this close to the step's start, and this is a third of the
+    /// cost.
+    #[inline]
+    pub fn near(&self, base: &nalgebra::Vector3<f64>, theta: &nalgebra::Vector3<f64>) -> Trig {
+        let mut out = *self;
+        for j in 0..3 {
+            // Exact when the two are within a factor of two (Sterbenz).
+            let d = theta[j] - base[j];
+            if d.abs() <= 1.0 / 64.0 {
+                let d2 = d * d;
+                let sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+                let cos_d =
+                    1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+                out.s[j] = self.s[j] * cos_d + self.c[j] * sin_d;
+                out.c[j] = self.c[j] * cos_d - self.s[j] * sin_d;
+            } else {
+                (out.s[j], out.c[j]) = sin_cos(theta[j]);
+            }
+        }
+        out
+    }
+
     /// cos(θa − θb) from the products, without another cosine.
     #[inline]
     pub fn cos_diff(&self, a: usize, b: usize) -> f64 {
@@ -158,5 +184,26 @@ impl Trig {
     #[inline]
     pub fn sin_diff(&self, a: usize, b: usize) -> f64 {
         self.s[a] * self.c[b] - self.c[a] * self.s[b]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Trig;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn shifted_sines_match_direct_ones() {
+        let base = Vector3::new(0.3, -2.0, 5.0);
+        let trig = Trig::new(&base);
+        for shift in [1e-9, 1e-4, -3e-3, 0.015, 0.2, -1.0] {
+            let theta = base.add_scalar(shift);
+            let near = trig.near(&base, &theta);
+            let direct = Trig::new(&theta);
+            for j in 0..3 {
+                assert!((near.s[j] - direct.s[j]).abs() < 4e-16, "sin, shift {shift}");
+                assert!((near.c[j] - direct.c[j]).abs() < 4e-16, "cos, shift {shift}");
+            }
+        }
     }
 }

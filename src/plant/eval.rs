@@ -9,7 +9,7 @@ use nalgebra::{Vector2, Vector3};
 use super::body::{BodyState, FixtureBox};
 use super::contact::{self, ContactForce, Frame, Law};
 use super::{MAX_FIXTURES, MAX_OBJECTS, TipSensor};
-use crate::model::{ArmModel, sin_cos};
+use crate::model::{ArmModel, Trig, sin_cos};
 use crate::robot::ContactParams;
 
 /// Angles and angular velocities of one arm (absolute angles, see
@@ -28,21 +28,56 @@ pub(crate) struct State {
 }
 
 impl State {
-    /// self + h·rate over the first `n` bodies.
+    /// Sines and cosines of both arms' angles.
     #[inline]
-    pub fn add_scaled(&self, h: f64, rate: &State, n: usize) -> State {
-        let mut out = *self;
-        for (o, r) in out.arms.iter_mut().zip(&rate.arms) {
+    pub fn arm_trig(&self) -> [Trig; 2] {
+        [
+            Trig::new(&self.arms[0].theta),
+            Trig::new(&self.arms[1].theta),
+        ]
+    }
+
+    /// [`State::arm_trig`] from those of a nearby state (see [`Trig::near`]).
+    #[inline]
+    pub fn arm_trig_near(&self, base: &State, base_trig: &[Trig; 2]) -> [Trig; 2] {
+        [
+            base_trig[0].near(&base.arms[0].theta, &self.arms[0].theta),
+            base_trig[1].near(&base.arms[1].theta, &self.arms[1].theta),
+        ]
+    }
+
+    /// self = base + h·rate, over the arms and the first `n` bodies.
+    #[inline]
+    pub fn set_scaled(&mut self, base: &State, h: f64, rate: &State, n: usize) {
+        for ((o, b), r) in self.arms.iter_mut().zip(&base.arms).zip(&rate.arms) {
+            o.theta = b.theta + h * r.theta;
+            o.omega = b.omega + h * r.omega;
+        }
+        for ((o, b), r) in self.bodies[..n]
+            .iter_mut()
+            .zip(&base.bodies[..n])
+            .zip(&rate.bodies[..n])
+        {
+            o.position = b.position + h * r.position;
+            o.angle = b.angle + h * r.angle;
+            o.velocity = b.velocity + h * r.velocity;
+            o.omega = b.omega + h * r.omega;
+        }
+    }
+
+    /// self += h·rate, over the arms and the first `n` bodies.
+    #[inline]
+    pub fn accumulate(&mut self, h: f64, rate: &State, n: usize) {
+        for (o, r) in self.arms.iter_mut().zip(&rate.arms) {
             o.theta += h * r.theta;
             o.omega += h * r.omega;
         }
-        for (o, r) in out.bodies[..n].iter_mut().zip(&rate.bodies[..n]) {
+        for (o, r) in self.bodies[..n].iter_mut().zip(&rate.bodies[..n]) {
             o.position += h * r.position;
             o.angle += h * r.angle;
             o.velocity += h * r.velocity;
             o.omega += h * r.omega;
         }
-        out
     }
 }
 
@@ -51,7 +86,8 @@ impl State {
 pub(crate) struct BodyParams {
     pub half: Vector2<f64>,
     pub mass: f64,
-    pub inertia: f64,
+    pub inverse_mass: f64,
+    pub inverse_inertia: f64,
     /// Half diagonal: no point of the body is farther from its centre.
     pub radius: f64,
 }
@@ -102,20 +138,24 @@ impl Scene {
         }
     }
 
-    /// The rates of `state` under `torques` (already saturated). With `RECORD`
-    /// the elastic energy, the contact dissipation and the tip sensors are
-    /// written to `extras`; without it the compiler drops that work.
+    /// Writes the rates of `state` under `torques` (already saturated) to
+    /// the arms and the first bodies of `rate`; `trig` holds the sines and
+    /// cosines of both arms' angles in `state`. With `RECORD` the elastic
+    /// energy, the contact dissipation and the tip sensors are added to
+    /// `extras`; without it the compiler drops that work.
     #[inline]
     pub fn rates<const RECORD: bool>(
         &self,
         state: &State,
+        trig: &[Trig; 2],
         torques: &[Vector3<f64>; 2],
         extras: &mut Extras,
-    ) -> State {
+        rate: &mut State,
+    ) {
         let n = self.n_bodies;
         let arms = [
-            self.models[0].terms(&state.arms[0].theta, &state.arms[0].omega),
-            self.models[1].terms(&state.arms[1].theta, &state.arms[1].omega),
+            self.models[0].terms_trig(&trig[0], &state.arms[0].omega),
+            self.models[1].terms_trig(&trig[1], &state.arms[1].omega),
         ];
         let mut frames = [Frame {
             centre: Vector2::zeros(),
@@ -266,7 +306,6 @@ impl Scene {
             }
         }
 
-        let mut rate = State::default();
         for (a, terms) in arms.iter().enumerate() {
             let model = &self.models[a];
             let omega = &state.arms[a].omega;
@@ -290,11 +329,10 @@ impl Scene {
             rate.bodies[i] = BodyState {
                 position: s.velocity,
                 angle: s.omega,
-                velocity: loads.force[i] / body.mass,
-                omega: loads.moment[i] / body.inertia,
+                velocity: loads.force[i] * body.inverse_mass,
+                omega: loads.moment[i] * body.inverse_inertia,
             };
         }
-        rate
     }
 }
 

@@ -18,8 +18,18 @@ pub enum Integrator {
     SemiImplicitEuler,
 }
 
+/// Work space of one step, kept in the plant so a step writes into memory
+/// it already has.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Scratch {
+    pub next: State,
+    stage: State,
+    rate: State,
+}
+
 impl Integrator {
-    /// One step of `dt` from `state` with torques held constant.
+    /// One step of `dt` from `state` with torques held constant, into
+    /// `scratch.next`.
     #[inline]
     pub(crate) fn advance(
         self,
@@ -27,24 +37,29 @@ impl Integrator {
         state: &State,
         torques: &[Vector3<f64>; 2],
         dt: f64,
-    ) -> State {
+        scratch: &mut Scratch,
+    ) {
         let n = scene.n_bodies;
-        let mut scratch = Extras::default();
-        let mut f = |s: &State| scene.rates::<false>(s, torques, &mut scratch);
+        let mut extras = Extras::default();
+        let Scratch { next, stage, rate } = scratch;
+        next.arms = state.arms;
+        next.bodies[..n].copy_from_slice(&state.bodies[..n]);
         match self {
             Integrator::Rk4 => {
-                let k1 = f(state);
-                let k2 = f(&state.add_scaled(0.5 * dt, &k1, n));
-                let k3 = f(&state.add_scaled(0.5 * dt, &k2, n));
-                let k4 = f(&state.add_scaled(dt, &k3, n));
-                let mut sum = k1.add_scaled(2.0, &k2, n);
-                sum = sum.add_scaled(2.0, &k3, n);
-                sum = sum.add_scaled(1.0, &k4, n);
-                state.add_scaled(dt / 6.0, &sum, n)
+                // next = state + dt/6·(k1 + 2·k2 + 2·k3 + k4), summed as the
+                // stages come so that only one rate is kept.
+                let trig = state.arm_trig();
+                scene.rates::<false>(state, &trig, torques, &mut extras, rate);
+                next.accumulate(dt / 6.0, rate, n);
+                for (h, weight) in [(0.5 * dt, dt / 3.0), (0.5 * dt, dt / 3.0), (dt, dt / 6.0)] {
+                    stage.set_scaled(state, h, rate, n);
+                    let stage_trig = stage.arm_trig_near(state, &trig);
+                    scene.rates::<false>(stage, &stage_trig, torques, &mut extras, rate);
+                    next.accumulate(weight, rate, n);
+                }
             }
             Integrator::SemiImplicitEuler => {
-                let rate = f(state);
-                let mut next = *state;
+                scene.rates::<false>(state, &state.arm_trig(), torques, &mut extras, rate);
                 for (s, r) in next.arms.iter_mut().zip(&rate.arms) {
                     s.omega += dt * r.omega;
                     s.theta += dt * s.omega;
@@ -55,7 +70,6 @@ impl Integrator {
                     s.position += dt * s.velocity;
                     s.angle += dt * s.omega;
                 }
-                next
             }
         }
     }

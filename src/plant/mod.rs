@@ -25,6 +25,7 @@ use nalgebra::{Vector2, Vector3};
 use crate::model::ArmModel;
 use crate::robot::{ArmSide, ContactParams, Robot};
 use eval::{BodyParams, Extras, Scene, State};
+use integrate::Scratch;
 
 /// Most objects a plant holds.
 pub const MAX_OBJECTS: usize = 8;
@@ -87,6 +88,9 @@ pub struct Plant {
     torques: [Vector3<f64>; 2],
     saturated: [[bool; 3]; 2],
     integrator: Integrator,
+    /// Whether `state` has passed [`Plant::check`] since it last changed.
+    checked: bool,
+    scratch: Box<Scratch>,
 }
 
 fn check_object(spec: &ObjectSpec) -> Result<(), PlantError> {
@@ -158,7 +162,8 @@ impl Plant {
             bodies[i] = BodyParams {
                 half,
                 mass: spec.mass,
-                inertia: spec.inertia(),
+                inverse_mass: 1.0 / spec.mass,
+                inverse_inertia: 1.0 / spec.inertia(),
                 radius: half.norm(),
             };
             state.bodies[i] = spec.state;
@@ -195,6 +200,8 @@ impl Plant {
             torques: [Vector3::zeros(); 2],
             saturated: [[false; 3]; 2],
             integrator: Integrator::Rk4,
+            checked: false,
+            scratch: Box::default(),
         })
     }
 
@@ -236,6 +243,7 @@ impl Plant {
     /// reports a non-finite value by name.
     pub fn set_arm(&mut self, side: ArmSide, state: ArmState) {
         self.state.arms[side.index()] = state;
+        self.checked = false;
     }
 
     pub fn object_count(&self) -> usize {
@@ -258,6 +266,7 @@ impl Plant {
     pub fn set_object(&mut self, index: usize, state: BodyState) -> Result<(), PlantError> {
         self.object_slot(index)?;
         self.state.bodies[index] = state;
+        self.checked = false;
         Ok(())
     }
 
@@ -332,14 +341,21 @@ impl Plant {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(SimError::InvalidStep { dt });
         }
-        self.check(&self.state, self.time)?;
-        let next = self
-            .integrator
-            .advance(&self.scene, &self.state, &self.torques, dt);
+        if !self.checked {
+            self.check(&self.state, self.time)?;
+        }
+        self.integrator.advance(
+            &self.scene,
+            &self.state,
+            &self.torques,
+            dt,
+            &mut self.scratch,
+        );
         let time = self.time + dt;
-        self.check(&next, time)?;
-        self.state = next;
+        self.check(&self.scratch.next, time)?;
+        self.state = self.scratch.next;
         self.time = time;
+        self.checked = true;
         Ok(())
     }
 
@@ -388,8 +404,13 @@ impl Plant {
 
     fn extras(&self) -> Extras {
         let mut extras = Extras::default();
-        self.scene
-            .rates::<true>(&self.state, &self.torques, &mut extras);
+        self.scene.rates::<true>(
+            &self.state,
+            &self.state.arm_trig(),
+            &self.torques,
+            &mut extras,
+            &mut State::default(),
+        );
         extras
     }
 
@@ -406,10 +427,15 @@ impl Plant {
     /// Absolute-angle accelerations of both arms now, with the commanded
     /// torques and every contact.
     pub fn accelerations(&self) -> [Vector3<f64>; 2] {
-        let rates = self
-            .scene
-            .rates::<false>(&self.state, &self.torques, &mut Extras::default());
-        [rates.arms[0].omega, rates.arms[1].omega]
+        let mut rate = State::default();
+        self.scene.rates::<false>(
+            &self.state,
+            &self.state.arm_trig(),
+            &self.torques,
+            &mut Extras::default(),
+            &mut rate,
+        );
+        [rate.arms[0].omega, rate.arms[1].omega]
     }
 
     pub fn energy(&self) -> Energy {
@@ -429,7 +455,7 @@ impl Plant {
             .zip(&self.state.bodies[..self.scene.n_bodies])
         {
             energy.kinetic += 0.5 * body.mass * s.velocity.norm_squared()
-                + 0.5 * body.inertia * s.omega * s.omega;
+                + 0.5 * s.omega * s.omega / body.inverse_inertia;
             energy.potential += body.mass * g * s.position.y;
         }
         energy
