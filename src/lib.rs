@@ -8,7 +8,8 @@
 //! - [`robot`] — robot description files (TOML) and the built-in dual arm.
 //! - [`model`] — kinematics and dynamics of one arm, shared by the planner and
 //!   the simulated plant.
-//! - [`plant`] — the simulated dual arm: arms, held object, contacts, integrator.
+//! - [`plant`] — the simulated dual arm: arms, objects, fixtures, contacts,
+//!   integrator, force sensors.
 
 pub mod lang;
 pub mod model;

@@ -198,3 +198,15 @@ fn the_report_shows_the_file_and_the_label() {
     assert!(text.contains("mass must be positive, found -3"), "{text}");
     assert!(text.contains("duet::robot::invalid"), "{text}");
 }
+
+#[test]
+fn the_example_in_docs_robot_md_loads() {
+    let doc = include_str!("../docs/robot.md");
+    let start = doc.find("```toml\n").map(|i| i + 8).unwrap_or(0);
+    let end = doc[start..].find("```").map_or(start, |i| start + i);
+    let robot = parse(&doc[start..end]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(robot.gravity, 0.0);
+    assert_eq!(robot.contact.grip_friction, 0.8);
+    assert_eq!(robot.left.links[1].friction, 0.2);
+    assert_eq!(robot.right, Robot::dual_planar().right);
+}

@@ -201,8 +201,14 @@ mod tests {
             let near = trig.near(&base, &theta);
             let direct = Trig::new(&theta);
             for j in 0..3 {
-                assert!((near.s[j] - direct.s[j]).abs() < 4e-16, "sin, shift {shift}");
-                assert!((near.c[j] - direct.c[j]).abs() < 4e-16, "cos, shift {shift}");
+                assert!(
+                    (near.s[j] - direct.s[j]).abs() < 4e-16,
+                    "sin, shift {shift}"
+                );
+                assert!(
+                    (near.c[j] - direct.c[j]).abs() < 4e-16,
+                    "cos, shift {shift}"
+                );
             }
         }
     }
