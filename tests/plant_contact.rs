@@ -5,7 +5,7 @@
 use nalgebra::{Vector2, Vector3};
 
 use duet::model::{ArmModel, Elbow, TipPose};
-use duet::plant::{ArmState, FixtureBox, ObjectSpec, Plant};
+use duet::plant::{ArmState, FixtureBox, ObjectSpec, Plant, TipSensor};
 use duet::robot::{ArmSide, Robot};
 
 const BLOCK_CENTRE: Vector2<f64> = Vector2::new(0.3, -0.7);
@@ -89,8 +89,9 @@ fn grasp(robot: &Robot, block: ObjectSpec, fixtures: &[FixtureBox], push: f64) -
 }
 
 /// How far the block slid down between the tips (block centre relative to
-/// the mean tip height) over `duration` seconds at step `dt`.
-fn slip(push: f64, mass: f64, duration: f64, dt: f64) -> f64 {
+/// the mean tip height) over `duration` seconds at step `dt`, and what the
+/// tip sensors read at the end.
+fn slip(push: f64, mass: f64, duration: f64, dt: f64) -> (f64, [TipSensor; 2]) {
     let robot = Robot::dual_planar();
     let block = ObjectSpec::new("block", BLOCK_WIDTH, 0.4, mass, BLOCK_CENTRE, 0.0);
     let (mut plant, control) = grasp(&robot, block, &[], push);
@@ -108,7 +109,7 @@ fn slip(push: f64, mass: f64, duration: f64, dt: f64) -> f64 {
         sensors.iter().all(|s| s.object == Some(0)),
         "the tips must still touch the block"
     );
-    start - relative(&plant)
+    (start - relative(&plant), sensors)
 }
 
 #[test]
@@ -120,11 +121,26 @@ fn a_block_squeezed_with_enough_friction_creeps_less_than_the_bound() {
     // v = v_s·r/√(1 − r²) with r = m·g / (2·μ·F).
     let r = mass * g / (2.0 * mu * push);
     let creep = Robot::dual_planar().contact.slip_velocity * r / (1.0 - r * r).sqrt();
-    let slid = slip(push, mass, 2.0, 5e-5);
+    let (slid, sensors) = slip(push, mass, 2.0, 5e-5);
     eprintln!(
         "held block slid {slid:e} m in 2 s; creep bound {:e} m",
         creep * 2.0
     );
+    // Each tip is pushed back with the grip force and carries half the
+    // weight: the block pulls it down.
+    for (sensor, outward) in sensors.iter().zip([-1.0, 1.0]) {
+        assert!((sensor.normal - push).abs() < 0.01 * push, "{sensor:?}");
+        assert!(
+            (sensor.normal_direction - Vector2::new(outward, 0.0)).norm() < 1e-3,
+            "{sensor:?}"
+        );
+        assert!(
+            (sensor.tangential.abs() - mass * g / 2.0).abs() < 0.01 * mass * g,
+            "{sensor:?}"
+        );
+        let expected = Vector2::new(outward * push, -mass * g / 2.0);
+        assert!((sensor.force - expected).norm() < 0.02 * push, "{sensor:?}");
+    }
     assert!(
         slid < creep * 2.0 * 1.1 + 1e-5,
         "slid {slid} m, bound {} m",
@@ -138,7 +154,7 @@ fn a_block_squeezed_with_enough_friction_creeps_less_than_the_bound() {
 fn a_block_squeezed_too_lightly_slides_down() {
     let (push, mass) = (2.0, 0.3);
     assert!(2.0 * 0.5 * push < mass * 9.81);
-    let slid = slip(push, mass, 0.2, 5e-5);
+    let (slid, _) = slip(push, mass, 0.2, 5e-5);
     // Sliding against full friction: a = g − 2μF/m = 3.1 m/s², 6 cm in 0.2 s.
     let expected = 0.5 * (9.81 - 2.0 * 0.5 * push / mass) * 0.2 * 0.2;
     eprintln!("light grip: slid {slid} m in 0.2 s, {expected} m expected");

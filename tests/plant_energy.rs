@@ -134,3 +134,42 @@ fn semi_implicit_euler_drifts_more_than_rk4() {
         "RK4 drift {rk4:e} J, Euler {euler:e} J"
     );
 }
+
+#[test]
+fn energy_rate_is_actuator_power_minus_friction_at_every_instant() {
+    let mut robot = Robot::dual_planar();
+    for side in ArmSide::BOTH {
+        robot.arm_mut(side).links[0].friction = 0.4;
+        robot.arm_mut(side).links[2].friction = 0.05;
+    }
+    let mut plant = Plant::new(&robot, &[], &[]).unwrap_or_else(|e| panic!("{e}"));
+    plant.set_arm(ArmSide::Left, state([1.0, -0.5, 2.0], [0.0, 1.0, -2.0]));
+    let torque = Vector3::new(12.0, -6.0, 1.5);
+    for side in ArmSide::BOTH {
+        plant
+            .set_torques(side, torque)
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+    let dt = 1e-4;
+    let mut worst = 0.0f64;
+    let mut scale = 0.0f64;
+    let mut energies = vec![plant.energy().total()];
+    let mut rates = vec![plant.power()];
+    for _ in 0..2000 {
+        plant.step(dt).unwrap_or_else(|e| panic!("{e}"));
+        energies.push(plant.energy().total());
+        rates.push(plant.power());
+    }
+    // Central differences of E against P_act − P_diss at the same instant.
+    for k in 1..energies.len() - 1 {
+        let de_dt = (energies[k + 1] - energies[k - 1]) / (2.0 * dt);
+        let p = rates[k].actuator - rates[k].dissipated;
+        worst = worst.max((de_dt - p).abs());
+        scale = scale.max(rates[k].actuator.abs() + rates[k].dissipated);
+        assert!(rates[k].dissipated > 0.0);
+    }
+    assert!(
+        worst < 1e-5 * scale,
+        "dE/dt − P off by {worst} W of {scale} W"
+    );
+}
