@@ -14,6 +14,12 @@ use duet::model::{ArmModel, TipPose};
 use duet::robot::{ArmSide, Robot};
 
 #[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Prints JSON: arm, theta, omega, torque, theta_ddot (absolute-angle accelerations, no contacts), \
+tip {x, y, phi}, jacobian (rows x, y, phi; columns theta1..3), mass_matrix (rows and columns theta1..3) and \
+gravity_torque (joint torques that hold the arm still). Angles are absolute, counterclockwise from the downward \
+vertical; see docs/dynamics.md."
+)]
 pub struct ModelArgs {
     /// Robot file (TOML, see docs/robot.md); the built-in dual arm if absent.
     #[arg(long, value_name = "FILE")]
