@@ -1,0 +1,130 @@
+//! What can be read off the plant besides its state: the tip force sensors,
+//! the accelerations, and the energy and power books.
+
+use nalgebra::{Vector2, Vector3};
+
+use super::Plant;
+use super::eval::{Extras, State};
+use crate::model::ArmModel;
+use crate::robot::ArmSide;
+
+/// What one tip's force sensor reads: the force the objects exert on the tip.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TipSensor {
+    /// The object the tip presses on hardest, if it touches any.
+    pub object: Option<usize>,
+    /// Normal force of that contact, N (≥ 0; pushes the tip out of the object).
+    pub normal: f64,
+    /// Tangential (friction) force of that contact along t, N, where t is the
+    /// normal direction turned by +90°.
+    pub tangential: f64,
+    /// Unit normal of that contact, out of the object toward the tip (world).
+    pub normal_direction: Vector2<f64>,
+    /// Sum of all contact forces on the tip, world frame, N.
+    pub force: Vector2<f64>,
+}
+
+impl TipSensor {
+    pub fn in_contact(&self) -> bool {
+        self.object.is_some()
+    }
+}
+
+/// The plant's energy, J. Potential energy is zero at y = 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Energy {
+    pub kinetic: f64,
+    pub potential: f64,
+    /// Stored in the compressed contact springs.
+    pub elastic: f64,
+}
+
+impl Energy {
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.potential + self.elastic
+    }
+}
+
+/// Power flows, W: d(energy)/dt = actuator − dissipated.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Power {
+    /// Σ T_j·q̇_j over both arms, with the saturated torques.
+    pub actuator: f64,
+    /// Joint friction, contact damping and sliding friction (≥ 0).
+    pub dissipated: f64,
+}
+
+impl Plant {
+    fn extras(&self) -> Extras {
+        let mut extras = Extras::default();
+        self.scene.rates::<true>(
+            &self.state,
+            &self.state.arm_trig(),
+            &self.torques,
+            &mut extras,
+            &mut State::default(),
+        );
+        extras
+    }
+
+    /// What the tip force sensor of one arm reads now.
+    pub fn tip_sensor(&self, side: ArmSide) -> TipSensor {
+        self.extras().tips[side.index()]
+    }
+
+    /// Both tip sensors from one evaluation.
+    pub fn tip_sensors(&self) -> [TipSensor; 2] {
+        self.extras().tips
+    }
+
+    /// Absolute-angle accelerations of both arms now, with the commanded
+    /// torques and every contact.
+    pub fn accelerations(&self) -> [Vector3<f64>; 2] {
+        let mut rate = State::default();
+        self.scene.rates::<false>(
+            &self.state,
+            &self.state.arm_trig(),
+            &self.torques,
+            &mut Extras::default(),
+            &mut rate,
+        );
+        [rate.arms[0].omega, rate.arms[1].omega]
+    }
+
+    pub fn energy(&self) -> Energy {
+        let g = self.scene.gravity;
+        let mut energy = Energy {
+            elastic: self.extras().elastic,
+            ..Energy::default()
+        };
+        for (model, arm) in self.scene.models.iter().zip(&self.state.arms) {
+            energy.kinetic += model.kinetic_energy(&arm.theta, &arm.omega);
+            energy.potential += model.potential_energy(&arm.theta);
+        }
+        for (body, s) in self
+            .scene
+            .bodies
+            .iter()
+            .zip(&self.state.bodies[..self.scene.n_bodies])
+        {
+            energy.kinetic += 0.5 * body.mass * s.velocity.norm_squared()
+                + 0.5 * s.omega * s.omega / body.inverse_inertia;
+            energy.potential += body.mass * g * s.position.y;
+        }
+        energy
+    }
+
+    pub fn power(&self) -> Power {
+        let mut power = Power {
+            dissipated: self.extras().dissipated,
+            ..Power::default()
+        };
+        for (a, (model, arm)) in self.scene.models.iter().zip(&self.state.arms).enumerate() {
+            power.actuator += ArmModel::joint_power(&self.torques[a], &arm.omega);
+            // Friction torque times joint rate is the (negative) friction power.
+            power.dissipated -=
+                ArmModel::joint_power(&model.friction_torque(&arm.omega), &arm.omega);
+        }
+        power
+    }
+}
