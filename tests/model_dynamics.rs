@@ -3,29 +3,19 @@
 //! numerical derivatives of the Lagrangian, and forward/inverse consistency.
 
 use nalgebra::{Matrix2x3, Matrix3, Vector2, Vector3};
+use proptest::prelude::RngExt;
+use proptest::test_runner::{RngAlgorithm, TestRng};
 
 use duet::model::ArmModel;
 use duet::robot::{Arm, ArmSide, Robot};
 
-/// A small deterministic generator (xorshift64*), so failures reproduce.
-struct Rng(u64);
+/// A seeded generator, so failures reproduce.
+fn rng(seed: u8) -> TestRng {
+    TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32])
+}
 
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let bits = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
-        lo + (hi - lo) * (bits as f64 / (1u64 << 53) as f64)
-    }
-
-    fn vector(&mut self, lo: f64, hi: f64) -> Vector3<f64> {
-        Vector3::new(
-            self.uniform(lo, hi),
-            self.uniform(lo, hi),
-            self.uniform(lo, hi),
-        )
-    }
+fn random_vector(rng: &mut TestRng, lo: f64, hi: f64) -> Vector3<f64> {
+    Vector3::from_fn(|_, _| rng.random_range(lo..hi))
 }
 
 fn models() -> [(ArmSide, ArmModel, Arm); 2] {
@@ -96,7 +86,7 @@ fn a_single_link_is_a_compound_pendulum() {
 
 #[test]
 fn mass_matrix_is_symmetric_positive_definite_and_matches_the_geometry() {
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut rng = rng(99);
     let mut worst = 0.0f64;
     for (_, model, arm) in models() {
         let smallest_inertia = arm
@@ -105,7 +95,7 @@ fn mass_matrix_is_symmetric_positive_definite_and_matches_the_geometry() {
             .map(|l| l.inertia)
             .fold(f64::INFINITY, f64::min);
         for _ in 0..500 {
-            let theta = rng.vector(-10.0, 10.0);
+            let theta = random_vector(&mut rng, -10.0, 10.0);
             let m = model.mass_matrix(&theta);
             assert_eq!(m, m.transpose());
             let eigen = m.symmetric_eigenvalues();
@@ -122,12 +112,12 @@ fn mass_matrix_is_symmetric_positive_definite_and_matches_the_geometry() {
 
 #[test]
 fn bias_is_the_lagrangian_derivative() {
-    let mut rng = Rng(7);
+    let mut rng = rng(7);
     let h = 1e-6;
     for (_, model, _) in models() {
         for _ in 0..50 {
-            let theta = rng.vector(-3.0, 3.0);
-            let omega = rng.vector(-4.0, 4.0);
+            let theta = random_vector(&mut rng, -3.0, 3.0);
+            let omega = random_vector(&mut rng, -4.0, 4.0);
             // c = Ṁω − ∂T/∂θ, both by central differences.
             let m_dot = (model.mass_matrix(&(theta + h * omega))
                 - model.mass_matrix(&(theta - h * omega)))
@@ -162,7 +152,7 @@ fn bias_is_the_lagrangian_derivative() {
 
 #[test]
 fn inverse_dynamics_undoes_forward_dynamics() {
-    let mut rng = Rng(42);
+    let mut rng = rng(42);
     let mut robot = Robot::dual_planar();
     for side in ArmSide::BOTH {
         robot.arm_mut(side).links[1].friction = 0.7;
@@ -171,10 +161,10 @@ fn inverse_dynamics_undoes_forward_dynamics() {
     for side in ArmSide::BOTH {
         let model = ArmModel::of(&robot, side);
         for i in 0..1000 {
-            let theta = rng.vector(-6.0, 6.0);
-            let omega = rng.vector(-5.0, 5.0);
-            let torque = rng.vector(-50.0, 50.0);
-            let wrench = rng.vector(-20.0, 20.0);
+            let theta = random_vector(&mut rng, -6.0, 6.0);
+            let omega = random_vector(&mut rng, -5.0, 5.0);
+            let torque = random_vector(&mut rng, -50.0, 50.0);
+            let wrench = random_vector(&mut rng, -20.0, 20.0);
             let wrench = (i % 2 == 0).then_some(&wrench);
             let acc = model.forward_dynamics(&theta, &omega, &torque, wrench);
             let back = model.inverse_dynamics(&theta, &omega, &acc, wrench);
@@ -186,10 +176,10 @@ fn inverse_dynamics_undoes_forward_dynamics() {
 
 #[test]
 fn gravity_torque_holds_the_arm_still() {
-    let mut rng = Rng(3);
+    let mut rng = rng(3);
     for (_, model, _) in models() {
         for _ in 0..100 {
-            let theta = rng.vector(-3.2, 3.2);
+            let theta = random_vector(&mut rng, -3.2, 3.2);
             let hold = model.gravity_torque(&theta);
             let acc = model.forward_dynamics(&theta, &Vector3::zeros(), &hold, None);
             assert!(acc.amax() < 1e-12, "{acc}");

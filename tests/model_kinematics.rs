@@ -3,20 +3,19 @@
 //! singularity.
 
 use nalgebra::{Vector2, Vector3};
+use proptest::prelude::RngExt;
+use proptest::test_runner::{RngAlgorithm, TestRng};
 
 use duet::model::{ArmModel, Elbow, IkError, TipPose};
 use duet::robot::{ArmSide, Robot};
 
-struct Rng(u64);
+/// A seeded generator, so failures reproduce.
+fn rng(seed: u8) -> TestRng {
+    TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32])
+}
 
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let bits = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
-        lo + (hi - lo) * (bits as f64 / (1u64 << 53) as f64)
-    }
+fn random_vector(rng: &mut TestRng, lo: f64, hi: f64) -> Vector3<f64> {
+    Vector3::from_fn(|_, _| rng.random_range(lo..hi))
 }
 
 fn model(side: ArmSide) -> ArmModel {
@@ -43,14 +42,14 @@ fn forward_kinematics_follows_the_paper_convention() {
 
 #[test]
 fn jacobian_matches_finite_differences() {
-    let mut rng = Rng(11);
+    let mut rng = rng(11);
     let h = 1e-6;
     let mut worst = 0.0f64;
     for side in ArmSide::BOTH {
         let m = model(side);
         for _ in 0..200 {
-            let theta = Vector3::from_fn(|_, _| rng.uniform(-4.0, 4.0));
-            let omega = Vector3::from_fn(|_, _| rng.uniform(-3.0, 3.0));
+            let theta = random_vector(&mut rng, -4.0, 4.0);
+            let omega = random_vector(&mut rng, -3.0, 3.0);
             let jac = m.jacobian(&theta);
             for k in 0..3 {
                 let mut e = Vector3::zeros();
@@ -72,13 +71,13 @@ fn jacobian_matches_finite_differences() {
 
 #[test]
 fn inverse_kinematics_round_trips_to_a_nanometre() {
-    let mut rng = Rng(5);
+    let mut rng = rng(5);
     let mut worst = 0.0f64;
     let mut solved = 0;
     for side in ArmSide::BOTH {
         let m = model(side);
         for _ in 0..2000 {
-            let theta = Vector3::from_fn(|_, _| rng.uniform(-3.1, 3.1));
+            let theta = random_vector(&mut rng, -3.1, 3.1);
             let pose = m.tip_pose(&theta);
             for elbow in [Elbow::Positive, Elbow::Negative] {
                 let Ok(ik) = m.inverse_kinematics(&pose, elbow) else {
@@ -179,12 +178,12 @@ fn default_elbows_point_away_from_each_other_over_the_shared_workspace() {
 
 #[test]
 fn singularity_measure_is_the_normalized_jacobian_determinant() {
-    let mut rng = Rng(99);
+    let mut rng = rng(99);
     for side in ArmSide::BOTH {
         let m = model(side);
         let [l1, l2, _] = m.lengths();
         for _ in 0..100 {
-            let theta = Vector3::from_fn(|_, _| rng.uniform(-3.0, 3.0));
+            let theta = random_vector(&mut rng, -3.0, 3.0);
             let det = m.jacobian(&theta).determinant();
             assert!((det - m.jacobian_det(&theta)).abs() < 1e-14);
             assert!((det.abs() / (l1 * l2) - m.singularity_measure(&theta)).abs() < 1e-13);
