@@ -310,3 +310,46 @@ fn a_peg_over_the_rim_corner_stays_on_top() {
     assert!(peg.angle.abs() < 1e-3, "{peg:?}");
     assert!(peg.velocity.norm() < 1e-4, "{peg:?}");
 }
+
+#[test]
+fn a_block_dropped_on_another_stacks_on_it() {
+    let robot = Robot::dual_planar();
+    let table_top = -0.8;
+    let table = FixtureBox::slab(Vector2::new(0.3, table_top), 0.6, 0.05);
+    let lower = ObjectSpec::new(
+        "lower",
+        0.2,
+        0.1,
+        1.0,
+        Vector2::new(0.3, table_top + 0.05),
+        0.0,
+    );
+    let upper = ObjectSpec::new(
+        "upper",
+        0.06,
+        0.06,
+        0.2,
+        Vector2::new(0.32, table_top + 0.15),
+        0.0,
+    );
+    let mut plant = Plant::new(&robot, &[lower, upper], &[table]).unwrap_or_else(|e| panic!("{e}"));
+    for _ in 0..15_000 {
+        plant.step(1e-4).unwrap_or_else(|e| panic!("{e}"));
+    }
+    let [lower, upper] = [0, 1].map(|i| plant.object(i).unwrap_or_default());
+    // The upper block stands on two corners (0.1 kg each) on the lower one,
+    // which stands on two corners (0.6 kg each) on the table.
+    let k = robot.contact.surface_stiffness;
+    let lower_sink = 0.6 * 9.81 / k;
+    let upper_sink = 0.1 * 9.81 / k;
+    let expected = table_top + 0.1 - lower_sink + 0.03 - upper_sink;
+    assert!(
+        (lower.position.y - (table_top + 0.05 - lower_sink)).abs() < 2e-6,
+        "{lower:?}"
+    );
+    assert!((upper.position.y - expected).abs() < 2e-6, "{upper:?}");
+    assert!(
+        upper.velocity.norm() < 1e-5 && (upper.position.x - 0.32).abs() < 1e-4,
+        "{upper:?}"
+    );
+}

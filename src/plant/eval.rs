@@ -9,7 +9,7 @@ use nalgebra::{Vector2, Vector3};
 use super::body::{BodyState, FixtureBox};
 use super::contact::{self, ContactForce, Frame, Law};
 use super::{MAX_FIXTURES, MAX_OBJECTS, TipSensor};
-use crate::model::{ArmModel, Trig, sin_cos};
+use crate::model::{ArmModel, Terms, Trig, sin_cos};
 use crate::robot::ContactParams;
 
 /// Angles and angular velocities of one arm (absolute angles, see
@@ -121,6 +121,18 @@ struct Loads {
     moment: [f64; MAX_OBJECTS],
 }
 
+impl Loads {
+    /// A force `f` on object `i` at world point `p`.
+    #[inline]
+    fn push(&mut self, i: usize, frame: &Frame, p: &Vector2<f64>, f: &Vector2<f64>) {
+        self.force[i] += f;
+        self.moment[i] += frame.moment(p, f);
+    }
+}
+
+/// The corners of a rectangle, as signs of its half extents.
+const CORNER_SIGNS: [(f64, f64); 4] = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+
 impl Scene {
     fn tip_law(&self) -> Law {
         Law {
@@ -183,126 +195,13 @@ impl Scene {
             loads.force[i].y = -body.mass * self.gravity;
         }
 
-        let tip_law = self.tip_law();
-        let pad = self.contact.pad_radius;
-        for (a, terms) in arms.iter().enumerate() {
-            let omega = &state.arms[a].omega;
-            let tip = terms.tip;
-            let j = &terms.jacobian;
-            let tip_velocity = Vector2::new(
-                j[(0, 0)] * omega[0] + j[(0, 1)] * omega[1] + j[(0, 2)] * omega[2],
-                j[(1, 0)] * omega[0] + j[(1, 1)] * omega[1] + j[(1, 2)] * omega[2],
-            );
-            for (i, frame) in frames[..n].iter().enumerate() {
-                let reach = self.bodies[i].radius + pad;
-                if (tip - frame.centre).norm_squared() > reach * reach {
-                    continue;
-                }
-                let local = frame.local_point(&tip);
-                let Some((depth, n_local)) =
-                    contact::disc_in_rect(&local, &self.bodies[i].half, pad)
-                else {
-                    continue;
-                };
-                let normal = frame.rotate(&n_local);
-                let v_rel = tip_velocity - frame.velocity_at(&tip);
-                let f = contact::resolve(depth, &normal, &v_rel, &tip_law, self.grip[a][i]);
-                loads.tip[a] += f.force;
-                loads.force[i] -= f.force;
-                loads.moment[i] -= frame.moment(&tip, &f.force);
-                if RECORD {
-                    record(extras, &f);
-                    let sensor = &mut extras.tips[a];
-                    sensor.force += f.force;
-                    if sensor.object.is_none() || f.normal > sensor.normal {
-                        sensor.object = Some(i);
-                        sensor.normal = f.normal;
-                        sensor.tangential = f.tangential;
-                        sensor.normal_direction = normal;
-                    }
-                }
-            }
-        }
-
-        let law = self.surface_law();
-        let mu = self.contact.surface_friction;
+        self.tip_contacts::<RECORD>(&arms, state, &frames[..n], &mut loads, extras);
         for i in 0..n {
-            let frame = frames[i];
-            let body = &self.bodies[i];
-            let corners = [
-                frame.world_point(&Vector2::new(-body.half.x, -body.half.y)),
-                frame.world_point(&Vector2::new(body.half.x, -body.half.y)),
-                frame.world_point(&Vector2::new(body.half.x, body.half.y)),
-                frame.world_point(&Vector2::new(-body.half.x, body.half.y)),
-            ];
             for fixture in &self.fixtures[..self.n_fixtures] {
-                let c = frame.centre;
-                if c.x + body.radius <= fixture.min.x
-                    || c.x - body.radius >= fixture.max.x
-                    || c.y + body.radius <= fixture.min.y
-                    || c.y - body.radius >= fixture.max.y
-                {
-                    continue;
-                }
-                // The object's corners in the fixture.
-                for p in &corners {
-                    if let Some((depth, normal)) =
-                        contact::point_in_box(p, &fixture.min, &fixture.max)
-                    {
-                        let f = contact::resolve(depth, &normal, &frame.velocity_at(p), &law, mu);
-                        loads.force[i] += f.force;
-                        loads.moment[i] += frame.moment(p, &f.force);
-                        if RECORD {
-                            record(extras, &f);
-                        }
-                    }
-                }
-                // The fixture's corners in the object.
-                for p in &fixture.corners() {
-                    let local = frame.local_point(p);
-                    if let Some((depth, n_local)) = contact::point_in_rect(&local, &body.half) {
-                        let normal = frame.rotate(&n_local);
-                        let v_rel = -frame.velocity_at(p);
-                        let f = contact::resolve(depth, &normal, &v_rel, &law, mu);
-                        loads.force[i] -= f.force;
-                        loads.moment[i] -= frame.moment(p, &f.force);
-                        if RECORD {
-                            record(extras, &f);
-                        }
-                    }
-                }
+                self.fixture_contacts::<RECORD>(i, &frames[i], fixture, &mut loads, extras);
             }
-            // Object against object: the corners of each in the other.
             for k in (i + 1)..n {
-                let other = frames[k];
-                let reach = body.radius + self.bodies[k].radius;
-                if (frame.centre - other.centre).norm_squared() >= reach * reach {
-                    continue;
-                }
-                for (a, b) in [(i, k), (k, i)] {
-                    let (fa, fb) = (&frames[a], &frames[b]);
-                    let (ha, hb) = (self.bodies[a].half, self.bodies[b].half);
-                    for sx in [-1.0, 1.0] {
-                        for sy in [-1.0, 1.0] {
-                            let p = fa.world_point(&Vector2::new(sx * ha.x, sy * ha.y));
-                            let Some((depth, n_local)) =
-                                contact::point_in_rect(&fb.local_point(&p), &hb)
-                            else {
-                                continue;
-                            };
-                            let normal = fb.rotate(&n_local);
-                            let v_rel = fa.velocity_at(&p) - fb.velocity_at(&p);
-                            let f = contact::resolve(depth, &normal, &v_rel, &law, mu);
-                            loads.force[a] += f.force;
-                            loads.moment[a] += fa.moment(&p, &f.force);
-                            loads.force[b] -= f.force;
-                            loads.moment[b] -= fb.moment(&p, &f.force);
-                            if RECORD {
-                                record(extras, &f);
-                            }
-                        }
-                    }
-                }
+                self.object_contacts::<RECORD>([i, k], &frames, &mut loads, extras);
             }
         }
 
@@ -332,6 +231,137 @@ impl Scene {
                 velocity: loads.force[i] * body.inverse_mass,
                 omega: loads.moment[i] * body.inverse_inertia,
             };
+        }
+    }
+
+    /// Each tip's pad against each object.
+    fn tip_contacts<const RECORD: bool>(
+        &self,
+        arms: &[Terms; 2],
+        state: &State,
+        frames: &[Frame],
+        loads: &mut Loads,
+        extras: &mut Extras,
+    ) {
+        let law = self.tip_law();
+        let pad = self.contact.pad_radius;
+        for (a, terms) in arms.iter().enumerate() {
+            let omega = &state.arms[a].omega;
+            let tip = terms.tip;
+            let j = &terms.jacobian;
+            let tip_velocity = Vector2::new(
+                j[(0, 0)] * omega[0] + j[(0, 1)] * omega[1] + j[(0, 2)] * omega[2],
+                j[(1, 0)] * omega[0] + j[(1, 1)] * omega[1] + j[(1, 2)] * omega[2],
+            );
+            for (i, frame) in frames.iter().enumerate() {
+                let reach = self.bodies[i].radius + pad;
+                if (tip - frame.centre).norm_squared() > reach * reach {
+                    continue;
+                }
+                let local = frame.local_point(&tip);
+                let Some((depth, n_local)) =
+                    contact::disc_in_rect(&local, &self.bodies[i].half, pad)
+                else {
+                    continue;
+                };
+                let normal = frame.rotate(&n_local);
+                let v_rel = tip_velocity - frame.velocity_at(&tip);
+                let f = contact::resolve(depth, &normal, &v_rel, &law, self.grip[a][i]);
+                loads.tip[a] += f.force;
+                loads.push(i, frame, &tip, &(-f.force));
+                if RECORD {
+                    record(extras, &f);
+                    let sensor = &mut extras.tips[a];
+                    sensor.force += f.force;
+                    if sensor.object.is_none() || f.normal > sensor.normal {
+                        sensor.object = Some(i);
+                        sensor.normal = f.normal;
+                        sensor.tangential = f.tangential;
+                        sensor.normal_direction = normal;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Object `i` against one fixture box: its corners in the box, and the
+    /// box's corners in it.
+    fn fixture_contacts<const RECORD: bool>(
+        &self,
+        i: usize,
+        frame: &Frame,
+        fixture: &FixtureBox,
+        loads: &mut Loads,
+        extras: &mut Extras,
+    ) {
+        let body = &self.bodies[i];
+        let c = frame.centre;
+        if c.x + body.radius <= fixture.min.x
+            || c.x - body.radius >= fixture.max.x
+            || c.y + body.radius <= fixture.min.y
+            || c.y - body.radius >= fixture.max.y
+        {
+            return;
+        }
+        let law = self.surface_law();
+        let mu = self.contact.surface_friction;
+        for (sx, sy) in CORNER_SIGNS {
+            let p = frame.world_point(&Vector2::new(sx * body.half.x, sy * body.half.y));
+            if let Some((depth, normal)) = contact::point_in_box(&p, &fixture.min, &fixture.max) {
+                let f = contact::resolve(depth, &normal, &frame.velocity_at(&p), &law, mu);
+                loads.push(i, frame, &p, &f.force);
+                if RECORD {
+                    record(extras, &f);
+                }
+            }
+        }
+        for p in &fixture.corners() {
+            if let Some((depth, n_local)) =
+                contact::point_in_rect(&frame.local_point(p), &body.half)
+            {
+                let normal = frame.rotate(&n_local);
+                let f = contact::resolve(depth, &normal, &(-frame.velocity_at(p)), &law, mu);
+                loads.push(i, frame, p, &(-f.force));
+                if RECORD {
+                    record(extras, &f);
+                }
+            }
+        }
+    }
+
+    /// Two objects: the corners of each inside the other.
+    fn object_contacts<const RECORD: bool>(
+        &self,
+        pair: [usize; 2],
+        frames: &[Frame; MAX_OBJECTS],
+        loads: &mut Loads,
+        extras: &mut Extras,
+    ) {
+        let [i, k] = pair;
+        let reach = self.bodies[i].radius + self.bodies[k].radius;
+        if (frames[i].centre - frames[k].centre).norm_squared() >= reach * reach {
+            return;
+        }
+        let law = self.surface_law();
+        let mu = self.contact.surface_friction;
+        for (a, b) in [(i, k), (k, i)] {
+            let (fa, fb) = (&frames[a], &frames[b]);
+            let (ha, hb) = (self.bodies[a].half, self.bodies[b].half);
+            for (sx, sy) in CORNER_SIGNS {
+                let p = fa.world_point(&Vector2::new(sx * ha.x, sy * ha.y));
+                let Some((depth, n_local)) = contact::point_in_rect(&fb.local_point(&p), &hb)
+                else {
+                    continue;
+                };
+                let normal = fb.rotate(&n_local);
+                let v_rel = fa.velocity_at(&p) - fb.velocity_at(&p);
+                let f = contact::resolve(depth, &normal, &v_rel, &law, mu);
+                loads.push(a, fa, &p, &f.force);
+                loads.push(b, fb, &p, &(-f.force));
+                if RECORD {
+                    record(extras, &f);
+                }
+            }
         }
     }
 }
