@@ -210,3 +210,20 @@ fn the_example_in_docs_robot_md_loads() {
     assert_eq!(robot.left.links[1].friction, 0.2);
     assert_eq!(robot.right, Robot::dual_planar().right);
 }
+
+#[test]
+fn pairs_must_have_exactly_two_numbers() {
+    let err = invalid(&edited("base = [0.0, 0.0]", "base = [0.0, 0.0, 1.0]"));
+    assert_eq!(err.problems().len(), 1);
+    assert!(
+        err.problems()[0]
+            .message
+            .contains("base must be two numbers [x, y], found 3")
+    );
+    let err = invalid(&edited("mass = 1.0", "mass = 1.0\nlimits = [1.0]"));
+    assert!(
+        err.problems()[0]
+            .message
+            .contains("limits must be two numbers [min, max], found 1")
+    );
+}

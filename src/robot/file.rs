@@ -102,7 +102,8 @@ struct RawContact {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawArm {
-    base: [Spanned<f64>; 2],
+    // Vectors, not arrays: serde's arrays ignore extra elements.
+    base: Spanned<Vec<Spanned<f64>>>,
     links: Spanned<Vec<RawLink>>,
 }
 
@@ -115,7 +116,7 @@ struct RawLink {
     inertia: Spanned<f64>,
     torque_limit: Spanned<f64>,
     friction: Option<Spanned<f64>>,
-    limits: Option<Spanned<[Spanned<f64>; 2]>>,
+    limits: Option<Spanned<Vec<Spanned<f64>>>>,
 }
 
 /// What a number must be.
@@ -158,6 +159,24 @@ impl Checker<'_> {
             self.problem(value.span(), format!("{what} {why}, found {v}"));
         }
         v
+    }
+
+    /// The two numbers of a `[a, b]` field, or a problem.
+    fn pair<'v>(
+        &mut self,
+        value: &'v Spanned<Vec<Spanned<f64>>>,
+        what: &str,
+        shape: &str,
+    ) -> Option<&'v [Spanned<f64>; 2]> {
+        let items = value.get_ref();
+        let pair = <&[Spanned<f64>; 2]>::try_from(items.as_slice()).ok();
+        if pair.is_none() {
+            self.problem(
+                value.span(),
+                format!("{what} must be two numbers {shape}, found {}", items.len()),
+            );
+        }
+        pair
     }
 
     fn optional(
@@ -219,10 +238,13 @@ impl Checker<'_> {
     }
 
     fn arm(&mut self, raw: &RawArm, side: &str) -> Arm {
-        let base = Vector2::new(
-            self.number(&raw.base[0], "base x", Rule::Finite),
-            self.number(&raw.base[1], "base y", Rule::Finite),
-        );
+        let base = match self.pair(&raw.base, "base", "[x, y]") {
+            Some([x, y]) => Vector2::new(
+                self.number(x, "base x", Rule::Finite),
+                self.number(y, "base y", Rule::Finite),
+            ),
+            None => Vector2::zeros(),
+        };
         let placeholder = Link {
             length: 1.0,
             com: 0.5,
@@ -259,8 +281,8 @@ impl Checker<'_> {
                 format!("com must lie on the link (at most its length {length}), found {com}"),
             );
         }
-        let limits = raw.limits.as_ref().map(|spanned| {
-            let [lo, hi] = spanned.get_ref();
+        let limits = raw.limits.as_ref().and_then(|spanned| {
+            let [lo, hi] = self.pair(spanned, "limits", "[min, max]")?;
             let min = self.number(lo, "lower joint limit", Rule::Finite);
             let max = self.number(hi, "upper joint limit", Rule::Finite);
             if min.is_finite() && max.is_finite() && min >= max {
@@ -269,7 +291,7 @@ impl Checker<'_> {
                     format!("joint limits must be [min, max] with min < max, found [{min}, {max}]"),
                 );
             }
-            JointLimits { min, max }
+            Some(JointLimits { min, max })
         });
         Link {
             length,
