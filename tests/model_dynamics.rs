@@ -171,6 +171,7 @@ fn inverse_dynamics_undoes_forward_dynamics() {
             worst = worst.max((back - torque).amax());
         }
     }
+    eprintln!("inverse(forward(T)) − T: worst {worst:e} N·m");
     assert!(worst < 1e-10, "inverse(forward(T)) − T up to {worst} N·m");
 }
 

@@ -66,6 +66,7 @@ fn jacobian_matches_finite_differences() {
             assert!((jdot - m.jacobian_dot_omega(&theta, &omega)).amax() < 1e-7);
         }
     }
+    eprintln!("Jacobian against central differences: worst {worst:e}");
     assert!(worst < 1e-9, "Jacobian off by {worst}");
 }
 
@@ -99,6 +100,7 @@ fn inverse_kinematics_round_trips_to_a_nanometre() {
         }
     }
     assert_eq!(solved, 8000);
+    eprintln!("IK round trip: worst tip error {worst:e} m");
     assert!(worst < 1e-9, "IK round trip off by {worst} m");
 }
 
