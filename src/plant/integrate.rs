@@ -1,0 +1,76 @@
+//! Fixed-step integrators over the plant's [`State`]: classical RK4 and the
+//! cheaper semi-implicit (symplectic) Euler.
+
+use nalgebra::Vector3;
+
+use super::eval::{Extras, Scene, State};
+
+/// How [`crate::plant::Plant::step`] advances the state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Integrator {
+    /// Classical fourth-order Runge–Kutta: four evaluations per step, global
+    /// error O(dt⁴).
+    #[default]
+    Rk4,
+    /// Velocities first, then positions with the new velocities: one
+    /// evaluation per step, global error O(dt), energy bounded for
+    /// conservative motion.
+    SemiImplicitEuler,
+}
+
+/// Work space of one step, kept in the plant so a step writes into memory
+/// it already has.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Scratch {
+    pub next: State,
+    stage: State,
+    rate: State,
+}
+
+impl Integrator {
+    /// One step of `dt` from `state` with torques held constant, into
+    /// `scratch.next`.
+    #[inline]
+    pub(crate) fn advance(
+        self,
+        scene: &Scene,
+        state: &State,
+        torques: &[Vector3<f64>; 2],
+        dt: f64,
+        scratch: &mut Scratch,
+    ) {
+        let n = scene.n_bodies;
+        let mut extras = Extras::default();
+        let Scratch { next, stage, rate } = scratch;
+        next.arms = state.arms;
+        next.bodies[..n].copy_from_slice(&state.bodies[..n]);
+        match self {
+            Integrator::Rk4 => {
+                // next = state + dt/6·(k1 + 2·k2 + 2·k3 + k4), summed as the
+                // stages come so that only one rate is kept.
+                let trig = state.arm_trig();
+                scene.rates::<false>(state, &trig, torques, &mut extras, rate);
+                next.accumulate(dt / 6.0, rate, n);
+                for (h, weight) in [(0.5 * dt, dt / 3.0), (0.5 * dt, dt / 3.0), (dt, dt / 6.0)] {
+                    stage.set_scaled(state, h, rate, n);
+                    let stage_trig = stage.arm_trig_near(state, &trig);
+                    scene.rates::<false>(stage, &stage_trig, torques, &mut extras, rate);
+                    next.accumulate(weight, rate, n);
+                }
+            }
+            Integrator::SemiImplicitEuler => {
+                scene.rates::<false>(state, &state.arm_trig(), torques, &mut extras, rate);
+                for (s, r) in next.arms.iter_mut().zip(&rate.arms) {
+                    s.omega += dt * r.omega;
+                    s.theta += dt * s.omega;
+                }
+                for (s, r) in next.bodies[..n].iter_mut().zip(&rate.bodies[..n]) {
+                    s.velocity += dt * r.velocity;
+                    s.omega += dt * r.omega;
+                    s.position += dt * s.velocity;
+                    s.angle += dt * s.omega;
+                }
+            }
+        }
+    }
+}
