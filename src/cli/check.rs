@@ -2,10 +2,7 @@
 
 use std::path::PathBuf;
 
-use duet::lang::render::SourceFile;
-use duet::lang::source;
-
-use super::{Context, ExitStatus, Format, output};
+use super::{Context, ExitStatus, Format, output, script};
 
 #[derive(Debug, clap::Args)]
 pub struct CheckArgs {
@@ -18,13 +15,12 @@ pub struct CheckArgs {
 }
 
 pub fn run(ctx: &Context, args: &CheckArgs) -> ExitStatus {
-    let loaded = match source::load(&args.file) {
-        Ok(l) => l,
-        Err(e) => return output::emit_load_error(ctx, args.format, &e),
+    let script = match script::load(ctx, &args.file, args.format) {
+        Ok(s) => s,
+        Err(status) => return status,
     };
-    let checked = duet::lang::check(&loaded.text, duet::lang::Context::default());
-    let file = SourceFile::new(loaded.name, loaded.text);
-    let status = output::emit(ctx, args.format, &file, &checked.diagnostics);
+    let (file, checked) = (&script.file, &script.checked);
+    let status = output::emit(ctx, args.format, file, &checked.diagnostics);
     if status == ExitStatus::Success && args.format == Format::Human {
         if let Some(p) = &checked.program {
             let steps: usize = p.tasks.iter().map(|t| t.ops.len()).sum();

@@ -7,6 +7,7 @@
 mod check;
 mod model;
 mod output;
+mod script;
 
 use std::io::IsTerminal;
 use std::process::ExitCode;

@@ -59,13 +59,21 @@ pub struct Context {
     pub home_tips: [Vec2; 2],
 }
 
+impl Context {
+    /// What the language needs of `robot`.
+    pub fn of(robot: &crate::robot::Robot) -> Context {
+        let tip = |arm: &crate::robot::Arm| Vec2::new(arm.home[0], arm.home[1]);
+        Context {
+            gravity: robot.gravity,
+            pad_radius: robot.contact.pad_radius,
+            home_tips: [tip(&robot.left), tip(&robot.right)],
+        }
+    }
+}
+
 impl Default for Context {
     /// The built-in dual arm (robots/dual_planar.toml).
     fn default() -> Context {
-        Context {
-            gravity: 9.81,
-            pad_radius: 0.01,
-            home_tips: [Vec2::new(0.15, -0.55), Vec2::new(0.45, -0.55)],
-        }
+        Context::of(&crate::robot::Robot::dual_planar())
     }
 }

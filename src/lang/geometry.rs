@@ -4,7 +4,7 @@
 //! primitives; the simulated plant has its own contact geometry.
 
 use super::defaults::{HOLE_FLOOR, HOLE_RIM, REST_TOLERANCE};
-use super::program::{FaceRef, FixtureShape, ObjectId, Pose, Side, Vec2};
+use super::program::{ArmSide, FaceRef, FixtureShape, ObjectId, Pose, Vec2};
 
 /// A solid axis-aligned rectangle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,10 +109,10 @@ impl Rect {
 
     /// The face whose outward normal points most towards the arm's side
     /// (−x for the left arm), at mid-height of that face.
-    pub fn face_for(&self, object: ObjectId, side: Side) -> FaceRef {
+    pub fn face_for(&self, object: ObjectId, side: ArmSide) -> FaceRef {
         let want = match side {
-            Side::Left => Vec2::new(-1.0, 0.0),
-            Side::Right => Vec2::new(1.0, 0.0),
+            ArmSide::Left => Vec2::new(-1.0, 0.0),
+            ArmSide::Right => Vec2::new(1.0, 0.0),
         };
         let (hw, hh) = (self.width / 2.0, self.height / 2.0);
         let faces = [
@@ -300,12 +300,12 @@ mod tests {
         let r = rect(0.3, -0.7, 0.4, 0.1, 0.06);
         let p = Vec2::new(0.31, -0.69);
         assert!((r.to_world(r.to_local(p)) - p).norm() < 1e-15);
-        let left = r.face_for(0, Side::Left);
+        let left = r.face_for(0, ArmSide::Left);
         assert_eq!(left.local_normal, Vec2::new(-1.0, 0.0));
         // Turned by more than 45 degrees, the bottom face looks right.
         let turned = rect(0.0, 0.0, 1.0, 0.1, 0.06);
         assert_eq!(
-            turned.face_for(0, Side::Right).local_normal,
+            turned.face_for(0, ArmSide::Right).local_normal,
             Vec2::new(0.0, -1.0)
         );
     }

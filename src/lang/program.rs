@@ -84,31 +84,7 @@ pub struct Task {
     pub ops: Vec<Op>,
 }
 
-/// Left or right arm; index 0 is left.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Side {
-    Left,
-    Right,
-}
-
-impl Side {
-    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
-
-    pub fn index(self) -> usize {
-        match self {
-            Side::Left => 0,
-            Side::Right => 1,
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Side::Left => "left",
-            Side::Right => "right",
-        }
-    }
-}
+pub use crate::robot::ArmSide;
 
 /// Which generic primitive an operation was expanded from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]

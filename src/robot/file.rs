@@ -11,7 +11,12 @@ use serde::Deserialize;
 use thiserror::Error;
 use toml::Spanned;
 
-use super::{Arm, ContactParams, JointLimits, Link, Robot, STANDARD_GRAVITY};
+use nalgebra::Vector3;
+
+use super::{
+    Arm, ArmSide, ContactParams, DEFAULT_HOME, JointLimits, Link, Robot, STANDARD_GRAVITY,
+};
+use crate::model::{ArmModel, Elbow, TipPose};
 
 /// Why a robot file could not be used.
 #[derive(Debug, Error, Diagnostic)]
@@ -105,6 +110,7 @@ struct RawArm {
     // Vectors, not arrays: serde's arrays ignore extra elements.
     base: Spanned<Vec<Spanned<f64>>>,
     links: Spanned<Vec<RawLink>>,
+    home: Option<Spanned<Vec<Spanned<f64>>>>,
 }
 
 #[derive(Deserialize)]
@@ -237,7 +243,7 @@ impl Checker<'_> {
         }
     }
 
-    fn arm(&mut self, raw: &RawArm, side: &str) -> Arm {
+    fn arm(&mut self, raw: &RawArm, side: ArmSide, gravity: f64) -> Arm {
         let base = match self.pair(&raw.base, "base", "[x, y]") {
             Some([x, y]) => Vector2::new(
                 self.number(x, "base x", Rule::Finite),
@@ -268,7 +274,41 @@ impl Checker<'_> {
         for (link, raw_link) in links.iter_mut().zip(raw_links) {
             *link = self.link(raw_link);
         }
-        Arm { base, links }
+        let problems = self.problems.len();
+        let mut arm = Arm {
+            base,
+            links,
+            home: Vector3::from(DEFAULT_HOME[side.index()]),
+        };
+        if let Some(raw_home) = &raw.home {
+            let items = raw_home.get_ref();
+            if items.len() == 3 {
+                for (i, what) in ["home x", "home y", "home phi"].iter().enumerate() {
+                    arm.home[i] = self.number(&items[i], what, Rule::Finite);
+                }
+            } else {
+                self.problem(
+                    raw_home.span(),
+                    format!(
+                        "home must be three numbers [x, y, phi], found {}",
+                        items.len()
+                    ),
+                );
+            }
+        }
+        // The arm must be able to start where it is put.
+        if self.problems.len() == problems {
+            let model = ArmModel::new(&arm, gravity);
+            let pose = TipPose::from_vector(&arm.home);
+            if let Err(e) = model.inverse_kinematics(&pose, Elbow::default_for(side)) {
+                let span = raw.home.as_ref().map_or(raw.base.span(), |h| h.span());
+                self.problem(
+                    span,
+                    format!("the {side} arm cannot reach its home pose: {e}"),
+                );
+            }
+        }
+        arm
     }
 
     fn link(&mut self, raw: &RawLink) -> Link {
@@ -339,8 +379,8 @@ pub(super) fn parse(source: &str, name: &str) -> Result<Robot, RobotFileError> {
     };
     let gravity = checker.optional(&raw.gravity, "gravity", Rule::NonNegative, STANDARD_GRAVITY);
     let contact = checker.contact(&raw.contact);
-    let left = checker.arm(&raw.left, "left");
-    let right = checker.arm(&raw.right, "right");
+    let left = checker.arm(&raw.left, ArmSide::Left, gravity);
+    let right = checker.arm(&raw.right, ArmSide::Right, gravity);
 
     if checker.problems.is_empty() {
         return Ok(Robot {

@@ -11,7 +11,7 @@ mod file;
 
 pub use file::{RobotFileError, RobotProblem};
 
-use nalgebra::Vector2;
+use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// Which of the two arms. In robot files, scripts and JSON it is written
@@ -90,6 +90,8 @@ pub struct Arm {
     /// Position of joint 1 in the world, m.
     pub base: Vector2<f64>,
     pub links: [Link; 3],
+    /// Tip pose (x m, y m, φ rad) the arm starts a script in.
+    pub home: Vector3<f64>,
 }
 
 impl Arm {
@@ -138,6 +140,14 @@ impl Default for ContactParams {
 /// Standard gravity, m/s², the default of a robot file.
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
+/// Default home tip poses (x, y, φ) of the built-in arms: above the shared
+/// workspace, link 3 level and pointing at the other arm, ready to approach
+/// an object from its side.
+pub const DEFAULT_HOME: [[f64; 3]; 2] = [
+    [0.15, -0.55, std::f64::consts::FRAC_PI_2],
+    [0.45, -0.55, -std::f64::consts::FRAC_PI_2],
+];
+
 /// A validated description of the dual arm.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Robot {
@@ -165,6 +175,7 @@ impl Robot {
             contact: ContactParams::default(),
             left: Arm {
                 base: Vector2::new(0.0, 0.0),
+                home: Vector3::from(DEFAULT_HOME[0]),
                 links: [
                     link(0.50, 0.25, 4.0, 0.0833, 80.0),
                     link(0.40, 0.20, 3.0, 0.040, 50.0),
@@ -173,6 +184,7 @@ impl Robot {
             },
             right: Arm {
                 base: Vector2::new(0.6, 0.0),
+                home: Vector3::from(DEFAULT_HOME[1]),
                 links: [
                     link(0.45, 0.20, 3.6, 0.061, 80.0),
                     link(0.45, 0.22, 3.2, 0.054, 50.0),

@@ -14,7 +14,7 @@ use super::diag::{Diagnostic, Error, NameKind};
 use super::eval::{Binding, Eval, Value};
 use super::geometry::Rect;
 use super::program::{
-    CarryKind, FaceRef, FixtureId, FixtureShape, ObjectId, Op, Primitive, Task, Vec2,
+    ArmSide, CarryKind, FaceRef, FixtureId, FixtureShape, ObjectId, Op, Primitive, Task, Vec2,
 };
 use super::resolve::World;
 use super::span::Span;
@@ -399,10 +399,10 @@ impl Interp<'_, '_> {
             self.state_error(Diagnostic::new(Error::ArmsBusy { held: name }, span));
             return;
         }
-        let sides: &[super::program::Side] = match arms {
-            Arms::Left => &[super::program::Side::Left],
-            Arms::Right => &[super::program::Side::Right],
-            Arms::Both => &super::program::Side::BOTH,
+        let sides: &[ArmSide] = match arms {
+            Arms::Left => &[ArmSide::Left],
+            Arms::Right => &[ArmSide::Right],
+            Arms::Both => &ArmSide::BOTH,
         };
         let mut goals = [None, None];
         match target {

@@ -7,8 +7,8 @@ use super::super::defaults::*;
 use super::super::diag::{Diagnostic, Error, Role};
 use super::super::geometry::{self, Rect, Surface};
 use super::super::program::{
-    CarryKind, FaceRef, FixtureId, FixtureShape, ForceProfile, ObjectId, OpKind, PathKind, Pose,
-    Primitive, Side, TipGoal, Vec2,
+    ArmSide, CarryKind, FaceRef, FixtureId, FixtureShape, ForceProfile, ObjectId, OpKind, PathKind,
+    Pose, Primitive, TipGoal, Vec2,
 };
 use super::super::span::Span;
 use super::clauses::{Force, Tail};
@@ -178,7 +178,7 @@ impl Interp<'_, '_> {
     /// Where a tip goes to grasp object `id` from `side`: the middle of the
     /// face that looks towards the arm, raised if needed so that the pad
     /// clears the surface the object rests on, backed off by the standoff.
-    pub(super) fn grasp_goal(&self, id: ObjectId, side: Side) -> Option<TipGoal> {
+    pub(super) fn grasp_goal(&self, id: ObjectId, side: ArmSide) -> Option<TipGoal> {
         let rect = self.rect(id)?;
         let mut face = rect.face_for(id, side);
         let level = tilt(rect.pose.angle).abs() < LEVEL_TOLERANCE;
@@ -246,7 +246,7 @@ impl Interp<'_, '_> {
         approach: bool,
     ) {
         let mut distance: f64 = 0.0;
-        for side in Side::BOTH {
+        for side in ArmSide::BOTH {
             let i = side.index();
             if let (Some(goal), Some(tip)) = (goals[i], self.tips[i]) {
                 distance = distance.max((goal.point - tip).norm());
@@ -270,7 +270,13 @@ impl Interp<'_, '_> {
     }
 
     /// Where a tip meets the face of `id` it is to grasp, or why it cannot.
-    fn contact(&mut self, id: ObjectId, rect: &Rect, side: Side, name: &Ident) -> Option<FaceRef> {
+    fn contact(
+        &mut self,
+        id: ObjectId,
+        rect: &Rect,
+        side: ArmSide,
+        name: &Ident,
+    ) -> Option<FaceRef> {
         let i = side.index();
         if let Some(face) = self.faces[i].filter(|f| f.object == id) {
             return Some(face);
@@ -368,16 +374,16 @@ impl Interp<'_, '_> {
             }
             (None, None) => (GRIP_SAFETY * weight / (2.0 * friction), span),
         };
-        let approached = Side::BOTH
+        let approached = ArmSide::BOTH
             .iter()
             .any(|s| self.faces[s.index()].is_some_and(|f| f.object == id));
         let contacts = if approached {
-            let l = self.contact(id, &rect, Side::Left, name);
-            let r = self.contact(id, &rect, Side::Right, name);
+            let l = self.contact(id, &rect, ArmSide::Left, name);
+            let r = self.contact(id, &rect, ArmSide::Right, name);
             l.zip(r)
         } else {
-            let l = self.contact_quiet(id, &rect, Side::Left);
-            let r = self.contact_quiet(id, &rect, Side::Right);
+            let l = self.contact_quiet(id, &rect, ArmSide::Left);
+            let r = self.contact_quiet(id, &rect, ArmSide::Right);
             if l.is_none() || r.is_none() {
                 self.state_error(Diagnostic::new(
                     Error::NotApproached {
@@ -394,7 +400,7 @@ impl Interp<'_, '_> {
             return;
         };
         let contacts = [l, r];
-        for side in Side::BOTH {
+        for side in ArmSide::BOTH {
             let c = contacts[side.index()];
             self.tips[side.index()] = Some(self.tip_goal(&rect, c, self.ctx.pad_radius).point);
             self.faces[side.index()] = Some(c);
@@ -421,7 +427,7 @@ impl Interp<'_, '_> {
     }
 
     /// Like `contact`, without reporting.
-    fn contact_quiet(&mut self, id: ObjectId, rect: &Rect, side: Side) -> Option<FaceRef> {
+    fn contact_quiet(&mut self, id: ObjectId, rect: &Rect, side: ArmSide) -> Option<FaceRef> {
         let n = self.diagnostics.len();
         let lost = self.lost;
         self.lost = true;
@@ -533,7 +539,7 @@ impl Interp<'_, '_> {
         held.force = force.end;
         let moved = Rect { pose: to, ..rect };
         self.rects[id] = Some(moved);
-        for side in Side::BOTH {
+        for side in ArmSide::BOTH {
             let c = held.contacts[side.index()];
             self.tips[side.index()] = Some(self.tip_goal(&moved, c, self.ctx.pad_radius).point);
         }
@@ -779,7 +785,7 @@ impl Interp<'_, '_> {
             duration,
         );
         let Some(rect) = self.rect(id) else { return };
-        for side in Side::BOTH {
+        for side in ArmSide::BOTH {
             let c = held.contacts[side.index()];
             let open = self.ctx.pad_radius + STANDOFF;
             self.tips[side.index()] = Some(self.tip_goal(&rect, c, open).point);
@@ -829,10 +835,10 @@ impl Interp<'_, '_> {
             self.state_error(Diagnostic::new(Error::ArmsBusy { held }, span));
             return;
         }
-        let sides: &[Side] = match arms {
-            Arms::Left => &[Side::Left],
-            Arms::Right => &[Side::Right],
-            Arms::Both => &Side::BOTH,
+        let sides: &[ArmSide] = match arms {
+            Arms::Left => &[ArmSide::Left],
+            Arms::Right => &[ArmSide::Right],
+            Arms::Both => &ArmSide::BOTH,
         };
         let mut goals = [None, None];
         for &side in sides {

@@ -1,0 +1,73 @@
+//! Reading and checking a script with the robot it names: the first step of
+//! `check`, `plan` and `run`.
+
+use std::path::Path;
+
+use duet::lang::diag::{At, Error};
+use duet::lang::render::SourceFile;
+use duet::lang::{Checked, Context as LangContext, check, source};
+use duet::robot::{Robot, RobotFileError};
+
+use super::{Context, ExitStatus, Format, output};
+
+/// A script that was read and checked.
+pub struct Script {
+    pub file: SourceFile,
+    pub checked: Checked,
+    /// The robot of the script's `robot` line, or the built-in one.
+    pub robot: Robot,
+}
+
+/// Reads `path` and checks it. A script that cannot be read is reported here
+/// and gives `Err`; a robot file that cannot be loaded is reported here and
+/// becomes an error of the script at its `robot` line.
+pub fn load(ctx: &Context, path: &Path, format: Format) -> Result<Script, ExitStatus> {
+    let loaded = match source::load(path) {
+        Ok(l) => l,
+        Err(e) => return Err(output::emit_load_error(ctx, format, &e)),
+    };
+    // `robot "file"` is relative to the script's folder.
+    let dir = if path.as_os_str() == "-" {
+        Path::new(".")
+    } else {
+        path.parent().unwrap_or(Path::new("."))
+    };
+    let mut robot = Robot::dual_planar();
+    let mut robot_error = None;
+    let checked = check::check_with(&loaded.text, |line, span| match line {
+        None => Ok(LangContext::of(&robot)),
+        Some(p) => match Robot::load(&dir.join(p)) {
+            Ok(r) => {
+                robot = r;
+                Ok(LangContext::of(&robot))
+            }
+            Err(e) => {
+                let reason = match &e {
+                    RobotFileError::Io { source, .. } => source.to_string(),
+                    RobotFileError::Syntax { line, .. } => {
+                        format!("it is not valid on line {line}")
+                    }
+                    RobotFileError::Invalid { problems, .. } => format!(
+                        "{} invalid value{}",
+                        problems.len(),
+                        if problems.len() == 1 { "" } else { "s" }
+                    ),
+                };
+                robot_error = Some(e);
+                Err(Error::RobotFile {
+                    path: p.to_string(),
+                    reason,
+                }
+                .at(span))
+            }
+        },
+    });
+    if let (Some(e), Format::Human) = (&robot_error, format) {
+        eprintln!("{}", duet::report::render(e, ctx.style()));
+    }
+    Ok(Script {
+        file: SourceFile::new(loaded.name, loaded.text),
+        checked,
+        robot,
+    })
+}
