@@ -15,6 +15,7 @@ pub struct Script {
     pub file: SourceFile,
     pub checked: Checked,
     /// The robot of the script's `robot` line, or the built-in one.
+    #[allow(dead_code)] // read by `plan`
     pub robot: Robot,
 }
 
@@ -43,7 +44,10 @@ pub fn load(ctx: &Context, path: &Path, format: Format) -> Result<Script, ExitSt
             }
             Err(e) => {
                 let reason = match &e {
-                    RobotFileError::Io { source, .. } => source.to_string(),
+                    RobotFileError::Io { source, .. } => match source.kind() {
+                        std::io::ErrorKind::NotFound => "no such file".to_string(),
+                        _ => source.to_string(),
+                    },
                     RobotFileError::Syntax { line, .. } => {
                         format!("it is not valid on line {line}")
                     }

@@ -244,6 +244,7 @@ impl Checker<'_> {
     }
 
     fn arm(&mut self, raw: &RawArm, side: ArmSide, gravity: f64) -> Arm {
+        let problems = self.problems.len();
         let base = match self.pair(&raw.base, "base", "[x, y]") {
             Some([x, y]) => Vector2::new(
                 self.number(x, "base x", Rule::Finite),
@@ -274,7 +275,6 @@ impl Checker<'_> {
         for (link, raw_link) in links.iter_mut().zip(raw_links) {
             *link = self.link(raw_link);
         }
-        let problems = self.problems.len();
         let mut arm = Arm {
             base,
             links,
