@@ -13,6 +13,7 @@
 
 pub mod lang;
 pub mod model;
+pub mod plan;
 pub mod plant;
 #[cfg(feature = "cli")]
 pub mod report;

@@ -7,6 +7,7 @@
 mod check;
 mod model;
 mod output;
+mod plan;
 mod script;
 
 use std::io::IsTerminal;
@@ -30,6 +31,9 @@ pub struct Args {
 pub enum Command {
     /// Check a .task script and report every error in it.
     Check(check::CheckArgs),
+    /// Plan a script without running it: phases, trajectories, torques,
+    /// interaction bounds, and every reason it cannot be done.
+    Plan(plan::PlanArgs),
     /// Evaluate the model of one arm at a state and print it as JSON.
     Model(model::ModelArgs),
 }
@@ -95,6 +99,7 @@ pub fn main() -> ExitCode {
     let ctx = Context { color };
     let status = match args.command {
         Command::Check(a) => check::run(&ctx, &a),
+        Command::Plan(a) => plan::run(&ctx, &a),
         Command::Model(a) => model::run(&ctx, &a),
     };
     status.into()

@@ -15,7 +15,6 @@ pub struct Script {
     pub file: SourceFile,
     pub checked: Checked,
     /// The robot of the script's `robot` line, or the built-in one.
-    #[allow(dead_code)] // read by `plan`
     pub robot: Robot,
 }
 

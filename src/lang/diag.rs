@@ -337,6 +337,9 @@ pub enum Error {
         over: f64,
         duration: f64,
     },
+
+    // ---- what the plan cannot do (Level II), at the step that asks for it
+    Plan(crate::plan::PlanError),
 }
 
 /// What the parser found where it expected something else.
@@ -413,6 +416,7 @@ impl Error {
             Error::Tilted { .. } => "duet::insert::tilted",
             Error::TiltedPlace { .. } => "duet::place::tilted",
             Error::RampTooLong { .. } => "duet::force::ramp",
+            Error::Plan(e) => e.code(),
         }
     }
 }

@@ -13,6 +13,7 @@ pub mod eval;
 pub mod geometry;
 pub mod interp;
 pub mod limits;
+pub mod plan_wording;
 pub mod program;
 pub mod render;
 pub mod resolve;
@@ -24,5 +25,5 @@ pub mod syntax;
 pub mod units;
 pub mod wording;
 
-pub use check::{Checked, check};
+pub use check::{Checked, check, plan_diagnostics};
 pub use defaults::Context;

@@ -155,13 +155,20 @@ impl ForceProfile {
         }
     }
 
-    /// Squeeze at time `t` after the start of the operation.
-    pub fn at(&self, t: f64) -> f64 {
+    /// Squeeze at time `t` after the start of the operation, with its first
+    /// two rates: the change follows a quintic blend, so the force and its
+    /// rate are continuous.
+    pub fn at(&self, t: f64) -> (f64, f64, f64) {
         if self.ramp <= 0.0 || t >= self.ramp {
-            self.end
-        } else {
-            self.start + (self.end - self.start) * (t / self.ramp).max(0.0)
+            return (self.end, 0.0, 0.0);
         }
+        let u = (t / self.ramp).max(0.0);
+        let d = self.end - self.start;
+        let (u2, u3) = (u * u, u * u * u);
+        let s = u3 * (10.0 - 15.0 * u + 6.0 * u2);
+        let ds = 30.0 * u2 * (1.0 - u) * (1.0 - u) / self.ramp;
+        let dds = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (self.ramp * self.ramp);
+        (self.start + d * s, d * ds, d * dds)
     }
 
     pub fn min(&self) -> f64 {
@@ -188,8 +195,11 @@ pub enum OpKind {
         tips: [Option<TipGoal>; 2],
     },
     /// Both tips close onto their faces and squeeze up to `force`.
+    /// The object rests (on a fixture or another object) while it is grasped.
     Grasp {
         object: ObjectId,
+        /// Where the object is.
+        pose: Pose,
         contacts: [FaceRef; 2],
         force: f64,
         friction: f64,
@@ -205,6 +215,9 @@ pub enum OpKind {
         force: ForceProfile,
         /// The fixture a place or insert ends on or in.
         fixture: Option<FixtureId>,
+        /// Whether the object rests on something at the end (after a place,
+        /// or an insert down to the floor of the hole).
+        rests: bool,
     },
     /// The squeeze falls to zero and the tips open by the standoff.
     Release {

@@ -514,6 +514,9 @@ fn setting_context(key: &str) -> &'static str {
     match key {
         "surface" => "the sliding-surface slope",
         "boundary" => "the boundary-layer width",
+        "model_frequency" => "the reference model's frequency",
+        "model_damping" => "the reference model's damping ratio",
+        "margin" => "the interaction margin",
         "bandwidth" => "the bandwidth",
         "damping" => "the damping ratio",
         "noise" => "the sensor noise",

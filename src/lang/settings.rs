@@ -57,6 +57,13 @@ pub const BLOCKS: &[BlockSpec] = &[
             q("surface", Dim::FREQUENCY, Bound::Positive, 10.0),
             // Boundary-layer width φ of sat(σ/φ), in units of σ (rad/s).
             q("boundary", Dim::PLAIN, Bound::Positive, 0.02),
+            // Natural frequency (ω = 2π·f) and damping ratio of each link's
+            // second-order reference model, eq. (4).
+            q("model_frequency", Dim::FREQUENCY, Bound::Positive, 5.0),
+            q("model_damping", Dim::PLAIN, Bound::Positive, 1.0),
+            // Margin on the interaction bound Δ_i of eq. (14) for the model
+            // error the controller must tolerate: Δ_i = (1 + margin)·max|e_i|.
+            q("margin", Dim::PLAIN, Bound::NonNegative, 0.5),
         ],
     },
     BlockSpec {

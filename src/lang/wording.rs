@@ -5,13 +5,21 @@
 use super::diag::{Bound, Error, Found, NameKind, Role, Shape};
 use super::units::{Dim, UNIT_SYMBOLS};
 
+pub(super) fn round_to(v: f64, digits: usize) -> String {
+    round(v, digits)
+}
+
 pub struct Wording {
     pub message: String,
     pub label: String,
     pub help: Option<String>,
 }
 
-fn w(message: impl Into<String>, label: impl Into<String>, help: Option<String>) -> Wording {
+pub(super) fn w(
+    message: impl Into<String>,
+    label: impl Into<String>,
+    help: Option<String>,
+) -> Wording {
     Wording {
         message: message.into(),
         label: label.into(),
@@ -636,6 +644,7 @@ pub fn describe(error: &Error) -> Wording {
             "tilted",
             Some("rotate it level before placing it".into()),
         ),
+        Error::Plan(e) => super::plan_wording::describe(e),
         Error::RampTooLong { over, duration } => w(
             format!(
                 "the force ramp takes {} but the step lasts {}",

@@ -416,6 +416,7 @@ impl Interp<'_, '_> {
         self.push(
             OpKind::Grasp {
                 object: id,
+                pose: rect.pose,
                 contacts,
                 force,
                 friction,
@@ -539,6 +540,9 @@ impl Interp<'_, '_> {
         held.force = force.end;
         let moved = Rect { pose: to, ..rect };
         self.rects[id] = Some(moved);
+        let rests = self
+            .support(id, &moved)
+            .is_some_and(|(_, gap)| gap <= REST_TOLERANCE);
         for side in ArmSide::BOTH {
             let c = held.contacts[side.index()];
             self.tips[side.index()] = Some(self.tip_goal(&moved, c, self.ctx.pad_radius).point);
@@ -553,6 +557,7 @@ impl Interp<'_, '_> {
                 path: tail.path.unwrap_or(PathKind::Quintic),
                 force,
                 fixture,
+                rests,
             },
             span,
             primitive,

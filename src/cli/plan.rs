@@ -1,0 +1,212 @@
+//! `duet plan`: the dry run. Checks the script, plans it (Levels I and II),
+//! and prints the phase table, or the whole plan as JSON; nothing moves.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::PathBuf;
+
+use duet::lang::diag::Diagnostic;
+use duet::lang::render::{self, SourceFile};
+use duet::plan::{Chain, Plan};
+use duet::robot::{ArmSide, Robot};
+
+use super::{Context, ExitStatus, Format, output, script};
+
+#[derive(Debug, clap::Args)]
+pub struct PlanArgs {
+    /// The script to plan; `-` reads standard input.
+    pub file: PathBuf,
+    /// How to print the plan: a table for people, or everything (phases,
+    /// sampled joint references, torques, Δ_i) as JSON on standard output.
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+}
+
+pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
+    let script = match script::load(ctx, &args.file, args.format) {
+        Ok(s) => s,
+        Err(status) => return status,
+    };
+    let Some(program) = &script.checked.program else {
+        return output::emit(ctx, args.format, &script.file, &script.checked.diagnostics);
+    };
+    let planned = duet::plan::plan(program, &script.robot);
+    let mut diagnostics = script.checked.diagnostics.clone();
+    diagnostics.extend(duet::lang::plan_diagnostics(program, &planned.issues));
+    duet::lang::diag::sort(&mut diagnostics);
+    match args.format {
+        Format::Human => {
+            let status = output::emit(ctx, Format::Human, &script.file, &diagnostics);
+            if status == ExitStatus::Success {
+                let table = table(&script.file, &planned.plan, &script.robot);
+                let _ = std::io::stdout().lock().write_all(table.as_bytes());
+            }
+            status
+        }
+        Format::Json => {
+            let json = json(&script.file, &planned.plan, &diagnostics);
+            let mut out = std::io::stdout().lock();
+            let _ = serde_json::to_writer(&mut out, &json);
+            let _ = writeln!(out);
+            if diagnostics.iter().any(Diagnostic::is_error) {
+                ExitStatus::Failure
+            } else {
+                ExitStatus::Success
+            }
+        }
+    }
+}
+
+/// The peak torque of an arm over a phase, the joint it is at (the one
+/// closest to its limit) and the margin left to that limit.
+fn torque_cell(peaks: &[f64; 3], limits: &[f64; 3]) -> String {
+    let (j, ratio) = (0..3)
+        .map(|j| (j, peaks[j] / limits[j]))
+        .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+    format!(
+        "{:>5.1} j{} {:>3.0} %",
+        peaks[j],
+        j + 1,
+        (100.0 * (1.0 - ratio)).max(-999.0)
+    )
+}
+
+/// The phase table of `duet plan`.
+pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
+    let limits = ArmSide::BOTH.map(|s| robot.arm(s).links.map(|l| l.torque_limit));
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "plan of `{}`: {} phases, {:.3} s, sampled every {} ms",
+        file.name,
+        plan.phases.len(),
+        plan.duration(),
+        plan.samples.dt * 1000.0
+    );
+    let _ = writeln!(
+        out,
+        "{:>3}  {:<10} {:>4}  {:>7} {:>7}  {:<5}  {:<6} {:>7}  {:<16}  {:<16}  {:<24}  {:<24}  {}",
+        "#",
+        "phase",
+        "line",
+        "start",
+        "end",
+        "arms",
+        "chain",
+        "θ̇ max",
+        "τ left (margin)",
+        "τ right (margin)",
+        "Δ left 1-3 (rad/s²)",
+        "Δ right 1-3 (rad/s²)",
+        "squeeze (N)"
+    );
+    for (i, phase) in plan.phases.iter().enumerate() {
+        let stats = &plan.stats[i];
+        let delta = &plan.delta[i];
+        let arms = match phase.arms {
+            [true, true] => "both",
+            [true, false] => "left",
+            [false, true] => "right",
+            [false, false] => "-",
+        };
+        let chain = match phase.chain {
+            Chain::Open => "open",
+            Chain::Closed => "closed",
+        };
+        let squeeze = if stats.squeeze.0 == stats.squeeze.1 {
+            format!("{:.1}", stats.squeeze.0)
+        } else {
+            format!("{:.1}-{:.1}", stats.squeeze.0, stats.squeeze.1)
+        };
+        let d = |k: usize| {
+            format!(
+                "{:>7.1} {:>7.1} {:>7.1}",
+                delta[k],
+                delta[k + 1],
+                delta[k + 2]
+            )
+        };
+        let _ = writeln!(
+            out,
+            "{:>3}  {:<10} {:>4}  {:>7.3} {:>7.3}  {:<5}  {:<6} {:>7.2}  {:<16}  {:<16}  {:<24}  {:<24}  {}",
+            i + 1,
+            phase.name,
+            file.line(phase.span.start as usize),
+            phase.start,
+            phase.end,
+            arms,
+            chain,
+            stats.peak_rate[0].max(stats.peak_rate[1]),
+            torque_cell(&stats.peak_torque[0], &limits[0]),
+            torque_cell(&stats.peak_torque[1], &limits[1]),
+            d(0),
+            d(3),
+            squeeze
+        );
+    }
+    out
+}
+
+fn json(file: &SourceFile, plan: &Plan, diagnostics: &[Diagnostic]) -> serde_json::Value {
+    let report = render::to_json(file, diagnostics);
+    let phases: Vec<serde_json::Value> = plan
+        .phases
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let arms: Vec<&str> = ArmSide::BOTH
+                .iter()
+                .filter(|s| p.arms[s.index()])
+                .map(|s| s.name())
+                .collect();
+            let stats = &plan.stats[i];
+            serde_json::json!({
+                "index": i,
+                "name": p.name,
+                "line": file.line(p.span.start as usize),
+                "start": p.start,
+                "end": p.end,
+                "arms": arms,
+                "chain": p.chain,
+                "primitive": p.primitive,
+                "peak_rate": stats.peak_rate,
+                "peak_speed": stats.peak_speed,
+                "peak_torque": { "left": stats.peak_torque[0], "right": stats.peak_torque[1] },
+                "delta": plan.delta[i],
+                "squeeze": [stats.squeeze.0, stats.squeeze.1],
+            })
+        })
+        .collect();
+    let track = |t: &duet::plan::ArmTrack| {
+        serde_json::json!({
+            "tip": t.tip,
+            "theta": t.theta,
+            "omega": t.omega,
+            "alpha": t.alpha,
+            "torque": t.torque,
+            "reference": t.reference,
+            "interaction": t.interaction,
+            "contact_force": t.contact,
+        })
+    };
+    let s = &plan.samples;
+    serde_json::json!({
+        "file": file.name,
+        "feasible": report.errors == 0,
+        "duration": plan.duration(),
+        "reference_model": { "omega": plan.reference.omega, "zeta": plan.reference.zeta },
+        "delta_margin": plan.margin,
+        "phases": phases,
+        "samples": {
+            "dt": s.dt,
+            "time": s.time,
+            "phase": s.phase,
+            "squeeze": s.squeeze,
+            "left": track(&s.arms[0]),
+            "right": track(&s.arms[1]),
+        },
+        "diagnostics": report.diagnostics,
+        "errors": report.errors,
+        "warnings": report.warnings,
+    })
+}

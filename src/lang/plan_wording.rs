@@ -1,0 +1,155 @@
+//! The words of the plan's findings (Level II), reported at the step that
+//! asks for what cannot be done.
+
+use super::units::Dim;
+use super::wording::{Wording, quantity, round_to, w};
+use crate::plan::PlanError;
+
+fn at(time: f64) -> String {
+    format!("t = {} s", round_to(time, 2))
+}
+
+fn length(v: f64) -> String {
+    quantity(v, Dim::LENGTH)
+}
+
+pub fn describe(e: &PlanError) -> Wording {
+    match *e {
+        PlanError::Unreachable {
+            arm,
+            time,
+            distance,
+            reach_min,
+            reach_max,
+        } => {
+            let why = if distance > reach_max {
+                format!("{} from its base, beyond its reach of {}", length(distance), length(reach_max))
+            } else {
+                format!("{} from its base, closer than its links allow ({})", length(distance), length(reach_min))
+            };
+            w(
+                format!("the {arm} arm cannot reach this pose: its wrist would be {why}"),
+                format!("out of the {arm} arm's reach at {}", at(time)),
+                Some("move the target toward the arm's base, or use the other arm".into()),
+            )
+        }
+        PlanError::NearSingular {
+            arm,
+            time,
+            measure,
+            margin,
+        } => w(
+            format!(
+                "the {arm} arm comes close to a singular pose: links 1 and 2 nearly line up (|sin(θ2 − θ1)| = {}, below {})",
+                round_to(measure, 3),
+                round_to(margin, 3)
+            ),
+            format!("near-singular at {}", at(time)),
+            Some("keep the target away from the edge of the arm's reach".into()),
+        ),
+        PlanError::JointLimit {
+            arm,
+            joint,
+            time,
+            angle,
+            min,
+            max,
+        } => w(
+            format!(
+                "joint {joint} of the {arm} arm would turn to {}, outside its limits {} to {}",
+                quantity(angle, Dim::ANGLE),
+                quantity(min, Dim::ANGLE),
+                quantity(max, Dim::ANGLE)
+            ),
+            format!("beyond the joint limit at {}", at(time)),
+            Some("choose a target the arm reaches within its joint limits".into()),
+        ),
+        PlanError::TorqueLimit {
+            arm,
+            joint,
+            time,
+            torque,
+            limit,
+        } => w(
+            format!(
+                "joint {joint} of the {arm} arm needs {} N·m, more than its limit of {} N·m",
+                round_to(torque.abs(), 1),
+                round_to(limit, 1)
+            ),
+            format!("torque over the limit at {}", at(time)),
+            Some("give the step more time with `in`, or carry less".into()),
+        ),
+        PlanError::TipTooFast {
+            arm,
+            time,
+            speed,
+            limit,
+        } => w(
+            format!(
+                "the {arm} tip would move at {} m/s, faster than the limit of {} m/s",
+                round_to(speed, 3),
+                round_to(limit, 3)
+            ),
+            format!("too fast at {}", at(time)),
+            Some("give the step more time with `in`".into()),
+        ),
+        PlanError::GripSlips {
+            arm,
+            time,
+            force,
+            friction,
+            needed,
+        } => w(
+            format!(
+                "the grip slips: to hold the object through this motion the {arm} tip needs a squeeze of {} N (friction {}), but the plan squeezes {} N",
+                round_to(needed, 2),
+                round_to(friction, 3),
+                round_to(force, 2)
+            ),
+            format!("slips at {}", at(time)),
+            Some(format!(
+                "squeeze harder (`with force {} N`), or give the step more time",
+                (needed * 1.1).ceil()
+            )),
+        ),
+        PlanError::FacesNotOpposed { off } => w(
+            format!(
+                "the two grasped faces do not face each other: they are {} from opposite",
+                quantity(off, Dim::ANGLE)
+            ),
+            "faces not opposed",
+            Some("grasp the object while two of its faces look at the arms (turned by less than 25°)".into()),
+        ),
+        PlanError::Unsettled {
+            axis,
+            reached,
+            duration,
+            settling_rate,
+        } => w(
+            format!(
+                "the exponential path does not settle: on {axis} it covers only {} % of the way in {}",
+                round_to(100.0 * reached, 2),
+                quantity(duration, Dim::TIME)
+            ),
+            "does not settle",
+            Some(format!(
+                "use a rate of at least {} to settle to 0.1 % (`{} {}`), or give the step more time",
+                round_to(settling_rate, 3),
+                if axis == "y" { "beta" } else { "alpha" },
+                round_to((settling_rate * 100.0).ceil() / 100.0, 2)
+            )),
+        ),
+        PlanError::AbruptStart { axis, power } => w(
+            format!(
+                "with {} = {} the exponential path does not start at rest",
+                if axis == "y" { "n" } else { "m" },
+                round_to(power, 3)
+            ),
+            "starts with a jump",
+            Some(format!(
+                "use {} of at least 2 (the path then starts with zero speed)",
+                if axis == "y" { "n" } else { "m" }
+            )),
+        ),
+    }
+}

@@ -1,0 +1,139 @@
+//! Why a plan cannot be carried out: span-free findings with the numbers
+//! that show it. The language level attaches the span of the step that
+//! caused each one (every finding names its operation) and words it.
+
+use crate::robot::ArmSide;
+
+/// A finding about one operation of the program.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanIssue {
+    /// Index of the operation in the program's tasks, counted across tasks.
+    pub op: usize,
+    pub error: PlanError,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlanError {
+    /// No joint angles put the tip there.
+    Unreachable {
+        arm: ArmSide,
+        /// Time into the plan, s.
+        time: f64,
+        /// Distance of the wrist from the base, and the ring it must lie in, m.
+        distance: f64,
+        reach_min: f64,
+        reach_max: f64,
+    },
+    /// Links 1 and 2 (nearly) aligned: |sin(θ2 − θ1)| below the margin.
+    NearSingular {
+        arm: ArmSide,
+        time: f64,
+        measure: f64,
+        margin: f64,
+    },
+    JointLimit {
+        arm: ArmSide,
+        /// 1, 2 or 3.
+        joint: usize,
+        time: f64,
+        angle: f64,
+        min: f64,
+        max: f64,
+    },
+    TorqueLimit {
+        arm: ArmSide,
+        joint: usize,
+        time: f64,
+        torque: f64,
+        limit: f64,
+    },
+    TipTooFast {
+        arm: ArmSide,
+        time: f64,
+        speed: f64,
+        limit: f64,
+    },
+    /// The friction of the grip cannot carry the forces the motion needs.
+    GripSlips {
+        arm: ArmSide,
+        time: f64,
+        /// Planned squeeze, N.
+        force: f64,
+        friction: f64,
+        /// Squeeze that would hold, N.
+        needed: f64,
+    },
+    /// The faces of a grasp do not face each other: the angle between their
+    /// outward normals is short of 180° by `off`, rad.
+    FacesNotOpposed { off: f64 },
+    /// An exponential path that is not near its end when its phase ends.
+    Unsettled {
+        /// `x`, `y` or `angle`.
+        axis: &'static str,
+        /// Fraction of the way it covers as written in eq. (23)–(24).
+        reached: f64,
+        duration: f64,
+        /// The α (or β) that would settle to 0.1 %.
+        settling_rate: f64,
+    },
+    /// An exponential path with m (or n) below 2 starts with a jump in
+    /// velocity or an unbounded acceleration.
+    AbruptStart { axis: &'static str, power: f64 },
+}
+
+impl PlanError {
+    /// The stable code, e.g. `duet::plan::reach`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            PlanError::Unreachable { .. } => "duet::plan::reach",
+            PlanError::NearSingular { .. } => "duet::plan::singular",
+            PlanError::JointLimit { .. } => "duet::plan::joint_limit",
+            PlanError::TorqueLimit { .. } => "duet::plan::torque",
+            PlanError::TipTooFast { .. } => "duet::plan::speed",
+            PlanError::GripSlips { .. } => "duet::plan::grip",
+            PlanError::FacesNotOpposed { .. } => "duet::plan::faces",
+            PlanError::Unsettled { .. } => "duet::plan::unsettled",
+            PlanError::AbruptStart { .. } => "duet::plan::abrupt",
+        }
+    }
+
+    /// Which arm and joint it is about, to keep one finding of a kind per
+    /// operation, arm and joint (the worst).
+    pub(crate) fn key(&self) -> (std::mem::Discriminant<PlanError>, Option<ArmSide>, usize) {
+        let d = std::mem::discriminant(self);
+        match *self {
+            PlanError::Unreachable { arm, .. }
+            | PlanError::NearSingular { arm, .. }
+            | PlanError::TipTooFast { arm, .. }
+            | PlanError::GripSlips { arm, .. } => (d, Some(arm), 0),
+            PlanError::JointLimit { arm, joint, .. }
+            | PlanError::TorqueLimit { arm, joint, .. } => (d, Some(arm), joint),
+            PlanError::FacesNotOpposed { .. } => (d, None, 0),
+            PlanError::Unsettled { axis, .. } | PlanError::AbruptStart { axis, .. } => {
+                (d, None, axis.len())
+            }
+        }
+    }
+
+    /// How bad it is, to keep the worst of several alike.
+    pub(crate) fn severity(&self) -> f64 {
+        match *self {
+            PlanError::Unreachable {
+                distance,
+                reach_min,
+                reach_max,
+                ..
+            } => (distance - reach_max).max(reach_min - distance),
+            PlanError::NearSingular { measure, .. } => -measure,
+            PlanError::JointLimit {
+                angle, min, max, ..
+            } => (angle - max).max(min - angle),
+            PlanError::TorqueLimit { torque, limit, .. } => torque.abs() - limit,
+            PlanError::TipTooFast { speed, .. } => speed,
+            PlanError::GripSlips { needed, .. } => needed,
+            PlanError::FacesNotOpposed { off } => off,
+            PlanError::Unsettled { reached, .. } => -reached,
+            PlanError::AbruptStart { power, .. } => -power,
+        }
+    }
+}

@@ -1,0 +1,139 @@
+//! Level II: planning. A checked program becomes phases laid out in time
+//! ([`phases`]), Cartesian paths for the tips and the held object
+//! ([`path`], eqs. (23)–(24) of the method or quintics), joint trajectories of
+//! all six links through the closed-form inverse kinematics, the torques the
+//! plan needs by inverse dynamics, the reference input of every link's
+//! reference model ([`reference`], eq. (4)), and the upper bound Δ_i of the
+//! interactions on every link over every phase (eq. (14)), which sets δ_i of
+//! eq. (15). Everything the plan cannot do is a [`PlanIssue`].
+//!
+//! The formulas are in docs/planning.md.
+
+pub mod error;
+pub mod path;
+pub mod phases;
+pub mod reference;
+pub mod sample;
+
+pub use error::{PlanError, PlanIssue};
+pub use phases::{Chain, Phase};
+pub use reference::ReferenceModel;
+pub use sample::{ArmTrack, PhaseStats, Samples};
+
+use crate::lang::program::{PathKind, Program};
+use crate::model::ArmModel;
+use crate::robot::{ArmSide, Robot};
+use path::{Profile, SETTLE};
+
+/// A plan: its phases with their figures, and its samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    pub phases: Vec<Phase>,
+    pub stats: Vec<PhaseStats>,
+    /// Δ_i per phase and link (left 1–3, right 1–3), rad/s²:
+    /// (1 + margin)·max|e_i| over the phase.
+    pub delta: Vec<[f64; 6]>,
+    /// The margin of Δ_i.
+    pub margin: f64,
+    pub reference: ReferenceModel,
+    pub samples: Samples,
+}
+
+impl Plan {
+    pub fn duration(&self) -> f64 {
+        self.phases.last().map_or(0.0, |p| p.end)
+    }
+}
+
+/// The plan, and what in it cannot be done (empty when it is feasible).
+#[derive(Debug, Clone)]
+pub struct Planned {
+    pub plan: Plan,
+    pub issues: Vec<PlanIssue>,
+}
+
+/// Plans `program` for `robot`.
+pub fn plan(program: &Program, robot: &Robot) -> Planned {
+    let settings = &program.settings;
+    let dt = 1.0 / settings.number("", "control");
+    let reference = ReferenceModel {
+        omega: std::f64::consts::TAU * settings.number("vss", "model_frequency"),
+        zeta: settings.number("vss", "model_damping"),
+    };
+    let margin = settings.number("vss", "margin");
+    let phases = phases::phases(program, robot);
+    let mut findings = sample::Findings::default();
+    check_paths(&phases, &mut findings);
+    check_grasps(program, &mut findings);
+    let sampler = sample::Sampler {
+        program,
+        robot,
+        models: ArmSide::BOTH.map(|s| ArmModel::of(robot, s)),
+        reference,
+        phases: &phases,
+    };
+    let (samples, stats) = sampler.run(dt, &mut findings);
+    let delta = stats
+        .iter()
+        .map(|s| s.peak_interaction.map(|e| (1.0 + margin) * e))
+        .collect();
+    let mut issues = findings.issues;
+    issues.sort_by_key(|i| i.op);
+    Planned {
+        plan: Plan {
+            phases,
+            stats,
+            delta,
+            margin,
+            reference,
+            samples,
+        },
+        issues,
+    }
+}
+
+/// Exponential paths must start at rest and end settled.
+fn check_paths(phases: &[Phase], findings: &mut sample::Findings) {
+    for phase in phases {
+        let paths = phase.tips.iter().filter_map(|t| match t {
+            phases::TipMotion::Free { path, .. } => Some(*path),
+            phases::TipMotion::Held(_) => None,
+        });
+        for path in paths.chain(phase.object.map(|o| o.path)) {
+            let PathKind::Exponential { alpha, m, beta, n } = path else {
+                continue;
+            };
+            for (axis, rate, power) in [("x", alpha, m), ("y", beta, n)] {
+                let profile = Profile::exponential(rate, power, phase.duration());
+                if power < 2.0 {
+                    findings.add(phase.op, PlanError::AbruptStart { axis, power });
+                }
+                if profile.residual() > SETTLE {
+                    let error = PlanError::Unsettled {
+                        axis,
+                        reached: 1.0 - profile.residual(),
+                        duration: phase.duration(),
+                        settling_rate: profile.settling_rate(),
+                    };
+                    findings.add(phase.op, error);
+                }
+            }
+        }
+    }
+}
+
+/// The two faces of a grasp must face each other (normals within 25° of
+/// opposite).
+fn check_grasps(program: &Program, findings: &mut sample::Findings) {
+    let ops = program.tasks.iter().flat_map(|t| t.ops.iter());
+    for (index, op) in ops.enumerate() {
+        if let crate::lang::program::OpKind::Grasp { contacts, .. } = &op.kind {
+            let (a, b) = (contacts[0].local_normal, contacts[1].local_normal);
+            let cos = a.dot(&b) / (a.norm() * b.norm());
+            let off = std::f64::consts::PI - cos.clamp(-1.0, 1.0).acos();
+            if off > 25f64.to_radians() {
+                findings.add(index, PlanError::FacesNotOpposed { off });
+            }
+        }
+    }
+}

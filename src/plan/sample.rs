@@ -1,0 +1,541 @@
+//! Sampling the plan at the control rate: at every sample, each tip's pose,
+//! velocity and acceleration; the joint angles, rates and accelerations of
+//! all six links through the closed-form inverse kinematics; the contact
+//! forces on the held object; the joint torques by inverse dynamics; the
+//! reference input of each link's reference model; and each link's
+//! interaction term. The checks of feasibility run on the same samples.
+
+use nalgebra::{Matrix3, Matrix4, Vector2, Vector3, Vector4};
+
+use super::error::{PlanError, PlanIssue};
+use super::path::Profile;
+use super::phases::{Grasp, Phase, TipMotion};
+use super::reference::ReferenceModel;
+use crate::lang::program::{ArmSide, PathKind, Program};
+use crate::model::{ArmModel, Elbow, IkError, TipPose};
+use crate::robot::Robot;
+
+/// Hard limit on a planned tip speed, m/s: twice the peak speed that default
+/// durations are chosen for (`lang::defaults::SPEED_LIMIT`).
+pub const TIP_SPEED_LIMIT: f64 = 0.5;
+/// Closest the arm may come to a singular pose: |sin(θ2 − θ1)| at least this
+/// (links 1 and 2 at least 2.9° from aligned).
+pub const SINGULARITY_MARGIN: f64 = 0.05;
+
+/// One arm's samples.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ArmTrack {
+    /// Tip pose (x, y, φ).
+    pub tip: Vec<[f64; 3]>,
+    pub theta: Vec<[f64; 3]>,
+    pub omega: Vec<[f64; 3]>,
+    pub alpha: Vec<[f64; 3]>,
+    /// Joint torques, N·m.
+    pub torque: Vec<[f64; 3]>,
+    /// Reference input r_i of each link's reference model, rad.
+    pub reference: Vec<[f64; 3]>,
+    /// Interaction e_i of each link, rad/s² (see `interaction`).
+    pub interaction: Vec<[f64; 3]>,
+    /// Force the object exerts on the tip (x, y), N.
+    pub contact: Vec<[f64; 2]>,
+}
+
+/// The plan sampled at the control rate.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Samples {
+    /// Sample period, s.
+    pub dt: f64,
+    pub time: Vec<f64>,
+    /// Index of the phase each sample lies in.
+    pub phase: Vec<u32>,
+    /// Grip force, N.
+    pub squeeze: Vec<f64>,
+    pub arms: [ArmTrack; 2],
+}
+
+/// Per-phase figures gathered while sampling.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PhaseStats {
+    /// Largest |θ̇| of any link, per arm, rad/s.
+    pub peak_rate: [f64; 2],
+    /// Largest |T_j| per joint, per arm, N·m.
+    pub peak_torque: [[f64; 3]; 2],
+    /// Largest tip speed per arm, m/s.
+    pub peak_speed: [f64; 2],
+    /// Largest |e_i| per link (left 1–3, right 1–3), rad/s².
+    pub peak_interaction: [f64; 6],
+    /// Smallest and largest grip force, N.
+    pub squeeze: (f64, f64),
+}
+
+/// A tip's pose (x, y, φ) with its first two time derivatives.
+#[derive(Debug, Clone, Copy)]
+pub struct TipState {
+    pub pose: Vector3<f64>,
+    pub vel: Vector3<f64>,
+    pub acc: Vector3<f64>,
+}
+
+/// A pose path (x, y, angle) with its derivatives at τ.
+fn pose_path(
+    from: [f64; 3],
+    to: [f64; 3],
+    path: PathKind,
+    duration: f64,
+    tau: f64,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    let (px, py) = Profile::pair(path, duration);
+    let (sx, sy) = (px.at(tau), py.at(tau));
+    let d = Vector3::new(to[0] - from[0], to[1] - from[1], to[2] - from[2]);
+    // x and the angle follow (α, m); y follows (β, n).
+    let s = [sx, sy, sx];
+    let mut p = Vector3::zeros();
+    let mut v = Vector3::zeros();
+    let mut a = Vector3::zeros();
+    for k in 0..3 {
+        p[k] = from[k] + d[k] * s[k].s;
+        v[k] = d[k] * s[k].ds;
+        a[k] = d[k] * s[k].dds;
+    }
+    (p, v, a)
+}
+
+fn perp(v: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(-v.y, v.x)
+}
+
+fn rot(v: Vector2<f64>, angle: f64) -> Vector2<f64> {
+    let (s, c) = angle.sin_cos();
+    Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
+}
+
+/// The tip of a grasp on an object moving as (p, ṗ, p̈) with squeeze
+/// (F, Ḟ, F̈): the pad centre sits `pad − F/k` outside the face, so that the
+/// compliant contact carries the squeeze.
+fn held_tip(
+    g: &Grasp,
+    obj: &(Vector3<f64>, Vector3<f64>, Vector3<f64>),
+    force: (f64, f64, f64),
+    pad: f64,
+    stiffness: f64,
+) -> TipState {
+    let (p, v, a) = obj;
+    let psi = p[2];
+    let (w, dw) = (v[2], a[2]);
+    let arm = rot(
+        g.local_point + g.local_normal * (pad - force.0 / stiffness),
+        psi,
+    );
+    let darm = rot(g.local_normal * (-force.1 / stiffness), psi);
+    let ddarm = rot(g.local_normal * (-force.2 / stiffness), psi);
+    let pos = Vector2::new(p[0], p[1]) + arm;
+    let vel = Vector2::new(v[0], v[1]) + perp(arm) * w + darm;
+    let acc =
+        Vector2::new(a[0], a[1]) + perp(arm) * dw - arm * (w * w) + perp(darm) * (2.0 * w) + ddarm;
+    TipState {
+        pose: Vector3::new(pos.x, pos.y, psi + g.phi_offset),
+        vel: Vector3::new(vel.x, vel.y, w),
+        acc: Vector3::new(acc.x, acc.y, dw),
+    }
+}
+
+/// Where everything is at one instant of a phase.
+#[derive(Debug, Clone, Copy)]
+pub struct Snapshot {
+    /// Each tip's pose (x, y, φ), velocity and acceleration.
+    pub tips: [TipState; 2],
+    /// The held object's pose (x, y, angle), velocity and acceleration.
+    pub object: Option<(Vector3<f64>, Vector3<f64>, Vector3<f64>)>,
+    /// Grip force and its first two rates.
+    pub squeeze: (f64, f64, f64),
+}
+
+/// The tips, the object and the squeeze `tau` seconds into `phase`.
+pub fn evaluate(phase: &Phase, tau: f64, robot: &Robot) -> Snapshot {
+    let duration = phase.duration();
+    let contact = &robot.contact;
+    let squeeze = phase.squeeze.at(tau);
+    let object = phase.object.map(|o| {
+        let from = [o.from.position.x, o.from.position.y, o.from.angle];
+        let to = [o.to.position.x, o.to.position.y, o.to.angle];
+        pose_path(from, to, o.path, duration, tau)
+    });
+    let tips = phase.tips.map(|m| match m {
+        TipMotion::Free { from, to, path } => {
+            let (pose, vel, acc) = pose_path(
+                [from.x, from.y, from.phi],
+                [to.x, to.y, to.phi],
+                path,
+                duration,
+                tau,
+            );
+            TipState { pose, vel, acc }
+        }
+        TipMotion::Held(g) => match &object {
+            Some(obj) => held_tip(&g, obj, squeeze, contact.pad_radius, contact.tip_stiffness),
+            None => TipState {
+                pose: Vector3::zeros(),
+                vel: Vector3::zeros(),
+                acc: Vector3::zeros(),
+            },
+        },
+    });
+    Snapshot {
+        tips,
+        object,
+        squeeze,
+    }
+}
+
+/// Forces the two tips exert on the held object so that it follows its path
+/// (or rests) with the planned squeeze: the two forces sum to what the
+/// object's motion and weight need, their moments to its angular motion, and
+/// their average push into the faces is the squeeze.
+fn contact_forces(
+    contacts: [Vector2<f64>; 2],
+    normals: [Vector2<f64>; 2],
+    centre: Vector2<f64>,
+    force: Vector2<f64>,
+    moment: f64,
+    squeeze: f64,
+) -> Option<[Vector2<f64>; 2]> {
+    let (rl, rr) = (contacts[0] - centre, contacts[1] - centre);
+    let (nl, nr) = (normals[0], normals[1]);
+    let m = Matrix4::new(
+        1.0,
+        0.0,
+        1.0,
+        0.0, //
+        0.0,
+        1.0,
+        0.0,
+        1.0, //
+        -rl.y,
+        rl.x,
+        -rr.y,
+        rr.x, //
+        -nl.x / 2.0,
+        -nl.y / 2.0,
+        -nr.x / 2.0,
+        -nr.y / 2.0,
+    );
+    let b = Vector4::new(force.x, force.y, moment, squeeze);
+    let f = m.lu().solve(&b)?;
+    Some([Vector2::new(f[0], f[1]), Vector2::new(f[2], f[3])])
+}
+
+/// Keeps the worst finding of each kind per operation, arm and joint.
+#[derive(Default)]
+pub(super) struct Findings {
+    pub issues: Vec<PlanIssue>,
+}
+
+impl Findings {
+    pub fn add(&mut self, op: usize, error: PlanError) {
+        let key = error.key();
+        match self
+            .issues
+            .iter_mut()
+            .find(|i| i.op == op && i.error.key() == key)
+        {
+            Some(i) if i.error.severity() < error.severity() => i.error = error,
+            Some(_) => {}
+            None => self.issues.push(PlanIssue { op, error }),
+        }
+    }
+}
+
+pub(super) struct Sampler<'a> {
+    pub program: &'a Program,
+    pub robot: &'a Robot,
+    pub models: [ArmModel; 2],
+    pub reference: ReferenceModel,
+    pub phases: &'a [Phase],
+}
+
+impl Sampler<'_> {
+    /// Samples every `dt` from 0 to the end of the last phase.
+    pub fn run(&self, dt: f64, findings: &mut Findings) -> (Samples, Vec<PhaseStats>) {
+        let end = self.phases.last().map_or(0.0, |p| p.end);
+        let n = (end / dt).round() as usize + 1;
+        let mut out = Samples {
+            dt,
+            ..Samples::default()
+        };
+        out.time.reserve(n);
+        out.phase.reserve(n);
+        out.squeeze.reserve(n);
+        for track in &mut out.arms {
+            for v in [
+                &mut track.tip,
+                &mut track.theta,
+                &mut track.omega,
+                &mut track.alpha,
+                &mut track.torque,
+                &mut track.reference,
+                &mut track.interaction,
+            ] {
+                v.reserve(n);
+            }
+            track.contact.reserve(n);
+        }
+        let mut stats = vec![
+            PhaseStats {
+                squeeze: (f64::INFINITY, f64::NEG_INFINITY),
+                ..PhaseStats::default()
+            };
+            self.phases.len()
+        ];
+        // The configuration each arm is in, for continuity of the IK.
+        let mut last: [Option<Vector3<f64>>; 2] = [None, None];
+        let mut k = 0;
+        for i in 0..n {
+            let t = (i as f64 * dt).min(end);
+            while k + 1 < self.phases.len() && t > self.phases[k].end {
+                k += 1;
+            }
+            let Some(phase) = self.phases.get(k) else {
+                break;
+            };
+            self.sample(t, k, phase, &mut last, &mut out, &mut stats[k], findings);
+        }
+        (out, stats)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn sample(
+        &self,
+        t: f64,
+        k: usize,
+        phase: &Phase,
+        last: &mut [Option<Vector3<f64>>; 2],
+        out: &mut Samples,
+        stats: &mut PhaseStats,
+        findings: &mut Findings,
+    ) {
+        let now = evaluate(phase, t - phase.start, self.robot);
+        let (tips, squeeze) = (now.tips, now.squeeze);
+        let object = phase.object.zip(now.object);
+        // What the tips must do to the object.
+        let mut tip_forces = [Vector2::zeros(); 2];
+        if let Some((o, (p, _, a))) = &object {
+            let spec = &self.program.objects[o.object];
+            let grasps = phase.tips.map(|m| match m {
+                TipMotion::Held(g) => Some(g),
+                TipMotion::Free { .. } => None,
+            });
+            if let [Some(gl), Some(gr)] = grasps {
+                let centre = Vector2::new(p[0], p[1]);
+                let contacts = [gl, gr].map(|g| centre + rot(g.local_point, p[2]));
+                let normals = [gl, gr].map(|g| rot(g.local_normal, p[2]));
+                let (force, moment) = if o.supported {
+                    (Vector2::zeros(), 0.0)
+                } else {
+                    let inertia = spec.mass * (spec.width.powi(2) + spec.height.powi(2)) / 12.0;
+                    let g = self.robot.gravity;
+                    (
+                        Vector2::new(spec.mass * a[0], spec.mass * (a[1] + g)),
+                        inertia * a[2],
+                    )
+                };
+                if let Some(f) = contact_forces(contacts, normals, centre, force, moment, squeeze.0)
+                {
+                    tip_forces = f;
+                    // Letting go of an object in the air lets it slip, as meant.
+                    if phase.name != "unsqueeze" {
+                        self.check_grip(phase, t, f, normals, squeeze.0, findings);
+                    }
+                }
+            }
+        }
+        out.time.push(t);
+        out.phase.push(k as u32);
+        out.squeeze.push(squeeze.0);
+        stats.squeeze.0 = stats.squeeze.0.min(squeeze.0);
+        stats.squeeze.1 = stats.squeeze.1.max(squeeze.0);
+        for side in ArmSide::BOTH {
+            let i = side.index();
+            let tip = tips[i];
+            let model = &self.models[i];
+            let pose = TipPose::new(tip.pose[0], tip.pose[1], tip.pose[2]);
+            let theta = match last[i] {
+                Some(prev) => model.inverse_kinematics_near(&pose, Elbow::of(&prev), &prev),
+                None => model.inverse_kinematics(&pose, Elbow::default_for(side)),
+            };
+            let theta = match theta {
+                Ok(theta) => theta,
+                Err(e) => {
+                    if let IkError::Unreachable {
+                        distance,
+                        reach_min,
+                        reach_max,
+                        ..
+                    } = e
+                    {
+                        let error = PlanError::Unreachable {
+                            arm: side,
+                            time: t,
+                            distance,
+                            reach_min,
+                            reach_max,
+                        };
+                        findings.add(phase.op, error);
+                    }
+                    // Keep the last good configuration so sampling goes on.
+                    last[i].unwrap_or_else(Vector3::zeros)
+                }
+            };
+            last[i] = Some(theta);
+            let jac: Matrix3<f64> = model.jacobian(&theta);
+            let lu = jac.lu();
+            let omega = lu.solve(&tip.vel).unwrap_or_else(Vector3::zeros);
+            let jdot = model.jacobian_dot_omega(&theta, &omega);
+            let alpha = lu.solve(&(tip.acc - jdot)).unwrap_or_else(Vector3::zeros);
+            let f = tip_forces[i];
+            // The object pushes back on the tip.
+            let wrench = Vector3::new(-f.x, -f.y, 0.0);
+            let torque = model.inverse_dynamics(&theta, &omega, &alpha, Some(&wrench));
+            let q = ArmModel::torque_to_generalized(&(torque + model.friction_torque(&omega)));
+            let mass = model.inertia_coefficients();
+            let mut interaction = [0.0; 3];
+            for j in 0..3 {
+                // e_j = θ̈_j − u_j / M̄_jj, with u_j the link's generalized force.
+                interaction[j] = alpha[j] - q[j] / mass[(j, j)];
+                let slot = 3 * i + j;
+                stats.peak_interaction[slot] =
+                    stats.peak_interaction[slot].max(interaction[j].abs());
+                stats.peak_torque[i][j] = stats.peak_torque[i][j].max(torque[j].abs());
+            }
+            stats.peak_rate[i] = stats.peak_rate[i].max(omega.amax());
+            let speed = tip.vel.xy().norm();
+            stats.peak_speed[i] = stats.peak_speed[i].max(speed);
+            self.check_arm(phase, side, t, &theta, &torque, speed, findings);
+            let track = &mut out.arms[i];
+            track.tip.push(tip.pose.into());
+            track.theta.push(theta.into());
+            track.omega.push(omega.into());
+            track.alpha.push(alpha.into());
+            track.torque.push(torque.into());
+            track
+                .reference
+                .push(self.reference.input(&theta, &omega, &alpha).into());
+            track.interaction.push(interaction);
+            track.contact.push([-f.x, -f.y]);
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn check_arm(
+        &self,
+        phase: &Phase,
+        arm: ArmSide,
+        time: f64,
+        theta: &Vector3<f64>,
+        torque: &Vector3<f64>,
+        speed: f64,
+        findings: &mut Findings,
+    ) {
+        let model = &self.models[arm.index()];
+        let measure = model.singularity_measure(theta);
+        if measure < SINGULARITY_MARGIN {
+            let error = PlanError::NearSingular {
+                arm,
+                time,
+                measure,
+                margin: SINGULARITY_MARGIN,
+            };
+            findings.add(phase.op, error);
+        }
+        if let Err(e) = model.check_limits(theta) {
+            let error = PlanError::JointLimit {
+                arm,
+                joint: e.joint,
+                time,
+                angle: e.angle,
+                min: e.min,
+                max: e.max,
+            };
+            findings.add(phase.op, error);
+        }
+        let limits = model.torque_limits();
+        for j in 0..3 {
+            if torque[j].abs() > limits[j] {
+                let error = PlanError::TorqueLimit {
+                    arm,
+                    joint: j + 1,
+                    time,
+                    torque: torque[j],
+                    limit: limits[j],
+                };
+                findings.add(phase.op, error);
+            }
+        }
+        if speed > TIP_SPEED_LIMIT {
+            let error = PlanError::TipTooFast {
+                arm,
+                time,
+                speed,
+                limit: TIP_SPEED_LIMIT,
+            };
+            findings.add(phase.op, error);
+        }
+    }
+
+    /// Each contact's tangential force must stay inside its friction cone.
+    fn check_grip(
+        &self,
+        phase: &Phase,
+        time: f64,
+        forces: [Vector2<f64>; 2],
+        normals: [Vector2<f64>; 2],
+        squeeze: f64,
+        findings: &mut Findings,
+    ) {
+        let mu = phase.friction;
+        if mu <= 0.0 {
+            return;
+        }
+        for side in ArmSide::BOTH {
+            let (f, n) = (forces[side.index()], normals[side.index()]);
+            let push = -f.dot(&n);
+            let slide = (f + n * push).norm();
+            // The squeeze that would hold: the push grows one for one with it.
+            let needed = slide / mu - (push - squeeze);
+            if slide > mu * push + 1e-9 {
+                let error = PlanError::GripSlips {
+                    arm: side,
+                    time,
+                    force: squeeze,
+                    friction: mu,
+                    needed,
+                };
+                findings.add(phase.op, error);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn contact_forces_balance_the_object_and_carry_the_squeeze() {
+        let centre = Vector2::new(0.3, -0.6);
+        let contacts = [
+            centre + Vector2::new(-0.04, 0.01),
+            centre + Vector2::new(0.04, 0.01),
+        ];
+        let normals = [Vector2::new(-1.0, 0.0), Vector2::new(1.0, 0.0)];
+        let force = Vector2::new(0.4, 5.2);
+        let moment = 0.03;
+        let f = contact_forces(contacts, normals, centre, force, moment, 12.0).unwrap();
+        let sum = f[0] + f[1];
+        assert!((sum - force).norm() < 1e-12);
+        let cross = |r: Vector2<f64>, v: Vector2<f64>| r.x * v.y - r.y * v.x;
+        let m = cross(contacts[0] - centre, f[0]) + cross(contacts[1] - centre, f[1]);
+        assert!((m - moment).abs() < 1e-12);
+        let push = (-f[0].dot(&normals[0]) - f[1].dot(&normals[1])) / 2.0;
+        assert!((push - 12.0).abs() < 1e-12);
+    }
+}
