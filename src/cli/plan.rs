@@ -83,6 +83,7 @@ pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
         plan.duration(),
         plan.samples.dt * 1000.0
     );
+    #[allow(clippy::write_literal)] // the header's words line up with the rows' format
     let _ = writeln!(
         out,
         "{:>3}  {:<10} {:>4}  {:>7} {:>7}  {:<5}  {:<6} {:>7}  {:<16}  {:<16}  {:<24}  {:<24}  {}",
