@@ -3,7 +3,9 @@
 //! `tests/golden/<command>/pass/*.task` must succeed and `.../fail/*.task`
 //! must fail; beside each script, `NAME.stderr` holds what the command prints
 //! (no colour, fixed width, the file named by its bare file name) and the exit
-//! code. To update every snapshot after an intended change:
+//! code. The shipped scripts in `tasks/` have their `duet plan` tables in
+//! `tests/golden/plan/tasks/`. To update every snapshot after an intended
+//! change:
 //!
 //!     DUET_BLESS=1 cargo test --test golden
 //!
@@ -22,7 +24,8 @@ fn header(script: &str, command: &str, code: i32) -> String {
     )
 }
 
-/// Runs `duet --color never <command> <file>` in `dir`.
+/// Runs `duet --color never <command> <file>` in `dir`: the exit code, and
+/// standard error followed by standard output (when there is any).
 fn run(dir: &Path, command: &str, file: &str) -> (i32, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_duet"))
         .current_dir(dir)
@@ -31,7 +34,12 @@ fn run(dir: &Path, command: &str, file: &str) -> (i32, String) {
         .output()
         .expect("run duet");
     let code = out.status.code().unwrap_or(-1);
-    (code, String::from_utf8_lossy(&out.stderr).into_owned())
+    let mut text = String::from_utf8_lossy(&out.stderr).into_owned();
+    if !out.stdout.is_empty() {
+        text.push_str("----- stdout\n");
+        text.push_str(&String::from_utf8_lossy(&out.stdout));
+    }
+    (code, text)
 }
 
 fn scripts(dir: &Path) -> Vec<PathBuf> {
@@ -50,17 +58,23 @@ fn golden(command: &str, kind: &str) {
         .join("tests/golden")
         .join(command)
         .join(kind);
+    compare(command, &dir, &dir, kind == "pass");
+}
+
+/// Runs `command` on every script in `dir` (from that folder) and compares
+/// the output with the snapshot of the same name in `snapshots`.
+fn compare(command: &str, dir: &Path, snapshots: &Path, pass: bool) {
     let bless = std::env::var_os(BLESS).is_some();
     let mut failures = String::new();
-    let files = scripts(&dir);
+    let files = scripts(dir);
     assert!(!files.is_empty(), "no scripts in {}", dir.display());
     for path in &files {
         let name = path
             .file_name()
             .and_then(|n| n.to_str())
             .expect("file name");
-        let (code, stderr) = run(&dir, command, name);
-        let expected_code = if kind == "pass" { 0 } else { 1 };
+        let (code, stderr) = run(dir, command, name);
+        let expected_code = if pass { 0 } else { 1 };
         if code != expected_code {
             let _ = writeln!(
                 failures,
@@ -68,7 +82,7 @@ fn golden(command: &str, kind: &str) {
             );
         }
         let actual = header(name, command, code) + &stderr;
-        let snapshot = path.with_extension("stderr");
+        let snapshot = snapshots.join(name).with_extension("stderr");
         if bless {
             std::fs::write(&snapshot, &actual).expect("write snapshot");
             continue;
@@ -93,9 +107,10 @@ fn golden(command: &str, kind: &str) {
         }
     }
     // Snapshots whose script is gone.
-    for entry in std::fs::read_dir(&dir).expect("read dir") {
+    for entry in std::fs::read_dir(snapshots).expect("read dir") {
         let p = entry.expect("dir entry").path();
-        if p.extension().is_some_and(|e| e == "stderr") && !p.with_extension("task").exists() {
+        let script = p.file_name().map(|n| dir.join(n).with_extension("task"));
+        if p.extension().is_some_and(|e| e == "stderr") && !script.is_some_and(|s| s.exists()) {
             let _ = writeln!(failures, "stale snapshot {} has no script", p.display());
         }
     }
@@ -129,6 +144,25 @@ fn check_pass() {
 #[test]
 fn check_fail() {
     golden("check", "fail");
+}
+
+#[test]
+fn plan_pass() {
+    golden("plan", "pass");
+}
+
+#[test]
+fn plan_fail() {
+    golden("plan", "fail");
+}
+
+/// Every shipped script plans clean; its table is a snapshot.
+#[test]
+fn plan_shipped_tasks() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let snapshots = root.join("tests/golden/plan/tasks");
+    std::fs::create_dir_all(&snapshots).expect("snapshot folder");
+    compare("plan", &root.join("tasks"), &snapshots, true);
 }
 
 /// The shipped example scripts check clean: no errors and no warnings.

@@ -77,7 +77,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         .iter()
         .map(|s| s.peak_interaction.map(|e| (1.0 + margin) * e))
         .collect();
-    let mut issues = findings.issues;
+    let mut issues = root_causes(findings.issues);
     issues.sort_by_key(|i| i.op);
     Planned {
         plan: Plan {
@@ -90,6 +90,37 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         },
         issues,
     }
+}
+
+/// Drops findings that follow from another one of the same operation and
+/// arm: beyond its reach, or near it, an arm's torques and speeds blow up; a
+/// grip on faces that do not face each other cannot be judged.
+fn root_causes(issues: Vec<PlanIssue>) -> Vec<PlanIssue> {
+    let has = |op: usize, arm: Option<ArmSide>, f: fn(&PlanError) -> bool| {
+        issues
+            .iter()
+            .any(|i| i.op == op && f(&i.error) && (arm.is_none() || i.error.key().1 == arm))
+    };
+    let faces = issues
+        .iter()
+        .any(|i| matches!(i.error, PlanError::FacesNotOpposed { .. }));
+    issues
+        .iter()
+        .filter(|i| {
+            let arm = i.error.key().1;
+            let unreachable = has(i.op, arm, |e| matches!(e, PlanError::Unreachable { .. }));
+            let singular = has(i.op, arm, |e| matches!(e, PlanError::NearSingular { .. }));
+            match i.error {
+                PlanError::NearSingular { .. } => !unreachable,
+                PlanError::TorqueLimit { .. }
+                | PlanError::TipTooFast { .. }
+                | PlanError::JointLimit { .. } => !unreachable && !singular,
+                PlanError::GripSlips { .. } => !faces,
+                _ => true,
+            }
+        })
+        .cloned()
+        .collect()
 }
 
 /// Exponential paths must start at rest and end settled.
