@@ -125,15 +125,35 @@ impl ArmModel {
         pose: &TipPose,
         elbow: Elbow,
     ) -> Result<Vector3<f64>, IkError> {
-        self.check_reach(pose, 0.0)?;
+        if !(pose.x.is_finite() && pose.y.is_finite() && pose.phi.is_finite()) {
+            return Err(IkError::NonFinite {
+                x: pose.x,
+                y: pose.y,
+                phi: pose.phi,
+            });
+        }
         let [l1, l2, _] = self.length;
         let d = self.wrist_for(pose) - self.base;
+        let distance = d.norm();
+        let (reach_min, reach_max) = self.wrist_reach();
+        if distance < reach_min || distance > reach_max {
+            return Err(IkError::Unreachable {
+                distance,
+                reach_min,
+                reach_max,
+                margin: 0.0,
+            });
+        }
         let cos_q2 = ((d.norm_squared() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
         let sin_q2 = elbow.sign() * (1.0 - cos_q2 * cos_q2).max(0.0).sqrt();
         let q2 = sin_q2.atan2(cos_q2);
-        // Direction of the wrist as an absolute angle: e(α) = d/|d|.
-        let alpha = d.x.atan2(-d.y);
-        let theta1 = alpha - (l2 * sin_q2).atan2(l1 + l2 * cos_q2);
+        // θ1 = α − β, with α the direction of the wrist as an absolute angle
+        // (e(α) = d/|d|) and β the angle of the wrist seen from link 1:
+        // tan β = L2 sin q2 / (L1 + L2 cos q2). One atan2 of the difference's
+        // sine and cosine (both scaled by |d|·|(·)|, which atan2 ignores).
+        let (bs, bc) = (l2 * sin_q2, l1 + l2 * cos_q2);
+        let (a_s, a_c) = (d.x, -d.y);
+        let theta1 = (a_s * bc - a_c * bs).atan2(a_c * bc + a_s * bs);
         Ok(Vector3::new(theta1, theta1 + q2, pose.phi))
     }
 

@@ -78,7 +78,11 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         .map(|s| s.peak_interaction.map(|e| (1.0 + margin) * e))
         .collect();
     let mut issues = root_causes(findings.issues);
-    issues.sort_by_key(|i| i.op);
+    // By operation, then arm and joint: the same every run.
+    issues.sort_by_key(|i| {
+        let (_, arm, joint) = i.error.key();
+        (i.op, arm.map_or(0, |a| a.index() + 1), joint)
+    });
     Planned {
         plan: Plan {
             phases,

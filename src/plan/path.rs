@@ -108,17 +108,25 @@ impl Profile {
                     return Progress::END;
                 }
                 let tau = tau.max(0.0);
-                let e = (-rate * tau.powf(power)).exp();
+                // Whole powers (m = 2 is the common one) by multiplication.
+                let pow = |x: f64, p: f64| {
+                    if p.fract() == 0.0 && p.abs() <= 16.0 {
+                        x.powi(p as i32)
+                    } else {
+                        x.powf(p)
+                    }
+                };
+                let e = (-rate * pow(tau, power)).exp();
                 // τ^(m−1) and τ^(m−2) at τ = 0 are 0 for m > 2, 1 for m = 2.
                 let p1 = if tau == 0.0 && power != 1.0 {
                     0.0
                 } else {
-                    tau.powf(power - 1.0)
+                    pow(tau, power - 1.0)
                 };
                 let p2 = if tau == 0.0 && power != 2.0 {
                     if power > 2.0 { 0.0 } else { f64::INFINITY }
                 } else {
-                    tau.powf(power - 2.0)
+                    pow(tau, power - 2.0)
                 };
                 let ds = rate * power * p1 * e / norm;
                 let dds = if power == 1.0 {

@@ -5,14 +5,14 @@
 //! reference input of each link's reference model; and each link's
 //! interaction term. The checks of feasibility run on the same samples.
 
-use nalgebra::{Matrix3, Matrix4, Vector2, Vector3, Vector4};
+use nalgebra::{Vector2, Vector3};
 
 use super::error::{PlanError, PlanIssue};
 use super::path::Profile;
 use super::phases::{Grasp, Phase, TipMotion};
 use super::reference::ReferenceModel;
 use crate::lang::program::{ArmSide, PathKind, Program};
-use crate::model::{ArmModel, Elbow, IkError, TipPose};
+use crate::model::{ArmModel, Elbow, IkError, TipPose, Trig};
 use crate::robot::Robot;
 
 /// Hard limit on a planned tip speed, m/s: twice the peak speed that default
@@ -76,15 +76,33 @@ pub struct TipState {
     pub acc: Vector3<f64>,
 }
 
+/// The time profiles of a phase's paths (the tips', the object's), worked
+/// out once per phase rather than at every sample.
+#[derive(Debug, Clone, Copy)]
+pub struct Profiles {
+    tips: [(Profile, Profile); 2],
+    object: (Profile, Profile),
+}
+
+impl Profiles {
+    pub fn of(phase: &Phase) -> Profiles {
+        let d = phase.duration();
+        let tips = phase.tips.map(|m| match m {
+            TipMotion::Free { path, .. } => Profile::pair(path, d),
+            TipMotion::Held(_) => Profile::pair(PathKind::Quintic, d),
+        });
+        let object = Profile::pair(phase.object.map_or(PathKind::Quintic, |o| o.path), d);
+        Profiles { tips, object }
+    }
+}
+
 /// A pose path (x, y, angle) with its derivatives at τ.
 fn pose_path(
     from: [f64; 3],
     to: [f64; 3],
-    path: PathKind,
-    duration: f64,
+    (px, py): (Profile, Profile),
     tau: f64,
 ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-    let (px, py) = Profile::pair(path, duration);
     let (sx, sy) = (px.at(tau), py.at(tau));
     let d = Vector3::new(to[0] - from[0], to[1] - from[1], to[2] - from[2]);
     // x and the angle follow (α, m); y follows (β, n).
@@ -122,12 +140,11 @@ fn held_tip(
     let (p, v, a) = obj;
     let psi = p[2];
     let (w, dw) = (v[2], a[2]);
-    let arm = rot(
-        g.local_point + g.local_normal * (pad - force.0 / stiffness),
-        psi,
-    );
-    let darm = rot(g.local_normal * (-force.1 / stiffness), psi);
-    let ddarm = rot(g.local_normal * (-force.2 / stiffness), psi);
+    let (sn, cs) = psi.sin_cos();
+    let rot = |u: Vector2<f64>| Vector2::new(cs * u.x - sn * u.y, sn * u.x + cs * u.y);
+    let arm = rot(g.local_point + g.local_normal * (pad - force.0 / stiffness));
+    let darm = rot(g.local_normal * (-force.1 / stiffness));
+    let ddarm = rot(g.local_normal * (-force.2 / stiffness));
     let pos = Vector2::new(p[0], p[1]) + arm;
     let vel = Vector2::new(v[0], v[1]) + perp(arm) * w + darm;
     let acc =
@@ -152,21 +169,23 @@ pub struct Snapshot {
 
 /// The tips, the object and the squeeze `tau` seconds into `phase`.
 pub fn evaluate(phase: &Phase, tau: f64, robot: &Robot) -> Snapshot {
-    let duration = phase.duration();
+    evaluate_with(phase, &Profiles::of(phase), tau, robot)
+}
+
+fn evaluate_with(phase: &Phase, profiles: &Profiles, tau: f64, robot: &Robot) -> Snapshot {
     let contact = &robot.contact;
     let squeeze = phase.squeeze.at(tau);
     let object = phase.object.map(|o| {
         let from = [o.from.position.x, o.from.position.y, o.from.angle];
         let to = [o.to.position.x, o.to.position.y, o.to.angle];
-        pose_path(from, to, o.path, duration, tau)
+        pose_path(from, to, profiles.object, tau)
     });
-    let tips = phase.tips.map(|m| match m {
-        TipMotion::Free { from, to, path } => {
+    let tip = |i: usize| match phase.tips[i] {
+        TipMotion::Free { from, to, .. } => {
             let (pose, vel, acc) = pose_path(
                 [from.x, from.y, from.phi],
                 [to.x, to.y, to.phi],
-                path,
-                duration,
+                profiles.tips[i],
                 tau,
             );
             TipState { pose, vel, acc }
@@ -179,9 +198,9 @@ pub fn evaluate(phase: &Phase, tau: f64, robot: &Robot) -> Snapshot {
                 acc: Vector3::zeros(),
             },
         },
-    });
+    };
     Snapshot {
-        tips,
+        tips: [tip(0), tip(1)],
         object,
         squeeze,
     }
@@ -199,29 +218,44 @@ fn contact_forces(
     moment: f64,
     squeeze: f64,
 ) -> Option<[Vector2<f64>; 2]> {
+    let cross = |a: Vector2<f64>, b: Vector2<f64>| a.x * b.y - a.y * b.x;
     let (rl, rr) = (contacts[0] - centre, contacts[1] - centre);
     let (nl, nr) = (normals[0], normals[1]);
-    let m = Matrix4::new(
-        1.0,
-        0.0,
-        1.0,
-        0.0, //
-        0.0,
-        1.0,
-        0.0,
-        1.0, //
-        -rl.y,
-        rl.x,
-        -rr.y,
-        rr.x, //
-        -nl.x / 2.0,
-        -nl.y / 2.0,
-        -nr.x / 2.0,
-        -nr.y / 2.0,
-    );
-    let b = Vector4::new(force.x, force.y, moment, squeeze);
-    let f = m.lu().solve(&b)?;
-    Some([Vector2::new(f[0], f[1]), Vector2::new(f[2], f[3])])
+    // With f_R = force − f_L, the moment and the squeeze give two linear
+    // equations a·f_L = b for f_L:
+    //   (r_L − r_R) × f_L = moment − r_R × force
+    //   (n_R − n_L) · f_L = 2·squeeze + n_R · force
+    let d = rl - rr;
+    let a1 = Vector2::new(-d.y, d.x);
+    let b1 = moment - cross(rr, force);
+    let a2 = nr - nl;
+    let b2 = 2.0 * squeeze + nr.dot(&force);
+    let det = a1.x * a2.y - a1.y * a2.x;
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let fl = Vector2::new((b1 * a2.y - a1.y * b2) / det, (a1.x * b2 - b1 * a2.x) / det);
+    Some([fl, force - fl])
+}
+
+/// Joint rates from tip rates, v = J·θ̇, in closed form: the last row of J
+/// is (0, 0, 1), so θ̇3 = φ̇ and a 2×2 system with determinant
+/// L1·L2·sin(θ2 − θ1) remains (zero only at a singular pose, which the
+/// checks report; the rates are then set to zero).
+fn solve_jacobian(model: &ArmModel, t: &Trig, v: &Vector3<f64>) -> Vector3<f64> {
+    let l = model.lengths();
+    let w3 = v[2];
+    let bx = v[0] - l[2] * t.c[2] * w3;
+    let by = v[1] - l[2] * t.s[2] * w3;
+    let det = l[0] * l[1] * t.sin_diff(1, 0);
+    if det.abs() < 1e-12 {
+        return Vector3::zeros();
+    }
+    // [L1 c1  L2 c2] [θ̇1]   [bx]
+    // [L1 s1  L2 s2] [θ̇2] = [by]
+    let w1 = (l[1] * t.s[1] * bx - l[1] * t.c[1] * by) / det;
+    let w2 = (l[0] * t.c[0] * by - l[0] * t.s[0] * bx) / det;
+    Vector3::new(w1, w2, w3)
 }
 
 /// Keeps the worst finding of each kind per operation, arm and joint.
@@ -255,7 +289,49 @@ pub(super) struct Sampler<'a> {
 
 impl Sampler<'_> {
     /// Samples every `dt` from 0 to the end of the last phase.
+    /// Samples every `dt` from 0 to the end of the last phase. The two arms
+    /// are independent once the object's path is known, so the right arm is
+    /// sampled on a second thread while this one samples the left.
     pub fn run(&self, dt: f64, findings: &mut Findings) -> (Samples, Vec<PhaseStats>) {
+        let (out, stats, mut left_findings) = std::thread::scope(|scope| {
+            let right = std::thread::Builder::new()
+                .spawn_scoped(scope, || self.run_sides(dt, &[ArmSide::Right]))
+                .ok();
+            match right {
+                Some(handle) => {
+                    let (mut out, mut stats, mut f) = self.run_sides(dt, &[ArmSide::Left]);
+                    let (r_out, r_stats, r_f) = match handle.join() {
+                        Ok(r) => r,
+                        Err(panic) => std::panic::resume_unwind(panic),
+                    };
+                    let [_, right_track] = r_out.arms;
+                    out.arms[1] = right_track;
+                    for (s, r) in stats.iter_mut().zip(&r_stats) {
+                        s.peak_rate[1] = r.peak_rate[1];
+                        s.peak_torque[1] = r.peak_torque[1];
+                        s.peak_speed[1] = r.peak_speed[1];
+                        s.peak_interaction[3..].copy_from_slice(&r.peak_interaction[3..]);
+                    }
+                    for issue in r_f.issues {
+                        f.add(issue.op, issue.error);
+                    }
+                    (out, stats, f)
+                }
+                // No second thread to be had: both arms here.
+                None => self.run_sides(dt, &ArmSide::BOTH),
+            }
+        });
+        for issue in std::mem::take(&mut left_findings.issues) {
+            findings.add(issue.op, issue.error);
+        }
+        (out, stats)
+    }
+
+    /// Samples the arms in `sides`; the first of them also records what is
+    /// common to both (times, phases, squeeze, grip).
+    fn run_sides(&self, dt: f64, sides: &[ArmSide]) -> (Samples, Vec<PhaseStats>, Findings) {
+        let mut findings = Findings::default();
+        let findings = &mut findings;
         let end = self.phases.last().map_or(0.0, |p| p.end);
         let n = (end / dt).round() as usize + 1;
         let mut out = Samples {
@@ -289,17 +365,32 @@ impl Sampler<'_> {
         // The configuration each arm is in, for continuity of the IK.
         let mut last: [Option<Vector3<f64>>; 2] = [None, None];
         let mut k = 0;
+        let Some(first) = self.phases.first() else {
+            return (out, stats, Findings::default());
+        };
+        let mut profiles = Profiles::of(first);
         for i in 0..n {
             let t = (i as f64 * dt).min(end);
             while k + 1 < self.phases.len() && t > self.phases[k].end {
                 k += 1;
+                profiles = Profiles::of(&self.phases[k]);
             }
-            let Some(phase) = self.phases.get(k) else {
-                break;
-            };
-            self.sample(t, k, phase, &mut last, &mut out, &mut stats[k], findings);
+            let phase = &self.phases[k];
+            let now = evaluate_with(phase, &profiles, t - phase.start, self.robot);
+            self.sample(
+                t,
+                k,
+                phase,
+                now,
+                sides,
+                &mut last,
+                &mut out,
+                &mut stats[k],
+                findings,
+            );
         }
-        (out, stats)
+        let findings = std::mem::take(findings);
+        (out, stats, findings)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -308,13 +399,15 @@ impl Sampler<'_> {
         t: f64,
         k: usize,
         phase: &Phase,
+        now: Snapshot,
+        sides: &[ArmSide],
         last: &mut [Option<Vector3<f64>>; 2],
         out: &mut Samples,
         stats: &mut PhaseStats,
         findings: &mut Findings,
     ) {
-        let now = evaluate(phase, t - phase.start, self.robot);
         let (tips, squeeze) = (now.tips, now.squeeze);
+        let common = sides.first() == Some(&ArmSide::Left);
         let object = phase.object.zip(now.object);
         // What the tips must do to the object.
         let mut tip_forces = [Vector2::zeros(); 2];
@@ -342,25 +435,30 @@ impl Sampler<'_> {
                 {
                     tip_forces = f;
                     // Letting go of an object in the air lets it slip, as meant.
-                    if phase.name != "unsqueeze" {
+                    if phase.name != "unsqueeze" && common {
                         self.check_grip(phase, t, f, normals, squeeze.0, findings);
                     }
                 }
             }
         }
-        out.time.push(t);
-        out.phase.push(k as u32);
-        out.squeeze.push(squeeze.0);
-        stats.squeeze.0 = stats.squeeze.0.min(squeeze.0);
-        stats.squeeze.1 = stats.squeeze.1.max(squeeze.0);
-        for side in ArmSide::BOTH {
+        if common {
+            out.time.push(t);
+            out.phase.push(k as u32);
+            out.squeeze.push(squeeze.0);
+            stats.squeeze.0 = stats.squeeze.0.min(squeeze.0);
+            stats.squeeze.1 = stats.squeeze.1.max(squeeze.0);
+        }
+        for &side in sides {
             let i = side.index();
             let tip = tips[i];
             let model = &self.models[i];
             let pose = TipPose::new(tip.pose[0], tip.pose[1], tip.pose[2]);
+            // Each arm keeps the elbow of its default for the whole plan; the
+            // angles stay within half a turn of the last sample's.
+            let elbow = Elbow::default_for(side);
             let theta = match last[i] {
-                Some(prev) => model.inverse_kinematics_near(&pose, Elbow::of(&prev), &prev),
-                None => model.inverse_kinematics(&pose, Elbow::default_for(side)),
+                Some(prev) => model.inverse_kinematics_near(&pose, elbow, &prev),
+                None => model.inverse_kinematics(&pose, elbow),
             };
             let theta = match theta {
                 Ok(theta) => theta,
@@ -386,16 +484,16 @@ impl Sampler<'_> {
                 }
             };
             last[i] = Some(theta);
-            let jac: Matrix3<f64> = model.jacobian(&theta);
-            let lu = jac.lu();
-            let omega = lu.solve(&tip.vel).unwrap_or_else(Vector3::zeros);
-            let jdot = model.jacobian_dot_omega(&theta, &omega);
-            let alpha = lu.solve(&(tip.acc - jdot)).unwrap_or_else(Vector3::zeros);
+            let trig = Trig::new(&theta);
+            let omega = solve_jacobian(model, &trig, &tip.vel);
+            let jdot = model.jacobian_dot_omega_trig(&trig, &omega);
+            let alpha = solve_jacobian(model, &trig, &(tip.acc - jdot));
             let f = tip_forces[i];
             // The object pushes back on the tip.
             let wrench = Vector3::new(-f.x, -f.y, 0.0);
-            let torque = model.inverse_dynamics(&theta, &omega, &alpha, Some(&wrench));
-            let q = ArmModel::torque_to_generalized(&(torque + model.friction_torque(&omega)));
+            let terms = model.terms_trig(&trig, &omega);
+            let q = terms.mass * alpha + terms.bias.total() - terms.jacobian.transpose() * wrench;
+            let torque = ArmModel::generalized_to_torque(&q) - model.friction_torque(&omega);
             let mass = model.inertia_coefficients();
             let mut interaction = [0.0; 3];
             for j in 0..3 {
@@ -409,7 +507,8 @@ impl Sampler<'_> {
             stats.peak_rate[i] = stats.peak_rate[i].max(omega.amax());
             let speed = tip.vel.xy().norm();
             stats.peak_speed[i] = stats.peak_speed[i].max(speed);
-            self.check_arm(phase, side, t, &theta, &torque, speed, findings);
+            let measure = trig.sin_diff(1, 0).abs();
+            self.check_arm(phase, side, t, &theta, measure, &torque, speed, findings);
             let track = &mut out.arms[i];
             track.tip.push(tip.pose.into());
             track.theta.push(theta.into());
@@ -431,12 +530,12 @@ impl Sampler<'_> {
         arm: ArmSide,
         time: f64,
         theta: &Vector3<f64>,
+        measure: f64,
         torque: &Vector3<f64>,
         speed: f64,
         findings: &mut Findings,
     ) {
         let model = &self.models[arm.index()];
-        let measure = model.singularity_measure(theta);
         if measure < SINGULARITY_MARGIN {
             let error = PlanError::NearSingular {
                 arm,

@@ -1,0 +1,318 @@
+//! Properties of plans of the shipped scripts, each checked against
+//! something computed another way: the commanded poses, the grasp geometry,
+//! finite differences, the forward dynamics, Newton's law for the held
+//! object, and the reference model integrated on its own.
+
+use duet::lang::{Context, check};
+use duet::model::ArmModel;
+use duet::plan::sample::evaluate;
+use duet::plan::{Chain, Plan, phases::TipMotion};
+use duet::robot::{ArmSide, Robot};
+use nalgebra::{Vector2, Vector3};
+
+fn plan_of(name: &str) -> (duet::lang::program::Program, Plan) {
+    let path = format!("{}/tasks/{name}.task", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(path).expect("read script");
+    let checked = check(&text, Context::default());
+    let program = checked.program.expect("the script checks clean");
+    let planned = duet::plan::plan(&program, &Robot::dual_planar());
+    assert!(planned.issues.is_empty(), "{name}: {:?}", planned.issues);
+    (program, planned.plan)
+}
+
+const SCRIPTS: [&str; 4] = [
+    "pick_and_place",
+    "pin_in_hole",
+    "rotate_translate",
+    "generic_primitives",
+];
+
+#[test]
+fn tip_paths_start_and_end_on_the_commanded_poses_and_join_up() {
+    let robot = Robot::dual_planar();
+    let mut worst: f64 = 0.0;
+    for name in SCRIPTS {
+        let (_, plan) = plan_of(name);
+        // The first phase starts at the home poses.
+        let first = evaluate(&plan.phases[0], 0.0, &robot);
+        for side in ArmSide::BOTH {
+            let home = robot.arm(side).home;
+            worst = worst.max((first.tips[side.index()].pose - home).norm());
+        }
+        for (k, phase) in plan.phases.iter().enumerate() {
+            let start = evaluate(phase, 0.0, &robot);
+            let end = evaluate(phase, phase.duration(), &robot);
+            for i in 0..2 {
+                if let TipMotion::Free { from, to, .. } = phase.tips[i] {
+                    let from = Vector3::new(from.x, from.y, from.phi);
+                    let to = Vector3::new(to.x, to.y, to.phi);
+                    worst = worst.max((start.tips[i].pose - from).norm());
+                    worst = worst.max((end.tips[i].pose - to).norm());
+                }
+            }
+            if let (Some(o), Some((p0, ..)), Some((p1, ..))) =
+                (phase.object, start.object, end.object)
+            {
+                let from = Vector3::new(o.from.position.x, o.from.position.y, o.from.angle);
+                let to = Vector3::new(o.to.position.x, o.to.position.y, o.to.angle);
+                worst = worst.max((p0 - from).norm()).max((p1 - to).norm());
+            }
+            // Where one phase ends the next begins, position and velocity.
+            if let Some(next) = plan.phases.get(k + 1) {
+                let n = evaluate(next, 0.0, &robot);
+                for i in 0..2 {
+                    let gap = (end.tips[i].pose - n.tips[i].pose).norm();
+                    assert!(
+                        gap < 1e-9,
+                        "{name}: tips jump by {gap} m between phases {k} and {}",
+                        k + 1
+                    );
+                    let dv = (end.tips[i].vel - n.tips[i].vel).norm();
+                    assert!(
+                        dv < 1e-9,
+                        "{name}: tip velocity jumps by {dv} between phases {k} and {}",
+                        k + 1
+                    );
+                }
+            }
+        }
+    }
+    println!("worst distance from a commanded pose: {worst:.2e}");
+    assert!(worst < 1e-9, "{worst}");
+}
+
+#[test]
+fn in_a_closed_chain_both_tips_keep_their_grasp_offset() {
+    let robot = Robot::dual_planar();
+    let k = robot.contact.tip_stiffness;
+    let mut worst: f64 = 0.0;
+    for name in SCRIPTS {
+        let (_, plan) = plan_of(name);
+        let s = &plan.samples;
+        for (k_phase, phase) in plan.phases.iter().enumerate() {
+            if phase.chain != Chain::Closed {
+                continue;
+            }
+            let samples: Vec<usize> = (0..s.time.len())
+                .filter(|&i| s.phase[i] as usize == k_phase)
+                .collect();
+            let Some(&first) = samples.first() else {
+                continue;
+            };
+            // The tip-to-tip vector in the object's frame, less the squeeze's
+            // pressing in (F/k on each side, along the grasp axis), is fixed.
+            let offset = |i: usize| {
+                let now = evaluate(phase, s.time[i] - phase.start, &robot);
+                let (p, ..) = now.object.expect("a held object");
+                let l = Vector2::new(s.arms[0].tip[i][0], s.arms[0].tip[i][1]);
+                let r = Vector2::new(s.arms[1].tip[i][0], s.arms[1].tip[i][1]);
+                let (sn, cs) = p[2].sin_cos();
+                let d = r - l;
+                let local = Vector2::new(cs * d.x + sn * d.y, -sn * d.x + cs * d.y);
+                let along = local.normalize();
+                local + along * (2.0 * s.squeeze[i] / k)
+            };
+            let reference = offset(first);
+            for &i in &samples {
+                worst = worst.max((offset(i) - reference).norm());
+            }
+        }
+    }
+    println!("worst change of the grasp offset: {worst:.2e} m");
+    assert!(worst < 1e-9, "{worst}");
+}
+
+#[test]
+fn sampled_rates_match_finite_differences_of_the_samples() {
+    let (_, plan) = plan_of("rotate_translate");
+    let s = &plan.samples;
+    let dt = s.dt;
+    let mut worst: f64 = 0.0;
+    for arm in &s.arms {
+        for i in 1..s.time.len() - 1 {
+            // Skip samples next to a phase boundary, where the rate's slope changes.
+            if s.phase[i - 1] != s.phase[i + 1] {
+                continue;
+            }
+            for j in 0..3 {
+                let fd = (arm.theta[i + 1][j] - arm.theta[i - 1][j]) / (2.0 * dt);
+                let scale = 1.0 + arm.omega[i][j].abs();
+                worst = worst.max((fd - arm.omega[i][j]).abs() / scale);
+                let fd2 = (arm.omega[i + 1][j] - arm.omega[i - 1][j]) / (2.0 * dt);
+                worst = worst
+                    .max((fd2 - arm.alpha[i][j]).abs() / (10.0 + arm.alpha[i][j].abs()) / 10.0);
+            }
+        }
+    }
+    println!("worst relative gap to finite differences: {worst:.2e}");
+    assert!(worst < 1e-4, "{worst}");
+}
+
+#[test]
+fn planned_torques_produce_the_planned_accelerations() {
+    let robot = Robot::dual_planar();
+    let mut worst: f64 = 0.0;
+    for name in SCRIPTS {
+        let (_, plan) = plan_of(name);
+        for side in ArmSide::BOTH {
+            let model = ArmModel::of(&robot, side);
+            let t = &plan.samples.arms[side.index()];
+            for i in (0..plan.samples.time.len()).step_by(7) {
+                let theta = Vector3::from(t.theta[i]);
+                let omega = Vector3::from(t.omega[i]);
+                let torque = Vector3::from(t.torque[i]);
+                let wrench = Vector3::new(t.contact[i][0], t.contact[i][1], 0.0);
+                let alpha = model.forward_dynamics(&theta, &omega, &torque, Some(&wrench));
+                worst = worst.max((alpha - Vector3::from(t.alpha[i])).norm());
+            }
+        }
+    }
+    println!("worst |θ̈(forward dynamics of planned torques) − planned θ̈|: {worst:.2e} rad/s²");
+    assert!(worst < 1e-8, "{worst}");
+}
+
+#[test]
+fn the_tips_carry_the_held_object_by_newtons_law() {
+    let robot = Robot::dual_planar();
+    let mut worst: f64 = 0.0;
+    let mut checked = 0;
+    for name in SCRIPTS {
+        let (program, plan) = plan_of(name);
+        let s = &plan.samples;
+        for i in 0..s.time.len() {
+            let phase = &plan.phases[s.phase[i] as usize];
+            let Some(o) = phase.object.filter(|o| !o.supported) else {
+                continue;
+            };
+            let obj = &program.objects[o.object];
+            let now = evaluate(phase, s.time[i] - phase.start, &robot);
+            let (_, _, a) = now.object.expect("held");
+            // Forces on the object: the tips' (opposite of what the tips feel) and gravity.
+            let on_object: Vector2<f64> = (0..2)
+                .map(|k| -Vector2::new(s.arms[k].contact[i][0], s.arms[k].contact[i][1]))
+                .sum();
+            let net = on_object + Vector2::new(0.0, -obj.mass * robot.gravity);
+            worst = worst.max((net - Vector2::new(a[0], a[1]) * obj.mass).norm());
+            checked += 1;
+        }
+    }
+    assert!(checked > 1000, "only {checked} samples of a carried object");
+    println!("worst force imbalance of the carried object: {worst:.2e} N");
+    assert!(worst < 1e-9, "{worst}");
+}
+
+/// The planned state of one arm at any time, through the plan's tip paths
+/// and the inverse kinematics near a sampled configuration.
+/// At a phase boundary `after` picks the phase that starts there.
+fn state_at(
+    plan: &Plan,
+    robot: &Robot,
+    side: ArmSide,
+    t: f64,
+    after: bool,
+    near: &Vector3<f64>,
+) -> [Vector3<f64>; 3] {
+    let k = plan
+        .phases
+        .iter()
+        .position(|p| if after { t < p.end } else { t <= p.end })
+        .unwrap_or(plan.phases.len() - 1);
+    let phase = &plan.phases[k];
+    let tip = evaluate(phase, t - phase.start, robot).tips[side.index()];
+    let model = ArmModel::of(robot, side);
+    let pose = duet::model::TipPose::new(tip.pose[0], tip.pose[1], tip.pose[2]);
+    let theta = model
+        .inverse_kinematics_near(&pose, duet::model::Elbow::of(near), near)
+        .expect("reachable");
+    let lu = model.jacobian(&theta).lu();
+    let omega = lu.solve(&tip.vel).expect("regular");
+    let alpha = lu
+        .solve(&(tip.acc - model.jacobian_dot_omega(&theta, &omega)))
+        .expect("regular");
+    [theta, omega, alpha]
+}
+
+#[test]
+fn reference_models_driven_by_r_reproduce_the_planned_angles() {
+    let robot = Robot::dual_planar();
+    for name in SCRIPTS {
+        let (_, plan) = plan_of(name);
+        let m = plan.reference;
+        let s = &plan.samples;
+        let mut worst: f64 = 0.0;
+        for side in ArmSide::BOTH {
+            let arm = &s.arms[side.index()];
+            // r at any time, from the plan itself.
+            let r = |t: f64, after: bool, near: &[f64; 3]| {
+                let [th, w, a] = state_at(&plan, &robot, side, t, after, &Vector3::from(*near));
+                m.input(&th, &w, &a)
+            };
+            let mut x: Vec<Vector2<f64>> = (0..3)
+                .map(|j| Vector2::new(arm.theta[0][j], arm.omega[0][j]))
+                .collect();
+            for i in 0..s.time.len() - 1 {
+                let t = s.time[i];
+                let h = s.time[i + 1] - t;
+                if h <= 0.0 {
+                    continue;
+                }
+                // The step's start belongs to the phase that starts there, its
+                // end to the phase that ends there: r may jump at a boundary.
+                let r0 = r(t, true, &arm.theta[i]);
+                let rm = r(t + h / 2.0, true, &arm.theta[i]);
+                let r1 = r(t + h, false, &arm.theta[i + 1]);
+                for j in 0..3 {
+                    // RK4 on x̂' = Â x̂ + B̂ r.
+                    let xj = x[j];
+                    let k1 = m.rate(&xj, r0[j]);
+                    let k2 = m.rate(&(xj + k1 * (h / 2.0)), rm[j]);
+                    let k3 = m.rate(&(xj + k2 * (h / 2.0)), rm[j]);
+                    let k4 = m.rate(&(xj + k3 * h), r1[j]);
+                    x[j] = xj + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+                    worst = worst.max((x[j][0] - arm.theta[i + 1][j]).abs());
+                }
+            }
+        }
+        println!("{name}: worst |θ̂ − θ| = {worst:.2e} rad");
+        assert!(worst < 1e-6, "{name}: {worst}");
+    }
+}
+
+#[test]
+fn a_still_arm_feels_only_its_own_gravity_as_interaction() {
+    let text = "task t {\n  wait 1 s\n}\n";
+    let checked = check(text, Context::default());
+    let program = checked.program.expect("checks");
+    let robot = Robot::dual_planar();
+    let planned = duet::plan::plan(&program, &robot);
+    let plan = planned.plan;
+    for side in ArmSide::BOTH {
+        let model = ArmModel::of(&robot, side);
+        let t = &plan.samples.arms[side.index()];
+        let theta = Vector3::from(t.theta[0]);
+        // e_j = −(gravity on θ_j)/M_jj when nothing moves.
+        let g = model.bias(&theta, &Vector3::zeros()).gravity;
+        let m = model.mass_matrix(&theta);
+        for j in 0..3 {
+            let expected = -g[j] / m[(j, j)];
+            assert!((t.interaction[500][j] - expected).abs() < 1e-9);
+            let delta = plan.delta[0][3 * side.index() + j];
+            assert!((delta - (1.0 + plan.margin) * expected.abs()).abs() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn delta_is_the_margined_peak_of_each_phase() {
+    let (_, plan) = plan_of("pin_in_hole");
+    let s = &plan.samples;
+    for (k, delta) in plan.delta.iter().enumerate() {
+        for (slot, &d) in delta.iter().enumerate() {
+            let peak = (0..s.time.len())
+                .filter(|&i| s.phase[i] as usize == k)
+                .map(|i| s.arms[slot / 3].interaction[i][slot % 3].abs())
+                .fold(0.0, f64::max);
+            assert!((d - (1.0 + plan.margin) * peak).abs() < 1e-12);
+        }
+    }
+}
