@@ -74,10 +74,24 @@ struct Builder {
     diagnostics: Vec<Diagnostic>,
 }
 
+/// Task bodies at least this long (bytes) are read in two pieces at once.
+const PARALLEL_BODY: usize = 64 * 1024;
+
+thread_local! {
+    /// Where in the file the text being built starts: a task body is parsed
+    /// on its own (see `Builder::steps`), so pest's positions in it are
+    /// shifted by this. Per thread, because bodies are built on two threads.
+    static BASE: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+fn base() -> usize {
+    BASE.with(|b| b.get())
+}
+
 /// The span of a pair without the whitespace and comments pest leaves at
 /// the end of a rule that ends in an optional or repeated part.
 fn span_of(pair: &Pair<'_, Rule>) -> Span {
-    let start = pair.as_span().start();
+    let start = base() + pair.as_span().start();
     Span::new(start, start + trimmed_len(pair.as_str()))
 }
 
@@ -122,7 +136,7 @@ fn pair_is_reserved(id: &Ident) -> bool {
 /// The span of a token-like pair (an atomic rule: nothing trails it).
 fn leaf_span(pair: &Pair<'_, Rule>) -> Span {
     let s = pair.as_span();
-    Span::new(s.start(), s.end())
+    Span::new(s.start(), s.end()).shifted(base())
 }
 
 fn ident(pair: Pair<'_, Rule>) -> Ident {
@@ -317,21 +331,9 @@ impl Builder {
             }
             Rule::task_item => {
                 let name = self.name(next_node(&mut inner)?);
-                let mut steps = Vec::new();
-                for p in inner.filter(|p| !is_token(p.as_rule())) {
-                    match p.as_rule() {
-                        Rule::bad_step => steps.push(self.bad_step(&p)),
-                        _ => {
-                            let span = span_of(&p);
-                            steps.push(self.step(p).unwrap_or(Step {
-                                kind: StepKind::Broken,
-                                keyword: Span::at(span.start as usize),
-                                clauses: Vec::new(),
-                                span,
-                            }));
-                        }
-                    }
-                }
+                let body = next_node(&mut inner)?;
+                let start = base() + body.as_span().start();
+                let steps = self.task_body(body.as_str(), start);
                 Item::Task(TaskDecl { name, steps, span })
             }
             _ => unreachable!("grammar: not an item: {rule:?}"),
@@ -590,25 +592,102 @@ impl Builder {
         })
     }
 
+    /// The steps of a task body that starts at byte `start` of the file. A
+    /// long body is read in two pieces at once, split at a line break.
+    fn task_body(&mut self, body: &str, start: usize) -> Vec<Step> {
+        let split = (body.len() >= PARALLEL_BODY)
+            .then(|| {
+                body[body.len() / 2..]
+                    .find('\n')
+                    .map(|i| body.len() / 2 + i + 1)
+            })
+            .flatten();
+        let Some(split) = split else {
+            return self.steps(body, start);
+        };
+        let (first, second) = body.split_at(split);
+        let (mut a, b) = std::thread::scope(|scope| {
+            let other = std::thread::Builder::new().spawn_scoped(scope, || {
+                let mut builder = Builder {
+                    diagnostics: Vec::new(),
+                };
+                let steps = builder.steps(second, start + split);
+                (steps, builder.diagnostics)
+            });
+            let a = self.steps(first, start);
+            let b = match other {
+                Ok(handle) => match handle.join() {
+                    Ok(b) => b,
+                    Err(panic) => std::panic::resume_unwind(panic),
+                },
+                // No second thread to be had: read it here.
+                Err(_) => {
+                    let mut builder = Builder {
+                        diagnostics: Vec::new(),
+                    };
+                    (builder.steps(second, start + split), builder.diagnostics)
+                }
+            };
+            (a, b)
+        });
+        a.extend(b.0);
+        self.diagnostics.extend(b.1);
+        a
+    }
+
+    /// The steps in `text`, which starts at byte `start` of the file.
+    fn steps(&mut self, text: &str, start: usize) -> Vec<Step> {
+        let outer = BASE.with(|b| b.replace(start));
+        let mut steps = Vec::new();
+        match TaskParser::parse(Rule::steps, text) {
+            Ok(pairs) => {
+                let inner = pairs.flatten().next().map(|p| p.into_inner());
+                for p in inner.into_iter().flatten() {
+                    match p.as_rule() {
+                        Rule::bad_step => steps.push(self.bad_step(&p)),
+                        Rule::step => {
+                            let span = span_of(&p);
+                            steps.push(self.step(p).unwrap_or(Step {
+                                kind: StepKind::Broken,
+                                keyword: Span::at(span.start as usize),
+                                clauses: Vec::new(),
+                                span,
+                            }));
+                        }
+                        _ => {}
+                    }
+                }
+            }
+            Err(e) => {
+                let mut d = syntax_error(&e, text, 0, text.len());
+                d.span = d.span.shifted(start);
+                self.diagnostics.push(d);
+            }
+        }
+        BASE.with(|b| b.set(outer));
+        steps
+    }
+
     fn bad_step(&mut self, pair: &Pair<'_, Rule>) -> Step {
-        let start = pair.as_span().start();
-        let chunk = pair.as_str().trim_end();
-        let span = Span::new(start, start + chunk.len());
-        let full = pair.get_input();
-        let d = match TaskParser::parse(Rule::step_alone, chunk) {
-            Err(e) => syntax_error(&e, full, start, chunk.len()),
+        let at = pair.as_span().start();
+        let line = pair.as_str().trim_end();
+        let text = pair.get_input();
+        let span = Span::new(at, at + line.len()).shifted(base());
+        let mut d = match TaskParser::parse(Rule::step_alone, line) {
+            Err(e) => syntax_error(&e, text, at, line.len()),
             Ok(_) => Diagnostic::new(
                 Error::Unexpected {
                     expected: vec!["the end of the line"],
-                    found: Found::Token(chunk.to_string()),
+                    found: Found::Token(line.to_string()),
                 },
-                span,
+                Span::new(at, at + line.len()),
             ),
         };
+        d.span = d.span.shifted(base());
         self.diagnostics.push(d);
         Step {
             kind: StepKind::Broken,
-            keyword: Span::at(start),
+            keyword: Span::at(span.start as usize),
             clauses: Vec::new(),
             span,
         }
@@ -818,7 +897,7 @@ fn build_expr(pair: Pair<'_, Rule>) -> Result<Expr, Diagnostic> {
 fn token_name(rule: Rule) -> Option<&'static str> {
     Some(match rule {
         Rule::item_alone | Rule::script => "an item (`object`, `fixture`, `task`, `let`, ...)",
-        Rule::step | Rule::step_alone => "a step",
+        Rule::step | Rule::step_alone | Rule::steps => "a step",
         Rule::expr => "a value",
         Rule::ident | Rule::task_name | Rule::block_name => "a name",
         Rule::name => "a value",
