@@ -151,6 +151,18 @@ pub enum Arms {
     Both,
 }
 
+impl Arms {
+    /// The arms named, left first.
+    pub fn sides(self) -> &'static [crate::robot::ArmSide] {
+        use crate::robot::ArmSide;
+        match self {
+            Arms::Left => &[ArmSide::Left],
+            Arms::Right => &[ArmSide::Right],
+            Arms::Both => &ArmSide::BOTH,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Step {
     pub kind: StepKind,

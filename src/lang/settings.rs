@@ -107,6 +107,16 @@ pub const BLOCKS: &[BlockSpec] = &[
     },
 ];
 
+/// What `block.key` takes, and its default.
+fn spec(block: &str, key: &str) -> Option<SpecKind> {
+    BLOCKS
+        .iter()
+        .filter(|b| b.name == block)
+        .flat_map(|b| b.settings.iter())
+        .find(|s| s.key == key)
+        .map(|s| s.kind)
+}
+
 pub fn block(kind: BlockKind, name: &str) -> Option<&'static BlockSpec> {
     BLOCKS.iter().find(|b| b.kind == kind && b.name == name)
 }
@@ -140,34 +150,20 @@ impl Settings {
 
     /// The number for `block.key` (block `""` is `sim`), given or default.
     pub fn number(&self, block: &str, key: &str) -> f64 {
-        if let Some((SettingValue::Number(v), _)) = self.given.get(&(block, key)) {
-            return *v;
+        match (self.given.get(&(block, key)), spec(block, key)) {
+            (Some((SettingValue::Number(v), _)), _) => *v,
+            (_, Some(SpecKind::Quantity { default, .. })) => default,
+            _ => f64::NAN,
         }
-        BLOCKS
-            .iter()
-            .filter(|b| b.name == block)
-            .flat_map(|b| b.settings.iter())
-            .find_map(|s| match s.kind {
-                SpecKind::Quantity { default, .. } if s.key == key => Some(default),
-                _ => None,
-            })
-            .unwrap_or(f64::NAN)
     }
 
     /// The word for `block.key`, given or default.
     pub fn choice(&self, block: &str, key: &str) -> &'static str {
-        if let Some((SettingValue::Choice(c), _)) = self.given.get(&(block, key)) {
-            return c;
+        match (self.given.get(&(block, key)), spec(block, key)) {
+            (Some((SettingValue::Choice(c), _)), _) => c,
+            (_, Some(SpecKind::Choice { default, .. })) => default,
+            _ => "",
         }
-        BLOCKS
-            .iter()
-            .filter(|b| b.name == block)
-            .flat_map(|b| b.settings.iter())
-            .find_map(|s| match s.kind {
-                SpecKind::Choice { default, .. } if s.key == key => Some(default),
-                _ => None,
-            })
-            .unwrap_or("")
     }
 
     /// Where `block.key` was given, if it was.

@@ -606,14 +606,15 @@ impl Builder {
             return self.steps(body, start);
         };
         let (first, second) = body.split_at(split);
+        let read_second = || {
+            let mut builder = Builder {
+                diagnostics: Vec::new(),
+            };
+            let steps = builder.steps(second, start + split);
+            (steps, builder.diagnostics)
+        };
         let (mut a, b) = std::thread::scope(|scope| {
-            let other = std::thread::Builder::new().spawn_scoped(scope, || {
-                let mut builder = Builder {
-                    diagnostics: Vec::new(),
-                };
-                let steps = builder.steps(second, start + split);
-                (steps, builder.diagnostics)
-            });
+            let other = std::thread::Builder::new().spawn_scoped(scope, read_second);
             let a = self.steps(first, start);
             let b = match other {
                 Ok(handle) => match handle.join() {
@@ -621,12 +622,7 @@ impl Builder {
                     Err(panic) => std::panic::resume_unwind(panic),
                 },
                 // No second thread to be had: read it here.
-                Err(_) => {
-                    let mut builder = Builder {
-                        diagnostics: Vec::new(),
-                    };
-                    (builder.steps(second, start + split), builder.diagnostics)
-                }
+                Err(_) => read_second(),
             };
             (a, b)
         });

@@ -12,8 +12,7 @@ use nalgebra::Vector2;
 
 use crate::lang::defaults::STANDOFF;
 use crate::lang::program::{
-    ArmSide, CarryKind, FaceRef, ForceProfile, ObjectId, OpKind, PathKind, Pose, Primitive,
-    Program, TipGoal,
+    ArmSide, FaceRef, ForceProfile, ObjectId, OpKind, PathKind, Pose, Primitive, Program, TipGoal,
 };
 use crate::lang::span::Span;
 use crate::model::TipPose;
@@ -59,6 +58,19 @@ pub struct ObjectMotion {
     pub path: PathKind,
     /// The object rests on a surface, which carries its weight.
     pub supported: bool,
+}
+
+impl ObjectMotion {
+    /// The object staying where it is.
+    fn still(object: ObjectId, pose: Pose, supported: bool) -> ObjectMotion {
+        ObjectMotion {
+            object,
+            from: pose,
+            to: pose,
+            path: PathKind::Quintic,
+            supported,
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -242,13 +254,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                         0.0,
                     ),
                 );
-                let still = ObjectMotion {
-                    object: *object,
-                    from: *pose,
-                    to: *pose,
-                    path: PathKind::Quintic,
-                    supported: true,
-                };
+                let still = ObjectMotion::still(*object, *pose, true);
                 let squeeze = ForceProfile {
                     start: 0.0,
                     end: *force,
@@ -278,7 +284,6 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                 });
             }
             OpKind::Carry {
-                kind,
                 object,
                 from,
                 to,
@@ -296,14 +301,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                     supported: false,
                 };
                 let hold = h.grasp.map(TipMotion::Held);
-                let name = match kind {
-                    CarryKind::Lift => "lift",
-                    CarryKind::Move => "move",
-                    CarryKind::Rotate => "rotate",
-                    CarryKind::Place => "place",
-                    CarryKind::Align => "align",
-                    CarryKind::Insert => "insert",
-                };
+                let name = op.kind.name();
                 let friction = h.friction;
                 h.pose = *to;
                 h.force = force.end;
@@ -328,13 +326,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
             OpKind::Release { .. } => {
                 let Some(h) = held.take() else { continue };
                 let half = op.duration / 2.0;
-                let still = ObjectMotion {
-                    object: h.object,
-                    from: h.pose,
-                    to: h.pose,
-                    path: PathKind::Quintic,
-                    supported: h.supported,
-                };
+                let still = ObjectMotion::still(h.object, h.pose, h.supported);
                 let unsqueeze = ForceProfile {
                     start: h.force,
                     end: 0.0,
@@ -388,13 +380,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
             }
             OpKind::Wait => match &held {
                 Some(h) => {
-                    let still = ObjectMotion {
-                        object: h.object,
-                        from: h.pose,
-                        to: h.pose,
-                        path: PathKind::Quintic,
-                        supported: h.supported,
-                    };
+                    let still = ObjectMotion::still(h.object, h.pose, h.supported);
                     let hold = h.grasp.map(TipMotion::Held);
                     let squeeze = ForceProfile::constant(h.force);
                     let friction = h.friction;

@@ -10,14 +10,15 @@ mod ops;
 
 use super::ast::{Arms, Ident, Step, StepKind, TaskDecl};
 use super::defaults::{self, Context};
-use super::diag::{Diagnostic, Error, NameKind};
+use super::diag::{Bound, Diagnostic, Error, NameKind};
 use super::eval::{Binding, Eval, Value};
 use super::geometry::Rect;
 use super::program::{
-    ArmSide, CarryKind, FaceRef, FixtureId, FixtureShape, ObjectId, Op, Primitive, Task, Vec2,
+    CarryKind, FaceRef, FixtureId, FixtureShape, ObjectId, Op, Primitive, Task, Vec2,
 };
 use super::resolve::World;
 use super::span::Span;
+use super::units::Dim;
 
 /// What the arms hold, and how.
 #[derive(Debug, Clone, Copy)]
@@ -99,6 +100,11 @@ impl Interp<'_, '_> {
             diagnostics: &mut *self.diagnostics,
         };
         f(&mut e)
+    }
+
+    /// A quantity of `dim` that must be positive.
+    fn positive(&mut self, e: &super::ast::Expr, dim: Dim, context: &'static str) -> Option<f64> {
+        self.eval(|v| v.bounded(e, dim, Bound::Positive, context))
     }
 
     /// Records an error about the state of the scene, unless the state is
@@ -196,15 +202,8 @@ impl Interp<'_, '_> {
                     return;
                 };
                 let head = force.as_ref().and_then(|f| {
-                    self.eval(|e| {
-                        e.bounded(
-                            f,
-                            super::units::Dim::FORCE,
-                            super::diag::Bound::Positive,
-                            "the grip force",
-                        )
-                    })
-                    .map(|v| (v, f.span))
+                    self.positive(f, Dim::FORCE, "the grip force")
+                        .map(|v| (v, f.span))
                 });
                 if head.is_some() && tail.force.is_some() {
                     self.diagnostics.push(Diagnostic::new(
@@ -217,14 +216,7 @@ impl Interp<'_, '_> {
                 self.grasp(id, object, head, &tail, span, None);
             }
             StepKind::Lift { object, by } => {
-                let by = self.eval(|e| {
-                    e.bounded(
-                        by,
-                        super::units::Dim::LENGTH,
-                        super::diag::Bound::Positive,
-                        "the lift height",
-                    )
-                });
+                let by = self.positive(by, Dim::LENGTH, "the lift height");
                 let Some(id) = self.object(object) else {
                     return;
                 };
@@ -260,7 +252,7 @@ impl Interp<'_, '_> {
                 }
             }
             StepKind::Rotate { object, by } => {
-                let by = self.eval(|e| e.quantity(by, super::units::Dim::ANGLE, "a rotation"));
+                let by = self.eval(|e| e.quantity(by, Dim::ANGLE, "a rotation"));
                 let Some(id) = self.object(object) else {
                     return;
                 };
@@ -288,14 +280,7 @@ impl Interp<'_, '_> {
                 into,
                 depth,
             } => {
-                let depth = self.eval(|e| {
-                    e.bounded(
-                        depth,
-                        super::units::Dim::LENGTH,
-                        super::diag::Bound::Positive,
-                        "an insertion depth",
-                    )
-                });
+                let depth = self.positive(depth, Dim::LENGTH, "an insertion depth");
                 let (Some(id), Some(fixture)) = (self.object(object), self.fixture(into)) else {
                     return;
                 };
@@ -311,14 +296,7 @@ impl Interp<'_, '_> {
             }
             StepKind::Retreat { arms, by } => {
                 let by = match by {
-                    Some(e) => self.eval(|v| {
-                        v.bounded(
-                            e,
-                            super::units::Dim::LENGTH,
-                            super::diag::Bound::Positive,
-                            "a retreat distance",
-                        )
-                    }),
+                    Some(e) => self.positive(e, Dim::LENGTH, "a retreat distance"),
                     None => Some(defaults::RETREAT_DISTANCE),
                 };
                 if let Some(by) = by {
@@ -326,14 +304,7 @@ impl Interp<'_, '_> {
                 }
             }
             StepKind::Wait { time } => {
-                let t = self.eval(|e| {
-                    e.bounded(
-                        time,
-                        super::units::Dim::TIME,
-                        super::diag::Bound::Positive,
-                        "a wait",
-                    )
-                });
+                let t = self.positive(time, Dim::TIME, "a wait");
                 if let Some(t) = t {
                     self.push(super::program::OpKind::Wait, span, None, t);
                 }
@@ -352,14 +323,7 @@ impl Interp<'_, '_> {
                 into,
                 depth,
             } => {
-                let depth = self.eval(|e| {
-                    e.bounded(
-                        depth,
-                        super::units::Dim::LENGTH,
-                        super::diag::Bound::Positive,
-                        "an insertion depth",
-                    )
-                });
+                let depth = self.positive(depth, Dim::LENGTH, "an insertion depth");
                 let (Some(id), Some(hole)) = (self.object(object), self.fixture(into)) else {
                     return;
                 };
@@ -371,7 +335,7 @@ impl Interp<'_, '_> {
                 let (to, by) = self.eval(|e| {
                     (
                         e.point(to, "the goal of rotate_translate"),
-                        e.quantity(by, super::units::Dim::ANGLE, "a rotation"),
+                        e.quantity(by, Dim::ANGLE, "a rotation"),
                     )
                 });
                 let Some(id) = self.object(object) else {
@@ -399,11 +363,7 @@ impl Interp<'_, '_> {
             self.state_error(Diagnostic::new(Error::ArmsBusy { held: name }, span));
             return;
         }
-        let sides: &[ArmSide] = match arms {
-            Arms::Left => &[ArmSide::Left],
-            Arms::Right => &[ArmSide::Right],
-            Arms::Both => &ArmSide::BOTH,
-        };
+        let sides = arms.sides();
         let mut goals = [None, None];
         match target {
             Value::Object(id) => {

@@ -840,11 +840,7 @@ impl Interp<'_, '_> {
             self.state_error(Diagnostic::new(Error::ArmsBusy { held }, span));
             return;
         }
-        let sides: &[ArmSide] = match arms {
-            Arms::Left => &[ArmSide::Left],
-            Arms::Right => &[ArmSide::Right],
-            Arms::Both => &ArmSide::BOTH,
-        };
+        let sides = arms.sides();
         let mut goals = [None, None];
         for &side in sides {
             let i = side.index();
@@ -883,6 +879,13 @@ impl Interp<'_, '_> {
         };
         self.grasp(id, name, None, &grasp_tail, span, Some(p));
         self.held.is_some_and(|h| h.object == id)
+    }
+
+    /// Release and retreat both arms, as a primitive ends.
+    fn let_go(&mut self, id: ObjectId, name: &Ident, span: Span, p: Primitive) {
+        self.release(id, name, &Tail::default(), span, Some(p));
+        let tail = Tail::default();
+        self.retreat(Arms::Both, RETREAT_DISTANCE, &tail, span, Some(p));
     }
 
     /// A tail with only the force of the primitive's own clause.
@@ -982,14 +985,7 @@ impl Interp<'_, '_> {
             span,
             Some(p),
         );
-        self.release(id, name, &Tail::default(), span, Some(p));
-        self.retreat(
-            Arms::Both,
-            RETREAT_DISTANCE,
-            &Tail::default(),
-            span,
-            Some(p),
-        );
+        self.let_go(id, name, span, p);
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -1077,14 +1073,7 @@ impl Interp<'_, '_> {
             span,
             Some(p),
         );
-        self.release(id, name, &Tail::default(), span, Some(p));
-        self.retreat(
-            Arms::Both,
-            RETREAT_DISTANCE,
-            &Tail::default(),
-            span,
-            Some(p),
-        );
+        self.let_go(id, name, span, p);
     }
 
     pub(super) fn rotate_translate(
