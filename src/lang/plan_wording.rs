@@ -139,6 +139,20 @@ pub fn describe(e: &PlanError) -> Wording {
                 round_to((settling_rate * 100.0).ceil() / 100.0, 2)
             )),
         ),
+        PlanError::TooLong {
+            duration,
+            dt,
+            samples,
+            limit,
+        } => w(
+            format!(
+                "the plan lasts {} and would need {samples} samples of {}, more than the {limit} duet keeps",
+                quantity(duration, Dim::TIME),
+                quantity(dt, Dim::TIME)
+            ),
+            "the plan passes the limit here",
+            Some("split the work into shorter scripts, or lower the control rate in `sim`".into()),
+        ),
         PlanError::AbruptStart { axis, power } => w(
             format!(
                 "with {} = {} the exponential path does not start at rest",

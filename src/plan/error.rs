@@ -79,6 +79,13 @@ pub enum PlanError {
     /// An exponential path with m (or n) below 2 starts with a jump in
     /// velocity or an unbounded acceleration.
     AbruptStart { axis: &'static str, power: f64 },
+    /// The plan would need more samples than duet keeps.
+    TooLong {
+        duration: f64,
+        dt: f64,
+        samples: usize,
+        limit: usize,
+    },
 }
 
 impl PlanError {
@@ -94,6 +101,7 @@ impl PlanError {
             PlanError::FacesNotOpposed { .. } => "duet::plan::faces",
             PlanError::Unsettled { .. } => "duet::plan::unsettled",
             PlanError::AbruptStart { .. } => "duet::plan::abrupt",
+            PlanError::TooLong { .. } => "duet::plan::too_long",
         }
     }
 
@@ -108,7 +116,7 @@ impl PlanError {
             | PlanError::GripSlips { arm, .. } => (d, Some(arm), 0),
             PlanError::JointLimit { arm, joint, .. }
             | PlanError::TorqueLimit { arm, joint, .. } => (d, Some(arm), joint),
-            PlanError::FacesNotOpposed { .. } => (d, None, 0),
+            PlanError::FacesNotOpposed { .. } | PlanError::TooLong { .. } => (d, None, 0),
             PlanError::Unsettled { axis, .. } | PlanError::AbruptStart { axis, .. } => {
                 (d, None, axis.len())
             }
@@ -134,6 +142,7 @@ impl PlanError {
             PlanError::FacesNotOpposed { off } => off,
             PlanError::Unsettled { reached, .. } => -reached,
             PlanError::AbruptStart { power, .. } => -power,
+            PlanError::TooLong { samples, .. } => samples as f64,
         }
     }
 }

@@ -25,6 +25,9 @@ use crate::model::ArmModel;
 use crate::robot::{ArmSide, Robot};
 use path::{Profile, SETTLE};
 
+/// Most samples a plan keeps: ten minutes at 1 kHz, about 240 MB.
+pub const MAX_SAMPLES: usize = 600_000;
+
 /// A plan: its phases with their figures, and its samples.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
@@ -63,6 +66,33 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
     let margin = settings.number("vss", "margin");
     let phases = phases::phases(program, robot);
     let mut findings = sample::Findings::default();
+    let duration = phases.last().map_or(0.0, |p| p.end);
+    let samples = (duration / dt).round() + 1.0;
+    if !(samples <= MAX_SAMPLES as f64) {
+        // Report it at the step where the plan passes the limit.
+        let limit_time = MAX_SAMPLES as f64 * dt;
+        let op = phases
+            .iter()
+            .find(|p| p.end > limit_time)
+            .map_or(0, |p| p.op);
+        let error = PlanError::TooLong {
+            duration,
+            dt,
+            samples: samples.min(usize::MAX as f64) as usize,
+            limit: MAX_SAMPLES,
+        };
+        return Planned {
+            plan: Plan {
+                stats: vec![PhaseStats::default(); phases.len()],
+                delta: vec![[0.0; 6]; phases.len()],
+                phases,
+                margin,
+                reference,
+                samples: Samples::default(),
+            },
+            issues: vec![PlanIssue { op, error }],
+        };
+    }
     check_paths(&phases, &mut findings);
     check_grasps(program, &mut findings);
     let sampler = sample::Sampler {
