@@ -68,7 +68,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
     let mut findings = sample::Findings::default();
     let duration = phases.last().map_or(0.0, |p| p.end);
     let samples = (duration / dt).round() + 1.0;
-    if !(samples <= MAX_SAMPLES as f64) {
+    if samples.is_nan() || samples > MAX_SAMPLES as f64 {
         // Report it at the step where the plan passes the limit.
         let limit_time = MAX_SAMPLES as f64 * dt;
         let op = phases
