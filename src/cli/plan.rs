@@ -44,9 +44,8 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
             status
         }
         Format::Json => {
-            let json = json(&script.file, &planned.plan, &diagnostics);
-            let mut out = std::io::stdout().lock();
-            let _ = serde_json::to_writer(&mut out, &json);
+            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+            let _ = write_json(&mut out, &script.file, &planned.plan, &diagnostics);
             let _ = writeln!(out);
             if diagnostics.iter().any(Diagnostic::is_error) {
                 ExitStatus::Failure
@@ -69,6 +68,12 @@ fn torque_cell(peaks: &[f64; 3], limits: &[f64; 3]) -> String {
         j + 1,
         (100.0 * (1.0 - ratio)).max(-999.0)
     )
+}
+
+/// The smallest and largest grip force of a phase, N.
+fn squeeze_range(phase: &duet::plan::Phase) -> (f64, f64) {
+    let f = &phase.squeeze;
+    (f.start.min(f.end), f.start.max(f.end))
 }
 
 /// The phase table of `duet plan`.
@@ -114,10 +119,11 @@ pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
             Chain::Open => "open",
             Chain::Closed => "closed",
         };
-        let squeeze = if stats.squeeze.0 == stats.squeeze.1 {
-            format!("{:.1}", stats.squeeze.0)
+        let (lo, hi) = squeeze_range(phase);
+        let squeeze = if lo == hi {
+            format!("{lo:.1}")
         } else {
-            format!("{:.1}-{:.1}", stats.squeeze.0, stats.squeeze.1)
+            format!("{lo:.1}-{hi:.1}")
         };
         let d = |k: usize| {
             format!(
@@ -148,66 +154,152 @@ pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
     out
 }
 
-fn json(file: &SourceFile, plan: &Plan, diagnostics: &[Diagnostic]) -> serde_json::Value {
+/// The plan as JSON, serialized straight from the plan's own arrays (no
+/// intermediate tree: a long plan's samples run to hundreds of megabytes).
+#[derive(serde::Serialize)]
+struct PlanJson<'a> {
+    file: &'a str,
+    feasible: bool,
+    duration: f64,
+    reference_model: ReferenceJson,
+    delta_margin: f64,
+    phases: Vec<PhaseJson<'a>>,
+    samples: SamplesJson<'a>,
+    diagnostics: Vec<render::JsonDiagnostic>,
+    errors: usize,
+    warnings: usize,
+}
+
+#[derive(serde::Serialize)]
+struct ReferenceJson {
+    omega: f64,
+    zeta: f64,
+}
+
+#[derive(serde::Serialize)]
+struct PhaseJson<'a> {
+    index: usize,
+    name: &'a str,
+    line: usize,
+    start: f64,
+    end: f64,
+    arms: Vec<&'static str>,
+    chain: Chain,
+    primitive: Option<duet::lang::program::Primitive>,
+    peak_rate: [f64; 2],
+    peak_speed: [f64; 2],
+    peak_torque: ArmsJson<[f64; 3]>,
+    delta: [f64; 6],
+    switching_gain: [f64; 6],
+    squeeze: [f64; 2],
+}
+
+#[derive(serde::Serialize)]
+struct ArmsJson<T> {
+    left: T,
+    right: T,
+}
+
+#[derive(serde::Serialize)]
+struct SamplesJson<'a> {
+    dt: f64,
+    time: &'a [f64],
+    phase: &'a [u32],
+    squeeze: &'a [f64],
+    left: TrackJson<'a>,
+    right: TrackJson<'a>,
+}
+
+#[derive(serde::Serialize)]
+struct TrackJson<'a> {
+    tip: &'a [[f64; 3]],
+    theta: &'a [[f64; 3]],
+    omega: &'a [[f64; 3]],
+    alpha: &'a [[f64; 3]],
+    torque: &'a [[f64; 3]],
+    reference: &'a [[f64; 3]],
+    interaction: &'a [[f64; 3]],
+    contact_force: &'a [[f64; 2]],
+}
+
+impl<'a> TrackJson<'a> {
+    fn of(t: &'a duet::plan::ArmTrack) -> TrackJson<'a> {
+        TrackJson {
+            tip: &t.tip,
+            theta: &t.theta,
+            omega: &t.omega,
+            alpha: &t.alpha,
+            torque: &t.torque,
+            reference: &t.reference,
+            interaction: &t.interaction,
+            contact_force: &t.contact,
+        }
+    }
+}
+
+fn write_json(
+    out: &mut impl std::io::Write,
+    file: &SourceFile,
+    plan: &Plan,
+    diagnostics: &[Diagnostic],
+) -> serde_json::Result<()> {
     let report = render::to_json(file, diagnostics);
-    let phases: Vec<serde_json::Value> = plan
+    let phases = plan
         .phases
         .iter()
         .enumerate()
         .map(|(i, p)| {
-            let arms: Vec<&str> = ArmSide::BOTH
-                .iter()
-                .filter(|s| p.arms[s.index()])
-                .map(|s| s.name())
-                .collect();
             let stats = &plan.stats[i];
-            serde_json::json!({
-                "index": i,
-                "name": p.name,
-                "line": file.line(p.span.start as usize),
-                "start": p.start,
-                "end": p.end,
-                "arms": arms,
-                "chain": p.chain,
-                "primitive": p.primitive,
-                "peak_rate": stats.peak_rate,
-                "peak_speed": stats.peak_speed,
-                "peak_torque": { "left": stats.peak_torque[0], "right": stats.peak_torque[1] },
-                "delta": plan.delta[i],
-                "squeeze": [stats.squeeze.0, stats.squeeze.1],
-            })
+            PhaseJson {
+                index: i,
+                name: p.name,
+                line: file.line(p.span.start as usize),
+                start: p.start,
+                end: p.end,
+                arms: ArmSide::BOTH
+                    .iter()
+                    .filter(|s| p.arms[s.index()])
+                    .map(|s| s.name())
+                    .collect(),
+                chain: p.chain,
+                primitive: p.primitive,
+                peak_rate: stats.peak_rate,
+                peak_speed: stats.peak_speed,
+                peak_torque: ArmsJson {
+                    left: stats.peak_torque[0],
+                    right: stats.peak_torque[1],
+                },
+                delta: plan.delta[i],
+                switching_gain: plan.switching_gain[i],
+                squeeze: {
+                    let (lo, hi) = squeeze_range(p);
+                    [lo, hi]
+                },
+            }
         })
         .collect();
-    let track = |t: &duet::plan::ArmTrack| {
-        serde_json::json!({
-            "tip": t.tip,
-            "theta": t.theta,
-            "omega": t.omega,
-            "alpha": t.alpha,
-            "torque": t.torque,
-            "reference": t.reference,
-            "interaction": t.interaction,
-            "contact_force": t.contact,
-        })
-    };
     let s = &plan.samples;
-    serde_json::json!({
-        "file": file.name,
-        "feasible": report.errors == 0,
-        "duration": plan.duration(),
-        "reference_model": { "omega": plan.reference.omega, "zeta": plan.reference.zeta },
-        "delta_margin": plan.margin,
-        "phases": phases,
-        "samples": {
-            "dt": s.dt,
-            "time": s.time,
-            "phase": s.phase,
-            "squeeze": s.squeeze,
-            "left": track(&s.arms[0]),
-            "right": track(&s.arms[1]),
+    let json = PlanJson {
+        file: &file.name,
+        feasible: report.errors == 0,
+        duration: plan.duration(),
+        reference_model: ReferenceJson {
+            omega: plan.reference.omega,
+            zeta: plan.reference.zeta,
         },
-        "diagnostics": report.diagnostics,
-        "errors": report.errors,
-        "warnings": report.warnings,
-    })
+        delta_margin: plan.margin,
+        phases,
+        samples: SamplesJson {
+            dt: s.dt,
+            time: &s.time,
+            phase: &s.phase,
+            squeeze: &s.squeeze,
+            left: TrackJson::of(&s.arms[0]),
+            right: TrackJson::of(&s.arms[1]),
+        },
+        diagnostics: report.diagnostics,
+        errors: report.errors,
+        warnings: report.warnings,
+    };
+    serde_json::to_writer(out, &json)
 }

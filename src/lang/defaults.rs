@@ -3,9 +3,8 @@
 
 use super::program::Vec2;
 
-/// Tip–object friction coefficient when neither the grasp nor the object
-/// gives one.
-pub const FRICTION: f64 = 0.5;
+/// Smallest default grip, N: gravity may be zero, a grip still has to hold.
+pub const MIN_GRIP: f64 = 2.0;
 /// A default grip squeezes this many times harder than the weight needs.
 pub const GRIP_SAFETY: f64 = 2.0;
 /// Peak Cartesian speed of a default-timed motion, m/s.
@@ -55,8 +54,12 @@ pub struct Context {
     pub gravity: f64,
     /// Radius of the fingertip pad, m.
     pub pad_radius: f64,
-    /// Tip positions at the start of the first task, left then right.
+    /// Tip positions and angles at the start of the first task, left then right.
     pub home_tips: [Vec2; 2],
+    pub home_phis: [f64; 2],
+    /// Tip–object friction of a grasp that names none, on an object that
+    /// declares none: the robot file's `grip_friction`.
+    pub friction: f64,
 }
 
 impl Context {
@@ -67,6 +70,8 @@ impl Context {
             gravity: robot.gravity,
             pad_radius: robot.contact.pad_radius,
             home_tips: [tip(&robot.left), tip(&robot.right)],
+            home_phis: [robot.left.home[2], robot.right.home[2]],
+            friction: robot.contact.grip_friction,
         }
     }
 }

@@ -220,6 +220,10 @@ pub enum Error {
     ValueNotFinite {
         context: &'static str,
     },
+    DimensionTooLarge,
+    ExpressionTooLong {
+        limit: usize,
+    },
 
     // ---- structure
     MissingProp {
@@ -387,6 +391,8 @@ impl Error {
             Error::Operands { .. } => "duet::unit::operands",
             Error::OutOfRange { .. } => "duet::value::range",
             Error::ValueNotFinite { .. } => "duet::value::finite",
+            Error::DimensionTooLarge => "duet::unit::overflow",
+            Error::ExpressionTooLong { .. } => "duet::syntax::expression",
             Error::MissingProp { .. } => "duet::property::missing",
             Error::DuplicateProp { .. } => "duet::property::duplicate",
             Error::ClauseNotAllowed { .. } => "duet::clause::invalid",

@@ -288,8 +288,19 @@ impl Eval<'_> {
             (BinOp::Sub, Scalar(a, da), Scalar(b, db)) if da == db => Scalar(a - b, *da),
             (BinOp::Add, Point(a), Point(b)) => Point(a + b),
             (BinOp::Sub, Point(a), Point(b)) => Point(a - b),
-            (BinOp::Mul, Scalar(a, da), Scalar(b, db)) => Scalar(a * b, *da * *db),
-            (BinOp::Div, Scalar(a, da), Scalar(b, db)) => Scalar(a / b, *da / *db),
+            (BinOp::Mul | BinOp::Div, Scalar(a, da), Scalar(b, db)) => {
+                let (v, d) = match op {
+                    BinOp::Mul => (a * b, da.checked_mul(*db)),
+                    _ => (a / b, da.checked_div(*db)),
+                };
+                match d {
+                    Some(d) => Scalar(v, d),
+                    None => {
+                        self.report(Error::DimensionTooLarge, span);
+                        Poison
+                    }
+                }
+            }
             (BinOp::Mul, Scalar(a, d), Point(p)) | (BinOp::Mul, Point(p), Scalar(a, d))
                 if plain(*d) =>
             {

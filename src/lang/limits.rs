@@ -12,6 +12,13 @@ pub const MAX_SOURCE_BYTES: usize = 4 * 1024 * 1024;
 /// depth guard of its own that gives a useful message.
 pub const MAX_NESTING: usize = 32;
 
+/// Most operators in one expression (beyond parentheses): evaluation
+/// recurses once per operator.
+pub const MAX_OPERATORS: usize = 256;
+
+/// Largest exponent of a base dimension (m, kg, s, rad) in a quantity.
+pub const MAX_EXPONENT: i8 = 8;
+
 /// Most diagnostics printed for one file; the rest are counted.
 pub const MAX_DIAGNOSTICS: usize = 200;
 

@@ -27,10 +27,15 @@ pub fn describe(e: &PlanError) -> Wording {
             } else {
                 format!("{} from its base, closer than its links allow ({})", length(distance), length(reach_min))
             };
+            let help = if distance > reach_max {
+                "move the target toward the arm's base, or use the other arm"
+            } else {
+                "move the target away from the arm's base"
+            };
             w(
                 format!("the {arm} arm cannot reach this pose: its wrist would be {why}"),
                 format!("out of the {arm} arm's reach at {}", at(time)),
-                Some("move the target toward the arm's base, or use the other arm".into()),
+                Some(help.into()),
             )
         }
         PlanError::NearSingular {
@@ -99,18 +104,51 @@ pub fn describe(e: &PlanError) -> Wording {
             force,
             friction,
             needed,
+            phase,
+        } => {
+            let at_least = (needed * 1.1).ceil();
+            // While the object only hangs in the grip (the squeeze phase of
+            // a grasp, a wait) only a harder grasp helps.
+            let help = if matches!(phase, "squeeze" | "wait") {
+                format!("grasp with at least {at_least} N (`grasp ... with {at_least} N`)")
+            } else {
+                format!("squeeze harder (`with force {at_least} N`), or give the step more time")
+            };
+            w(
+                format!(
+                    "the grip slips: to hold the object through this motion the {arm} tip needs a squeeze of {} N (friction {}), but the plan squeezes {} N",
+                    round_to(needed, 2),
+                    round_to(friction, 3),
+                    round_to(force, 2)
+                ),
+                format!("slips at {}", at(time)),
+                Some(help),
+            )
+        }
+        PlanError::TooShort {
+            what,
+            duration,
+            period,
         } => w(
             format!(
-                "the grip slips: to hold the object through this motion the {arm} tip needs a squeeze of {} N (friction {}), but the plan squeezes {} N",
-                round_to(needed, 2),
-                round_to(friction, 3),
-                round_to(force, 2)
+                "this {what} lasts {}, less than one control period ({}): nothing can follow it",
+                quantity(duration, Dim::TIME),
+                quantity(period, Dim::TIME)
             ),
-            format!("slips at {}", at(time)),
+            format!("{what} too short"),
             Some(format!(
-                "squeeze harder (`with force {} N`), or give the step more time",
-                (needed * 1.1).ceil()
+                "give it at least {}, or raise the control rate in `sim`",
+                quantity(period, Dim::TIME)
             )),
+        ),
+        PlanError::NotFinite {
+            arm,
+            time,
+            quantity: what,
+        } => w(
+            format!("the {arm} arm's {what} is not a finite number"),
+            format!("not finite at {}", at(time)),
+            Some("some value of the script or robot file is too large or too small to plan with".into()),
         ),
         PlanError::FacesNotOpposed { off } => w(
             format!(
@@ -145,11 +183,15 @@ pub fn describe(e: &PlanError) -> Wording {
             samples,
             limit,
         } => w(
-            format!(
-                "the plan lasts {} and would need {samples} samples of {}, more than the {limit} duet keeps",
-                quantity(duration, Dim::TIME),
-                quantity(dt, Dim::TIME)
-            ),
+            if duration.is_finite() {
+                format!(
+                    "the plan lasts {} and would need {samples} samples of {}, more than the {limit} duet keeps",
+                    quantity(duration, Dim::TIME),
+                    quantity(dt, Dim::TIME)
+                )
+            } else {
+                format!("the plan would last forever, more than the {limit} samples duet keeps")
+            },
             "the plan passes the limit here",
             Some("split the work into shorter scripts, or lower the control rate in `sim`".into()),
         ),

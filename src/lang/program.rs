@@ -193,6 +193,7 @@ pub enum OpKind {
     /// Each arm that is named moves its tip on its own (open chain).
     Approach {
         tips: [Option<TipGoal>; 2],
+        path: PathKind,
     },
     /// Both tips close onto their faces and squeeze up to `force`.
     /// The object rests (on a fixture or another object) while it is grasped.
@@ -227,6 +228,7 @@ pub enum OpKind {
     /// Each arm that is named moves its tip away.
     Retreat {
         tips: [Option<TipGoal>; 2],
+        path: PathKind,
     },
     Wait,
 }

@@ -595,13 +595,12 @@ impl Builder {
     /// The steps of a task body that starts at byte `start` of the file. A
     /// long body is read in two pieces at once, split at a line break.
     fn task_body(&mut self, body: &str, start: usize) -> Vec<Step> {
+        // Split just after a line feed, which is always a character boundary.
+        let half = body.len() / 2;
         let split = (body.len() >= PARALLEL_BODY)
-            .then(|| {
-                body[body.len() / 2..]
-                    .find('\n')
-                    .map(|i| body.len() / 2 + i + 1)
-            })
-            .flatten();
+            .then(|| body.as_bytes()[half..].iter().position(|&b| b == b'\n'))
+            .flatten()
+            .map(|i| half + i + 1);
         let Some(split) = split else {
             return self.steps(body, start);
         };
@@ -852,7 +851,13 @@ fn build_expr(pair: Pair<'_, Rule>) -> Result<Expr, Diagnostic> {
             kind: ExprKind::Binary(op, Box::new(l), Box::new(r)),
         }
     }
+    // Operators and operands alternate; evaluation recurses once per operator.
+    let span = span_of(&pair);
     let mut parts = pair.into_inner();
+    if parts.len() > 2 * limits::MAX_OPERATORS + 1 {
+        let limit = limits::MAX_OPERATORS;
+        return Err(Diagnostic::new(Error::ExpressionTooLong { limit }, span));
+    }
     let Some(first) = parts.next() else {
         unreachable!("grammar: an expression has a first operand")
     };
@@ -1170,7 +1175,7 @@ fn found_at(source: &str, pos: usize) -> (Found, Span) {
     let Some(c) = rest.chars().next() else {
         return (Found::EndOfFile, Span::at(pos));
     };
-    if c == '\n' || c == '\r' {
+    if c == '\n' || rest.starts_with("\r\n") {
         return (Found::EndOfLine, Span::at(pos));
     }
     let len = if c.is_alphanumeric() || c == '_' || c == '.' {

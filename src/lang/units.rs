@@ -75,6 +75,32 @@ impl Dim {
     }
 }
 
+impl Dim {
+    /// `self · other`, or `None` beyond [`crate::lang::limits::MAX_EXPONENT`].
+    pub fn checked_mul(self, other: Dim) -> Option<Dim> {
+        self.combine(other, 1)
+    }
+
+    /// `self / other`, or `None` beyond [`crate::lang::limits::MAX_EXPONENT`].
+    pub fn checked_div(self, other: Dim) -> Option<Dim> {
+        self.combine(other, -1)
+    }
+
+    fn combine(self, other: Dim, sign: i8) -> Option<Dim> {
+        let limit = super::limits::MAX_EXPONENT;
+        let e = |a: i8, b: i8| {
+            let v = a.checked_add(sign * b)?;
+            (v.abs() <= limit).then_some(v)
+        };
+        Some(Dim::new(
+            e(self.length, other.length)?,
+            e(self.mass, other.mass)?,
+            e(self.time, other.time)?,
+            e(self.angle, other.angle)?,
+        ))
+    }
+}
+
 impl std::ops::Mul for Dim {
     type Output = Dim;
     fn mul(self, other: Dim) -> Dim {

@@ -396,6 +396,19 @@ pub fn describe(error: &Error) -> Wording {
             "this evaluates to infinity or NaN",
             Some("check for a division by zero or a huge exponent".into()),
         ),
+        Error::DimensionTooLarge => w(
+            format!(
+                "this product has a dimension beyond what duet tracks (a unit to a power above {})",
+                super::limits::MAX_EXPONENT
+            ),
+            "dimension too large",
+            Some("no quantity of the language needs this; check the expression".into()),
+        ),
+        Error::ExpressionTooLong { limit } => w(
+            format!("this expression has more than {limit} operators"),
+            "too long",
+            Some("split it with `let` into smaller parts".into()),
+        ),
         Error::MissingProp { owner, prop } => w(
             format!("{owner} has no `{prop}`"),
             format!("`{prop}` missing"),
@@ -663,6 +676,7 @@ fn force_str(v: f64) -> String {
 
 fn unexpected(expected: &[&'static str], found: &Found) -> Wording {
     let found_text = match found {
+        Found::Token(t) if t == "\r" => "a carriage return not followed by a line feed".into(),
         Found::Token(t) => format!("`{t}`"),
         Found::EndOfLine => "the end of the line".into(),
         Found::EndOfFile => "the end of the file".into(),

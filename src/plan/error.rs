@@ -62,6 +62,23 @@ pub enum PlanError {
         friction: f64,
         /// Squeeze that would hold, N.
         needed: f64,
+        /// The phase it slips in (`lift`, `wait`, ...).
+        phase: &'static str,
+    },
+    /// A phase or a force ramp shorter than one control period: nothing
+    /// could follow it.
+    TooShort {
+        /// `step` or `force ramp`.
+        what: &'static str,
+        duration: f64,
+        period: f64,
+    },
+    /// The plan computes a value that is not a finite number (overflow from
+    /// extreme inputs).
+    NotFinite {
+        arm: ArmSide,
+        time: f64,
+        quantity: &'static str,
     },
     /// The faces of a grasp do not face each other: the angle between their
     /// outward normals is short of 180° by `off`, rad.
@@ -102,6 +119,8 @@ impl PlanError {
             PlanError::Unsettled { .. } => "duet::plan::unsettled",
             PlanError::AbruptStart { .. } => "duet::plan::abrupt",
             PlanError::TooLong { .. } => "duet::plan::too_long",
+            PlanError::TooShort { .. } => "duet::plan::too_short",
+            PlanError::NotFinite { .. } => "duet::plan::finite",
         }
     }
 
@@ -113,13 +132,15 @@ impl PlanError {
             PlanError::Unreachable { arm, .. }
             | PlanError::NearSingular { arm, .. }
             | PlanError::TipTooFast { arm, .. }
-            | PlanError::GripSlips { arm, .. } => (d, Some(arm), 0),
+            | PlanError::GripSlips { arm, .. }
+            | PlanError::NotFinite { arm, .. } => (d, Some(arm), 0),
             PlanError::JointLimit { arm, joint, .. }
             | PlanError::TorqueLimit { arm, joint, .. } => (d, Some(arm), joint),
             PlanError::FacesNotOpposed { .. } | PlanError::TooLong { .. } => (d, None, 0),
             PlanError::Unsettled { axis, .. } | PlanError::AbruptStart { axis, .. } => {
-                (d, None, axis.len())
+                (d, None, usize::from(axis == "y"))
             }
+            PlanError::TooShort { what, .. } => (d, None, usize::from(what == "force ramp")),
         }
     }
 
@@ -143,6 +164,8 @@ impl PlanError {
             PlanError::Unsettled { reached, .. } => -reached,
             PlanError::AbruptStart { power, .. } => -power,
             PlanError::TooLong { samples, .. } => samples as f64,
+            PlanError::TooShort { duration, .. } => -duration,
+            PlanError::NotFinite { time, .. } => -time,
         }
     }
 }

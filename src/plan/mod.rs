@@ -38,6 +38,10 @@ pub struct Plan {
     pub delta: Vec<[f64; 6]>,
     /// The margin of Δ_i.
     pub margin: f64,
+    /// The switching gain δ_i of eq. (15) per phase and link, N·m:
+    /// Δ_i·(C_i B_i)⁻¹·‖C_i‖ = Δ_i·M_ii·√(1 + λ²), with C_i = (λ, 1) the
+    /// sliding surface and B_i = (0, 1/M_ii) the link's input.
+    pub switching_gain: Vec<[f64; 6]>,
     pub reference: ReferenceModel,
     pub samples: Samples,
 }
@@ -85,6 +89,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
             plan: Plan {
                 stats: vec![PhaseStats::default(); phases.len()],
                 delta: vec![[0.0; 6]; phases.len()],
+                switching_gain: vec![[0.0; 6]; phases.len()],
                 phases,
                 margin,
                 reference,
@@ -94,6 +99,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         };
     }
     check_paths(&phases, &mut findings);
+    check_durations(&phases, dt, &mut findings);
     check_grasps(program, &mut findings);
     let sampler = sample::Sampler {
         program,
@@ -103,9 +109,21 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         phases: &phases,
     };
     let (samples, stats) = sampler.run(dt, &mut findings);
-    let delta = stats
+    let delta: Vec<[f64; 6]> = stats
         .iter()
         .map(|s| s.peak_interaction.map(|e| (1.0 + margin) * e))
+        .collect();
+    let lambda = settings.number("vss", "surface");
+    let inertia: Vec<f64> = ArmSide::BOTH
+        .iter()
+        .flat_map(|&s| {
+            let m = ArmModel::of(robot, s).inertia_coefficients();
+            [m[(0, 0)], m[(1, 1)], m[(2, 2)]]
+        })
+        .collect();
+    let switching_gain = delta
+        .iter()
+        .map(|d| std::array::from_fn(|k| d[k] * inertia[k] * (1.0 + lambda * lambda).sqrt()))
         .collect();
     let mut issues = root_causes(findings.issues);
     // By operation, then arm and joint: the same every run.
@@ -119,6 +137,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
             stats,
             delta,
             margin,
+            switching_gain,
             reference,
             samples,
         },
@@ -157,6 +176,31 @@ fn root_causes(issues: Vec<PlanIssue>) -> Vec<PlanIssue> {
         .collect()
 }
 
+/// Every phase and force ramp must last at least one control period.
+fn check_durations(phases: &[Phase], dt: f64, findings: &mut sample::Findings) {
+    for phase in phases {
+        // A phase of no length (nothing to do) is fine.
+        let d = phase.duration();
+        if d > 0.0 && d < dt * (1.0 - 1e-9) {
+            let error = PlanError::TooShort {
+                what: "step",
+                duration: d,
+                period: dt,
+            };
+            findings.add(phase.op, error);
+        }
+        let ramp = phase.squeeze.ramp;
+        if ramp > 0.0 && ramp < dt * (1.0 - 1e-9) && phase.squeeze.start != phase.squeeze.end {
+            let error = PlanError::TooShort {
+                what: "force ramp",
+                duration: ramp,
+                period: dt,
+            };
+            findings.add(phase.op, error);
+        }
+    }
+}
+
 /// Exponential paths must start at rest and end settled.
 fn check_paths(phases: &[Phase], findings: &mut sample::Findings) {
     for phase in phases {
@@ -168,7 +212,13 @@ fn check_paths(phases: &[Phase], findings: &mut sample::Findings) {
             let PathKind::Exponential { alpha, m, beta, n } = path else {
                 continue;
             };
-            for (axis, rate, power) in [("x", alpha, m), ("y", beta, n)] {
+            // y has its own (β, n) only when they differ from (α, m).
+            let axes = if (beta, n) == (alpha, m) {
+                &[("x", alpha, m)][..]
+            } else {
+                &[("x", alpha, m), ("y", beta, n)][..]
+            };
+            for &(axis, rate, power) in axes {
                 let profile = Profile::exponential(rate, power, phase.duration());
                 if power < 2.0 {
                     findings.add(phase.op, PlanError::AbruptStart { axis, power });

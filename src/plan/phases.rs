@@ -102,11 +102,7 @@ impl Phase {
     }
 }
 
-/// The tip angle that points link 3 into a face with outward normal `n`
-/// (world frame): the link's direction (sin φ, −cos φ) is −n.
-pub fn phi_into(n: Vector2<f64>) -> f64 {
-    (-n.x).atan2(n.y)
-}
+pub use crate::lang::geometry::phi_into;
 
 /// `angle` shifted by whole turns to lie within half a turn of `near`.
 fn nearest(angle: f64, near: f64) -> f64 {
@@ -167,7 +163,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
         };
         let no_force = ForceProfile::constant(0.0);
         match &op.kind {
-            OpKind::Approach { tips: goals } | OpKind::Retreat { tips: goals } => {
+            OpKind::Approach { tips: goals, path } | OpKind::Retreat { tips: goals, path } => {
                 let mut motion = tips.map(|p| TipMotion::Free {
                     from: p,
                     to: p,
@@ -192,7 +188,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                     motion[i] = TipMotion::Free {
                         from,
                         to,
-                        path: PathKind::Quintic,
+                        path: *path,
                     };
                     tips[i] = to;
                     arms[i] = true;

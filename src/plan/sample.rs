@@ -21,6 +21,16 @@ pub const TIP_SPEED_LIMIT: f64 = 0.5;
 /// Closest the arm may come to a singular pose: |sin(θ2 − θ1)| at least this
 /// (links 1 and 2 at least 2.9° from aligned).
 pub const SINGULARITY_MARGIN: f64 = 0.05;
+/// The checks look at least this often, s, whatever the control rate.
+pub const CHECK_PERIOD: f64 = 1e-3;
+
+/// One instant of the plan: its time, phase and state.
+struct Instant<'p> {
+    t: f64,
+    k: usize,
+    phase: &'p Phase,
+    now: Snapshot,
+}
 
 /// One arm's samples.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -64,8 +74,6 @@ pub struct PhaseStats {
     pub peak_speed: [f64; 2],
     /// Largest |e_i| per link (left 1–3, right 1–3), rad/s².
     pub peak_interaction: [f64; 6],
-    /// Smallest and largest grip force, N.
-    pub squeeze: (f64, f64),
 }
 
 /// A tip's pose (x, y, φ) with its first two time derivatives.
@@ -331,17 +339,24 @@ impl Sampler<'_> {
     /// common to both (times, phases, squeeze, grip).
     fn run_sides(&self, dt: f64, sides: &[ArmSide]) -> (Samples, Vec<PhaseStats>, Findings) {
         let mut findings = Findings::default();
-        let findings = &mut findings;
         let end = self.phases.last().map_or(0.0, |p| p.end);
-        let n = (end / dt).round() as usize + 1;
+        // Kept samples every `dt`, the last one at the very end; between two
+        // of them the checks also look at `sub` evenly spaced instants, so
+        // a coarse control rate does not hide what happens between samples.
+        let n = (end / dt).ceil() as usize + 1;
+        let sub = (dt / CHECK_PERIOD).ceil().max(1.0) as usize;
         let mut out = Samples {
             dt,
             ..Samples::default()
         };
-        out.time.reserve(n);
-        out.phase.reserve(n);
-        out.squeeze.reserve(n);
-        for track in &mut out.arms {
+        let common = sides.first() == Some(&ArmSide::Left);
+        if common {
+            out.time.reserve(n);
+            out.phase.reserve(n);
+            out.squeeze.reserve(n);
+        }
+        for &side in sides {
+            let track = &mut out.arms[side.index()];
             for v in [
                 &mut track.tip,
                 &mut track.theta,
@@ -355,98 +370,54 @@ impl Sampler<'_> {
             }
             track.contact.reserve(n);
         }
-        let mut stats = vec![
-            PhaseStats {
-                squeeze: (f64::INFINITY, f64::NEG_INFINITY),
-                ..PhaseStats::default()
-            };
-            self.phases.len()
-        ];
+        let mut stats = vec![PhaseStats::default(); self.phases.len()];
         // The configuration each arm is in, for continuity of the IK.
         let mut last: [Option<Vector3<f64>>; 2] = [None, None];
         let mut k = 0;
         let Some(first) = self.phases.first() else {
-            return (out, stats, Findings::default());
+            return (out, stats, findings);
         };
         let mut profiles = Profiles::of(first);
         for i in 0..n {
-            let t = (i as f64 * dt).min(end);
-            while k + 1 < self.phases.len() && t > self.phases[k].end {
-                k += 1;
-                profiles = Profiles::of(&self.phases[k]);
+            let t0 = (i as f64 * dt).min(end);
+            let t1 = ((i + 1) as f64 * dt).min(end);
+            let steps = if i + 1 < n { sub } else { 1 };
+            for j in 0..steps {
+                let t = t0 + (t1 - t0) * j as f64 / sub as f64;
+                while k + 1 < self.phases.len() && t > self.phases[k].end {
+                    k += 1;
+                    profiles = Profiles::of(&self.phases[k]);
+                }
+                let phase = &self.phases[k];
+                let now = evaluate_with(phase, &profiles, t - phase.start, self.robot);
+                let keep = (j == 0).then_some(&mut out);
+                let at = Instant { t, k, phase, now };
+                self.sample(at, sides, &mut last, keep, &mut stats[k], &mut findings);
             }
-            let phase = &self.phases[k];
-            let now = evaluate_with(phase, &profiles, t - phase.start, self.robot);
-            self.sample(
-                t,
-                k,
-                phase,
-                now,
-                sides,
-                &mut last,
-                &mut out,
-                &mut stats[k],
-                findings,
-            );
         }
-        let findings = std::mem::take(findings);
         (out, stats, findings)
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// Samples the arms in `sides` at one instant: records the figures and
+    /// the findings, and keeps the sample if `out` is given.
     fn sample(
         &self,
-        t: f64,
-        k: usize,
-        phase: &Phase,
-        now: Snapshot,
+        at: Instant<'_>,
         sides: &[ArmSide],
         last: &mut [Option<Vector3<f64>>; 2],
-        out: &mut Samples,
+        out: Option<&mut Samples>,
         stats: &mut PhaseStats,
         findings: &mut Findings,
     ) {
+        let Instant { t, k, phase, now } = at;
         let (tips, squeeze) = (now.tips, now.squeeze);
         let common = sides.first() == Some(&ArmSide::Left);
-        let object = phase.object.zip(now.object);
-        // What the tips must do to the object.
-        let mut tip_forces = [Vector2::zeros(); 2];
-        if let Some((o, (p, _, a))) = &object {
-            let spec = &self.program.objects[o.object];
-            let grasps = phase.tips.map(|m| match m {
-                TipMotion::Held(g) => Some(g),
-                TipMotion::Free { .. } => None,
-            });
-            if let [Some(gl), Some(gr)] = grasps {
-                let centre = Vector2::new(p[0], p[1]);
-                let contacts = [gl, gr].map(|g| centre + rot(g.local_point, p[2]));
-                let normals = [gl, gr].map(|g| rot(g.local_normal, p[2]));
-                let (force, moment) = if o.supported {
-                    (Vector2::zeros(), 0.0)
-                } else {
-                    let inertia = spec.mass * (spec.width.powi(2) + spec.height.powi(2)) / 12.0;
-                    let g = self.robot.gravity;
-                    (
-                        Vector2::new(spec.mass * a[0], spec.mass * (a[1] + g)),
-                        inertia * a[2],
-                    )
-                };
-                if let Some(f) = contact_forces(contacts, normals, centre, force, moment, squeeze.0)
-                {
-                    tip_forces = f;
-                    // Letting go of an object in the air lets it slip, as meant.
-                    if phase.name != "unsqueeze" && common {
-                        self.check_grip(phase, t, f, normals, squeeze.0, findings);
-                    }
-                }
-            }
-        }
-        if common {
+        let tip_forces = self.object_forces(phase, &now, t, common, findings);
+        let mut out = out;
+        if let (true, Some(out)) = (common, out.as_deref_mut()) {
             out.time.push(t);
             out.phase.push(k as u32);
             out.squeeze.push(squeeze.0);
-            stats.squeeze.0 = stats.squeeze.0.min(squeeze.0);
-            stats.squeeze.1 = stats.squeeze.1.max(squeeze.0);
         }
         for &side in sides {
             let i = side.index();
@@ -463,22 +434,26 @@ impl Sampler<'_> {
             let theta = match theta {
                 Ok(theta) => theta,
                 Err(e) => {
-                    if let IkError::Unreachable {
-                        distance,
-                        reach_min,
-                        reach_max,
-                        ..
-                    } = e
-                    {
-                        let error = PlanError::Unreachable {
+                    let error = match e {
+                        IkError::Unreachable {
+                            distance,
+                            reach_min,
+                            reach_max,
+                            ..
+                        } => PlanError::Unreachable {
                             arm: side,
                             time: t,
                             distance,
                             reach_min,
                             reach_max,
-                        };
-                        findings.add(phase.op, error);
-                    }
+                        },
+                        IkError::NonFinite { .. } => PlanError::NotFinite {
+                            arm: side,
+                            time: t,
+                            quantity: "tip pose",
+                        },
+                    };
+                    findings.add(phase.op, error);
                     // Keep the last good configuration so sampling goes on.
                     last[i].unwrap_or_else(Vector3::zeros)
                 }
@@ -494,11 +469,14 @@ impl Sampler<'_> {
             let terms = model.terms_trig(&trig, &omega);
             let q = terms.mass * alpha + terms.bias.total() - terms.jacobian.transpose() * wrench;
             let torque = ArmModel::generalized_to_torque(&q) - model.friction_torque(&omega);
+            // The actuators' share of the generalized forces: joint friction
+            // is part of the interaction, not of the link's input.
+            let u = ArmModel::torque_to_generalized(&torque);
             let mass = model.inertia_coefficients();
             let mut interaction = [0.0; 3];
             for j in 0..3 {
-                // e_j = θ̈_j − u_j / M̄_jj, with u_j the link's generalized force.
-                interaction[j] = alpha[j] - q[j] / mass[(j, j)];
+                // e_j = θ̈_j − u_j / M̄_jj.
+                interaction[j] = alpha[j] - u[j] / mass[(j, j)];
                 let slot = 3 * i + j;
                 stats.peak_interaction[slot] =
                     stats.peak_interaction[slot].max(interaction[j].abs());
@@ -508,7 +486,21 @@ impl Sampler<'_> {
             let speed = tip.vel.xy().norm();
             stats.peak_speed[i] = stats.peak_speed[i].max(speed);
             let measure = trig.sin_diff(1, 0).abs();
+            let finite = [&theta, &omega, &alpha, &torque]
+                .iter()
+                .all(|v| v.iter().all(|x| x.is_finite()));
+            if !finite {
+                let error = PlanError::NotFinite {
+                    arm: side,
+                    time: t,
+                    quantity: "joint trajectory or torque",
+                };
+                findings.add(phase.op, error);
+            }
             self.check_arm(phase, side, t, &theta, measure, &torque, speed, findings);
+            let Some(out) = out.as_deref_mut() else {
+                continue;
+            };
             let track = &mut out.arms[i];
             track.tip.push(tip.pose.into());
             track.theta.push(theta.into());
@@ -521,6 +513,45 @@ impl Sampler<'_> {
             track.interaction.push(interaction);
             track.contact.push([-f.x, -f.y]);
         }
+    }
+
+    /// The forces the tips exert on the held object at one instant, and the
+    /// grip check (by the thread that records what is common to both arms).
+    fn object_forces(
+        &self,
+        phase: &Phase,
+        now: &Snapshot,
+        t: f64,
+        common: bool,
+        findings: &mut Findings,
+    ) -> [Vector2<f64>; 2] {
+        let (Some(o), Some((p, _, a))) = (phase.object, now.object) else {
+            return [Vector2::zeros(); 2];
+        };
+        let [TipMotion::Held(gl), TipMotion::Held(gr)] = phase.tips else {
+            return [Vector2::zeros(); 2];
+        };
+        let squeeze = now.squeeze.0;
+        let centre = Vector2::new(p[0], p[1]);
+        let contacts = [gl, gr].map(|g| centre + rot(g.local_point, p[2]));
+        let normals = [gl, gr].map(|g| rot(g.local_normal, p[2]));
+        if o.supported {
+            // What it rests on carries its weight and any moment: the tips
+            // only squeeze.
+            return normals.map(|n| -n * squeeze);
+        }
+        let spec = &self.program.objects[o.object];
+        let inertia = spec.mass * (spec.width.powi(2) + spec.height.powi(2)) / 12.0;
+        let force = Vector2::new(spec.mass * a[0], spec.mass * (a[1] + self.robot.gravity));
+        let Some(f) = contact_forces(contacts, normals, centre, force, inertia * a[2], squeeze)
+        else {
+            return [Vector2::zeros(); 2];
+        };
+        // Letting go of an object in the air lets it slip, as meant.
+        if phase.name != "unsqueeze" && common {
+            self.check_grip(phase, t, f, normals, squeeze, findings);
+        }
+        f
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -607,6 +638,7 @@ impl Sampler<'_> {
                     force: squeeze,
                     friction: mu,
                     needed,
+                    phase: phase.name,
                 };
                 findings.add(phase.op, error);
             }

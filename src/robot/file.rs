@@ -22,7 +22,12 @@ use crate::model::{ArmModel, Elbow, TipPose};
 #[derive(Debug, Error, Diagnostic)]
 pub enum RobotFileError {
     #[error("cannot read robot file {path}")]
-    #[diagnostic(code(duet::robot::io))]
+    #[diagnostic(
+        code(duet::robot::io),
+        help(
+            "a script's `robot` path is relative to the script's folder; docs/robot.md describes the file"
+        )
+    )]
     Io {
         path: String,
         #[source]

@@ -137,6 +137,9 @@ impl Default for ContactParams {
     }
 }
 
+/// Largest robot file duet reads (64 KiB; the shipped one is 1.5 KiB).
+pub const MAX_ROBOT_FILE_BYTES: usize = 64 * 1024;
+
 /// Standard gravity, m/s², the default of a robot file.
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
@@ -214,12 +217,34 @@ impl Robot {
         file::parse(source, name)
     }
 
-    /// Reads, parses and validates a robot file.
+    /// Reads, parses and validates a robot file of at most
+    /// [`MAX_ROBOT_FILE_BYTES`].
     pub fn load(path: &std::path::Path) -> Result<Robot, RobotFileError> {
+        use std::io::Read;
         let name = path.display().to_string();
-        let source = std::fs::read_to_string(path).map_err(|source| RobotFileError::Io {
+        let io = |source| RobotFileError::Io {
             path: name.clone(),
             source,
+        };
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| {
+                f.take(MAX_ROBOT_FILE_BYTES as u64 + 1)
+                    .read_to_end(&mut bytes)
+            })
+            .map_err(io)?;
+        if bytes.len() > MAX_ROBOT_FILE_BYTES {
+            let why = format!("it is larger than {MAX_ROBOT_FILE_BYTES} bytes");
+            return Err(io(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                why,
+            )));
+        }
+        let source = String::from_utf8(bytes).map_err(|_| {
+            io(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                "it is not UTF-8 text",
+            ))
         })?;
         file::parse(&source, &name)
     }

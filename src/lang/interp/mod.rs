@@ -43,8 +43,13 @@ pub struct Interp<'w, 'd> {
     held: Option<Held>,
     /// Pad centres; `None` where not known.
     tips: [Option<Vec2>; 2],
-    /// The face each tip is at, or last touched.
+    /// The face each tip is at (after an approach or a grasp, until it
+    /// retreats).
     faces: [Option<FaceRef>; 2],
+    /// The face each tip last touched: a retreat backs away from it.
+    touched: [Option<FaceRef>; 2],
+    /// Tip angles φ, rad.
+    phis: [f64; 2],
     /// A step of the current task did not parse, so what the arms hold is
     /// not known; checks that depend on it stay quiet for the rest of the task.
     lost: bool,
@@ -63,6 +68,8 @@ pub fn interpret(world: &World<'_>, ctx: Context, diagnostics: &mut Vec<Diagnost
         held: None,
         tips: ctx.home_tips.map(Some),
         faces: [None, None],
+        touched: [None, None],
+        phis: ctx.home_phis,
         lost: false,
         ops: Vec::new(),
     };

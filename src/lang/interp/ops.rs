@@ -21,20 +21,10 @@ fn motion_duration(distance: f64, turn: f64) -> f64 {
         .max(MIN_DURATION)
 }
 
-/// An angle brought into (−π, π].
-fn wrap(angle: f64) -> f64 {
-    let a = angle.rem_euclid(std::f64::consts::TAU);
-    if a > std::f64::consts::PI {
-        a - std::f64::consts::TAU
-    } else {
-        a
-    }
-}
-
 /// How far `angle` is from the nearest multiple of 90°.
 fn tilt(angle: f64) -> f64 {
     let q = std::f64::consts::FRAC_PI_2;
-    wrap(angle - (angle / q).round() * q)
+    geometry::wrap(angle - (angle / q).round() * q)
 }
 
 impl Interp<'_, '_> {
@@ -246,25 +236,42 @@ impl Interp<'_, '_> {
         approach: bool,
     ) {
         let mut distance: f64 = 0.0;
+        let mut turn: f64 = 0.0;
         for side in ArmSide::BOTH {
             let i = side.index();
             if let (Some(goal), Some(tip)) = (goals[i], self.tips[i]) {
                 distance = distance.max((goal.point - tip).norm());
             }
-            if let Some(goal) = goals[i] {
-                self.tips[i] = Some(goal.point);
-                if approach {
-                    self.faces[i] = goal.face;
+            let Some(goal) = goals[i] else { continue };
+            self.tips[i] = Some(goal.point);
+            // Link 3 turns to point into the face the tip goes to.
+            if let Some(f) = goal.face {
+                if let Some(rect) = self.rect(f.object) {
+                    let phi = geometry::phi_into(rect.dir_to_world(f.local_normal));
+                    let delta = geometry::wrap(phi - self.phis[i]);
+                    turn = turn.max(delta.abs());
+                    self.phis[i] += delta;
                 }
+            }
+            if approach {
+                self.faces[i] = goal.face;
+                if goal.face.is_some() {
+                    self.touched[i] = goal.face;
+                }
+            } else {
+                // Backed away: no longer at a face (the direction of a next
+                // retreat is kept in `touched`).
+                self.faces[i] = None;
             }
         }
         let duration = tail
             .duration
-            .map_or(motion_duration(distance, 0.0), |d| d.0);
+            .map_or(motion_duration(distance, turn), |d| d.0);
+        let path = tail.path.unwrap_or(PathKind::Quintic);
         let kind = if approach {
-            OpKind::Approach { tips: goals }
+            OpKind::Approach { tips: goals, path }
         } else {
-            OpKind::Retreat { tips: goals }
+            OpKind::Retreat { tips: goals, path }
         };
         self.push(kind, span, primitive, duration);
     }
@@ -357,7 +364,10 @@ impl Interp<'_, '_> {
             self.lost = true;
             return;
         };
-        let friction = tail.friction.or(object.friction).unwrap_or(FRICTION);
+        let friction = tail
+            .friction
+            .or(object.friction)
+            .unwrap_or(self.ctx.friction);
         let weight = object.mass * self.ctx.gravity;
         let (force, force_span) = match (head_force, tail.force) {
             (Some(f), _) => f,
@@ -372,7 +382,10 @@ impl Interp<'_, '_> {
                 ));
                 return;
             }
-            (None, None) => (GRIP_SAFETY * weight / (2.0 * friction), span),
+            (None, None) => (
+                (GRIP_SAFETY * weight / (2.0 * friction)).max(MIN_GRIP),
+                span,
+            ),
         };
         let approached = ArmSide::BOTH
             .iter()
@@ -404,6 +417,9 @@ impl Interp<'_, '_> {
             let c = contacts[side.index()];
             self.tips[side.index()] = Some(self.tip_goal(&rect, c, self.ctx.pad_radius).point);
             self.faces[side.index()] = Some(c);
+            self.touched[side.index()] = Some(c);
+            let phi = geometry::phi_into(rect.dir_to_world(c.local_normal));
+            self.phis[side.index()] += geometry::wrap(phi - self.phis[side.index()]);
         }
         self.held = Some(Held {
             object: id,
@@ -538,6 +554,9 @@ impl Interp<'_, '_> {
             None => ForceProfile::constant(held.force),
         };
         held.force = force.end;
+        for phi in &mut self.phis {
+            *phi += to.angle - from.angle;
+        }
         let moved = Rect { pose: to, ..rect };
         self.rects[id] = Some(moved);
         let rests = self
@@ -846,7 +865,7 @@ impl Interp<'_, '_> {
             let i = side.index();
             let Some(tip) = self.tips[i] else { continue };
             // Straight back from the face the tip last touched, else up.
-            let dir = self.faces[i]
+            let dir = self.touched[i]
                 .and_then(|f| self.rect(f.object).map(|r| r.dir_to_world(f.local_normal)))
                 .unwrap_or(Vec2::new(0.0, 1.0));
             goals[i] = Some(TipGoal {
