@@ -186,3 +186,20 @@ fn bad_input_exits_1_with_a_clear_message() {
         Some(2)
     );
 }
+
+/// Rates so large that the accelerations overflow give an error, not nulls.
+#[test]
+fn overflowing_accelerations_are_an_error() {
+    let out = duet(&[
+        "model",
+        "--arm",
+        "left",
+        "--theta",
+        "0.1,0.5,1",
+        "--omega",
+        "1e160,0,0",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not finite"));
+}

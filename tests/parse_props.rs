@@ -193,3 +193,56 @@ fn acceptance_scripts_have_valid_spans_and_check_clean() {
         assert!(checked.diagnostics.is_empty(), "{:?}", checked.diagnostics);
     }
 }
+
+/// A long task body is read in two pieces, split at a line break even when
+/// the middle of the text falls inside a multi-byte character.
+#[test]
+fn long_bodies_split_on_character_boundaries() {
+    for pad in 0..4 {
+        let line = format!("  wait 1 s # {}{}\n", "x".repeat(pad), "😀".repeat(50));
+        let text = format!("task t {{\n{}}}\n", line.repeat(400));
+        assert!(text.len() > 64 * 1024);
+        let checked = check(&text, Context::default());
+        assert!(
+            checked.diagnostics.is_empty(),
+            "{:?}",
+            checked.diagnostics.first()
+        );
+        let ops: usize = checked
+            .program
+            .expect("clean")
+            .tasks
+            .iter()
+            .map(|t| t.ops.len())
+            .sum();
+        assert_eq!(ops, 400);
+        check_spans(&text);
+    }
+}
+
+/// Long flat expressions and deep nesting behind a lone carriage return are
+/// refused with a diagnostic, not a stack overflow.
+#[test]
+fn long_expressions_and_hidden_nesting_are_refused() {
+    let long = format!(
+        "let a = 1 m{}\ntask t {{\n  wait 1 s\n}}\n",
+        " + 1 m".repeat(20_000)
+    );
+    let checked = check(&long, Context::default());
+    assert!(
+        checked
+            .diagnostics
+            .iter()
+            .any(|d| d.error.code() == "duet::syntax::expression"),
+        "{:?}",
+        checked.diagnostics
+    );
+    let cr = format!(
+        "# c\rlet a = {}1 m{}\ntask t {{\n  wait 1 s\n}}\n",
+        "(".repeat(5000),
+        ")".repeat(5000)
+    );
+    let checked = check(&cr, Context::default());
+    assert!(checked.has_errors());
+    check_spans(&cr);
+}

@@ -227,3 +227,11 @@ fn pairs_must_have_exactly_two_numbers() {
             .contains("limits must be two numbers [min, max], found 1")
     );
 }
+
+/// A "robot file" that never ends is refused after its first 64 KiB.
+#[test]
+fn an_endless_robot_file_is_refused_quickly() {
+    let e = duet::robot::Robot::load(std::path::Path::new("/dev/zero")).unwrap_err();
+    assert!(matches!(e, duet::robot::RobotFileError::Io { .. }), "{e:?}");
+    assert!(format!("{e:?}").contains("larger than"));
+}

@@ -20,7 +20,13 @@ pub fn run(ctx: &Context, args: &CheckArgs) -> ExitStatus {
         Err(status) => return status,
     };
     let (file, checked) = (&script.file, &script.checked);
-    let status = output::emit(ctx, args.format, file, &checked.diagnostics);
+    let status = output::emit_with(
+        ctx,
+        args.format,
+        file,
+        &checked.diagnostics,
+        &script.robot_json,
+    );
     if status == ExitStatus::Success && args.format == Format::Human {
         if let Some(p) = &checked.program {
             let steps: usize = p.tasks.iter().map(|t| t.ops.len()).sum();

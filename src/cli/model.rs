@@ -70,6 +70,15 @@ struct ListError {
     span: SourceSpan,
 }
 
+/// Inputs so large that the accelerations overflow.
+#[derive(Debug, Error, Diagnostic)]
+#[error("the accelerations at this state are not finite numbers")]
+#[diagnostic(
+    code(duet::model::finite),
+    help("the rates or torques are too large for double precision; use smaller values")
+)]
+struct NotFinite;
+
 /// Parses `A,B,C` into three finite numbers.
 fn parse_triple(flag: &'static str, text: &str) -> Result<Vector3<f64>, ListError> {
     let error = |problem: String, span: std::ops::Range<usize>| ListError {
@@ -81,7 +90,13 @@ fn parse_triple(flag: &'static str, text: &str) -> Result<Vector3<f64>, ListErro
     let mut values = Vec::with_capacity(3);
     let mut start = 0;
     for item in text.split(',') {
-        let span = start..start + item.len();
+        // An empty item is pointed at by the comma after (or before) it.
+        let span = if item.is_empty() && !text.is_empty() {
+            let at = start.min(text.len() - 1);
+            at..at + 1
+        } else {
+            start..start + item.len()
+        };
         start += item.len() + 1;
         let word = item.trim();
         match word.parse::<f64>() {
@@ -135,12 +150,16 @@ fn evaluate(args: &ModelArgs) -> Result<Output, Box<dyn Diagnostic + Send + Sync
     };
     let side = ArmSide::from(args.arm);
     let model = ArmModel::of(&robot, side);
+    let theta_ddot = model.forward_dynamics(&theta, &omega, &torque, None);
+    if !theta_ddot.iter().all(|v| v.is_finite()) {
+        return Err(Box::new(NotFinite));
+    }
     Ok(Output {
         arm: side,
         theta: array(&theta),
         omega: array(&omega),
         torque: array(&torque),
-        theta_ddot: array(&model.forward_dynamics(&theta, &omega, &torque, None)),
+        theta_ddot: array(&theta_ddot),
         tip: model.tip_pose(&theta),
         jacobian: rows(&model.jacobian(&theta)),
         mass_matrix: rows(&model.mass_matrix(&theta)),

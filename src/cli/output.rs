@@ -5,8 +5,9 @@ use std::io::Write;
 
 use duet::lang::diag::Diagnostic;
 use duet::lang::limits::MAX_DIAGNOSTICS;
-use duet::lang::render::{self, Counts, Report, SourceFile};
+use duet::lang::render::{self, Counts, JsonDiagnostic, Report, SourceFile};
 use duet::lang::source::LoadError;
+use duet::robot::RobotFileError;
 
 use super::{Context, ExitStatus, Format};
 
@@ -17,10 +18,23 @@ pub fn emit(
     file: &SourceFile,
     diagnostics: &[Diagnostic],
 ) -> ExitStatus {
+    emit_with(ctx, format, file, diagnostics, &[])
+}
+
+/// Like [`emit`]; in JSON, `extra` (the robot file's own findings) comes
+/// first.
+pub fn emit_with(
+    ctx: &Context,
+    format: Format,
+    file: &SourceFile,
+    diagnostics: &[Diagnostic],
+    extra: &[JsonDiagnostic],
+) -> ExitStatus {
     let counts = Counts::of(diagnostics);
     match format {
         Format::Json => {
-            let json = render::to_json(file, diagnostics);
+            let mut json = render::to_json(file, diagnostics);
+            json.diagnostics.splice(0..0, extra.iter().cloned());
             let mut out = std::io::stdout().lock();
             let _ = serde_json::to_writer_pretty(&mut out, &json);
             let _ = writeln!(out);
@@ -49,6 +63,44 @@ pub fn emit(
         ExitStatus::Failure
     } else {
         ExitStatus::Success
+    }
+}
+
+/// The findings of a robot file that could not be loaded, as JSON
+/// diagnostics located in that file.
+pub fn robot_json(e: &RobotFileError) -> Vec<JsonDiagnostic> {
+    let one = |file: &str, message: String, line: usize, column: usize| JsonDiagnostic {
+        file: file.to_string(),
+        code: match e {
+            RobotFileError::Io { .. } => "duet::robot::io",
+            RobotFileError::Syntax { .. } => "duet::robot::syntax",
+            RobotFileError::Invalid { .. } => "duet::robot::invalid",
+        },
+        severity: duet::lang::diag::Severity::Error,
+        label: message.clone(),
+        message,
+        help: Some("docs/robot.md lists every field of a robot file".into()),
+        line,
+        column,
+        end_line: line,
+        end_column: column,
+        related: Vec::new(),
+    };
+    match e {
+        RobotFileError::Io { path, source } => {
+            vec![one(path, format!("cannot read: {source}"), 0, 0)]
+        }
+        RobotFileError::Syntax {
+            name,
+            line,
+            column,
+            message,
+            ..
+        } => vec![one(name, message.clone(), *line, *column)],
+        RobotFileError::Invalid { name, problems, .. } => problems
+            .iter()
+            .map(|p| one(name, p.message.clone(), p.line, p.column))
+            .collect(),
     }
 }
 

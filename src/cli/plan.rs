@@ -28,7 +28,14 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
         Err(status) => return status,
     };
     let Some(program) = &script.checked.program else {
-        return output::emit(ctx, args.format, &script.file, &script.checked.diagnostics);
+        let diagnostics = &script.checked.diagnostics;
+        return output::emit_with(
+            ctx,
+            args.format,
+            &script.file,
+            diagnostics,
+            &script.robot_json,
+        );
     };
     let planned = duet::plan::plan(program, &script.robot);
     let mut diagnostics = script.checked.diagnostics.clone();

@@ -1,5 +1,5 @@
 //! Reading and checking a script with the robot it names: the first step of
-//! `check`, `plan` and `run`.
+//! `check` and `plan`.
 
 use std::path::Path;
 
@@ -16,6 +16,9 @@ pub struct Script {
     pub checked: Checked,
     /// The robot of the script's `robot` line, or the built-in one.
     pub robot: Robot,
+    /// What is wrong with the robot file, for JSON output (people get it on
+    /// standard error at once).
+    pub robot_json: Vec<duet::lang::render::JsonDiagnostic>,
 }
 
 /// Reads `path` and checks it. A script that cannot be read is reported here
@@ -72,5 +75,9 @@ pub fn load(ctx: &Context, path: &Path, format: Format) -> Result<Script, ExitSt
         file: SourceFile::new(loaded.name, loaded.text),
         checked,
         robot,
+        robot_json: robot_error
+            .as_ref()
+            .map(output::robot_json)
+            .unwrap_or_default(),
     })
 }

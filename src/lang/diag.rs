@@ -133,6 +133,8 @@ pub enum Error {
     Unexpected {
         expected: Vec<&'static str>,
         found: Found,
+        /// The form of the step or item the error is in, for the help line.
+        form: Option<&'static str>,
     },
     UnknownUnit {
         word: String,
@@ -221,6 +223,20 @@ pub enum Error {
         context: &'static str,
     },
     DimensionTooLarge,
+    StackOnObject {
+        object: String,
+        other: String,
+    },
+    Negate {
+        shape: Shape,
+    },
+    ObjectGone {
+        object: String,
+    },
+    TooMany {
+        what: &'static str,
+        limit: usize,
+    },
     ExpressionTooLong {
         limit: usize,
     },
@@ -392,6 +408,10 @@ impl Error {
             Error::OutOfRange { .. } => "duet::value::range",
             Error::ValueNotFinite { .. } => "duet::value::finite",
             Error::DimensionTooLarge => "duet::unit::overflow",
+            Error::StackOnObject { .. } => "duet::place::on_object",
+            Error::Negate { .. } => "duet::unit::negate",
+            Error::ObjectGone { .. } => "duet::state::gone",
+            Error::TooMany { .. } => "duet::scene::too_many",
             Error::ExpressionTooLong { .. } => "duet::syntax::expression",
             Error::MissingProp { .. } => "duet::property::missing",
             Error::DuplicateProp { .. } => "duet::property::duplicate",

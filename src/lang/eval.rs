@@ -139,9 +139,12 @@ impl Eval<'_> {
                 Some(u) => Value::Scalar(value * u.node.to_si(), u.node.dim()),
                 None => Value::Scalar(*value, Dim::PLAIN),
             },
-            ExprKind::Point(x, y) => {
-                let x = self.quantity(x, Dim::LENGTH, "the x of a point");
-                let y = self.quantity(y, Dim::LENGTH, "the y of a point");
+            ExprKind::Point(xe, ye) => {
+                // Every point of a script lies in the scene.
+                let r = super::limits::SCENE_EXTENT;
+                let inside = Bound::Between(-r, r);
+                let x = self.bounded(xe, Dim::LENGTH, inside, "the x of a point");
+                let y = self.bounded(ye, Dim::LENGTH, inside, "the y of a point");
                 match (x, y) {
                     (Some(x), Some(y)) => Value::Point(Vec2::new(x, y)),
                     _ => Value::Poison,
@@ -188,14 +191,7 @@ impl Eval<'_> {
                 Value::Poison => Value::Poison,
                 other => {
                     let shape = other.shape().unwrap_or(Shape::Word);
-                    self.report(
-                        Error::Operands {
-                            op: "-",
-                            left: Shape::Quantity(Dim::PLAIN),
-                            right: shape,
-                        },
-                        e.span,
-                    );
+                    self.report(Error::Negate { shape }, e.span);
                     Value::Poison
                 }
             },

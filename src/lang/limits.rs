@@ -12,6 +12,10 @@ pub const MAX_SOURCE_BYTES: usize = 4 * 1024 * 1024;
 /// depth guard of its own that gives a useful message.
 pub const MAX_NESTING: usize = 32;
 
+/// Half the width of the scene, m: every point lies within this of the
+/// origin in x and y, and every size is at most this.
+pub const SCENE_EXTENT: f64 = 100.0;
+
 /// Most operators in one expression (beyond parentheses): evaluation
 /// recurses once per operator.
 pub const MAX_OPERATORS: usize = 256;

@@ -14,6 +14,8 @@ use super::settings::{self, SettingValue, Settings, SpecKind};
 use super::span::Span;
 use super::suggest;
 use super::units::Dim;
+use crate::plant::{MAX_FIXTURES as MAX_FIXTURE_BOXES, MAX_OBJECTS};
+use std::collections::{HashMap, HashSet};
 
 /// Everything declared outside the tasks.
 #[derive(Debug, Default)]
@@ -25,27 +27,34 @@ pub struct World<'s> {
     pub settings: Settings,
     pub robot: Option<(String, Span)>,
     pub tasks: Vec<&'s TaskDecl>,
+    /// The objects' rectangles and the fixtures' shapes, as the evaluator
+    /// sees them: kept beside `objects` and `fixtures`, not rebuilt for
+    /// every value.
+    rects: Vec<Option<Rect>>,
+    shapes: Vec<Option<FixtureShape>>,
 }
 
 impl World<'_> {
     pub fn rects(&self) -> Vec<Option<Rect>> {
-        self.objects
-            .iter()
-            .map(|o| {
-                o.as_ref().map(|o| Rect {
-                    pose: o.pose,
-                    width: o.width,
-                    height: o.height,
-                })
-            })
-            .collect()
+        self.rects.clone()
     }
 
     pub fn shapes(&self) -> Vec<Option<FixtureShape>> {
-        self.fixtures
-            .iter()
-            .map(|f| f.as_ref().map(|f| f.shape))
-            .collect()
+        self.shapes.clone()
+    }
+
+    fn set_object(&mut self, id: usize, object: Option<Object>) {
+        self.rects[id] = object.as_ref().map(|o| Rect {
+            pose: o.pose,
+            width: o.width,
+            height: o.height,
+        });
+        self.objects[id] = object;
+    }
+
+    fn set_fixture(&mut self, id: usize, fixture: Option<Fixture>) {
+        self.shapes[id] = fixture.as_ref().map(|f| f.shape);
+        self.fixtures[id] = fixture;
     }
 }
 
@@ -53,7 +62,8 @@ pub fn resolve<'s>(script: &'s Script, diagnostics: &mut Vec<Diagnostic>) -> Wor
     let mut world = World::default();
     let duplicates = declare(script, &mut world, diagnostics);
     let mut blocks: Vec<(BlockKind, &'static str, Span)> = Vec::new();
-    let mut task_names: Vec<(&str, Span)> = Vec::new();
+    let mut task_names: HashMap<&str, Span> = HashMap::new();
+    let mut boxes = 0;
     for item in &script.items {
         // A second declaration of a name has been reported; only the first counts.
         if item_name(item).is_some_and(|s| duplicates.contains(&s)) {
@@ -73,19 +83,34 @@ pub fn resolve<'s>(script: &'s Script, diagnostics: &mut Vec<Diagnostic>) -> Wor
                 if let Some(Binding::Object(id)) =
                     world.names.get(&o.name.name).map(|e| e.binding.clone())
                 {
-                    world.objects[id] = object;
+                    world.set_object(id, object);
                 }
             }
             Item::Fixture(f) => {
                 let shape = fixture_shape(&world, &f.shape, f.name.span, diagnostics);
+                // The simulated plant holds a fixed number of solid boxes.
+                let solids = shape
+                    .as_ref()
+                    .map_or(0, |s| super::geometry::solids(s).len());
+                if boxes + solids > MAX_FIXTURE_BOXES && boxes <= MAX_FIXTURE_BOXES {
+                    diagnostics.push(Diagnostic::new(
+                        Error::TooMany {
+                            what: "fixture boxes (a hole counts three)",
+                            limit: MAX_FIXTURE_BOXES,
+                        },
+                        f.name.span,
+                    ));
+                }
+                boxes += solids;
                 if let Some(Binding::Fixture(id)) =
                     world.names.get(&f.name.name).map(|e| e.binding.clone())
                 {
-                    world.fixtures[id] = shape.map(|shape| Fixture {
+                    let fixture = shape.map(|shape| Fixture {
                         name: f.name.name.clone(),
                         span: f.span,
                         shape,
                     });
+                    world.set_fixture(id, fixture);
                 }
             }
             Item::Settings(b) => settings_block(&mut world, b, &mut blocks, diagnostics),
@@ -102,7 +127,7 @@ pub fn resolve<'s>(script: &'s Script, diagnostics: &mut Vec<Diagnostic>) -> Wor
                 None => world.robot = Some((r.path.node.clone(), r.path.span)),
             },
             Item::Task(t) => {
-                if let Some((_, first)) = task_names.iter().find(|(n, _)| *n == t.name.name) {
+                if let Some(first) = task_names.get(t.name.name.as_str()) {
                     diagnostics.push(
                         Diagnostic::new(
                             Error::DuplicateName {
@@ -114,7 +139,7 @@ pub fn resolve<'s>(script: &'s Script, diagnostics: &mut Vec<Diagnostic>) -> Wor
                         .with_related(*first, Role::FirstDefined),
                     );
                 } else {
-                    task_names.push((&t.name.name, t.name.span));
+                    task_names.insert(&t.name.name, t.name.span);
                 }
                 world.tasks.push(t);
             }
@@ -157,8 +182,12 @@ fn item_name(item: &Item) -> Option<Span> {
 /// Declares every top-level name before anything is evaluated, so that a
 /// use above the declaration can say "defined later" rather than "unknown".
 /// Returns the name spans of declarations that repeat an earlier name.
-fn declare(script: &Script, world: &mut World<'_>, diagnostics: &mut Vec<Diagnostic>) -> Vec<Span> {
-    let mut duplicates = Vec::new();
+fn declare(
+    script: &Script,
+    world: &mut World<'_>,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> HashSet<Span> {
+    let mut duplicates = HashSet::new();
     for item in &script.items {
         let (name, kind) = match item {
             Item::Let(l) => (&l.name, NameKind::Value),
@@ -174,7 +203,7 @@ fn declare(script: &Script, world: &mut World<'_>, diagnostics: &mut Vec<Diagnos
         };
         match world.names.declare(&name.name, kind, name.span) {
             Err(first) => {
-                duplicates.push(name.span);
+                duplicates.insert(name.span);
                 diagnostics.push(
                     Diagnostic::new(
                         Error::DuplicateName {
@@ -191,10 +220,22 @@ fn declare(script: &Script, world: &mut World<'_>, diagnostics: &mut Vec<Diagnos
                     (Item::Broken(_), _) => Binding::Broken,
                     (_, NameKind::Object) => {
                         world.objects.push(None);
+                        world.rects.push(None);
+                        // The simulated plant holds a fixed number of objects.
+                        if world.objects.len() == MAX_OBJECTS + 1 {
+                            diagnostics.push(Diagnostic::new(
+                                Error::TooMany {
+                                    what: "objects",
+                                    limit: MAX_OBJECTS,
+                                },
+                                name.span,
+                            ));
+                        }
                         Binding::Object(world.objects.len() - 1)
                     }
                     (_, NameKind::Fixture) => {
                         world.fixtures.push(None);
+                        world.shapes.push(None);
                         Binding::Fixture(world.fixtures.len() - 1)
                     }
                     _ => Binding::Pending,
@@ -212,12 +253,10 @@ fn eval<T>(
     diagnostics: &mut Vec<Diagnostic>,
     f: impl FnOnce(&mut Eval<'_>) -> T,
 ) -> T {
-    let rects = world.rects();
-    let shapes = world.shapes();
     let mut e = Eval {
         names: &world.names,
-        rects: &rects,
-        fixtures: &shapes,
+        rects: &world.rects,
+        fixtures: &world.shapes,
         diagnostics,
     };
     f(&mut e)
@@ -264,6 +303,13 @@ fn object(
                     Bound::Positive,
                     "the height of an object",
                 );
+                // No bigger than the scene.
+                let fits = |v: Option<f64>, e: &mut Eval<'_>, x: &super::ast::Expr, what| {
+                    let extent = Bound::Between(0.0, super::limits::SCENE_EXTENT);
+                    v.and_then(|v| check_bound(v, Dim::LENGTH, extent, what, x.span, e.diagnostics))
+                };
+                let w = fits(w, e, width, "the width of an object");
+                let h = fits(h, e, height, "the height of an object");
                 match (w, h) {
                     (Some(w), Some(h)) => size = Some((w, h)),
                     _ => complete = false,

@@ -554,6 +554,7 @@ impl Builder {
                 Error::Unexpected {
                     expected: vec!["the end of the line"],
                     found: Found::Token(chunk.to_string()),
+                    form: form_of(chunk),
                 },
                 span,
             ),
@@ -674,6 +675,7 @@ impl Builder {
                 Error::Unexpected {
                     expected: vec!["the end of the line"],
                     found: Found::Token(line.to_string()),
+                    form: form_of(line),
                 },
                 Span::new(at, at + line.len()),
             ),
@@ -1142,7 +1144,51 @@ fn syntax_error(
     if expected.is_empty() {
         expected.push("something else");
     }
-    Diagnostic::new(Error::Unexpected { expected, found }, found_span)
+    let chunk = &source[offset..(offset + len).min(source.len())];
+    let form = form_of(chunk);
+    Diagnostic::new(
+        Error::Unexpected {
+            expected,
+            found,
+            form,
+        },
+        found_span,
+    )
+}
+
+/// The form of the step or item that `text` starts with, for help lines.
+fn form_of(text: &str) -> Option<&'static str> {
+    let word = text
+        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .find(|w| !w.is_empty())?;
+    Some(match word {
+        "approach" => "approach left|right|both to OBJECT-or-POINT [in T] [path ...]",
+        "grasp" => "grasp OBJECT [with F] [friction MU] [in T]",
+        "lift" => "lift OBJECT by D [in T] [path ...] [with force ...]",
+        "move" => "move OBJECT to (x, y) [rotate A] [in T] [path ...] [with force ...]",
+        "rotate" => "rotate OBJECT by A [in T] [path ...] [with force ...]",
+        "place" => "place OBJECT on FIXTURE [in T] [path ...] [with force ...]",
+        "insert" => "insert OBJECT into HOLE depth D [in T] [path ...] [with force ...]",
+        "release" => "release OBJECT [in T]",
+        "retreat" => "retreat left|right|both [by D] [in T] [path ...]",
+        "wait" => "wait T",
+        "pick_and_place" => "pick_and_place OBJECT to (x, y) [with force F] [friction MU]",
+        "pin_in_hole" => "pin_in_hole OBJECT into HOLE depth D [with force F] [friction MU]",
+        "rotate_translate" => {
+            "rotate_translate OBJECT to (x, y) by A [in T] [path ...] [with force F] [friction MU]"
+        }
+        "let" => "let NAME = VALUE",
+        "robot" => "robot \"FILE\"",
+        "object" => "object NAME { size W x H  mass M  at (x, y)  [friction MU] }",
+        "fixture" => {
+            "fixture NAME { box from (x, y) to (x, y) }, or fixture NAME { hole at (x, y) width W depth D }"
+        }
+        "controller" => "controller vss|pd|computed_torque { SETTING VALUE ... }",
+        "sensor" => "sensor force { noise F  rate HZ }",
+        "sim" => "sim { step T  control HZ  integrator rk4|euler }",
+        "task" => "task NAME { one step per line }",
+        _ => return None,
+    })
 }
 
 /// The clause a clause keyword starts, as `allowed_clauses` names it.

@@ -59,6 +59,10 @@ pub fn quantity(value: f64, dim: Dim) -> String {
 
 /// A number with at most `digits` decimals and no trailing zeros.
 fn round(v: f64, digits: usize) -> String {
+    // Very large or very small magnitudes in scientific notation.
+    if v.is_finite() && v != 0.0 && !(1e-4..1e7).contains(&v.abs()) {
+        return format!("{v:.3e}");
+    }
     let s = format!("{v:.digits$}");
     let s = if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -176,7 +180,7 @@ pub fn describe(error: &Error) -> Wording {
     match error {
         Error::Read { path, reason } => w(
             format!("cannot read `{path}`: {reason}"),
-            "",
+            "cannot be read",
             Some("give the path of a .task file, or `-` to read standard input".into()),
         ),
         Error::NotUtf8 => w(
@@ -184,8 +188,8 @@ pub fn describe(error: &Error) -> Wording {
             "this byte is not valid UTF-8",
             Some("save the script as UTF-8 text".into()),
         ),
-        Error::TooLarge { bytes, limit } => w(
-            format!("the script is {bytes} bytes long, more than the limit of {limit} bytes"),
+        Error::TooLarge { limit, .. } => w(
+            format!("the script is larger than the limit of {limit} bytes (4 MiB)"),
             "the script starts here",
             Some("split the work into several scripts".into()),
         ),
@@ -194,7 +198,20 @@ pub fn describe(error: &Error) -> Wording {
             "this one is too deep",
             Some("name a part of the expression with `let` and use the name".into()),
         ),
-        Error::Unexpected { expected, found } => unexpected(expected, found),
+        Error::Unexpected {
+            expected,
+            found,
+            form,
+        } => {
+            let mut w = unexpected(expected, found);
+            if w.help.is_none() {
+                w.help = Some(match form {
+                    Some(f) => format!("the form is `{f}`"),
+                    None => "docs/language.md describes every line of a script".into(),
+                });
+            }
+            w
+        }
         Error::UnknownUnit { word, suggestion } => w(
             format!("unknown unit `{word}`"),
             "not a unit duet knows",
@@ -339,7 +356,7 @@ pub fn describe(error: &Error) -> Wording {
         } => {
             let help = match (expected, found, plain) {
                 (Shape::Quantity(d), _, Some(v)) if *d != Dim::PLAIN => {
-                    format!("add a unit: `{} {}`", round(*v, 6), unit_for(*d))
+                    format!("add a unit: `{v} {}`", unit_for(*d))
                 }
                 (Shape::Point, Shape::Quantity(f), _) if *f == Dim::LENGTH => {
                     "a point is two lengths `(x, y)`: did you forget the comma?".into()
@@ -369,7 +386,18 @@ pub fn describe(error: &Error) -> Wording {
                 shape(*right)
             ),
             format!("`{op}` between {} and {}", shape(*left), shape(*right)),
-            Some("both sides of `+` and `-` must be of the same kind".into()),
+            Some(
+                match *op {
+                    "+" | "-" => "both sides of `+` and `-` must be of the same kind",
+                    _ => "quantities multiply and divide; a point only by a plain number",
+                }
+                .into(),
+            ),
+        ),
+        Error::Negate { shape: s } => w(
+            format!("cannot negate {}", shape(*s)),
+            "`-` in front of it",
+            Some("only numbers, quantities and points have a negative".into()),
         ),
         Error::OutOfRange {
             context,
@@ -403,6 +431,23 @@ pub fn describe(error: &Error) -> Wording {
             ),
             "dimension too large",
             Some("no quantity of the language needs this; check the expression".into()),
+        ),
+        Error::StackOnObject { object, other } => w(
+            format!("`{object}` would come to rest on `{other}`, and pick_and_place sets objects down on fixtures only"),
+            "on an object",
+            Some(format!(
+                "choose a point over a fixture, or carry `{object}` over `{other}` with `move` and `release` it there"
+            )),
+        ),
+        Error::ObjectGone { object } => w(
+            format!("`{object}` fell out of the scene when it was released with nothing under it"),
+            "no longer in the scene",
+            Some(format!("release `{object}` over a fixture so that it lands somewhere")),
+        ),
+        Error::TooMany { what, limit } => w(
+            format!("a scene holds at most {limit} {what}; this one is past that"),
+            "one too many",
+            Some("split the work into several scripts".into()),
         ),
         Error::ExpressionTooLong { limit } => w(
             format!("this expression has more than {limit} operators"),

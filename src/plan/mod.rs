@@ -146,8 +146,9 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
 }
 
 /// Drops findings that follow from another one of the same operation and
-/// arm: beyond its reach, or near it, an arm's torques and speeds blow up; a
-/// grip on faces that do not face each other cannot be judged.
+/// arm: beyond its reach, or near it, or in a step too short to follow, an
+/// arm's torques and speeds blow up; a grip on faces that do not face each
+/// other cannot be judged.
 fn root_causes(issues: Vec<PlanIssue>) -> Vec<PlanIssue> {
     let has = |op: usize, arm: Option<ArmSide>, f: fn(&PlanError) -> bool| {
         issues
@@ -163,12 +164,14 @@ fn root_causes(issues: Vec<PlanIssue>) -> Vec<PlanIssue> {
             let arm = i.error.key().1;
             let unreachable = has(i.op, arm, |e| matches!(e, PlanError::Unreachable { .. }));
             let singular = has(i.op, arm, |e| matches!(e, PlanError::NearSingular { .. }));
+            // A step too short to follow makes speeds and forces blow up.
+            let short = has(i.op, None, |e| matches!(e, PlanError::TooShort { .. }));
             match i.error {
-                PlanError::NearSingular { .. } => !unreachable,
+                PlanError::NearSingular { .. } => !unreachable && !short,
                 PlanError::TorqueLimit { .. }
                 | PlanError::TipTooFast { .. }
-                | PlanError::JointLimit { .. } => !unreachable && !singular,
-                PlanError::GripSlips { .. } => !faces,
+                | PlanError::JointLimit { .. } => !unreachable && !singular && !short,
+                PlanError::GripSlips { .. } => !faces && !short,
                 _ => true,
             }
         })

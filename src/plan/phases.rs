@@ -136,6 +136,8 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
     let pad = robot.contact.pad_radius;
     let mut tips = [robot.left.home, robot.right.home].map(|h| TipPose::new(h[0], h[1], h[2]));
     let mut held: Option<Held> = None;
+    // Where each object is now (the approach needs the angle of the face).
+    let mut poses: Vec<Pose> = program.objects.iter().map(|o| o.pose).collect();
     let mut out = Vec::new();
     let mut t = 0.0;
     let ops = program.tasks.iter().flat_map(|task| task.ops.iter());
@@ -179,7 +181,10 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                     // Link 3 turns to point into the face it will grasp.
                     let phi = match face {
                         Some(f) => {
-                            let pose = object_pose(program, &held, f.object, &out);
+                            let pose = poses
+                                .get(f.object)
+                                .copied()
+                                .unwrap_or(Pose::new(0.0, 0.0, 0.0));
                             nearest(phi_into(rotate(f.local_normal, pose.angle)), from.phi)
                         }
                         None => from.phi,
@@ -300,6 +305,9 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                 let name = op.kind.name();
                 let friction = h.friction;
                 h.pose = *to;
+                if let Some(p) = poses.get_mut(*object) {
+                    *p = *to;
+                }
                 h.force = force.end;
                 h.supported = *rests;
                 for side in ArmSide::BOTH {
@@ -432,16 +440,4 @@ fn dummy_grasp() -> Grasp {
 fn held_tip(pose: &Pose, g: &Grasp, pad: f64) -> TipPose {
     let p = pose.position + rotate(g.local_point + g.local_normal * pad, pose.angle);
     TipPose::new(p.x, p.y, pose.angle + g.phi_offset)
-}
-
-/// Where object `id` is now: held, last moved, or where it started.
-fn object_pose(program: &Program, held: &Option<Held>, id: ObjectId, phases: &[Phase]) -> Pose {
-    if let Some(h) = held.as_ref().filter(|h| h.object == id) {
-        return h.pose;
-    }
-    phases
-        .iter()
-        .rev()
-        .find_map(|p| p.object.filter(|o| o.object == id).map(|o| o.to))
-        .unwrap_or(program.objects[id].pose)
 }

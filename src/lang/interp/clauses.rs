@@ -1,7 +1,7 @@
 //! The tail of a step (`in`, `rotate`, `path`, `with force`, `friction`):
 //! which step takes which clause, and their values in SI.
 
-use super::super::ast::{Clause, ClauseKind, ForceSpec, PathSpec, Step, allowed_clauses};
+use super::super::ast::{Clause, ClauseKind, ForceSpec, PathSpec, Step, StepKind, allowed_clauses};
 use super::super::diag::{Bound, Diagnostic, Error, Role};
 use super::super::program::PathKind;
 use super::super::span::Span;
@@ -51,6 +51,23 @@ impl Interp<'_, '_> {
             }
             seen.push((name, c.keyword));
             self.clause(c, &mut tail);
+        }
+        // A primitive's grip is one force: it has no single step to ramp over.
+        let primitive = matches!(
+            step.kind,
+            StepKind::PickAndPlace { .. }
+                | StepKind::PinInHole { .. }
+                | StepKind::RotateTranslate { .. }
+        );
+        if let (true, Some((Force::Ramp { .. }, span))) = (primitive, tail.force) {
+            self.diagnostics.push(Diagnostic::new(
+                Error::ClauseNotAllowed {
+                    clause: "with force ramp",
+                    step: step.kind.keyword(),
+                },
+                span,
+            ));
+            tail.force = None;
         }
         tail
     }
@@ -124,7 +141,14 @@ impl Interp<'_, '_> {
                 2 => "the rate beta",
                 _ => "the exponent n",
             };
-            values[i] = self.eval(|v| v.bounded(&a.value, Dim::PLAIN, Bound::Positive, context));
+            // m and n between 1 and 10: below 1 the path starts at infinite
+            // speed, and τ^m overflows far above 10.
+            let bound = if i % 2 == 1 {
+                Bound::Between(1.0, 10.0)
+            } else {
+                Bound::Positive
+            };
+            values[i] = self.eval(|v| v.bounded(&a.value, Dim::PLAIN, bound, context));
             ok &= values[i].is_some();
         }
         // A misspelt parameter is reported once, not also as missing.

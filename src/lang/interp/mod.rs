@@ -50,6 +50,9 @@ pub struct Interp<'w, 'd> {
     touched: [Option<FaceRef>; 2],
     /// Tip angles φ, rad.
     phis: [f64; 2],
+    /// Objects released with nothing under them, and where.
+    gone: Vec<Option<Span>>,
+    gone_reported: Vec<bool>,
     /// A step of the current task did not parse, so what the arms hold is
     /// not known; checks that depend on it stay quiet for the rest of the task.
     lost: bool,
@@ -70,10 +73,16 @@ pub fn interpret(world: &World<'_>, ctx: Context, diagnostics: &mut Vec<Diagnost
         faces: [None, None],
         touched: [None, None],
         phis: ctx.home_phis,
+        gone: vec![None; world.objects.len()],
+        gone_reported: vec![false; world.objects.len()],
         lost: false,
         ops: Vec::new(),
     };
-    interp.check_placement();
+    // Past the plant's limit (reported already) the scene is not checked:
+    // checking every pair of thousands of objects would take minutes.
+    if world.objects.len() <= crate::plant::MAX_OBJECTS {
+        interp.check_placement();
+    }
     world.tasks.iter().map(|t| interp.task(t)).collect()
 }
 
@@ -171,7 +180,23 @@ impl Interp<'_, '_> {
     }
 
     fn object(&mut self, name: &Ident) -> Option<ObjectId> {
-        self.lookup(name, NameKind::Object)
+        let id = self.lookup(name, NameKind::Object)?;
+        if let Some(released) = self.gone.get(id).copied().flatten() {
+            // Said once, at the first step that still uses it.
+            if !self.gone_reported[id] {
+                self.gone_reported[id] = true;
+                let d = Diagnostic::new(
+                    Error::ObjectGone {
+                        object: name.name.clone(),
+                    },
+                    name.span,
+                )
+                .with_related(released, super::diag::Role::ReleasedHere);
+                self.state_error(d);
+            }
+            return None;
+        }
+        Some(id)
     }
 
     fn fixture(&mut self, name: &Ident) -> Option<FixtureId> {

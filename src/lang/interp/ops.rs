@@ -27,6 +27,13 @@ fn tilt(angle: f64) -> f64 {
     geometry::wrap(angle - (angle / q).round() * q)
 }
 
+/// How far `angle` is from upright (the declared orientation, or upside
+/// down: a rectangle looks the same turned half a turn).
+fn off_upright(angle: f64) -> f64 {
+    let half = std::f64::consts::PI;
+    geometry::wrap(angle - (angle / half).round() * half)
+}
+
 impl Interp<'_, '_> {
     fn rect(&self, id: ObjectId) -> Option<Rect> {
         self.rects.get(id).copied().flatten()
@@ -202,11 +209,13 @@ impl Interp<'_, '_> {
             let Some(rect) = rect else { continue };
             let local = rect.to_local(p);
             let (hw, hh) = (rect.width / 2.0, rect.height / 2.0);
+            // A named corner lies on two faces, give or take rounding.
+            let (ehw, ehh) = (hw + 1e-9, hh + 1e-9);
             let faces = [
-                (Vec2::new(-1.0, 0.0), -local.x - hw, local.y.abs() <= hh),
-                (Vec2::new(1.0, 0.0), local.x - hw, local.y.abs() <= hh),
-                (Vec2::new(0.0, -1.0), -local.y - hh, local.x.abs() <= hw),
-                (Vec2::new(0.0, 1.0), local.y - hh, local.x.abs() <= hw),
+                (Vec2::new(-1.0, 0.0), -local.x - hw, local.y.abs() <= ehh),
+                (Vec2::new(1.0, 0.0), local.x - hw, local.y.abs() <= ehh),
+                (Vec2::new(0.0, -1.0), -local.y - hh, local.x.abs() <= ehw),
+                (Vec2::new(0.0, 1.0), local.y - hh, local.x.abs() <= ehw),
             ];
             for (normal, off, within) in faces {
                 if within && off.abs() < 1e-3 {
@@ -298,7 +307,7 @@ impl Interp<'_, '_> {
         let off = local.dot(&n) - half_n;
         let along = local.dot(&t);
         let pad = self.ctx.pad_radius;
-        if off >= 0.0 && off <= pad + MAX_GRASP_GAP && along.abs() <= half_t {
+        if off >= -1e-9 && off <= pad + MAX_GRASP_GAP && along.abs() <= half_t + 1e-9 {
             return Some(FaceRef {
                 object: id,
                 local_point: n * half_n + t * along,
@@ -673,7 +682,7 @@ impl Interp<'_, '_> {
         hole_name: &Ident,
         depth: f64,
         span: Span,
-    ) -> Option<(Vec2, f64, f64)> {
+    ) -> Option<(Vec2, f64, f64, f64)> {
         let shape = self.shapes[hole]?;
         let FixtureShape::Hole {
             top_center,
@@ -693,7 +702,7 @@ impl Interp<'_, '_> {
         // Upright, the object's width across the hole.
         let level = Rect {
             pose: Pose {
-                angle: rect.pose.angle - tilt(rect.pose.angle),
+                angle: rect.pose.angle - off_upright(rect.pose.angle),
                 ..rect.pose
             },
             ..rect
@@ -724,7 +733,12 @@ impl Interp<'_, '_> {
             ));
             ok = false;
         }
-        ok.then_some((top_center, width - object_width, (b.max.y - b.min.y) / 2.0))
+        ok.then_some((
+            top_center,
+            width - object_width,
+            (b.max.y - b.min.y) / 2.0,
+            hole_depth,
+        ))
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -742,12 +756,13 @@ impl Interp<'_, '_> {
         if self.holding(id, name, "insert").is_none() {
             return;
         }
-        let Some((top, play, half_h)) = self.hole_for(id, name, hole, hole_name, depth, span)
+        let Some((top, play, half_h, hole_depth)) =
+            self.hole_for(id, name, hole, hole_name, depth, span)
         else {
             return;
         };
         let Some(rect) = self.rect(id) else { return };
-        let t = tilt(rect.pose.angle);
+        let t = off_upright(rect.pose.angle);
         if t.abs() > LEVEL_TOLERANCE {
             self.state_error(Diagnostic::new(
                 Error::Tilted {
@@ -765,6 +780,18 @@ impl Interp<'_, '_> {
                     object: name.name.clone(),
                     offset,
                     allowed: play / 2.0,
+                },
+                span,
+            ));
+            return;
+        }
+        // From above the rim, or already part way in: not from below.
+        let bottom = rect.bounds().min.y;
+        if bottom < top.y - hole_depth - REST_TOLERANCE {
+            self.state_error(Diagnostic::new(
+                Error::BelowTop {
+                    object: name.name.clone(),
+                    fixture: hole_name.name.clone(),
                 },
                 span,
             ));
@@ -841,7 +868,11 @@ impl Interp<'_, '_> {
                     },
                     span,
                 ));
+                // It falls out of the scene: later steps cannot use it.
                 self.rects[id] = None;
+                if let Some(g) = self.gone.get_mut(id) {
+                    *g = Some(span);
+                }
             }
         }
     }
@@ -933,10 +964,19 @@ impl Interp<'_, '_> {
             },
             ..rect
         };
-        let support = self
-            .support(id, &goal)
-            .filter(|(s, _)| s.owner < self.shapes.len());
+        let support = self.support(id, &goal);
         let fixture = match support {
+            Some((s, _)) if s.owner >= self.shapes.len() => {
+                let other = self.owner_name(s.owner);
+                self.diagnostics.push(Diagnostic::new(
+                    Error::StackOnObject {
+                        object: name.name.clone(),
+                        other,
+                    },
+                    span,
+                ));
+                return;
+            }
             Some((s, gap)) if gap.abs() <= 0.01 => s.owner,
             Some((s, gap)) => {
                 let fixture = self.owner_name(s.owner);
@@ -1019,7 +1059,7 @@ impl Interp<'_, '_> {
         span: Span,
     ) {
         let p = Primitive::PinInHole;
-        let Some((top, _, _)) = self.hole_for(id, name, hole, hole_name, depth, span) else {
+        let Some((top, ..)) = self.hole_for(id, name, hole, hole_name, depth, span) else {
             return;
         };
         let resting = self.resting(id);
@@ -1058,7 +1098,7 @@ impl Interp<'_, '_> {
         );
         // Align: turn upright above the hole, bottom at the clearance.
         let Some(rect) = self.rect(id) else { return };
-        let turn = -tilt(rect.pose.angle);
+        let turn = -off_upright(rect.pose.angle);
         let level = Rect {
             pose: Pose {
                 angle: rect.pose.angle + turn,
