@@ -242,7 +242,13 @@ fn long_expressions_and_hidden_nesting_are_refused() {
         "(".repeat(5000),
         ")".repeat(5000)
     );
+    // A lone \r does not end a comment, for the parser as for the nesting
+    // check: the deep `let` is part of the comment.
     let checked = check(&cr, Context::default());
-    assert!(checked.has_errors());
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
     check_spans(&cr);
+    // Outside a comment a lone \r is not a line end but an error.
+    let bare = "task t {\n  wait 1 s\r  wait 2 s\n}\n";
+    assert!(check(bare, Context::default()).has_errors());
+    check_spans(bare);
 }
