@@ -150,6 +150,25 @@ fn a_block_squeezed_with_enough_friction_creeps_less_than_the_bound() {
     assert!(slid > 0.0);
 }
 
+/// docs/dynamics.md: past the friction's stability bound (8e-5 s for this
+/// grip) the held block chatters but stays held, and its creep grows with
+/// the step: 0.81 mm, 1.2 mm and 3.0 mm in 2 s at 8e-5, 1e-4 and 2e-4 s.
+#[test]
+fn a_step_past_the_friction_bound_chatters_but_holds() {
+    let documented = [(8e-5, 0.81e-3), (1e-4, 1.2e-3), (2e-4, 3.0e-3)];
+    let mut before = 0.0;
+    for (dt, figure) in documented {
+        let (slid, _) = slip(10.0, 0.3, 2.0, dt);
+        eprintln!("dt {dt:e} s: slid {slid:e} m in 2 s");
+        assert!(
+            (slid - figure).abs() < 0.1 * figure,
+            "dt {dt}: slid {slid} m, docs say {figure} m"
+        );
+        assert!(slid > before, "creep must grow with the step");
+        before = slid;
+    }
+}
+
 #[test]
 fn a_block_squeezed_too_lightly_slides_down() {
     let (push, mass) = (2.0, 0.3);
