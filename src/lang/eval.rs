@@ -5,7 +5,7 @@
 
 use std::collections::HashMap;
 
-use super::ast::{BinOp, Expr, ExprKind};
+use super::ast::{BinOp, Expr, ExprKind, Ident};
 use super::diag::{Bound, Diagnostic, Error, NameKind, Role, Shape};
 use super::geometry::{self, HOLE_POINTS, RECT_POINTS, Rect};
 use super::program::{FixtureId, FixtureShape, ObjectId, Vec2};
@@ -113,6 +113,15 @@ impl Eval<'_> {
         self.diagnostics.push(Diagnostic::new(error, span));
     }
 
+    /// `name` is used before the line that defines it, at `defined`.
+    fn defined_later(&mut self, name: &Ident, defined: Span) {
+        let error = Error::DefinedLater {
+            name: name.name.clone(),
+        };
+        let d = Diagnostic::new(error, name.span).with_related(defined, Role::DefinedHere);
+        self.diagnostics.push(d);
+    }
+
     pub fn value(&mut self, e: &Expr) -> Value {
         let v = self.value_inner(e);
         let finite = match &v {
@@ -157,14 +166,7 @@ impl Eval<'_> {
                     Binding::Fixture(id) => Value::Fixture(*id),
                     Binding::Broken => Value::Poison,
                     Binding::Pending => {
-                        let d = Diagnostic::new(
-                            Error::DefinedLater {
-                                name: ident.name.clone(),
-                            },
-                            ident.span,
-                        )
-                        .with_related(entry.span, Role::DefinedHere);
-                        self.diagnostics.push(d);
+                        self.defined_later(ident, entry.span);
                         Value::Poison
                     }
                 },
@@ -234,14 +236,7 @@ impl Eval<'_> {
             },
             Binding::Broken => return Value::Poison,
             Binding::Pending => {
-                let d = Diagnostic::new(
-                    Error::DefinedLater {
-                        name: base.name.clone(),
-                    },
-                    base.span,
-                )
-                .with_related(entry.span, Role::DefinedHere);
-                self.diagnostics.push(d);
+                self.defined_later(base, entry.span);
                 return Value::Poison;
             }
             Binding::Value(_) => {

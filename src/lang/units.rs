@@ -40,40 +40,66 @@ impl Dim {
 
     /// The dimension in words with an article: "a length", "a force".
     pub fn describe(self) -> String {
-        let named = [
-            (Dim::PLAIN, "a plain number"),
-            (Dim::LENGTH, "a length"),
-            (Dim::MASS, "a mass"),
-            (Dim::TIME, "a duration"),
-            (Dim::ANGLE, "an angle"),
-            (Dim::FORCE, "a force"),
-            (Dim::FREQUENCY, "a frequency or rate"),
-            (Dim::STIFFNESS, "a stiffness"),
-            (Dim::SPEED, "a speed"),
-            (Dim::ANGULAR_SPEED, "an angular speed"),
-        ];
-        match named.iter().find(|(d, _)| *d == self) {
-            Some((_, name)) => (*name).to_string(),
+        match self.named() {
+            Some(n) => n.words.to_string(),
             None => format!("a quantity in {self}"),
         }
     }
 
     /// Units a user can write for this dimension, for help lines.
     pub fn example_units(self) -> &'static str {
-        match self {
-            d if d == Dim::LENGTH => "m, cm or mm",
-            d if d == Dim::MASS => "kg or g",
-            d if d == Dim::TIME => "s or ms",
-            d if d == Dim::ANGLE => "deg or rad",
-            d if d == Dim::FORCE => "N",
-            d if d == Dim::FREQUENCY => "Hz, kHz or /s",
-            d if d == Dim::STIFFNESS => "N/m",
-            d if d == Dim::SPEED => "m/s",
-            d if d == Dim::ANGULAR_SPEED => "deg/s or rad/s",
-            _ => "no unit",
-        }
+        self.named().map_or("no unit", |n| n.examples)
+    }
+
+    /// The unit a help line suggests for a bare number of this dimension.
+    pub fn suggested_unit(self) -> &'static str {
+        self.named().map_or("", |n| n.suggested)
+    }
+
+    fn named(self) -> Option<&'static Named> {
+        NAMED.iter().find(|n| n.dim == self)
     }
 }
+
+/// The dimensions the language names, and how help lines speak of them.
+struct Named {
+    dim: Dim,
+    words: &'static str,
+    examples: &'static str,
+    suggested: &'static str,
+}
+
+const fn named(
+    dim: Dim,
+    words: &'static str,
+    examples: &'static str,
+    suggested: &'static str,
+) -> Named {
+    Named {
+        dim,
+        words,
+        examples,
+        suggested,
+    }
+}
+
+const NAMED: &[Named] = &[
+    named(Dim::PLAIN, "a plain number", "no unit", ""),
+    named(Dim::LENGTH, "a length", "m, cm or mm", "cm"),
+    named(Dim::MASS, "a mass", "kg or g", "kg"),
+    named(Dim::TIME, "a duration", "s or ms", "s"),
+    named(Dim::ANGLE, "an angle", "deg or rad", "deg"),
+    named(Dim::FORCE, "a force", "N", "N"),
+    named(Dim::FREQUENCY, "a frequency or rate", "Hz, kHz or /s", "Hz"),
+    named(Dim::STIFFNESS, "a stiffness", "N/m", "N/m"),
+    named(Dim::SPEED, "a speed", "m/s", "m/s"),
+    named(
+        Dim::ANGULAR_SPEED,
+        "an angular speed",
+        "deg/s or rad/s",
+        "deg/s",
+    ),
+];
 
 impl Dim {
     /// `self · other`, or `None` beyond [`crate::lang::limits::MAX_EXPONENT`].

@@ -131,22 +131,6 @@ fn example(s: Shape) -> String {
     }
 }
 
-/// The unit a help line suggests for a bare number of dimension `d`.
-fn unit_for(d: Dim) -> &'static str {
-    match d {
-        d if d == Dim::LENGTH => "cm",
-        d if d == Dim::MASS => "kg",
-        d if d == Dim::TIME => "s",
-        d if d == Dim::ANGLE => "deg",
-        d if d == Dim::FORCE => "N",
-        d if d == Dim::FREQUENCY => "Hz",
-        d if d == Dim::STIFFNESS => "N/m",
-        d if d == Dim::SPEED => "m/s",
-        d if d == Dim::ANGULAR_SPEED => "deg/s",
-        _ => "",
-    }
-}
-
 fn list(items: &[&str]) -> String {
     match items {
         [] => String::new(),
@@ -356,7 +340,7 @@ pub fn describe(error: &Error) -> Wording {
         } => {
             let help = match (expected, found, plain) {
                 (Shape::Quantity(d), _, Some(v)) if *d != Dim::PLAIN => {
-                    format!("add a unit: `{v} {}`", unit_for(*d))
+                    format!("add a unit: `{v} {}`", d.suggested_unit())
                 }
                 (Shape::Point, Shape::Quantity(f), _) if *f == Dim::LENGTH => {
                     "a point is two lengths `(x, y)`: did you forget the comma?".into()

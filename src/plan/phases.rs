@@ -164,6 +164,10 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
             out.push(phase);
         };
         let no_force = ForceProfile::constant(0.0);
+        // Tips moving on their own, no object carried.
+        let free = |name, duration, arms, tips| {
+            make(name, duration, arms, Chain::Open, tips, None, no_force, 0.0)
+        };
         match &op.kind {
             OpKind::Approach { tips: goals, path } | OpKind::Retreat { tips: goals, path } => {
                 let mut motion = tips.map(|p| TipMotion::Free {
@@ -199,19 +203,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                     arms[i] = true;
                 }
                 let name = op.kind.name();
-                push(
-                    &mut out,
-                    make(
-                        name,
-                        op.duration,
-                        arms,
-                        Chain::Open,
-                        motion,
-                        None,
-                        no_force,
-                        0.0,
-                    ),
-                );
+                push(&mut out, free(name, op.duration, arms, motion));
             }
             OpKind::Grasp {
                 object,
@@ -242,19 +234,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                     };
                 }
                 let half = op.duration / 2.0;
-                push(
-                    &mut out,
-                    make(
-                        "close",
-                        half,
-                        [true; 2],
-                        Chain::Open,
-                        motion,
-                        None,
-                        no_force,
-                        0.0,
-                    ),
-                );
+                push(&mut out, free("close", half, [true; 2], motion));
                 let still = ObjectMotion::still(*object, *pose, true);
                 let squeeze = ForceProfile {
                     start: 0.0,
@@ -368,19 +348,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                     };
                     tips[i] = to;
                 }
-                push(
-                    &mut out,
-                    make(
-                        "open",
-                        half,
-                        [true; 2],
-                        Chain::Open,
-                        motion,
-                        None,
-                        no_force,
-                        0.0,
-                    ),
-                );
+                push(&mut out, free("open", half, [true; 2], motion));
             }
             OpKind::Wait => match &held {
                 Some(h) => {
@@ -408,19 +376,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                         to: p,
                         path: PathKind::Quintic,
                     });
-                    push(
-                        &mut out,
-                        make(
-                            "wait",
-                            op.duration,
-                            [false; 2],
-                            Chain::Open,
-                            motion,
-                            None,
-                            no_force,
-                            0.0,
-                        ),
-                    );
+                    push(&mut out, free("wait", op.duration, [false; 2], motion));
                 }
             },
         }

@@ -479,14 +479,10 @@ impl Interp<'_, '_> {
         span: Span,
         primitive: Option<Primitive>,
     ) {
-        let Some(from) = self.rect(id).map(|r| r.pose) else {
+        let Some(from) = self.rect(id).map(|r| r.pose.position) else {
             return;
         };
-        let to = Pose {
-            position: from.position + shift,
-            angle: from.angle + turn,
-        };
-        self.carry(id, name, kind, to, None, tail, span, primitive);
+        self.carry_to(id, name, kind, from + shift, turn, tail, span, primitive);
     }
 
     #[allow(clippy::too_many_arguments)]
