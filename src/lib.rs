@@ -11,6 +11,8 @@
 //! - [`plant`] — the simulated dual arm: arms, objects, fixtures, contacts,
 //!   integrator, force sensors.
 
+pub mod control;
+pub mod coord;
 pub mod lang;
 pub mod model;
 pub mod plan;
@@ -18,3 +20,4 @@ pub mod plant;
 #[cfg(feature = "cli")]
 pub mod report;
 pub mod robot;
+pub mod run;

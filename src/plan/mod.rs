@@ -9,6 +9,7 @@
 //!
 //! The formulas are in docs/planning.md.
 
+pub mod bound;
 pub mod error;
 pub mod path;
 pub mod phases;

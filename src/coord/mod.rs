@@ -1,0 +1,271 @@
+//! Level III: joint-level coordination. At every control tick the
+//! coordinator samples the force sensors, works out what each of the six
+//! local controllers receives (its own measured state, its reference input
+//! shifted by the grip loop, the planned coupling input, its arm's tip force
+//! and the interaction bound of the phase), runs them, and maps their
+//! outputs — generalized forces u_i on the absolute angles — to joint
+//! torques: motor i acts between link i−1 and link i, so
+//! T₃ = u₃, T₂ = u₂ + u₃, T₁ = u₁ + u₂ + u₃. The baselines take the place
+//! of the six local controllers in the same loop. Phases switch on the
+//! plan's clock. Details: docs/control.md.
+
+pub mod grip;
+pub mod sensor;
+
+pub use grip::{GripGains, GripLoop};
+pub use sensor::{ForceSensor, Reading, Rng};
+
+use nalgebra::{Vector2, Vector3};
+
+use crate::control::{
+    ArmInput, Bandwidth, ComputedTorque, Discrete, Gains, JointPd, LinkConstants, LinkController,
+    LinkInput, LinkOutput,
+};
+use crate::model::ArmModel;
+use crate::plan::phases::TipMotion;
+use crate::plan::{Chain, Plan};
+use crate::plant::{ArmState, TipSensor};
+use crate::robot::ArmSide;
+
+/// Which controller drives the arms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerKind {
+    /// Six local sliding-mode controllers (Level IV).
+    Vss,
+    /// Independent joint PD with gravity compensation.
+    Pd,
+    /// Centralized computed torque with the nominal model.
+    ComputedTorque,
+}
+
+impl ControllerKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::Vss => "vss",
+            ControllerKind::Pd => "pd",
+            ControllerKind::ComputedTorque => "computed_torque",
+        }
+    }
+}
+
+/// Which tip force the local controllers compensate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceSource {
+    /// The sensor's reading (the method's interaction compensation).
+    Measured,
+    /// The plan's force.
+    Planned,
+}
+
+/// How the coordinator and the controllers are set up.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    pub controller: ControllerKind,
+    pub vss: Gains,
+    pub force_source: ForceSource,
+    pub pd: Bandwidth,
+    pub computed_torque: Bandwidth,
+    /// The grip loop's gains; `None` leaves the references as planned.
+    pub grip: Option<GripGains>,
+    /// Force sensor period (s) and noise (N, standard deviation).
+    pub sensor_period: f64,
+    pub sensor_noise: f64,
+    pub seed: u64,
+    /// Δ_i per phase and link (left 1–3, right 1–3), rad/s².
+    pub bounds: Vec<[f64; 6]>,
+}
+
+/// What the coordinator reads from the plant at a tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Readings {
+    pub arms: [ArmState; 2],
+    pub tips: [TipSensor; 2],
+}
+
+/// What happened at one tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Tick {
+    /// Commanded joint torques (before the actuators saturate them), N·m.
+    pub torques: [Vector3<f64>; 2],
+    /// The six local controllers' outputs (zero under a baseline).
+    pub links: [LinkOutput; 6],
+    /// The reference input each link was given (r_i, or θ_ref for a
+    /// baseline), rad.
+    pub reference: [f64; 6],
+    /// The force sensors' readings.
+    pub sensed: [Reading; 2],
+    /// Mean normal force of the two tips on the held object, N.
+    pub squeeze: f64,
+    /// The grip loop's shift of both tips into the object, m.
+    pub shift: f64,
+}
+
+/// Level III for one run of a plan.
+#[derive(Debug, Clone)]
+pub struct Coordinator<'p> {
+    plan: &'p Plan,
+    config: Config,
+    models: [ArmModel; 2],
+    links: [LinkController; 6],
+    pd: [JointPd; 2],
+    computed_torque: ComputedTorque,
+    sensors: [ForceSensor; 2],
+    grip: GripLoop,
+    /// The inward grasp normals of the last hold, for the opening.
+    normals: [Vector2<f64>; 2],
+}
+
+fn rotate(v: Vector2<f64>, angle: f64) -> Vector2<f64> {
+    let (s, c) = angle.sin_cos();
+    Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
+}
+
+impl<'p> Coordinator<'p> {
+    /// A coordinator for `plan` on arms whose nominal models are `models`.
+    /// The plan must have at least one sample.
+    pub fn new(plan: &'p Plan, models: [ArmModel; 2], config: Config) -> Coordinator<'p> {
+        let s = &plan.samples;
+        let period = s.dt;
+        let model = Discrete::new(plan.reference.omega, plan.reference.zeta, period);
+        let links = std::array::from_fn(|k| {
+            let (a, i) = (k / 3, k % 3);
+            let m = &models[a];
+            let constants = LinkConstants {
+                inertia: m.inertia_coefficients()[(i, i)],
+                gravity_moment: m.gravity() * m.gravity_moments()[i],
+                length: m.lengths()[i],
+            };
+            let track = &s.arms[a];
+            let (theta, omega) = (track.theta[0][i], track.omega[0][i]);
+            LinkController::new(constants, config.vss, model, theta, omega)
+        });
+        let pd = std::array::from_fn(|a| {
+            let start = Vector3::from(s.arms[a].theta[0]);
+            JointPd::new(&models[a], &start, config.pd)
+        });
+        let sensors = std::array::from_fn(|a| {
+            let seed = config.seed.wrapping_mul(2).wrapping_add(a as u64);
+            ForceSensor::new(config.sensor_period, config.sensor_noise, seed)
+        });
+        Coordinator {
+            plan,
+            computed_torque: ComputedTorque::new(config.computed_torque),
+            grip: GripLoop::new(config.grip),
+            config,
+            models,
+            links,
+            pd,
+            sensors,
+            normals: [Vector2::zeros(); 2],
+        }
+    }
+
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// The controllers' torques at sample `k` of the plan.
+    pub fn tick(&mut self, k: usize, readings: &Readings) -> Tick {
+        let s = &self.plan.samples;
+        let t = s.time[k];
+        let phase_index = s.phase[k] as usize;
+        let phase = &self.plan.phases[phase_index];
+        let sensed = [0, 1].map(|a| self.sensors[a].read(t, &readings.tips[a]));
+        let held = phase.object.map(|o| o.object);
+        let on_held = |r: &Reading| match (held, r.object) {
+            (Some(h), Some(o)) if h == o => r.normal.max(0.0),
+            _ => 0.0,
+        };
+        let squeeze = (on_held(&sensed[0]) + on_held(&sensed[1])) / 2.0;
+        // The grip loop's shift, and the direction of each tip's push.
+        let shift = match (phase.chain, phase.tips) {
+            (Chain::Closed, [TipMotion::Held(gl), TipMotion::Held(gr)]) => {
+                for (a, g) in [gl, gr].iter().enumerate() {
+                    let angle = s.arms[a].tip[k][2] - g.phi_offset;
+                    self.normals[a] = -rotate(g.local_normal, angle);
+                }
+                self.grip.hold(s.squeeze[k], squeeze, s.dt)
+            }
+            _ if phase.name == "open" => self.grip.open(t, phase.start, phase.duration()),
+            _ => {
+                self.grip.idle();
+                0.0
+            }
+        };
+        let mut tick = Tick {
+            sensed,
+            squeeze,
+            shift,
+            ..Tick::default()
+        };
+        let next = (k + 1).min(s.time.len() - 1);
+        for side in ArmSide::BOTH {
+            let a = side.index();
+            let track = &s.arms[a];
+            let theta_plan = Vector3::from(track.theta[k]);
+            let offset = if shift != 0.0 {
+                self.joint_shift(a, &theta_plan, self.normals[a] * shift)
+            } else {
+                Vector3::zeros()
+            };
+            let arm = &readings.arms[a];
+            let planned_force = Vector2::from(track.contact[k]);
+            tick.torques[a] = match self.config.controller {
+                ControllerKind::Vss => {
+                    let tip_force = match self.config.force_source {
+                        ForceSource::Measured => sensed[a].force,
+                        ForceSource::Planned => planned_force,
+                    };
+                    let ff = crate::plan::bound::coupling(self.plan, &self.models[a], a, k);
+                    let mut u = Vector3::zeros();
+                    for i in 0..3 {
+                        let input = LinkInput {
+                            theta: arm.theta[i],
+                            omega: arm.omega[i],
+                            reference: track.reference[k][i] + offset[i],
+                            reference_next: track.reference[next][i] + offset[i],
+                            feedforward: ff[i],
+                            tip_force,
+                            bound: self.config.bounds[phase_index][3 * a + i],
+                        };
+                        let out = self.links[3 * a + i].step(&input);
+                        tick.links[3 * a + i] = out;
+                        tick.reference[3 * a + i] = input.reference;
+                        u[i] = out.input;
+                    }
+                    ArmModel::generalized_to_torque(&u)
+                }
+                kind => {
+                    let input = ArmInput {
+                        theta: arm.theta,
+                        omega: arm.omega,
+                        theta_ref: theta_plan + offset,
+                        omega_ref: Vector3::from(track.omega[k]),
+                        alpha_ref: Vector3::from(track.alpha[k]),
+                        tip_force: track.contact[k],
+                    };
+                    for i in 0..3 {
+                        tick.reference[3 * a + i] = input.theta_ref[i];
+                    }
+                    if kind == ControllerKind::Pd {
+                        self.pd[a].torques(&self.models[a], &input)
+                    } else {
+                        self.computed_torque.torques(&self.models[a], &input)
+                    }
+                }
+            };
+        }
+        tick
+    }
+
+    /// The joint offsets that move arm `a`'s tip by `dp` at the planned pose
+    /// `theta`, its angle kept.
+    fn joint_shift(&self, a: usize, theta: &Vector3<f64>, dp: Vector2<f64>) -> Vector3<f64> {
+        let j = self.models[a].jacobian(theta);
+        j.lu()
+            .solve(&Vector3::new(dp.x, dp.y, 0.0))
+            .filter(|d| d.iter().all(|v| v.is_finite()))
+            .unwrap_or_else(Vector3::zeros)
+    }
+}

@@ -1,0 +1,127 @@
+//! The tip force sensors as Level III samples them: at the sensor's own rate
+//! (held between samples), with seeded Gaussian noise on every component,
+//! so that a run is the same for the same seed and differs for another.
+
+use nalgebra::Vector2;
+
+use crate::plant::TipSensor;
+
+/// A small deterministic generator (SplitMix64), enough for sensor noise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Rng {
+        Rng(seed ^ 0x9E37_79B9_7F4A_7C15)
+    }
+
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in (0, 1].
+    fn uniform(&mut self) -> f64 {
+        ((self.next_u64() >> 11) as f64 + 1.0) / (1u64 << 53) as f64
+    }
+
+    /// A standard normal deviate (Box–Muller).
+    pub fn normal(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+/// What the coordinator reads from one tip's sensor.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Reading {
+    /// The object the tip touches, if any.
+    pub object: Option<usize>,
+    /// Force on the tip, N.
+    pub force: Vector2<f64>,
+    /// Normal force of the contact, N.
+    pub normal: f64,
+}
+
+/// One tip's force sensor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceSensor {
+    period: f64,
+    noise: f64,
+    rng: Rng,
+    next: f64,
+    held: Reading,
+}
+
+impl ForceSensor {
+    /// A sensor sampling every `period` seconds with noise of standard
+    /// deviation `noise` (N) per component.
+    pub fn new(period: f64, noise: f64, seed: u64) -> ForceSensor {
+        ForceSensor {
+            period,
+            noise,
+            rng: Rng::new(seed),
+            next: 0.0,
+            held: Reading::default(),
+        }
+    }
+
+    /// The reading at time `t` given what the plant's sensor sees now.
+    pub fn read(&mut self, t: f64, truth: &TipSensor) -> Reading {
+        // A sample is due at every multiple of the period (to rounding).
+        if t + 1e-9 * self.period >= self.next {
+            let mut noise = || {
+                if self.noise > 0.0 {
+                    self.noise * self.rng.normal()
+                } else {
+                    0.0
+                }
+            };
+            let force = truth.force + Vector2::new(noise(), noise());
+            let normal = truth.normal + noise();
+            self.held = Reading {
+                object: truth.object,
+                force,
+                normal,
+            };
+            while self.next <= t + 1e-9 * self.period {
+                self.next += self.period;
+            }
+        }
+        self.held
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn noise_has_the_given_spread_and_depends_on_the_seed() {
+        let mut rng = Rng::new(7);
+        let n = 20_000;
+        let xs: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let var = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64;
+        assert!(
+            mean.abs() < 0.03 && (var - 1.0).abs() < 0.05,
+            "{mean} {var}"
+        );
+        assert_ne!(Rng::new(7).normal(), Rng::new(8).normal());
+        assert_eq!(Rng::new(7).normal(), Rng::new(7).normal());
+    }
+
+    #[test]
+    fn a_slow_sensor_holds_its_reading_between_samples() {
+        let mut s = ForceSensor::new(0.01, 0.0, 1);
+        let mut truth = TipSensor::default();
+        truth.normal = 1.0;
+        assert_eq!(s.read(0.0, &truth).normal, 1.0);
+        truth.normal = 2.0;
+        assert_eq!(s.read(0.005, &truth).normal, 1.0);
+        assert_eq!(s.read(0.01, &truth).normal, 2.0);
+    }
+}

@@ -1,0 +1,113 @@
+//! The simulated plant a run drives: the script's robot, objects and
+//! fixtures, with what the plant really is (`sim { actual ... }`, `--set`)
+//! put in place of what the script, the planner and the controllers believe.
+
+use nalgebra::Vector2;
+
+use crate::lang::program::{FixtureShape, Program};
+use crate::plant::{FixtureBox, ObjectSpec, Plant, PlantError};
+use crate::robot::{ArmSide, Robot};
+
+/// One way the real plant differs from the believed one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Actual {
+    /// An object's mass, kg.
+    ObjectMass { object: usize, value: f64 },
+    /// The tip–object friction coefficient of an object.
+    ObjectFriction { object: usize, value: f64 },
+    /// A link's mass, kg (`link` 1–3).
+    LinkMass {
+        side: ArmSide,
+        link: usize,
+        value: f64,
+    },
+    /// Every link's mass scaled by a factor.
+    LinkMassScale { value: f64 },
+}
+
+/// The robot as it really is.
+pub fn actual_robot(robot: &Robot, actual: &[Actual]) -> Robot {
+    let mut real = *robot;
+    for a in actual {
+        match *a {
+            Actual::LinkMass { side, link, value } => {
+                if let Some(l) = real.arm_mut(side).links.get_mut(link.wrapping_sub(1)) {
+                    // The link's inertia about its centre scales with its mass.
+                    l.inertia *= value / l.mass;
+                    l.mass = value;
+                }
+            }
+            Actual::LinkMassScale { value } => {
+                for side in ArmSide::BOTH {
+                    for l in real.arm_mut(side).links.iter_mut() {
+                        l.mass *= value;
+                        l.inertia *= value;
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    real
+}
+
+/// The friction of `object` in the real plant, if it differs from the plan's.
+pub fn actual_friction(actual: &[Actual], object: usize) -> Option<f64> {
+    actual.iter().rev().find_map(|a| match *a {
+        Actual::ObjectFriction { object: o, value } if o == object => Some(value),
+        _ => None,
+    })
+}
+
+/// The fixture boxes of a program, holes as their three boxes.
+pub fn fixture_boxes(program: &Program) -> Vec<FixtureBox> {
+    let mut boxes = Vec::new();
+    for f in &program.fixtures {
+        match f.shape {
+            FixtureShape::Box { min, max } => {
+                boxes.push(FixtureBox::new(
+                    Vector2::new(min.x, min.y),
+                    Vector2::new(max.x, max.y),
+                ));
+            }
+            FixtureShape::Hole {
+                top_center,
+                width,
+                depth,
+            } => boxes.extend(FixtureBox::hole(
+                Vector2::new(top_center.x, top_center.y),
+                width,
+                depth,
+            )),
+        }
+    }
+    boxes
+}
+
+/// The plant of `program` on `robot` as it really is.
+pub fn build(program: &Program, robot: &Robot, actual: &[Actual]) -> Result<Plant, PlantError> {
+    let objects: Vec<ObjectSpec> = program
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            let mass = actual.iter().rev().find_map(|a| match *a {
+                Actual::ObjectMass { object, value } if object == i => Some(value),
+                _ => None,
+            });
+            ObjectSpec::new(
+                &o.name,
+                o.width,
+                o.height,
+                mass.unwrap_or(o.mass),
+                Vector2::new(o.pose.position.x, o.pose.position.y),
+                o.pose.angle,
+            )
+        })
+        .collect();
+    Plant::new(
+        &actual_robot(robot, actual),
+        &objects,
+        &fixture_boxes(program),
+    )
+}

@@ -1,0 +1,344 @@
+//! The run's watchdog: at every tick it compares the plant with the plan
+//! and the tolerances, and turns what it sees into [`Event`]s — a held
+//! object slipping or falling, a tip losing its contact, an actuator held at
+//! its limit, a joint out of range, a tip off its path, an insertion that
+//! stops short, a link inside a fixture or an object.
+
+use nalgebra::Vector2;
+
+use super::event::{Event, EventKind, Tolerances};
+use crate::coord::Tick;
+use crate::model::ArmModel;
+use crate::plan::phases::Phase;
+use crate::plan::{Chain, Plan};
+use crate::plant::{FixtureBox, Plant};
+use crate::robot::{ArmSide, Robot};
+
+/// The held object's place in the frame of the two tips.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Relative {
+    along: f64,
+    across: f64,
+    turn: f64,
+}
+
+fn relative(plant: &Plant, object: usize, tips: &[Vector2<f64>; 2]) -> Option<Relative> {
+    let body = plant.object(object)?;
+    let mid = (tips[0] + tips[1]) / 2.0;
+    let axis = tips[1] - tips[0];
+    let len = axis.norm();
+    if len <= 0.0 {
+        return None;
+    }
+    let u = axis / len;
+    let d = body.position - mid;
+    Some(Relative {
+        along: d.dot(&u),
+        across: u.x * d.y - u.y * d.x,
+        turn: body.angle - u.y.atan2(u.x),
+    })
+}
+
+/// What the watchdog remembers between ticks.
+#[derive(Debug, Clone)]
+pub struct Watch<'a> {
+    plan: &'a Plan,
+    robot: &'a Robot,
+    models: [ArmModel; 2],
+    tolerances: Tolerances,
+    fixtures: Vec<(String, FixtureBox)>,
+    /// Half extents of every object.
+    halves: Vec<Vector2<f64>>,
+    hold: Option<Relative>,
+    off_contact: [f64; 2],
+    saturated_for: [[f64; 3]; 2],
+    pub events: Vec<Event>,
+}
+
+/// How deep the deepest of a few points along a segment lies inside a box.
+fn depth_in_box(a: Vector2<f64>, b: Vector2<f64>, min: Vector2<f64>, max: Vector2<f64>) -> f64 {
+    let mut deepest: f64 = 0.0;
+    for k in 0..=8 {
+        let p = a + (b - a) * (k as f64 / 8.0);
+        let d = (p.x - min.x)
+            .min(max.x - p.x)
+            .min(p.y - min.y)
+            .min(max.y - p.y);
+        deepest = deepest.max(d);
+    }
+    deepest
+}
+
+impl<'a> Watch<'a> {
+    pub fn new(
+        plan: &'a Plan,
+        robot: &'a Robot,
+        fixtures: Vec<(String, FixtureBox)>,
+        halves: Vec<Vector2<f64>>,
+        tolerances: Tolerances,
+    ) -> Watch<'a> {
+        Watch {
+            plan,
+            robot,
+            models: ArmSide::BOTH.map(|s| ArmModel::of(robot, s)),
+            tolerances,
+            fixtures,
+            halves,
+            hold: None,
+            off_contact: [0.0; 2],
+            saturated_for: [[0.0; 3]; 2],
+            events: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, phase: usize, time: f64, kind: EventKind) {
+        self.events.push(Event { phase, time, kind });
+    }
+
+    /// Whether an event so far fails the run.
+    pub fn failed(&self) -> bool {
+        self.events.iter().any(|e| e.kind.is_failure())
+    }
+
+    /// Looks at the plant after tick `k` set its torques.
+    pub fn check(&mut self, k: usize, plant: &Plant, tick: &Tick) {
+        let s = &self.plan.samples;
+        let (t, dt) = (s.time[k], s.dt);
+        let index = s.phase[k] as usize;
+        let phase = &self.plan.phases[index];
+        let mut tips = [Vector2::zeros(); 2];
+        for side in ArmSide::BOTH {
+            let a = side.index();
+            let arm = plant.arm(side);
+            let model = self.models[a];
+            let joints = model.joint_positions(&arm.theta);
+            tips[a] = joints[3];
+            let planned = s.arms[a].tip[k];
+            let error = (joints[3] - Vector2::new(planned[0], planned[1])).norm();
+            if error.is_nan() || error > self.tolerances.tracking {
+                let tolerance = self.tolerances.tracking;
+                self.push(
+                    index,
+                    t,
+                    EventKind::TrackingLost {
+                        side,
+                        error,
+                        tolerance,
+                    },
+                );
+            }
+            if let Err(e) = model.check_limits(&arm.theta) {
+                let (joint, angle, min, max) = (e.joint, e.angle, e.min, e.max);
+                self.push(
+                    index,
+                    t,
+                    EventKind::JointLimit {
+                        side,
+                        joint,
+                        angle,
+                        min,
+                        max,
+                    },
+                );
+            }
+            self.saturation(index, t, dt, side, plant);
+            self.collisions(index, t, side, &joints, plant, phase);
+        }
+        self.grip(index, t, dt, phase, plant, tick, &tips);
+    }
+
+    fn saturation(&mut self, index: usize, t: f64, dt: f64, side: ArmSide, plant: &Plant) {
+        let a = side.index();
+        let limits = self.models[a].torque_limits();
+        let flags = plant.saturated(side);
+        for j in 0..3 {
+            let before = self.saturated_for[a][j];
+            if flags[j] {
+                self.saturated_for[a][j] += dt;
+                let now = self.saturated_for[a][j];
+                if before <= self.tolerances.saturation && now > self.tolerances.saturation {
+                    let kind = EventKind::Saturated {
+                        side,
+                        joint: j + 1,
+                        duration: now,
+                        limit: limits[j],
+                        failed: true,
+                    };
+                    self.push(index, t, kind);
+                }
+            } else {
+                if before > 0.0 && before <= self.tolerances.saturation {
+                    let kind = EventKind::Saturated {
+                        side,
+                        joint: j + 1,
+                        duration: before,
+                        limit: limits[j],
+                        failed: false,
+                    };
+                    self.push(index, t, kind);
+                }
+                self.saturated_for[a][j] = 0.0;
+            }
+        }
+    }
+
+    fn collisions(
+        &mut self,
+        index: usize,
+        t: f64,
+        side: ArmSide,
+        joints: &[Vector2<f64>; 4],
+        plant: &Plant,
+        phase: &Phase,
+    ) {
+        let pad = self.robot.contact.pad_radius;
+        let held = phase.object.map(|o| o.object);
+        for link in 0..3 {
+            let (a, mut b) = (joints[link], joints[link + 1]);
+            if link == 2 {
+                // The pad at the tip touches things on purpose.
+                let d = b - a;
+                let len = d.norm();
+                if len > 2.0 * pad {
+                    b -= d * (2.0 * pad / len);
+                }
+            }
+            let mut hit: Option<(String, f64)> = None;
+            for (name, f) in &self.fixtures {
+                let depth = depth_in_box(a, b, f.min, f.max);
+                if depth > self.tolerances.collision && hit.as_ref().is_none_or(|h| depth > h.1) {
+                    hit = Some((name.clone(), depth));
+                }
+            }
+            for o in 0..plant.object_count() {
+                let (Some(body), Some(name)) = (plant.object(o), plant.object_name(o)) else {
+                    continue;
+                };
+                if held == Some(o) && link == 2 {
+                    continue;
+                }
+                let half = self.halves.get(o).copied().unwrap_or_default();
+                let (s, c) = body.angle.sin_cos();
+                let local = |p: Vector2<f64>| {
+                    let d = p - body.position;
+                    Vector2::new(c * d.x + s * d.y, -s * d.x + c * d.y)
+                };
+                let depth = depth_in_box(local(a), local(b), -half, half);
+                if depth > self.tolerances.collision && hit.as_ref().is_none_or(|h| depth > h.1) {
+                    hit = Some((name.to_string(), depth));
+                }
+            }
+            if let Some((obstacle, depth)) = hit {
+                let kind = EventKind::Collision {
+                    side,
+                    link: link + 1,
+                    obstacle,
+                    depth,
+                };
+                self.push(index, t, kind);
+            }
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn grip(
+        &mut self,
+        index: usize,
+        t: f64,
+        dt: f64,
+        phase: &Phase,
+        plant: &Plant,
+        tick: &Tick,
+        tips: &[Vector2<f64>; 2],
+    ) {
+        let Some(motion) = phase.object.filter(|_| phase.chain == Chain::Closed) else {
+            self.hold = None;
+            self.off_contact = [0.0; 2];
+            return;
+        };
+        let object = motion.object;
+        // The grip is made in `squeeze` and given up in `unsqueeze`.
+        if matches!(phase.name, "squeeze" | "unsqueeze") {
+            if phase.name == "unsqueeze" {
+                self.hold = None;
+            }
+            return;
+        }
+        let name = plant.object_name(object).unwrap_or("").to_string();
+        let now = relative(plant, object, tips);
+        match (self.hold, now) {
+            (None, Some(r)) => self.hold = Some(r),
+            (Some(r0), Some(r)) => {
+                let slip = ((r.along - r0.along).powi(2) + (r.across - r0.across).powi(2)).sqrt();
+                let turn = r.turn - r0.turn;
+                if slip.is_nan() || slip > self.tolerances.slip {
+                    let tolerance = self.tolerances.slip;
+                    let kind = EventKind::Slipped {
+                        object: name.clone(),
+                        slip,
+                        turn,
+                        tolerance,
+                    };
+                    self.push(index, t, kind);
+                }
+            }
+            _ => {}
+        }
+        let mut lost = 0;
+        for side in ArmSide::BOTH {
+            let a = side.index();
+            if tick.sensed[a].object == Some(object) {
+                self.off_contact[a] = 0.0;
+            } else {
+                self.off_contact[a] += dt;
+                if self.off_contact[a] > self.tolerances.contact_loss {
+                    lost += 1;
+                }
+            }
+        }
+        let planned = crate::plan::sample::evaluate(phase, t - phase.start, self.robot).object;
+        if let (Some((pose, _, _)), Some(body)) = (planned, plant.object(object)) {
+            let below = pose[1] - body.position.y;
+            if lost == 2 && below > 0.01 {
+                self.push(
+                    index,
+                    t,
+                    EventKind::Dropped {
+                        object: name.clone(),
+                        below,
+                    },
+                );
+                return;
+            }
+            if phase.name == "insert" {
+                let behind = (Vector2::new(pose[0], pose[1]) - body.position).norm();
+                if behind > self.tolerances.jam {
+                    let force = tick.squeeze;
+                    self.push(
+                        index,
+                        t,
+                        EventKind::Jammed {
+                            object: name.clone(),
+                            behind,
+                            force,
+                        },
+                    );
+                }
+            }
+        }
+        for side in ArmSide::BOTH {
+            let a = side.index();
+            if self.off_contact[a] > self.tolerances.contact_loss
+                && self.off_contact[a] - dt <= self.tolerances.contact_loss
+            {
+                let duration = self.off_contact[a];
+                let kind = EventKind::ContactLost {
+                    side,
+                    object: name.clone(),
+                    duration,
+                };
+                self.push(index, t, kind);
+            }
+        }
+    }
+}
