@@ -15,6 +15,8 @@ pub mod lang;
 pub mod model;
 pub mod plan;
 pub mod plant;
+pub mod program;
 #[cfg(feature = "cli")]
 pub mod report;
 pub mod robot;
+pub mod span;

@@ -10,7 +10,7 @@ use duet::plan::{Chain, Plan, phases::TipMotion};
 use duet::robot::{ArmSide, Robot};
 use nalgebra::{Vector2, Vector3};
 
-fn plan_of(name: &str) -> (duet::lang::program::Program, Plan) {
+fn plan_of(name: &str) -> (duet::program::Program, Plan) {
     let path = format!("{}/tasks/{name}.task", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(path).expect("read script");
     let checked = check(&text, Context::default());

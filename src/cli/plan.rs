@@ -192,7 +192,7 @@ struct PhaseJson<'a> {
     end: f64,
     arms: Vec<&'static str>,
     chain: Chain,
-    primitive: Option<duet::lang::program::Primitive>,
+    primitive: Option<duet::program::Primitive>,
     peak_rate: [f64; 2],
     peak_speed: [f64; 2],
     peak_torque: ArmsJson<[f64; 3]>,

@@ -4,8 +4,8 @@
 //!
 //! Built only by `syntax.rs`; read by the checker. No pest types appear here.
 
-use super::span::{Span, Spanned};
 use super::units::Unit;
+use crate::span::{Span, Spanned};
 
 /// A name as written, e.g. `crate`.
 #[derive(Debug, Clone, PartialEq)]

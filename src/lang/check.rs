@@ -4,10 +4,10 @@
 use super::defaults::Context;
 use super::diag::{self, Diagnostic};
 use super::interp;
-use super::program::Program;
 use super::resolve;
-use super::span::Span;
 use super::syntax;
+use crate::program::Program;
+use crate::span::Span;
 
 /// The outcome of checking a script.
 #[derive(Debug, Clone)]
@@ -62,7 +62,7 @@ pub fn check_with(
         robot: world.robot.clone(),
         objects: world.objects.iter().flatten().cloned().collect(),
         fixtures: world.fixtures.iter().flatten().cloned().collect(),
-        settings: world.settings.clone(),
+        settings: world.settings.typed(),
         tasks,
     });
     Checked {

@@ -1,7 +1,7 @@
 //! Every default the language fills in, and the tolerances of its geometric
 //! checks. docs/language.md ("Defaults") lists these same numbers.
 
-use super::program::Vec2;
+use crate::program::Vec2;
 
 /// Smallest default grip, N: gravity may be zero, a grip still has to hold.
 pub const MIN_GRIP: f64 = 2.0;
@@ -18,9 +18,7 @@ pub const MIN_DURATION: f64 = 0.5;
 /// Default durations of grasp and release, s.
 pub const GRASP_DURATION: f64 = 0.5;
 pub const RELEASE_DURATION: f64 = 0.5;
-/// Gap between pad and face at the end of an approach, and the opening of
-/// the tips on release, m.
-pub const STANDOFF: f64 = 0.01;
+pub use crate::program::STANDOFF;
 /// Farthest a pad may be from its face for a grasp to close on it, m.
 pub const MAX_GRASP_GAP: f64 = 0.03;
 /// Clearance of the pad above the surface an object rests on, m.

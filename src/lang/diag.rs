@@ -6,9 +6,9 @@
 //! level wraps them with [`Error::Plan`]-style variants and the span of the
 //! step that caused them, so every command prints the same kind of report.
 
-use super::span::Span;
 use super::units::Dim;
 use super::units::Unit;
+use crate::span::Span;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
 #[serde(rename_all = "lowercase")]

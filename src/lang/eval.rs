@@ -8,10 +8,10 @@ use std::collections::HashMap;
 use super::ast::{BinOp, Expr, ExprKind, Ident};
 use super::diag::{Bound, Diagnostic, Error, NameKind, Role, Shape};
 use super::geometry::{self, HOLE_POINTS, RECT_POINTS, Rect};
-use super::program::{FixtureId, FixtureShape, ObjectId, Vec2};
-use super::span::Span;
 use super::suggest;
 use super::units::Dim;
+use crate::program::{FixtureId, FixtureShape, ObjectId, Vec2};
+use crate::span::Span;
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Value {

@@ -3,7 +3,7 @@
 //! docs/language.md ("Limits").
 
 use super::diag::{Diagnostic, Error};
-use super::span::Span;
+use crate::span::Span;
 
 /// Largest script, in bytes (4 MiB; a 10,000-line script is about 0.4 MiB).
 pub const MAX_SOURCE_BYTES: usize = 4 * 1024 * 1024;

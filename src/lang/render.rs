@@ -8,8 +8,8 @@ use miette::{LabeledSpan, NamedSource, SourceCode};
 use serde::Serialize;
 
 use super::diag::{Diagnostic, Severity};
-use super::span::LineIndex;
 use super::wording::{self, Wording};
+use crate::span::LineIndex;
 
 /// A script's text under the name it is reported with.
 pub struct SourceFile {

@@ -9,12 +9,12 @@ use super::ast::{
 use super::diag::{Bound, Diagnostic, Error, NameKind, Role};
 use super::eval::{Binding, Eval, Names, Value, check_bound};
 use super::geometry::Rect;
-use super::program::{Fixture, FixtureShape, Object, Pose};
-use super::settings::{self, SettingValue, Settings, SpecKind};
-use super::span::Span;
+use super::settings::{self, Given, SettingValue, SpecKind};
 use super::suggest;
 use super::units::Dim;
-use crate::plant::{MAX_FIXTURES as MAX_FIXTURE_BOXES, MAX_OBJECTS};
+use crate::program::{Fixture, FixtureShape, Object, Pose};
+use crate::program::{MAX_FIXTURE_BOXES, MAX_OBJECTS};
+use crate::span::Span;
 use std::collections::{HashMap, HashSet};
 
 /// Everything declared outside the tasks.
@@ -24,7 +24,7 @@ pub struct World<'s> {
     /// Index = object id; `None` for an object whose declaration has errors.
     pub objects: Vec<Option<Object>>,
     pub fixtures: Vec<Option<Fixture>>,
-    pub settings: Settings,
+    pub settings: Given,
     pub robot: Option<(String, Span)>,
     pub tasks: Vec<&'s TaskDecl>,
     /// The objects' rectangles and the fixtures' shapes, as the evaluator
@@ -574,9 +574,10 @@ fn setting_context(key: &str) -> &'static str {
 }
 
 /// The control period must be a whole number of simulation steps.
-fn sim_rates(settings: &Settings, diagnostics: &mut Vec<Diagnostic>) {
-    let step = settings.number("", "step");
-    let period = 1.0 / settings.number("", "control");
+fn sim_rates(settings: &Given, diagnostics: &mut Vec<Diagnostic>) {
+    let sim = settings.typed().sim;
+    let step = sim.step;
+    let period = 1.0 / sim.control;
     let ratio = period / step;
     if ratio.is_finite() && ((ratio - ratio.round()).abs() > 1e-6 * ratio.max(1.0) || ratio < 0.5) {
         let span = settings

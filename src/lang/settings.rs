@@ -1,35 +1,44 @@
 //! The settings blocks (`controller NAME { ... }`, `sensor NAME { ... }`,
 //! `sim { ... }`): which blocks exist, which settings each takes, their
-//! dimension, range and default. The table here is the one source of truth;
-//! docs/language.md lists the same rows.
+//! dimension, range and default, and the field of the typed
+//! [`program::Settings`](crate::program::Settings) it fills. The table here is
+//! the one source of truth; docs/language.md lists the same rows.
 
 use std::collections::BTreeMap;
 
 use super::ast::BlockKind;
 use super::diag::Bound;
-use super::span::Span;
 use super::units::Dim;
+use crate::program::settings::{IntegratorChoice, Settings};
+use crate::span::Span;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The field of [`Settings`] a number fills.
+pub type NumberSlot = fn(&mut Settings) -> &mut f64;
+/// Fills the field of [`Settings`] of a choice, given the index of the word.
+pub type ChoiceSlot = fn(&mut Settings, usize);
+
+#[derive(Debug, Clone, Copy)]
 pub enum SpecKind {
     Quantity {
         dim: Dim,
         bound: Bound,
         default: f64,
+        slot: NumberSlot,
     },
     Choice {
         choices: &'static [&'static str],
         default: &'static str,
+        slot: ChoiceSlot,
     },
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct SettingSpec {
     pub key: &'static str,
     pub kind: SpecKind,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct BlockSpec {
     pub kind: BlockKind,
     /// `vss`, `pd`, ...; empty for `sim`.
@@ -37,13 +46,20 @@ pub struct BlockSpec {
     pub settings: &'static [SettingSpec],
 }
 
-const fn q(key: &'static str, dim: Dim, bound: Bound, default: f64) -> SettingSpec {
+const fn q(
+    key: &'static str,
+    dim: Dim,
+    bound: Bound,
+    default: f64,
+    slot: NumberSlot,
+) -> SettingSpec {
     SettingSpec {
         key,
         kind: SpecKind::Quantity {
             dim,
             bound,
             default,
+            slot,
         },
     }
 }
@@ -54,68 +70,94 @@ pub const BLOCKS: &[BlockSpec] = &[
         name: "vss",
         settings: &[
             // Slope λ of the sliding surface σ = ė + λ·e, 1/s.
-            q("surface", Dim::FREQUENCY, Bound::Positive, 10.0),
+            q("surface", Dim::FREQUENCY, Bound::Positive, 10.0, |s| {
+                &mut s.vss.surface
+            }),
             // Boundary-layer width φ of sat(σ/φ), in units of σ (rad/s).
-            q("boundary", Dim::PLAIN, Bound::Positive, 0.02),
+            q("boundary", Dim::PLAIN, Bound::Positive, 0.02, |s| {
+                &mut s.vss.boundary
+            }),
             // Natural frequency (ω = 2π·f) and damping ratio of each link's
             // second-order reference model, eq. (4).
-            q("model_frequency", Dim::FREQUENCY, Bound::Positive, 5.0),
-            q("model_damping", Dim::PLAIN, Bound::Positive, 1.0),
+            q(
+                "model_frequency",
+                Dim::FREQUENCY,
+                Bound::Positive,
+                5.0,
+                |s| &mut s.vss.model_frequency,
+            ),
+            q("model_damping", Dim::PLAIN, Bound::Positive, 1.0, |s| {
+                &mut s.vss.model_damping
+            }),
             // Margin on the interaction bound Δ_i of eq. (14) for the model
             // error the controller must tolerate: Δ_i = (1 + margin)·max|e_i|.
-            q("margin", Dim::PLAIN, Bound::NonNegative, 0.5),
+            q("margin", Dim::PLAIN, Bound::NonNegative, 0.5, |s| {
+                &mut s.vss.margin
+            }),
         ],
     },
     BlockSpec {
         kind: BlockKind::Controller,
         name: "pd",
         settings: &[
-            q("bandwidth", Dim::FREQUENCY, Bound::Positive, 4.0),
-            q("damping", Dim::PLAIN, Bound::Positive, 1.0),
+            q("bandwidth", Dim::FREQUENCY, Bound::Positive, 4.0, |s| {
+                &mut s.pd.bandwidth
+            }),
+            q("damping", Dim::PLAIN, Bound::Positive, 1.0, |s| {
+                &mut s.pd.damping
+            }),
         ],
     },
     BlockSpec {
         kind: BlockKind::Controller,
         name: "computed_torque",
         settings: &[
-            q("bandwidth", Dim::FREQUENCY, Bound::Positive, 4.0),
-            q("damping", Dim::PLAIN, Bound::Positive, 1.0),
+            q("bandwidth", Dim::FREQUENCY, Bound::Positive, 4.0, |s| {
+                &mut s.computed_torque.bandwidth
+            }),
+            q("damping", Dim::PLAIN, Bound::Positive, 1.0, |s| {
+                &mut s.computed_torque.damping
+            }),
         ],
     },
     BlockSpec {
         kind: BlockKind::Sensor,
         name: "force",
         settings: &[
-            q("noise", Dim::FORCE, Bound::NonNegative, 0.0),
-            q("rate", Dim::FREQUENCY, Bound::Positive, 1000.0),
+            q("noise", Dim::FORCE, Bound::NonNegative, 0.0, |s| {
+                &mut s.force.noise
+            }),
+            q("rate", Dim::FREQUENCY, Bound::Positive, 1000.0, |s| {
+                &mut s.force.rate
+            }),
         ],
     },
     BlockSpec {
         kind: BlockKind::Sim,
         name: "",
         settings: &[
-            q("step", Dim::TIME, Bound::Positive, 1e-4),
-            q("control", Dim::FREQUENCY, Bound::Positive, 1000.0),
+            q("step", Dim::TIME, Bound::Positive, 1e-4, |s| {
+                &mut s.sim.step
+            }),
+            q("control", Dim::FREQUENCY, Bound::Positive, 1000.0, |s| {
+                &mut s.sim.control
+            }),
             SettingSpec {
                 key: "integrator",
                 kind: SpecKind::Choice {
                     choices: &["rk4", "euler"],
                     default: "rk4",
+                    slot: |s, i| {
+                        s.sim.integrator = match i {
+                            0 => IntegratorChoice::Rk4,
+                            _ => IntegratorChoice::Euler,
+                        }
+                    },
                 },
             },
         ],
     },
 ];
-
-/// What `block.key` takes, and its default.
-fn spec(block: &str, key: &str) -> Option<SpecKind> {
-    BLOCKS
-        .iter()
-        .filter(|b| b.name == block)
-        .flat_map(|b| b.settings.iter())
-        .find(|s| s.key == key)
-        .map(|s| s.kind)
-}
 
 pub fn block(kind: BlockKind, name: &str) -> Option<&'static BlockSpec> {
     BLOCKS.iter().find(|b| b.kind == kind && b.name == name)
@@ -136,39 +178,53 @@ pub enum SettingValue {
     Choice(&'static str),
 }
 
-/// The settings a script gave, with the span of each; anything not given
-/// takes the default of [`BLOCKS`].
+/// The settings a script gave, with the span of each.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct Settings {
+pub struct Given {
     given: BTreeMap<(&'static str, &'static str), (SettingValue, Span)>,
 }
 
-impl Settings {
+impl Given {
     pub fn set(&mut self, block: &'static str, key: &'static str, value: SettingValue, span: Span) {
         self.given.insert((block, key), (value, span));
-    }
-
-    /// The number for `block.key` (block `""` is `sim`), given or default.
-    pub fn number(&self, block: &str, key: &str) -> f64 {
-        match (self.given.get(&(block, key)), spec(block, key)) {
-            (Some((SettingValue::Number(v), _)), _) => *v,
-            (_, Some(SpecKind::Quantity { default, .. })) => default,
-            _ => f64::NAN,
-        }
-    }
-
-    /// The word for `block.key`, given or default.
-    pub fn choice(&self, block: &str, key: &str) -> &'static str {
-        match (self.given.get(&(block, key)), spec(block, key)) {
-            (Some((SettingValue::Choice(c), _)), _) => c,
-            (_, Some(SpecKind::Choice { default, .. })) => default,
-            _ => "",
-        }
     }
 
     /// Where `block.key` was given, if it was.
     pub fn span(&self, block: &str, key: &str) -> Option<Span> {
         self.given.get(&(block, key)).map(|(_, s)| *s)
+    }
+
+    /// The typed settings: every row of [`BLOCKS`], given or default.
+    pub fn typed(&self) -> Settings {
+        let mut out = Settings::blank();
+        for block in BLOCKS {
+            for row in block.settings {
+                let given = self.given.get(&(block.name, row.key)).map(|(v, _)| v);
+                match row.kind {
+                    SpecKind::Quantity { default, slot, .. } => {
+                        *slot(&mut out) = match given {
+                            Some(SettingValue::Number(v)) => *v,
+                            _ => default,
+                        };
+                    }
+                    SpecKind::Choice {
+                        choices,
+                        default,
+                        slot,
+                    } => {
+                        let word = match given {
+                            Some(SettingValue::Choice(c)) => *c,
+                            _ => default,
+                        };
+                        slot(
+                            &mut out,
+                            choices.iter().position(|c| *c == word).unwrap_or(0),
+                        );
+                    }
+                }
+            }
+        }
+        out
     }
 }
 
@@ -178,13 +234,32 @@ mod tests {
 
     #[test]
     fn defaults_apply_until_a_value_is_given() {
-        let mut s = Settings::default();
-        assert_eq!(s.number("", "step"), 1e-4);
-        assert_eq!(s.number("vss", "surface"), 10.0);
-        assert_eq!(s.choice("", "integrator"), "rk4");
+        let mut s = Given::default();
+        assert_eq!(s.typed().sim.step, 1e-4);
+        assert_eq!(s.typed().vss.surface, 10.0);
+        assert_eq!(s.typed().sim.integrator, IntegratorChoice::Rk4);
         s.set("vss", "surface", SettingValue::Number(4.0), Span::new(1, 2));
-        assert_eq!(s.number("vss", "surface"), 4.0);
+        s.set(
+            "",
+            "integrator",
+            SettingValue::Choice("euler"),
+            Span::new(3, 4),
+        );
+        assert_eq!(s.typed().vss.surface, 4.0);
+        assert_eq!(s.typed().pd.bandwidth, 4.0);
+        assert_eq!(s.typed().sim.integrator, IntegratorChoice::Euler);
         assert_eq!(s.span("vss", "surface"), Some(Span::new(1, 2)));
-        assert!(s.number("vss", "nope").is_nan());
+    }
+
+    #[test]
+    fn every_typed_field_has_a_row_and_every_row_a_field() {
+        let typed = Given::default().typed();
+        assert!(typed.numbers().iter().all(|v| v.is_finite()), "{typed:?}");
+        let rows: usize = BLOCKS
+            .iter()
+            .flat_map(|b| b.settings)
+            .filter(|r| matches!(r.kind, SpecKind::Quantity { .. }))
+            .count();
+        assert_eq!(rows, typed.numbers().len());
     }
 }

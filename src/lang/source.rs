@@ -6,7 +6,7 @@ use std::path::Path;
 
 use super::diag::{Diagnostic, Error};
 use super::limits::MAX_SOURCE_BYTES;
-use super::span::Span;
+use crate::span::Span;
 
 /// A script's name (as reported) and text.
 #[derive(Debug, Clone)]

@@ -18,9 +18,9 @@ use pest::iterators::{Pair, Pairs};
 use super::ast::*;
 use super::diag::{Diagnostic, Error, Found};
 use super::limits;
-use super::span::{Span, Spanned};
 use super::suggest;
 use super::units::Unit;
+use crate::span::{Span, Spanned};
 
 #[derive(pest_derive::Parser)]
 #[grammar = "../grammar/task.pest"]

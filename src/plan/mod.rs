@@ -20,8 +20,8 @@ pub use phases::{Chain, Phase};
 pub use reference::ReferenceModel;
 pub use sample::{ArmTrack, PhaseStats, Samples};
 
-use crate::lang::program::{PathKind, Program};
 use crate::model::ArmModel;
+use crate::program::{PathKind, Program};
 use crate::robot::{ArmSide, Robot};
 use path::{Profile, SETTLE};
 
@@ -62,12 +62,12 @@ pub struct Planned {
 /// Plans `program` for `robot`.
 pub fn plan(program: &Program, robot: &Robot) -> Planned {
     let settings = &program.settings;
-    let dt = 1.0 / settings.number("", "control");
+    let dt = 1.0 / settings.sim.control;
     let reference = ReferenceModel {
-        omega: std::f64::consts::TAU * settings.number("vss", "model_frequency"),
-        zeta: settings.number("vss", "model_damping"),
+        omega: std::f64::consts::TAU * settings.vss.model_frequency,
+        zeta: settings.vss.model_damping,
     };
-    let margin = settings.number("vss", "margin");
+    let margin = settings.vss.margin;
     let phases = phases::phases(program, robot);
     let mut findings = sample::Findings::default();
     let duration = phases.last().map_or(0.0, |p| p.end);
@@ -113,7 +113,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         .iter()
         .map(|s| s.peak_interaction.map(|e| (1.0 + margin) * e))
         .collect();
-    let lambda = settings.number("vss", "surface");
+    let lambda = settings.vss.surface;
     let inertia: Vec<f64> = ArmSide::BOTH
         .iter()
         .flat_map(|&s| {
@@ -245,7 +245,7 @@ fn check_paths(phases: &[Phase], findings: &mut sample::Findings) {
 fn check_grasps(program: &Program, findings: &mut sample::Findings) {
     let ops = program.tasks.iter().flat_map(|t| t.ops.iter());
     for (index, op) in ops.enumerate() {
-        if let crate::lang::program::OpKind::Grasp { contacts, .. } = &op.kind {
+        if let crate::program::OpKind::Grasp { contacts, .. } = &op.kind {
             let (a, b) = (contacts[0].local_normal, contacts[1].local_normal);
             let cos = a.dot(&b) / (a.norm() * b.norm());
             let off = std::f64::consts::PI - cos.clamp(-1.0, 1.0).acos();

@@ -8,7 +8,7 @@
 //!   path that has not settled (e^(−α T^m) above [`SETTLE`]) is reported, since
 //!   it would end with a jump in velocity.
 
-use crate::lang::program::PathKind;
+use crate::program::PathKind;
 
 /// The largest fraction of the way an exponential path may still have to go
 /// at the end of its phase (0.1 %).

@@ -10,13 +10,13 @@
 
 use nalgebra::Vector2;
 
-use crate::lang::defaults::STANDOFF;
-use crate::lang::program::{
+use crate::model::TipPose;
+use crate::program::STANDOFF;
+use crate::program::{
     ArmSide, FaceRef, ForceProfile, ObjectId, OpKind, PathKind, Pose, Primitive, Program, TipGoal,
 };
-use crate::lang::span::Span;
-use crate::model::TipPose;
 use crate::robot::Robot;
+use crate::span::Span;
 
 /// Whether the arms and the object form a closed chain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -102,7 +102,7 @@ impl Phase {
     }
 }
 
-pub use crate::lang::geometry::phi_into;
+pub use crate::program::geometry::phi_into;
 
 /// `angle` shifted by whole turns to lie within half a turn of `near`.
 fn nearest(angle: f64, near: f64) -> f64 {

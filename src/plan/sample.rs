@@ -11,8 +11,8 @@ use super::error::{PlanError, PlanIssue};
 use super::path::Profile;
 use super::phases::{Grasp, Phase, TipMotion};
 use super::reference::ReferenceModel;
-use crate::lang::program::{ArmSide, PathKind, Program};
 use crate::model::{ArmModel, Elbow, IkError, TipPose, Trig};
+use crate::program::{ArmSide, PathKind, Program};
 use crate::robot::Robot;
 
 /// Hard limit on a planned tip speed, m/s: twice the peak speed that default

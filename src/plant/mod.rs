@@ -30,9 +30,9 @@ use eval::{BodyParams, Scene, State};
 use integrate::Scratch;
 
 /// Most objects a plant holds.
-pub const MAX_OBJECTS: usize = 8;
+pub const MAX_OBJECTS: usize = crate::program::MAX_OBJECTS;
 /// Most fixture boxes a plant holds (a hole is three).
-pub const MAX_FIXTURES: usize = 24;
+pub const MAX_FIXTURES: usize = crate::program::MAX_FIXTURE_BOXES;
 
 /// The simulated plant.
 #[derive(Debug, Clone)]

@@ -3,11 +3,11 @@
 
 use super::super::ast::{Clause, ClauseKind, ForceSpec, PathSpec, Step, StepKind, allowed_clauses};
 use super::super::diag::{Bound, Diagnostic, Error, Role};
-use super::super::program::PathKind;
-use super::super::span::Span;
 use super::super::suggest;
 use super::super::units::Dim;
 use super::Interp;
+use crate::program::PathKind;
+use crate::span::Span;
 
 /// The clauses of one step, evaluated.
 #[derive(Debug, Default)]

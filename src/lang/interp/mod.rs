@@ -13,12 +13,12 @@ use super::defaults::{self, Context};
 use super::diag::{Bound, Diagnostic, Error, NameKind};
 use super::eval::{Binding, Eval, Value};
 use super::geometry::Rect;
-use super::program::{
+use super::resolve::World;
+use super::units::Dim;
+use crate::program::{
     CarryKind, FaceRef, FixtureId, FixtureShape, ObjectId, Op, Primitive, Task, Vec2,
 };
-use super::resolve::World;
-use super::span::Span;
-use super::units::Dim;
+use crate::span::Span;
 
 /// What the arms hold, and how.
 #[derive(Debug, Clone, Copy)]
@@ -78,9 +78,9 @@ pub fn interpret(world: &World<'_>, ctx: Context, diagnostics: &mut Vec<Diagnost
         lost: false,
         ops: Vec::new(),
     };
-    // Past the plant's limit (reported already) the scene is not checked:
+    // Past the scene limit (reported already) the scene is not checked:
     // checking every pair of thousands of objects would take minutes.
-    if world.objects.len() <= crate::plant::MAX_OBJECTS {
+    if world.objects.len() <= crate::program::MAX_OBJECTS {
         interp.check_placement();
     }
     world.tasks.iter().map(|t| interp.task(t)).collect()
@@ -133,7 +133,7 @@ impl Interp<'_, '_> {
 
     fn push(
         &mut self,
-        kind: super::program::OpKind,
+        kind: crate::program::OpKind,
         span: Span,
         primitive: Option<Primitive>,
         duration: f64,
@@ -338,7 +338,7 @@ impl Interp<'_, '_> {
             StepKind::Wait { time } => {
                 let t = self.positive(time, Dim::TIME, "a wait");
                 if let Some(t) = t {
-                    self.push(super::program::OpKind::Wait, span, None, t);
+                    self.push(crate::program::OpKind::Wait, span, None, t);
                 }
             }
             StepKind::PickAndPlace { object, to } => {

@@ -6,13 +6,13 @@ use super::super::ast::{Arms, Ident};
 use super::super::defaults::*;
 use super::super::diag::{Diagnostic, Error, Role};
 use super::super::geometry::{self, Rect, Surface};
-use super::super::program::{
+use super::clauses::{Force, Tail};
+use super::{Held, Interp};
+use crate::program::{
     ArmSide, CarryKind, FaceRef, FixtureId, FixtureShape, ForceProfile, ObjectId, OpKind, PathKind,
     Pose, Primitive, TipGoal, Vec2,
 };
-use super::super::span::Span;
-use super::clauses::{Force, Tail};
-use super::{Held, Interp};
+use crate::span::Span;
 
 /// Default duration of a motion over `distance` metres and `turn` radians.
 fn motion_duration(distance: f64, turn: f64) -> f64 {

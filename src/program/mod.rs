@@ -6,9 +6,23 @@
 
 use nalgebra::Vector2;
 
-use super::span::Span;
+use crate::span::Span;
+
+pub mod geometry;
+pub mod settings;
+
+pub use settings::Settings;
 
 pub type Vec2 = Vector2<f64>;
+
+/// Gap between pad and face at the end of an approach, and the opening of
+/// the tips on release, m.
+pub const STANDOFF: f64 = 0.01;
+
+/// The most objects a scene may hold.
+pub const MAX_OBJECTS: usize = 8;
+/// The most solid fixture boxes a scene may hold (a hole is three).
+pub const MAX_FIXTURE_BOXES: usize = 24;
 
 /// Index of an object in [`Program::objects`].
 pub type ObjectId = usize;
@@ -37,7 +51,7 @@ pub struct Program {
     pub robot: Option<(String, Span)>,
     pub objects: Vec<Object>,
     pub fixtures: Vec<Fixture>,
-    pub settings: super::settings::Settings,
+    pub settings: Settings,
     pub tasks: Vec<Task>,
 }
 

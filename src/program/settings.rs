@@ -1,0 +1,126 @@
+//! The settings of a checked program, typed: one struct per settings block,
+//! every field filled in (with the value the script gave, or the default of
+//! the language's table). Nothing below Level I looks a setting up by name.
+//!
+//! To add a setting: add its field here, and one row to the table in
+//! `lang::settings` (key, dimension, range, default, and the field it fills).
+//! A unit test there fails if a field is left without a row.
+
+/// Every settings block of a script.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// `controller vss { ... }`: the decentralized sliding-mode controller.
+    pub vss: VssSettings,
+    /// `controller pd { ... }`.
+    pub pd: GainSettings,
+    /// `controller computed_torque { ... }`.
+    pub computed_torque: GainSettings,
+    /// `sensor force { ... }`: the fingertip force sensors.
+    pub force: ForceSensorSettings,
+    /// `sim { ... }`: the simulation.
+    pub sim: SimSettings,
+}
+
+/// `controller vss { ... }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VssSettings {
+    /// Slope λ of the sliding surface σ = ė + λ·e, 1/s.
+    pub surface: f64,
+    /// Boundary-layer width φ of sat(σ/φ), in units of σ (rad/s).
+    pub boundary: f64,
+    /// Natural frequency of each link's second-order reference model, Hz
+    /// (ω = 2π·f).
+    pub model_frequency: f64,
+    /// Damping ratio of the reference model.
+    pub model_damping: f64,
+    /// Margin on the interaction bound Δ_i: Δ_i = (1 + margin)·max|e_i|.
+    pub margin: f64,
+}
+
+/// `controller pd { ... }` and `controller computed_torque { ... }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GainSettings {
+    /// Hz.
+    pub bandwidth: f64,
+    /// Damping ratio.
+    pub damping: f64,
+}
+
+/// `sensor force { ... }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceSensorSettings {
+    /// Standard deviation of the measurement noise, N.
+    pub noise: f64,
+    /// Sampling rate, Hz.
+    pub rate: f64,
+}
+
+/// `sim { ... }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimSettings {
+    /// Integration step, s.
+    pub step: f64,
+    /// Control rate, Hz.
+    pub control: f64,
+    pub integrator: IntegratorChoice,
+}
+
+/// `sim { integrator: ... }`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IntegratorChoice {
+    /// `rk4`: classical fourth-order Runge–Kutta.
+    Rk4,
+    /// `euler`: semi-implicit Euler.
+    Euler,
+}
+
+impl Settings {
+    /// Every number NaN and every choice the first: the blank the language
+    /// fills in from its table (a field the table misses stays NaN, which
+    /// its tests catch).
+    pub fn blank() -> Settings {
+        let gains = GainSettings {
+            bandwidth: f64::NAN,
+            damping: f64::NAN,
+        };
+        Settings {
+            vss: VssSettings {
+                surface: f64::NAN,
+                boundary: f64::NAN,
+                model_frequency: f64::NAN,
+                model_damping: f64::NAN,
+                margin: f64::NAN,
+            },
+            pd: gains,
+            computed_torque: gains,
+            force: ForceSensorSettings {
+                noise: f64::NAN,
+                rate: f64::NAN,
+            },
+            sim: SimSettings {
+                step: f64::NAN,
+                control: f64::NAN,
+                integrator: IntegratorChoice::Rk4,
+            },
+        }
+    }
+
+    /// Every number, for checks that all were filled in.
+    pub fn numbers(&self) -> [f64; 13] {
+        [
+            self.vss.surface,
+            self.vss.boundary,
+            self.vss.model_frequency,
+            self.vss.model_damping,
+            self.vss.margin,
+            self.pd.bandwidth,
+            self.pd.damping,
+            self.computed_torque.bandwidth,
+            self.computed_torque.damping,
+            self.force.noise,
+            self.force.rate,
+            self.sim.step,
+            self.sim.control,
+        ]
+    }
+}
