@@ -16,7 +16,6 @@ pub mod model;
 pub mod plan;
 pub mod plant;
 pub mod program;
-#[cfg(feature = "cli")]
 pub mod report;
 pub mod robot;
 pub mod span;

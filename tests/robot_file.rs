@@ -6,7 +6,7 @@ use duet::robot::{ArmSide, JointLimits, Robot, RobotFileError};
 const SHIPPED: &str = include_str!("../robots/dual_planar.toml");
 
 fn parse(src: &str) -> Result<Robot, RobotFileError> {
-    Robot::from_toml(src, "test.toml")
+    duet::model::robot_from_toml(src, "test.toml")
 }
 
 fn invalid(src: &str) -> RobotFileError {
@@ -183,11 +183,14 @@ fn syntax_errors_say_where_and_what_was_expected() {
 #[test]
 fn a_missing_file_is_an_io_error() {
     let dir = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
-    let err = Robot::load(&dir.path().join("none.toml"));
+    let err = duet::model::load_robot(&dir.path().join("none.toml"));
     assert!(matches!(err, Err(RobotFileError::Io { .. })));
     let path = dir.path().join("robot.toml");
     std::fs::write(&path, SHIPPED).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(Robot::load(&path).ok(), Some(Robot::dual_planar()));
+    assert_eq!(
+        duet::model::load_robot(&path).ok(),
+        Some(Robot::dual_planar())
+    );
 }
 
 #[test]
@@ -231,7 +234,7 @@ fn pairs_must_have_exactly_two_numbers() {
 /// A "robot file" that never ends is refused after its first 64 KiB.
 #[test]
 fn an_endless_robot_file_is_refused_quickly() {
-    let e = duet::robot::Robot::load(std::path::Path::new("/dev/zero")).unwrap_err();
+    let e = duet::model::load_robot(std::path::Path::new("/dev/zero")).unwrap_err();
     assert!(matches!(e, duet::robot::RobotFileError::Io { .. }), "{e:?}");
     assert!(format!("{e:?}").contains("larger than"));
 }

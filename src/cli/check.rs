@@ -24,7 +24,7 @@ pub fn run(ctx: &Context, args: &CheckArgs) -> ExitStatus {
         ctx,
         args.format,
         file,
-        &checked.diagnostics,
+        &script.findings(),
         &script.robot_json,
     );
     if status == ExitStatus::Success && args.format == Format::Human {

@@ -2,7 +2,7 @@
 //!
 //! Exit codes (documented in README.md and `duet --help`):
 //! 0 success; 1 the input (script, robot file, numbers) has errors; 2 bad
-//! command line (clap's own code).
+//! command line (clap's own code) or a failure of duet itself.
 
 mod check;
 mod model;
@@ -18,7 +18,9 @@ use clap::{Parser, Subcommand, ValueEnum};
 /// duet — interpreter for dual-arm robot assembly task scripts.
 #[derive(Debug, Parser)]
 #[command(name = "duet", version, about, long_about = None)]
-#[command(after_help = "Exit codes: 0 success, 1 the input has errors, 2 bad command line.")]
+#[command(
+    after_help = "Exit codes: 0 success, 1 the input has errors, 2 bad command line or a failure of duet itself."
+)]
 pub struct Args {
     /// When to colour the output.
     #[arg(long, value_enum, default_value_t = ColorChoice::Auto, global = true)]
@@ -59,6 +61,22 @@ pub enum ExitStatus {
     Success,
     /// The input has errors: a bad script, robot file or number.
     Failure,
+    /// duet itself failed (an internal error, never the input's fault).
+    Error,
+}
+
+impl ExitStatus {
+    /// The status of a list of findings: an internal one wins, then any
+    /// error.
+    pub fn of(findings: &[duet::report::Finding]) -> ExitStatus {
+        if findings.iter().any(duet::report::Finding::is_internal) {
+            ExitStatus::Error
+        } else if findings.iter().any(duet::report::Finding::is_error) {
+            ExitStatus::Failure
+        } else {
+            ExitStatus::Success
+        }
+    }
 }
 
 impl From<ExitStatus> for ExitCode {
@@ -66,6 +84,7 @@ impl From<ExitStatus> for ExitCode {
         match status {
             ExitStatus::Success => ExitCode::from(0),
             ExitStatus::Failure => ExitCode::from(1),
+            ExitStatus::Error => ExitCode::from(2),
         }
     }
 }
@@ -97,10 +116,15 @@ pub fn main() -> ExitCode {
         }
     };
     let ctx = Context { color };
-    let status = match args.command {
-        Command::Check(a) => check::run(&ctx, &a),
-        Command::Plan(a) => plan::run(&ctx, &a),
-        Command::Model(a) => model::run(&ctx, &a),
-    };
+    let run = std::panic::AssertUnwindSafe(|| match &args.command {
+        Command::Check(a) => check::run(&ctx, a),
+        Command::Plan(a) => plan::run(&ctx, a),
+        Command::Model(a) => model::run(&ctx, a),
+    });
+    // A panic is a failure of duet itself: the hook has printed where it
+    // happened; report it as such and exit with 2.
+    let status = std::panic::catch_unwind(run).unwrap_or_else(|_| {
+        output::emit_internal(&ctx, Format::Human, "it stopped on an unexpected condition")
+    });
     status.into()
 }

@@ -145,7 +145,7 @@ fn evaluate(args: &ModelArgs) -> Result<Output, Box<dyn Diagnostic + Send + Sync
     let omega = parse_triple("omega", args.omega.as_deref().unwrap_or(zero))?;
     let torque = parse_triple("torque", args.torque.as_deref().unwrap_or(zero))?;
     let robot = match &args.robot {
-        Some(path) => Robot::load(path)?,
+        Some(path) => duet::model::load_robot(path)?,
         None => Robot::dual_planar(),
     };
     let side = ArmSide::from(args.arm);
@@ -180,9 +180,10 @@ pub fn run(ctx: &Context, args: &ModelArgs) -> ExitStatus {
             println!("{json}");
             ExitStatus::Success
         }
-        Err(e) => {
-            eprintln!("error: cannot write the model as JSON: {e}");
-            ExitStatus::Failure
-        }
+        Err(e) => super::output::emit_internal(
+            ctx,
+            super::Format::Human,
+            format!("cannot write the model as JSON: {e}"),
+        ),
     }
 }

@@ -3,20 +3,19 @@
 
 use std::io::Write;
 
-use duet::lang::diag::Diagnostic;
 use duet::lang::limits::MAX_DIAGNOSTICS;
-use duet::lang::render::{self, Counts, JsonDiagnostic, Report, SourceFile};
 use duet::lang::source::LoadError;
+use duet::report::{self, Counts, Finding, JsonDiagnostic, Report, SourceFile};
 use duet::robot::RobotFileError;
 
 use super::{Context, ExitStatus, Format};
 
-/// Prints `diagnostics` of `file`; fails when any is an error.
+/// Prints the findings of `file`; fails when any is an error.
 pub fn emit(
     ctx: &Context,
     format: Format,
     file: &SourceFile,
-    diagnostics: &[Diagnostic],
+    diagnostics: &[Finding],
 ) -> ExitStatus {
     emit_with(ctx, format, file, diagnostics, &[])
 }
@@ -27,13 +26,13 @@ pub fn emit_with(
     ctx: &Context,
     format: Format,
     file: &SourceFile,
-    diagnostics: &[Diagnostic],
+    diagnostics: &[Finding],
     extra: &[JsonDiagnostic],
 ) -> ExitStatus {
     let counts = Counts::of(diagnostics);
     match format {
         Format::Json => {
-            let mut json = render::to_json(file, diagnostics);
+            let mut json = report::to_json(file, diagnostics);
             json.diagnostics.splice(0..0, extra.iter().cloned());
             let mut out = std::io::stdout().lock();
             let _ = serde_json::to_writer_pretty(&mut out, &json);
@@ -42,7 +41,7 @@ pub fn emit_with(
         Format::Human => {
             let mut err = std::io::stderr().lock();
             for d in diagnostics.iter().take(MAX_DIAGNOSTICS) {
-                let report = duet::report::render(&Report::new(file, d), ctx.style());
+                let report = report::render(&Report::new(file, d), ctx.style());
                 let _ = writeln!(err, "{report}");
             }
             if diagnostics.len() > MAX_DIAGNOSTICS {
@@ -59,11 +58,13 @@ pub fn emit_with(
             }
         }
     }
-    if counts.errors > 0 {
-        ExitStatus::Failure
-    } else {
-        ExitStatus::Success
-    }
+    ExitStatus::of(diagnostics)
+}
+
+/// Prints a failure of duet itself, at no place in any file.
+pub fn emit_internal(ctx: &Context, format: Format, message: impl Into<String>) -> ExitStatus {
+    let file = SourceFile::new("duet", "");
+    emit(ctx, format, &file, &[Finding::internal(message)])
 }
 
 /// The findings of a robot file that could not be loaded, as JSON
@@ -107,5 +108,5 @@ pub fn robot_json(e: &RobotFileError) -> Vec<JsonDiagnostic> {
 /// Prints why a script could not be read.
 pub fn emit_load_error(ctx: &Context, format: Format, e: &LoadError) -> ExitStatus {
     let file = SourceFile::new(e.name.clone(), e.text.clone());
-    emit(ctx, format, &file, std::slice::from_ref(&e.diagnostic))
+    emit(ctx, format, &file, &[Finding::from(&e.diagnostic)])
 }

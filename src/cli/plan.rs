@@ -5,9 +5,8 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::PathBuf;
 
-use duet::lang::diag::Diagnostic;
-use duet::lang::render::{self, SourceFile};
 use duet::plan::{Chain, Plan};
+use duet::report::{self, Finding, SourceFile};
 use duet::robot::{ArmSide, Robot};
 
 use super::{Context, ExitStatus, Format, output, script};
@@ -27,20 +26,19 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
         Ok(s) => s,
         Err(status) => return status,
     };
+    let mut diagnostics = script.findings();
     let Some(program) = &script.checked.program else {
-        let diagnostics = &script.checked.diagnostics;
         return output::emit_with(
             ctx,
             args.format,
             &script.file,
-            diagnostics,
+            &diagnostics,
             &script.robot_json,
         );
     };
     let planned = duet::plan::plan(program, &script.robot);
-    let mut diagnostics = script.checked.diagnostics.clone();
-    diagnostics.extend(duet::lang::plan_diagnostics(program, &planned.issues));
-    duet::lang::diag::sort(&mut diagnostics);
+    diagnostics.extend(report::finding::of_plan(program, &planned.issues));
+    report::sort(&mut diagnostics);
     match args.format {
         Format::Human => {
             let status = output::emit(ctx, Format::Human, &script.file, &diagnostics);
@@ -54,11 +52,7 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
             let _ = write_json(&mut out, &script.file, &planned.plan, &diagnostics);
             let _ = writeln!(out);
-            if diagnostics.iter().any(Diagnostic::is_error) {
-                ExitStatus::Failure
-            } else {
-                ExitStatus::Success
-            }
+            ExitStatus::of(&diagnostics)
         }
     }
 }
@@ -172,7 +166,7 @@ struct PlanJson<'a> {
     delta_margin: f64,
     phases: Vec<PhaseJson<'a>>,
     samples: SamplesJson<'a>,
-    diagnostics: Vec<render::JsonDiagnostic>,
+    diagnostics: Vec<report::JsonDiagnostic>,
     errors: usize,
     warnings: usize,
 }
@@ -248,9 +242,9 @@ fn write_json(
     out: &mut impl std::io::Write,
     file: &SourceFile,
     plan: &Plan,
-    diagnostics: &[Diagnostic],
+    diagnostics: &[Finding],
 ) -> serde_json::Result<()> {
-    let report = render::to_json(file, diagnostics);
+    let report = report::to_json(file, diagnostics);
     let phases = plan
         .phases
         .iter()

@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use duet::lang::diag::{At, Error};
-use duet::lang::render::SourceFile;
 use duet::lang::{Checked, Context as LangContext, check, source};
+use duet::report::{Finding, SourceFile};
 use duet::robot::{Robot, RobotFileError};
 
 use super::{Context, ExitStatus, Format, output};
@@ -18,7 +18,14 @@ pub struct Script {
     pub robot: Robot,
     /// What is wrong with the robot file, for JSON output (people get it on
     /// standard error at once).
-    pub robot_json: Vec<duet::lang::render::JsonDiagnostic>,
+    pub robot_json: Vec<duet::report::JsonDiagnostic>,
+}
+
+impl Script {
+    /// The language's findings, for the report.
+    pub fn findings(&self) -> Vec<Finding> {
+        duet::report::finding::of_lang(&self.checked.diagnostics)
+    }
 }
 
 /// Reads `path` and checks it. A script that cannot be read is reported here
@@ -39,7 +46,7 @@ pub fn load(ctx: &Context, path: &Path, format: Format) -> Result<Script, ExitSt
     let mut robot_error = None;
     let checked = check::check_with(&loaded.text, |line, span| match line {
         None => Ok(LangContext::of(&robot)),
-        Some(p) => match Robot::load(&dir.join(p)) {
+        Some(p) => match duet::model::load_robot(&dir.join(p)) {
             Ok(r) => {
                 robot = r;
                 Ok(LangContext::of(&robot))

@@ -86,22 +86,3 @@ pub fn fuzz_one(data: &[u8]) {
         panic!("{e}");
     }
 }
-
-/// The plan's findings as diagnostics, each at the step of the operation it
-/// is about, sorted by position.
-pub fn plan_diagnostics(program: &Program, issues: &[crate::plan::PlanIssue]) -> Vec<Diagnostic> {
-    let spans: Vec<Span> = program
-        .tasks
-        .iter()
-        .flat_map(|t| t.ops.iter().map(|o| o.span))
-        .collect();
-    let mut out: Vec<Diagnostic> = issues
-        .iter()
-        .map(|i| {
-            let span = spans.get(i.op).copied().unwrap_or_default();
-            Diagnostic::new(diag::Error::Plan(i.error.clone()), span)
-        })
-        .collect();
-    diag::sort(&mut out);
-    out
-}

@@ -1,10 +1,8 @@
-//! Diagnostics as data: what went wrong, with the numbers and names involved,
-//! and where. The words a user reads are made from this data in `wording.rs`;
-//! rendering (miette, JSON) is in `render.rs`.
-//!
-//! Lower levels (planning, simulation) return span-free errors; the language
-//! level wraps them with [`Error::Plan`]-style variants and the span of the
-//! step that caused them, so every command prints the same kind of report.
+//! Level I's findings as data: what went wrong, with the numbers and names
+//! involved, and where. The words a user reads are made from this data in
+//! `wording.rs`; locating and rendering (miette, JSON) are the report room's
+//! (`crate::report`), which gathers these with the findings of the other
+//! levels.
 
 use super::units::Dim;
 use super::units::Unit;
@@ -357,9 +355,6 @@ pub enum Error {
         over: f64,
         duration: f64,
     },
-
-    // ---- what the plan cannot do (Level II), at the step that asks for it
-    Plan(crate::plan::PlanError),
 }
 
 /// What the parser found where it expected something else.
@@ -442,7 +437,6 @@ impl Error {
             Error::Tilted { .. } => "duet::insert::tilted",
             Error::TiltedPlace { .. } => "duet::place::tilted",
             Error::RampTooLong { .. } => "duet::force::ramp",
-            Error::Plan(e) => e.code(),
         }
     }
 }

@@ -13,8 +13,6 @@ pub mod eval;
 pub mod geometry;
 pub mod interp;
 pub mod limits;
-pub mod plan_wording;
-pub mod render;
 pub mod resolve;
 pub mod settings;
 pub mod source;
@@ -23,5 +21,5 @@ pub mod syntax;
 pub mod units;
 pub mod wording;
 
-pub use check::{Checked, check, plan_diagnostics};
+pub use check::{Checked, check};
 pub use defaults::Context;

@@ -5,21 +5,13 @@
 use super::diag::{Bound, Error, Found, NameKind, Role, Shape};
 use super::units::{Dim, UNIT_SYMBOLS};
 
-pub(super) fn round_to(v: f64, digits: usize) -> String {
-    round(v, digits)
-}
-
 pub struct Wording {
     pub message: String,
     pub label: String,
     pub help: Option<String>,
 }
 
-pub(super) fn w(
-    message: impl Into<String>,
-    label: impl Into<String>,
-    help: Option<String>,
-) -> Wording {
+pub fn w(message: impl Into<String>, label: impl Into<String>, help: Option<String>) -> Wording {
     Wording {
         message: message.into(),
         label: label.into(),
@@ -58,7 +50,8 @@ pub fn quantity(value: f64, dim: Dim) -> String {
 }
 
 /// A number with at most `digits` decimals and no trailing zeros.
-fn round(v: f64, digits: usize) -> String {
+/// `v` with at most `digits` decimals, trailing zeros dropped.
+pub fn round(v: f64, digits: usize) -> String {
     // Very large or very small magnitudes in scientific notation.
     if v.is_finite() && v != 0.0 && !(1e-4..1e7).contains(&v.abs()) {
         return format!("{v:.3e}");
@@ -551,14 +544,14 @@ pub fn describe(error: &Error) -> Wording {
             format!(
                 "the grip cannot carry `{object}`: 2·μ·F = 2 × {} × {} = {} is less than its weight {}",
                 round(*friction, 3),
-                force_str(*force),
-                force_str(2.0 * friction * force),
-                force_str(*weight)
+                self::force(*force),
+                self::force(2.0 * friction * force),
+                self::force(*weight)
             ),
             "grip too weak",
             Some(format!(
                 "squeeze with at least {} (or raise the friction)",
-                force_str(*needed)
+                self::force(*needed)
             )),
         ),
         Error::Overlap {
@@ -686,7 +679,6 @@ pub fn describe(error: &Error) -> Wording {
             "tilted",
             Some("rotate it level before placing it".into()),
         ),
-        Error::Plan(e) => super::plan_wording::describe(e),
         Error::RampTooLong { over, duration } => w(
             format!(
                 "the force ramp takes {} but the step lasts {}",
@@ -697,10 +689,6 @@ pub fn describe(error: &Error) -> Wording {
             Some("shorten the ramp or lengthen the step with `in`".into()),
         ),
     }
-}
-
-fn force_str(v: f64) -> String {
-    force(v)
 }
 
 fn unexpected(expected: &[&'static str], found: &Found) -> Wording {

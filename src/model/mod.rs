@@ -18,12 +18,14 @@
 mod dynamics;
 mod ik;
 mod kinematics;
+mod load;
 mod trig;
 
 pub(crate) use dynamics::solve_spd3;
 pub use dynamics::{Bias, Terms};
 pub use ik::{Elbow, IkError};
 pub use kinematics::{LimitError, TipPose};
+pub use load::{home_reachable, load_robot, robot_from_toml};
 pub use trig::sin_cos;
 
 use nalgebra::{Matrix3, Vector2};

@@ -1,7 +1,7 @@
 //! Why a plan cannot be carried out: span-free findings with the numbers
-//! that show it. The language level attaches the span of the step that
-//! caused each one (every finding names its operation) and words it.
-
+//! that show it. Every finding names its operation; the report room
+//! (`crate::report`) locates it at the step the operation came from and
+//! words it.
 use crate::robot::ArmSide;
 
 /// A finding about one operation of the program.

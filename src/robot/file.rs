@@ -14,9 +14,10 @@ use toml::Spanned;
 use nalgebra::Vector3;
 
 use super::{
-    Arm, ArmSide, ContactParams, DEFAULT_HOME, JointLimits, Link, Robot, STANDARD_GRAVITY,
+    Arm, ArmSide, ContactParams, DEFAULT_HOME, HomeCheck, JointLimits, Link, Robot,
+    STANDARD_GRAVITY,
 };
-use crate::model::{ArmModel, Elbow, TipPose};
+use crate::span::LineIndex;
 
 /// Why a robot file could not be used.
 #[derive(Debug, Error, Diagnostic)]
@@ -140,12 +141,14 @@ enum Rule {
 
 struct Checker<'s> {
     source: &'s str,
+    lines: LineIndex,
+    home: HomeCheck,
     problems: Vec<RobotProblem>,
 }
 
 impl Checker<'_> {
     fn problem(&mut self, span: std::ops::Range<usize>, message: String) {
-        let (line, column) = line_column(self.source, span.start);
+        let (line, column) = self.lines.line_col(self.source, span.start);
         self.problems.push(RobotProblem {
             span,
             line,
@@ -303,9 +306,7 @@ impl Checker<'_> {
         }
         // The arm must be able to start where it is put.
         if self.problems.len() == problems {
-            let model = ArmModel::new(&arm, gravity);
-            let pose = TipPose::from_vector(&arm.home);
-            if let Err(e) = model.inverse_kinematics(&pose, Elbow::default_for(side)) {
+            if let Err(e) = (self.home)(&arm, side, gravity) {
                 let span = raw.home.as_ref().map_or(raw.base.span(), |h| h.span());
                 self.problem(
                     span,
@@ -350,20 +351,12 @@ impl Checker<'_> {
     }
 }
 
-/// 1-based line and character column of a byte offset.
-fn line_column(source: &str, offset: usize) -> (usize, usize) {
-    let before = source.get(..offset.min(source.len())).unwrap_or(source);
-    let line = before.matches('\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let column = before.get(line_start..).map_or(0, |s| s.chars().count()) + 1;
-    (line, column)
-}
-
-pub(super) fn parse(source: &str, name: &str) -> Result<Robot, RobotFileError> {
+pub(super) fn parse(source: &str, name: &str, home: HomeCheck) -> Result<Robot, RobotFileError> {
     let named = || Arc::new(NamedSource::new(name, source.to_string()).with_language("TOML"));
     let raw: RawRobot = toml::from_str(source).map_err(|e| {
         let span = e.span();
-        let (line, column) = line_column(source, span.as_ref().map_or(0, |s| s.start));
+        let offset = span.as_ref().map_or(0, |s| s.start);
+        let (line, column) = LineIndex::new(source).line_col(source, offset);
         RobotFileError::Syntax {
             name: name.to_string(),
             line,
@@ -380,6 +373,8 @@ pub(super) fn parse(source: &str, name: &str) -> Result<Robot, RobotFileError> {
 
     let mut checker = Checker {
         source,
+        lines: LineIndex::new(source),
+        home,
         problems: Vec::new(),
     };
     let gravity = checker.optional(&raw.gravity, "gravity", Rule::NonNegative, STANDARD_GRAVITY);
@@ -407,18 +402,4 @@ pub(super) fn parse(source: &str, name: &str) -> Result<Robot, RobotFileError> {
         src: named(),
         labels,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn line_and_column_count_from_one() {
-        let src = "a = 1\nbé = 2\n";
-        assert_eq!(line_column(src, 0), (1, 1));
-        assert_eq!(line_column(src, 6), (2, 1));
-        // 'é' is two bytes but one column.
-        assert_eq!(line_column(src, 9), (2, 3));
-    }
 }

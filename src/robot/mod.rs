@@ -2,7 +2,7 @@
 //! contact model, gravity, and the built-in default dual arm.
 //!
 //! A description comes from a TOML robot file (see `docs/robot.md` and
-//! [`Robot::from_toml`]) or is the built-in [`Robot::dual_planar`], which is
+//! `model::robot_from_toml`) or is the built-in [`Robot::dual_planar`], which is
 //! also what `robots/dual_planar.toml` loads to. Every value here has been
 //! validated (finite, positive where physical), so [`crate::model`] and
 //! [`crate::plant`] never check them again.
@@ -10,6 +10,10 @@
 mod file;
 
 pub use file::{RobotFileError, RobotProblem};
+
+/// Whether an arm (with the gravity of its robot) can start at its home pose:
+/// `Err` says why not.
+pub type HomeCheck = fn(&Arm, ArmSide, f64) -> Result<(), String>;
 
 use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
@@ -212,14 +216,20 @@ impl Robot {
     }
 
     /// Parses and validates a robot file. `name` is what reports call the
-    /// file (usually its path).
-    pub fn from_toml(source: &str, name: &str) -> Result<Robot, RobotFileError> {
-        file::parse(source, name)
+    /// file (usually its path); `home` says whether an arm can start at its
+    /// home pose (the kinematics above this room answer it: see
+    /// `model::robot_from_toml`).
+    pub fn from_toml_with(
+        source: &str,
+        name: &str,
+        home: HomeCheck,
+    ) -> Result<Robot, RobotFileError> {
+        file::parse(source, name, home)
     }
 
     /// Reads, parses and validates a robot file of at most
-    /// [`MAX_ROBOT_FILE_BYTES`].
-    pub fn load(path: &std::path::Path) -> Result<Robot, RobotFileError> {
+    /// [`MAX_ROBOT_FILE_BYTES`]; `home` as for [`Robot::from_toml_with`].
+    pub fn load_with(path: &std::path::Path, home: HomeCheck) -> Result<Robot, RobotFileError> {
         use std::io::Read;
         let name = path.display().to_string();
         let io = |source| RobotFileError::Io {
@@ -246,7 +256,7 @@ impl Robot {
                 "it is not UTF-8 text",
             ))
         })?;
-        file::parse(&source, &name)
+        file::parse(&source, &name, home)
     }
 }
 

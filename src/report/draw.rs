@@ -1,4 +1,4 @@
-//! Rendering diagnostics for people: miette's graphical handler, configured in
+//! Drawing findings for people: miette's graphical handler, configured in
 //! one place so that `check`, `plan`, `model` and the golden tests all print the
 //! same kind of report.
 

@@ -1,12 +1,12 @@
 //! The words of the plan's findings (Level II), reported at the step that
 //! asks for what cannot be done.
 
-use super::units::Dim;
-use super::wording::{Wording, quantity, round_to, w};
+use crate::lang::units::Dim;
+use crate::lang::wording::{Wording, quantity, round, w};
 use crate::plan::PlanError;
 
 fn at(time: f64) -> String {
-    format!("t = {} s", round_to(time, 2))
+    format!("t = {} s", round(time, 2))
 }
 
 fn length(v: f64) -> String {
@@ -46,8 +46,8 @@ pub fn describe(e: &PlanError) -> Wording {
         } => w(
             format!(
                 "the {arm} arm comes close to a singular pose: links 1 and 2 nearly line up (|sin(θ2 − θ1)| = {}, below {})",
-                round_to(measure, 3),
-                round_to(margin, 3)
+                round(measure, 3),
+                round(margin, 3)
             ),
             format!("near-singular at {}", at(time)),
             Some("keep the target away from the edge of the arm's reach".into()),
@@ -78,8 +78,8 @@ pub fn describe(e: &PlanError) -> Wording {
         } => w(
             format!(
                 "joint {joint} of the {arm} arm needs {} N·m, more than its limit of {} N·m",
-                round_to(torque.abs(), 1),
-                round_to(limit, 1)
+                round(torque.abs(), 1),
+                round(limit, 1)
             ),
             format!("torque over the limit at {}", at(time)),
             Some("give the step more time with `in`, or carry less".into()),
@@ -92,8 +92,8 @@ pub fn describe(e: &PlanError) -> Wording {
         } => w(
             format!(
                 "the {arm} tip would move at {} m/s, faster than the limit of {} m/s",
-                round_to(speed, 3),
-                round_to(limit, 3)
+                round(speed, 3),
+                round(limit, 3)
             ),
             format!("too fast at {}", at(time)),
             Some("give the step more time with `in`".into()),
@@ -117,9 +117,9 @@ pub fn describe(e: &PlanError) -> Wording {
             w(
                 format!(
                     "the grip slips: to hold the object through this motion the {arm} tip needs a squeeze of {} N (friction {}), but the plan squeezes {} N",
-                    round_to(needed, 2),
-                    round_to(friction, 3),
-                    round_to(force, 2)
+                    round(needed, 2),
+                    round(friction, 3),
+                    round(force, 2)
                 ),
                 format!("slips at {}", at(time)),
                 Some(help),
@@ -166,15 +166,15 @@ pub fn describe(e: &PlanError) -> Wording {
         } => w(
             format!(
                 "the exponential path does not settle: on {axis} it covers only {} % of the way in {}",
-                round_to(100.0 * reached, 2),
+                round(100.0 * reached, 2),
                 quantity(duration, Dim::TIME)
             ),
             "does not settle",
             Some(format!(
                 "use a rate of at least {} to settle to 0.1 % (`{} {}`), or give the step more time",
-                round_to(settling_rate, 3),
+                round(settling_rate, 3),
                 if axis == "y" { "beta" } else { "alpha" },
-                round_to((settling_rate * 100.0).ceil() / 100.0, 2)
+                round((settling_rate * 100.0).ceil() / 100.0, 2)
             )),
         ),
         PlanError::TooLong {
@@ -199,7 +199,7 @@ pub fn describe(e: &PlanError) -> Wording {
             format!(
                 "with {} = {} the exponential path does not start at rest",
                 if axis == "y" { "n" } else { "m" },
-                round_to(power, 3)
+                round(power, 3)
             ),
             "starts with a jump",
             Some(format!(

@@ -1,15 +1,32 @@
-//! Presenting diagnostics: as miette reports (for people, drawn by
-//! `crate::report`) and as JSON (for editors and CI). Both read the same data
-//! and the same wording.
+//! Presenting findings: as miette reports (for people, drawn by
+//! [`super::render`]) and as JSON (for editors and CI). Both read the same
+//! data and the same wording.
 
 use std::fmt;
 
 use miette::{LabeledSpan, NamedSource, SourceCode};
 use serde::Serialize;
 
-use super::diag::{Diagnostic, Severity};
-use super::wording::{self, Wording};
+use super::finding::{Error, Finding};
+use super::plan_wording;
+use crate::lang::diag::Severity;
+use crate::lang::wording::{self, Wording, w};
 use crate::span::LineIndex;
+
+/// The words of a finding of any level.
+pub fn describe(error: &Error) -> Wording {
+    match error {
+        Error::Lang(e) => wording::describe(e),
+        Error::Plan(e) => plan_wording::describe(e),
+        Error::Internal(i) => w(
+            format!("duet failed: {}", i.message),
+            "",
+            Some(
+                "this is a bug in duet, not in the script; please report it with the script".into(),
+            ),
+        ),
+    }
+}
 
 /// A script's text under the name it is reported with.
 pub struct SourceFile {
@@ -41,19 +58,19 @@ impl SourceFile {
     }
 }
 
-/// One diagnostic with its source, as a `miette::Diagnostic`.
+/// One finding with its source, as a `miette::Diagnostic`.
 pub struct Report<'a> {
     file: &'a SourceFile,
-    diagnostic: &'a Diagnostic,
+    diagnostic: &'a Finding,
     wording: Wording,
 }
 
 impl<'a> Report<'a> {
-    pub fn new(file: &'a SourceFile, diagnostic: &'a Diagnostic) -> Report<'a> {
+    pub fn new(file: &'a SourceFile, diagnostic: &'a Finding) -> Report<'a> {
         Report {
             file,
             diagnostic,
-            wording: wording::describe(&diagnostic.error),
+            wording: describe(&diagnostic.error),
         }
     }
 }
@@ -127,7 +144,7 @@ pub struct Counts {
 }
 
 impl Counts {
-    pub fn of(diagnostics: &[Diagnostic]) -> Counts {
+    pub fn of(diagnostics: &[Finding]) -> Counts {
         let errors = diagnostics.iter().filter(|d| d.is_error()).count();
         Counts {
             errors,
@@ -180,13 +197,13 @@ pub struct JsonReport {
     pub warnings: usize,
 }
 
-pub fn to_json(file: &SourceFile, diagnostics: &[Diagnostic]) -> JsonReport {
+pub fn to_json(file: &SourceFile, diagnostics: &[Finding]) -> JsonReport {
     let counts = Counts::of(diagnostics);
     JsonReport {
         diagnostics: diagnostics
             .iter()
             .map(|d| {
-                let wording = wording::describe(&d.error);
+                let wording = describe(&d.error);
                 let (line, column) = file.line_col(d.span.start as usize);
                 let (end_line, end_column) = file.line_col(d.span.end as usize);
                 JsonDiagnostic {

@@ -1,0 +1,136 @@
+//! Findings of every level, located in the script: the language's own
+//! diagnostics, the plan's issues at the step of their operation, and
+//! failures of duet itself.
+
+use crate::lang::diag::{Diagnostic, Related, Severity};
+use crate::plan::{PlanError, PlanIssue};
+use crate::program::Program;
+use crate::span::Span;
+
+/// What a finding is about, by the level that found it. Each level keeps
+/// its own span-free error data; this gathers them.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Error {
+    /// Level I: the script itself.
+    Lang(Box<crate::lang::diag::Error>),
+    /// Level II: what the plan cannot do.
+    Plan(PlanError),
+    /// duet itself went wrong: not the user's mistake.
+    Internal(Internal),
+}
+
+/// A failure of duet itself, kept apart from the user's errors: it exits
+/// with status 2 and asks to be reported.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Internal {
+    pub message: String,
+}
+
+impl Error {
+    pub fn severity(&self) -> Severity {
+        match self {
+            Error::Lang(e) => e.severity(),
+            Error::Plan(_) | Error::Internal(_) => Severity::Error,
+        }
+    }
+
+    /// The stable code of the finding, e.g. `duet::unit::mismatch`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            Error::Lang(e) => e.code(),
+            Error::Plan(e) => e.code(),
+            Error::Internal(_) => "duet::internal",
+        }
+    }
+
+    pub fn is_internal(&self) -> bool {
+        matches!(self, Error::Internal(_))
+    }
+}
+
+/// One finding, located in the script.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Finding {
+    pub error: Error,
+    pub span: Span,
+    /// Secondary places that explain the finding ("first defined here").
+    pub related: Vec<Related>,
+}
+
+impl Finding {
+    pub fn new(error: Error, span: Span) -> Finding {
+        Finding {
+            error,
+            span,
+            related: Vec::new(),
+        }
+    }
+
+    /// A failure of duet itself, at no place in the script.
+    pub fn internal(message: impl Into<String>) -> Finding {
+        Finding::new(
+            Error::Internal(Internal {
+                message: message.into(),
+            }),
+            Span::default(),
+        )
+    }
+
+    pub fn severity(&self) -> Severity {
+        self.error.severity()
+    }
+
+    pub fn is_error(&self) -> bool {
+        self.severity() == Severity::Error
+    }
+
+    pub fn is_internal(&self) -> bool {
+        self.error.is_internal()
+    }
+}
+
+impl From<&Diagnostic> for Finding {
+    fn from(d: &Diagnostic) -> Finding {
+        Finding {
+            error: Error::Lang(d.error.clone()),
+            span: d.span,
+            related: d.related.clone(),
+        }
+    }
+}
+
+/// The language's diagnostics as findings, in their order.
+pub fn of_lang(diagnostics: &[Diagnostic]) -> Vec<Finding> {
+    diagnostics.iter().map(Finding::from).collect()
+}
+
+/// The plan's issues as findings, each at the step of the operation it is
+/// about. An issue that names no operation of `program` is a failure of
+/// duet itself.
+pub fn of_plan(program: &Program, issues: &[PlanIssue]) -> Vec<Finding> {
+    let spans: Vec<Span> = program
+        .tasks
+        .iter()
+        .flat_map(|t| t.ops.iter().map(|o| o.span))
+        .collect();
+    issues
+        .iter()
+        .map(|i| match spans.get(i.op) {
+            Some(span) => Finding::new(Error::Plan(i.error.clone()), *span),
+            None => Finding::internal(format!(
+                "the plan reports {} about operation {}, but the program has {}",
+                i.error.code(),
+                i.op,
+                spans.len()
+            )),
+        })
+        .collect()
+}
+
+/// Sorts findings by position (then errors before warnings), as they are
+/// reported.
+pub fn sort(findings: &mut [Finding]) {
+    findings.sort_by(|a, b| {
+        (a.span.start, a.span.end, a.severity()).cmp(&(b.span.start, b.span.end, b.severity()))
+    });
+}

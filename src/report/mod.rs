@@ -1,0 +1,22 @@
+//! The report room, above every level: it locates each level's findings in
+//! the script, words them, and renders them for people (miette) and for
+//! programs (JSON), so that every command prints the same kind of report.
+//!
+//! - [`finding`]: [`Finding`] gathers the span-free errors of each level
+//!   ([`Error::Lang`], [`Error::Plan`]) and failures of duet itself
+//!   ([`Error::Internal`]), each with its place in the script.
+//! - [`present`]: the words of a finding, its miette form and its JSON form.
+//! - `plan_wording`: the words of the plan's findings (Level II).
+//! - [`render`] and [`Style`] (with the `cli` feature): miette's graphical
+//!   handler, configured in one place.
+
+#[cfg(feature = "cli")]
+mod draw;
+pub mod finding;
+mod plan_wording;
+pub mod present;
+
+#[cfg(feature = "cli")]
+pub use draw::{Style, render};
+pub use finding::{Error, Finding, Internal, sort};
+pub use present::{Counts, JsonDiagnostic, JsonRelated, JsonReport, Report, SourceFile, to_json};
