@@ -17,7 +17,8 @@ pub mod lang;
 pub mod model;
 pub mod plan;
 pub mod plant;
-#[cfg(feature = "cli")]
+pub mod program;
 pub mod report;
 pub mod robot;
 pub mod run;
+pub mod span;

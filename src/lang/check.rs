@@ -4,10 +4,10 @@
 use super::defaults::Context;
 use super::diag::{self, Diagnostic};
 use super::interp;
-use super::program::Program;
 use super::resolve;
-use super::span::Span;
 use super::syntax;
+use crate::program::Program;
+use crate::span::Span;
 
 /// The outcome of checking a script.
 #[derive(Debug, Clone)]
@@ -62,7 +62,7 @@ pub fn check_with(
         robot: world.robot.clone(),
         objects: world.objects.iter().flatten().cloned().collect(),
         fixtures: world.fixtures.iter().flatten().cloned().collect(),
-        settings: world.settings.clone(),
+        settings: world.settings.typed(),
         tasks,
     });
     Checked {
@@ -85,23 +85,4 @@ pub fn fuzz_one(data: &[u8]) {
     if let Err(e) = diag::validate_spans(&text, &diagnostics) {
         panic!("{e}");
     }
-}
-
-/// The plan's findings as diagnostics, each at the step of the operation it
-/// is about, sorted by position.
-pub fn plan_diagnostics(program: &Program, issues: &[crate::plan::PlanIssue]) -> Vec<Diagnostic> {
-    let spans: Vec<Span> = program
-        .tasks
-        .iter()
-        .flat_map(|t| t.ops.iter().map(|o| o.span))
-        .collect();
-    let mut out: Vec<Diagnostic> = issues
-        .iter()
-        .map(|i| {
-            let span = spans.get(i.op).copied().unwrap_or_default();
-            Diagnostic::new(diag::Error::Plan(i.error.clone()), span)
-        })
-        .collect();
-    diag::sort(&mut out);
-    out
 }

@@ -13,17 +13,13 @@ pub mod eval;
 pub mod geometry;
 pub mod interp;
 pub mod limits;
-pub mod plan_wording;
-pub mod program;
-pub mod render;
 pub mod resolve;
 pub mod settings;
 pub mod source;
-pub mod span;
 pub mod suggest;
 pub mod syntax;
 pub mod units;
 pub mod wording;
 
-pub use check::{Checked, check, plan_diagnostics};
+pub use check::{Checked, check};
 pub use defaults::Context;

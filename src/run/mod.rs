@@ -20,7 +20,7 @@ pub use trace::Trace;
 use nalgebra::{Vector2, Vector3};
 
 use crate::coord::{Config, Coordinator, Readings};
-use crate::lang::program::Program;
+use crate::program::Program;
 use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::plant::{ArmState, Integrator, PlantError};
@@ -115,7 +115,7 @@ pub fn run(
         let mut it = boxes.iter();
         for f in &program.fixtures {
             let count = match f.shape {
-                crate::lang::program::FixtureShape::Hole { .. } => 3,
+                crate::program::FixtureShape::Hole { .. } => 3,
                 _ => 1,
             };
             for b in it.by_ref().take(count) {

@@ -4,7 +4,7 @@
 
 use nalgebra::Vector2;
 
-use crate::lang::program::{FixtureShape, Program};
+use crate::program::{FixtureShape, Program};
 use crate::plant::{FixtureBox, ObjectSpec, Plant, PlantError};
 use crate::robot::{ArmSide, Robot};
 
