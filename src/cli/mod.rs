@@ -8,7 +8,9 @@ mod check;
 mod model;
 mod output;
 mod plan;
+mod run;
 mod script;
+mod set;
 
 use std::io::IsTerminal;
 use std::process::ExitCode;
@@ -19,7 +21,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 #[derive(Debug, Parser)]
 #[command(name = "duet", version, about, long_about = None)]
 #[command(
-    after_help = "Exit codes: 0 success, 1 the input has errors, 2 bad command line or a failure of duet itself."
+    after_help = "Exit codes: 0 success, 1 the input has errors, 2 bad command line or a failure of duet itself, 3 the task failed while running (duet run)."
 )]
 pub struct Args {
     /// When to colour the output.
@@ -36,6 +38,9 @@ pub enum Command {
     /// Plan a script without running it: phases, trajectories, torques,
     /// interaction bounds, and every reason it cannot be done.
     Plan(plan::PlanArgs),
+    /// Run a script on the simulated dual arm under the controllers and
+    /// report how it went, phase by phase.
+    Run(run::RunArgs),
     /// Evaluate the model of one arm at a state and print it as JSON.
     Model(model::ModelArgs),
 }
@@ -63,6 +68,10 @@ pub enum ExitStatus {
     Failure,
     /// duet itself failed (an internal error, never the input's fault).
     Error,
+    /// The command line is wrong (a bad `--set`).
+    Usage,
+    /// The task failed while running.
+    RunFailed,
 }
 
 impl ExitStatus {
@@ -84,7 +93,8 @@ impl From<ExitStatus> for ExitCode {
         match status {
             ExitStatus::Success => ExitCode::from(0),
             ExitStatus::Failure => ExitCode::from(1),
-            ExitStatus::Error => ExitCode::from(2),
+            ExitStatus::Error | ExitStatus::Usage => ExitCode::from(2),
+            ExitStatus::RunFailed => ExitCode::from(run::RUN_FAILED),
         }
     }
 }
@@ -119,6 +129,7 @@ pub fn main() -> ExitCode {
     let run = std::panic::AssertUnwindSafe(|| match &args.command {
         Command::Check(a) => check::run(&ctx, a),
         Command::Plan(a) => plan::run(&ctx, a),
+        Command::Run(a) => run::run(&ctx, a),
         Command::Model(a) => model::run(&ctx, a),
     });
     // A panic is a failure of duet itself: the hook has printed where it

@@ -109,6 +109,7 @@ mod tests {
         let s0 = g.shift();
         assert!((g.open(1.0, 1.0, 0.2) - s0).abs() < 1e-15);
         assert!((g.open(1.1, 1.0, 0.2) - s0 / 2.0).abs() < 1e-12);
-        assert_eq!(g.open(1.2, 1.0, 0.2), 0.0);
+        assert!(g.open(1.2, 1.0, 0.2).abs() < 1e-12 * s0);
+        assert_eq!(g.open(1.3, 1.0, 0.2), 0.0);
     }
 }

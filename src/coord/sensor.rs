@@ -117,8 +117,10 @@ mod tests {
     #[test]
     fn a_slow_sensor_holds_its_reading_between_samples() {
         let mut s = ForceSensor::new(0.01, 0.0, 1);
-        let mut truth = TipSensor::default();
-        truth.normal = 1.0;
+        let mut truth = TipSensor {
+            normal: 1.0,
+            ..TipSensor::default()
+        };
         assert_eq!(s.read(0.0, &truth).normal, 1.0);
         truth.normal = 2.0;
         assert_eq!(s.read(0.005, &truth).normal, 1.0);

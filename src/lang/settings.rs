@@ -9,6 +9,7 @@ use std::collections::BTreeMap;
 use super::ast::BlockKind;
 use super::diag::Bound;
 use super::units::Dim;
+use crate::program::settings::{CompensationChoice, LawChoice};
 use crate::program::settings::{IntegratorChoice, Settings};
 use crate::span::Span;
 
@@ -70,11 +71,12 @@ pub const BLOCKS: &[BlockSpec] = &[
         name: "vss",
         settings: &[
             // Slope λ of the sliding surface σ = ė + λ·e, 1/s.
-            q("surface", Dim::FREQUENCY, Bound::Positive, 10.0, |s| {
+            q("surface", Dim::FREQUENCY, Bound::Positive, 20.0, |s| {
                 &mut s.vss.surface
             }),
-            // Boundary-layer width φ of sat(σ/φ), in units of σ (rad/s).
-            q("boundary", Dim::PLAIN, Bound::Positive, 0.02, |s| {
+            // κ of each link's boundary layer φ_i = κ·δ_i·T_s/M_ii, so that
+            // the gain inside the layer is M_ii/(κ·T_s); 0 is pure switching.
+            q("boundary", Dim::PLAIN, Bound::NonNegative, 1.5, |s| {
                 &mut s.vss.boundary
             }),
             // Natural frequency (ω = 2π·f) and damping ratio of each link's
@@ -94,13 +96,44 @@ pub const BLOCKS: &[BlockSpec] = &[
             q("margin", Dim::PLAIN, Bound::NonNegative, 0.5, |s| {
                 &mut s.vss.margin
             }),
+            // The equivalent-control law, or eq. (9) with the gains of
+            // eq. (11)-(13) as printed (to see what they do).
+            SettingSpec {
+                key: "law",
+                kind: SpecKind::Choice {
+                    choices: &["equivalent", "literal"],
+                    default: "equivalent",
+                    slot: |s, i| {
+                        s.vss.law = match i {
+                            0 => LawChoice::Equivalent,
+                            _ => LawChoice::Literal,
+                        }
+                    },
+                },
+            },
+            // Which tip force the links compensate (eq. (16)): the sensor's,
+            // the plan's, or none.
+            SettingSpec {
+                key: "compensation",
+                kind: SpecKind::Choice {
+                    choices: &["measured", "planned", "off"],
+                    default: "measured",
+                    slot: |s, i| {
+                        s.vss.compensation = match i {
+                            0 => CompensationChoice::Measured,
+                            1 => CompensationChoice::Planned,
+                            _ => CompensationChoice::Off,
+                        }
+                    },
+                },
+            },
         ],
     },
     BlockSpec {
         kind: BlockKind::Controller,
         name: "pd",
         settings: &[
-            q("bandwidth", Dim::FREQUENCY, Bound::Positive, 4.0, |s| {
+            q("bandwidth", Dim::FREQUENCY, Bound::Positive, 16.0, |s| {
                 &mut s.pd.bandwidth
             }),
             q("damping", Dim::PLAIN, Bound::Positive, 1.0, |s| {
@@ -112,7 +145,7 @@ pub const BLOCKS: &[BlockSpec] = &[
         kind: BlockKind::Controller,
         name: "computed_torque",
         settings: &[
-            q("bandwidth", Dim::FREQUENCY, Bound::Positive, 4.0, |s| {
+            q("bandwidth", Dim::FREQUENCY, Bound::Positive, 8.0, |s| {
                 &mut s.computed_torque.bandwidth
             }),
             q("damping", Dim::PLAIN, Bound::Positive, 1.0, |s| {
@@ -236,7 +269,7 @@ mod tests {
     fn defaults_apply_until_a_value_is_given() {
         let mut s = Given::default();
         assert_eq!(s.typed().sim.step, 1e-4);
-        assert_eq!(s.typed().vss.surface, 10.0);
+        assert_eq!(s.typed().vss.surface, 20.0);
         assert_eq!(s.typed().sim.integrator, IntegratorChoice::Rk4);
         s.set("vss", "surface", SettingValue::Number(4.0), Span::new(1, 2));
         s.set(
@@ -246,7 +279,7 @@ mod tests {
             Span::new(3, 4),
         );
         assert_eq!(s.typed().vss.surface, 4.0);
-        assert_eq!(s.typed().pd.bandwidth, 4.0);
+        assert_eq!(s.typed().pd.bandwidth, 16.0);
         assert_eq!(s.typed().sim.integrator, IntegratorChoice::Euler);
         assert_eq!(s.span("vss", "surface"), Some(Span::new(1, 2)));
     }

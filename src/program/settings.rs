@@ -26,7 +26,7 @@ pub struct Settings {
 pub struct VssSettings {
     /// Slope λ of the sliding surface σ = ė + λ·e, 1/s.
     pub surface: f64,
-    /// Boundary-layer width φ of sat(σ/φ), in units of σ (rad/s).
+    /// κ of the boundary layer φ_i = κ·δ_i·T_s/M_ii; 0 is pure switching.
     pub boundary: f64,
     /// Natural frequency of each link's second-order reference model, Hz
     /// (ω = 2π·f).
@@ -35,6 +35,25 @@ pub struct VssSettings {
     pub model_damping: f64,
     /// Margin on the interaction bound Δ_i: Δ_i = (1 + margin)·max|e_i|.
     pub margin: f64,
+    pub law: LawChoice,
+    pub compensation: CompensationChoice,
+}
+
+/// `controller vss { law ... }`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LawChoice {
+    /// u = M(ẍ̂ + λė) + ŵ + δ·sat(σ/φ).
+    Equivalent,
+    /// Eq. (9) with the gains of eq. (11)–(13).
+    Literal,
+}
+
+/// `controller vss { compensation ... }`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CompensationChoice {
+    Measured,
+    Planned,
+    Off,
 }
 
 /// `controller pd { ... }` and `controller computed_torque { ... }`.
@@ -90,6 +109,8 @@ impl Settings {
                 model_frequency: f64::NAN,
                 model_damping: f64::NAN,
                 margin: f64::NAN,
+                law: LawChoice::Equivalent,
+                compensation: CompensationChoice::Measured,
             },
             pd: gains,
             computed_torque: gains,

@@ -3,7 +3,7 @@
 //! failures of duet itself.
 
 use crate::lang::diag::{Diagnostic, Related, Severity};
-use crate::plan::{PlanError, PlanIssue};
+use crate::plan::{Plan, PlanError, PlanIssue};
 use crate::program::Program;
 use crate::span::Span;
 
@@ -15,6 +15,8 @@ pub enum Error {
     Lang(Box<crate::lang::diag::Error>),
     /// Level II: what the plan cannot do.
     Plan(PlanError),
+    /// Levels III–IV: what happened while the plan ran.
+    Run(crate::run::Event),
     /// duet itself went wrong: not the user's mistake.
     Internal(Internal),
 }
@@ -31,6 +33,8 @@ impl Error {
         match self {
             Error::Lang(e) => e.severity(),
             Error::Plan(_) | Error::Internal(_) => Severity::Error,
+            Error::Run(e) if e.kind.is_failure() => Severity::Error,
+            Error::Run(_) => Severity::Warning,
         }
     }
 
@@ -39,6 +43,7 @@ impl Error {
         match self {
             Error::Lang(e) => e.code(),
             Error::Plan(e) => e.code(),
+            Error::Run(e) => super::run_wording::code(&e.kind),
             Error::Internal(_) => "duet::internal",
         }
     }
@@ -122,6 +127,22 @@ pub fn of_plan(program: &Program, issues: &[PlanIssue]) -> Vec<Finding> {
                 i.error.code(),
                 i.op,
                 spans.len()
+            )),
+        })
+        .collect()
+}
+
+/// The run's events as findings, each at the step whose phase was running.
+pub fn of_run(plan: &Plan, events: &[crate::run::Event]) -> Vec<Finding> {
+    events
+        .iter()
+        .map(|e| match plan.phases.get(e.phase) {
+            Some(p) => Finding::new(Error::Run(e.clone()), p.span),
+            None => Finding::internal(format!(
+                "the run reports {} in phase {}, but the plan has {}",
+                e.kind.name(),
+                e.phase,
+                plan.phases.len()
             )),
         })
         .collect()

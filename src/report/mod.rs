@@ -15,6 +15,7 @@ mod draw;
 pub mod finding;
 mod plan_wording;
 pub mod present;
+pub mod run_wording;
 
 #[cfg(feature = "cli")]
 pub use draw::{Style, render};

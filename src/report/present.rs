@@ -18,6 +18,7 @@ pub fn describe(error: &Error) -> Wording {
     match error {
         Error::Lang(e) => wording::describe(e),
         Error::Plan(e) => plan_wording::describe(e),
+        Error::Run(e) => super::run_wording::describe(&e.kind, e.time),
         Error::Internal(i) => w(
             format!("duet failed: {}", i.message),
             "",

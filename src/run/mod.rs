@@ -6,6 +6,7 @@
 //! of the plan or at the first event that fails it, keeping what it has.
 //! What the figures and the files mean: docs/run.md.
 
+pub mod config;
 pub mod event;
 pub mod metrics;
 pub mod scene;
@@ -20,10 +21,10 @@ pub use trace::Trace;
 use nalgebra::{Vector2, Vector3};
 
 use crate::coord::{Config, Coordinator, Readings};
-use crate::program::Program;
 use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::plant::{ArmState, Integrator, PlantError};
+use crate::program::Program;
 use crate::robot::{ArmSide, Robot};
 
 /// Everything a run needs besides the program, the robot and the plan.

@@ -4,8 +4,8 @@
 
 use nalgebra::Vector2;
 
-use crate::program::{FixtureShape, Program};
 use crate::plant::{FixtureBox, ObjectSpec, Plant, PlantError};
+use crate::program::{FixtureShape, Program};
 use crate::robot::{ArmSide, Robot};
 
 /// One way the real plant differs from the believed one.

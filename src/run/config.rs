@@ -1,0 +1,78 @@
+//! From a checked program's settings to a run's [`Setup`]: which
+//! controller, its gains, the grip loop, the sensors, the plant's step, and
+//! the interaction bound each controller is handed.
+
+use super::{Actual, Setup, Tolerances};
+use crate::control::{Bandwidth, Gains, Law};
+use crate::coord::{Config, ControllerKind, ForceSource, GripGains};
+use crate::model::ArmModel;
+use crate::plan::Plan;
+use crate::plant::Integrator;
+use crate::program::Program;
+use crate::program::settings::{CompensationChoice, IntegratorChoice, LawChoice};
+use crate::robot::{ArmSide, Robot};
+
+/// What the command line adds to a script's settings.
+#[derive(Debug, Clone, Default)]
+pub struct Choices {
+    /// `--controller`; the script's choice (or vss) when absent.
+    pub controller: Option<ControllerKind>,
+    pub seed: u64,
+    /// `--set`, applied after the script's `sim { actual ... }`.
+    pub actual: Vec<Actual>,
+    /// Keep the trace.
+    pub record: bool,
+}
+
+/// The run of `plan` as `program`'s settings and `choices` ask.
+pub fn setup(program: &Program, plan: &Plan, robot: &Robot, choices: &Choices) -> Setup {
+    let s = &program.settings;
+    let controller = choices.controller.unwrap_or(ControllerKind::Vss);
+    let tau = std::f64::consts::TAU;
+    let vss = Gains {
+        surface: s.vss.surface,
+        boundary: s.vss.boundary,
+        law: match s.vss.law {
+            LawChoice::Equivalent => Law::Equivalent,
+            LawChoice::Literal => Law::Literal,
+        },
+        compensate: s.vss.compensation != CompensationChoice::Off,
+    };
+    let models = ArmSide::BOTH.map(|side| ArmModel::of(robot, side));
+    let bounds = if vss.compensate && vss.law == Law::Equivalent {
+        crate::plan::bound::unmeasured(plan, &models, s.vss.margin)
+    } else {
+        plan.delta.clone()
+    };
+    Setup {
+        coord: Config {
+            controller,
+            vss,
+            force_source: match s.vss.compensation {
+                CompensationChoice::Planned => ForceSource::Planned,
+                _ => ForceSource::Measured,
+            },
+            pd: Bandwidth {
+                omega: tau * s.pd.bandwidth,
+                zeta: s.pd.damping,
+            },
+            computed_torque: Bandwidth {
+                omega: tau * s.computed_torque.bandwidth,
+                zeta: s.computed_torque.damping,
+            },
+            grip: Some(GripGains::default()),
+            sensor_period: 1.0 / s.force.rate,
+            sensor_noise: s.force.noise,
+            seed: choices.seed,
+            bounds,
+        },
+        step: s.sim.step,
+        integrator: match s.sim.integrator {
+            IntegratorChoice::Rk4 => Integrator::Rk4,
+            IntegratorChoice::Euler => Integrator::SemiImplicitEuler,
+        },
+        actual: choices.actual.clone(),
+        tolerances: Tolerances::default(),
+        record: choices.record,
+    }
+}
