@@ -16,6 +16,7 @@ pub mod finding;
 mod plan_wording;
 pub mod present;
 pub mod run_wording;
+pub mod summary;
 
 #[cfg(feature = "cli")]
 pub use draw::{Style, render};

@@ -1,0 +1,218 @@
+//! A run's summary: what summary.json holds and `duet run --format json`
+//! prints, and the table `duet run` shows. Every figure is located by the
+//! source line of its phase's step. The fields: docs/run.md.
+
+use std::fmt::Write as _;
+
+use super::SourceFile;
+use crate::plan::Plan;
+use crate::run::{Outcome, Status};
+
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Summary {
+    pub script: String,
+    pub status: Status,
+    pub controller: &'static str,
+    pub seed: u64,
+    pub sim_time_s: f64,
+    /// The whole command, from reading the script to written outputs; set
+    /// by the caller.
+    pub wall_time_s: f64,
+    pub steps: u64,
+    pub final_object: Option<String>,
+    pub final_object_error_m: Option<f64>,
+    pub final_object_error_rad: Option<f64>,
+    pub final_object_pose: Option<PoseJson>,
+    pub phases: Vec<PhaseJson>,
+    pub events: Vec<EventJson>,
+}
+
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PoseJson {
+    pub x_m: f64,
+    pub y_m: f64,
+    pub angle_rad: f64,
+}
+
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PhaseJson {
+    pub name: &'static str,
+    pub line: usize,
+    pub start_s: f64,
+    pub end_s: f64,
+    pub max_tracking_error_rad: f64,
+    pub rms_tracking_error_rad: f64,
+    pub max_tip_error_m: f64,
+    pub rms_force_error_n: f64,
+    pub rms_force_n: f64,
+    pub chattering_nm_per_s: f64,
+    pub peak_torque_nm: f64,
+    pub peak_torque_ratio: f64,
+}
+
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct EventJson {
+    pub kind: &'static str,
+    pub code: &'static str,
+    pub severity: &'static str,
+    pub time_s: f64,
+    pub line: usize,
+    pub message: String,
+}
+
+pub fn summary(
+    file: &SourceFile,
+    plan: &Plan,
+    outcome: &Outcome,
+    controller: &'static str,
+    seed: u64,
+) -> Summary {
+    let line = |phase: usize| {
+        plan.phases
+            .get(phase)
+            .map_or(0, |p| file.line(p.span.start as usize))
+    };
+    let phases = plan
+        .phases
+        .iter()
+        .zip(&outcome.figures)
+        .enumerate()
+        .map(|(i, (p, f))| PhaseJson {
+            name: p.name,
+            line: line(i),
+            start_s: p.start,
+            end_s: p.end,
+            max_tracking_error_rad: f.max_tracking_error_rad,
+            rms_tracking_error_rad: f.rms_tracking_error_rad,
+            max_tip_error_m: f.max_tip_error_m,
+            rms_force_error_n: f.rms_force_error_n,
+            rms_force_n: f.rms_force_n,
+            chattering_nm_per_s: f.chattering_nm_per_s,
+            peak_torque_nm: f.peak_torque_nm,
+            peak_torque_ratio: f.peak_torque_ratio,
+        })
+        .collect();
+    let events = outcome
+        .events
+        .iter()
+        .map(|e| {
+            let wording = super::run_wording::describe(&e.kind, e.time);
+            EventJson {
+                kind: e.kind.name(),
+                code: super::run_wording::code(&e.kind),
+                severity: if e.kind.is_failure() {
+                    "error"
+                } else {
+                    "warning"
+                },
+                time_s: e.time,
+                line: line(e.phase),
+                message: wording.message,
+            }
+        })
+        .collect();
+    let pose = outcome.final_pose.as_ref();
+    Summary {
+        script: file.name.clone(),
+        status: outcome.status,
+        controller,
+        seed,
+        sim_time_s: outcome.sim_time,
+        wall_time_s: 0.0,
+        steps: outcome.steps,
+        final_object: pose.map(|p| p.object.clone()),
+        final_object_error_m: pose.map(|p| p.error_m),
+        final_object_error_rad: pose.map(|p| p.error_rad),
+        final_object_pose: pose.map(|p| PoseJson {
+            x_m: p.x_m,
+            y_m: p.y_m,
+            angle_rad: p.angle_rad,
+        }),
+        phases,
+        events,
+    }
+}
+
+/// The table `duet run` prints.
+pub fn table(s: &Summary) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "run of `{}` under {}: {}, {:.3} s simulated",
+        s.script,
+        s.controller,
+        match s.status {
+            Status::Ok => "ok",
+            Status::Failed => "failed",
+        },
+        s.sim_time_s
+    );
+    let _ = writeln!(
+        out,
+        "{:>3}  {:<10} {:>4}  {:>7} {:>7}  {:>11} {:>11}  {:>9}  {:>11}  {:>15}  {:>12}",
+        "#",
+        "phase",
+        "line",
+        "start",
+        "end",
+        "θ err max",
+        "θ err rms",
+        "tip max",
+        "F err rms",
+        "peak τ (margin)",
+        "chatter"
+    );
+    let _ = writeln!(
+        out,
+        "{:>3}  {:<10} {:>4}  {:>7} {:>7}  {:>11} {:>11}  {:>9}  {:>11}  {:>15}  {:>12}",
+        "", "", "", "s", "s", "mrad", "mrad", "mm", "N (%)", "N·m", "N·m/s"
+    );
+    for (i, p) in s.phases.iter().enumerate() {
+        let force = if p.rms_force_n > 0.0 {
+            format!(
+                "{:.3} ({:.1})",
+                p.rms_force_error_n,
+                100.0 * p.rms_force_error_n / p.rms_force_n
+            )
+        } else {
+            "-".to_string()
+        };
+        let _ = writeln!(
+            out,
+            "{:>3}  {:<10} {:>4}  {:>7.3} {:>7.3}  {:>11.3} {:>11.3}  {:>9.3}  {:>11}  {:>15}  {:>12.1}",
+            i + 1,
+            p.name,
+            p.line,
+            p.start_s,
+            p.end_s,
+            p.max_tracking_error_rad * 1e3,
+            p.rms_tracking_error_rad * 1e3,
+            p.max_tip_error_m * 1e3,
+            force,
+            format!(
+                "{:.1} ({:.0} %)",
+                p.peak_torque_nm,
+                100.0 * (1.0 - p.peak_torque_ratio)
+            ),
+            p.chattering_nm_per_s
+        );
+    }
+    if let (Some(name), Some(e), Some(r), Some(pose)) = (
+        &s.final_object,
+        s.final_object_error_m,
+        s.final_object_error_rad,
+        &s.final_object_pose,
+    ) {
+        let _ = writeln!(
+            out,
+            "final pose of `{name}`: ({:.4} m, {:.4} m, {:.2}°), {:.3} mm and {:.3}° from the plan",
+            pose.x_m,
+            pose.y_m,
+            pose.angle_rad.to_degrees(),
+            e * 1e3,
+            r.to_degrees()
+        );
+    }
+    let _ = writeln!(out, "{} events", s.events.len());
+    out
+}
