@@ -88,10 +88,29 @@ fn grasp(robot: &Robot, block: ObjectSpec, fixtures: &[FixtureBox], push: f64) -
     (plant, control)
 }
 
-/// How far the block slid down between the tips (block centre relative to
-/// the mean tip height) over `duration` seconds at step `dt`, and what the
-/// tip sensors read at the end.
-fn slip(push: f64, mass: f64, duration: f64, dt: f64) -> (f64, [TipSensor; 2]) {
+/// The plant steps docs/dynamics.md measures: from the old default 0.1 ms to
+/// one step per 1 kHz control period.
+const STEPS: [f64; 4] = [1e-4, 2.5e-4, 5e-4, 1e-3];
+
+/// A block squeezed between the tips for some time at one step.
+struct Held {
+    /// How far the block sank relative to the mean tip height, halfway
+    /// through and at the end, m.
+    sag_halfway: f64,
+    sag: f64,
+    /// Σ of both tips' [`Plant::grip_slip`], m.
+    slid: f64,
+    /// Both tips' normal forces added, averaged over the steps, N.
+    grip: f64,
+    /// [`Plant::energy`]'s elastic energy at the end, J.
+    elastic: f64,
+    /// Where the block ends, m, and how fast it moves then, m/s.
+    position: Vector2<f64>,
+    velocity: Vector2<f64>,
+    sensors: [TipSensor; 2],
+}
+
+fn squeeze(push: f64, mass: f64, duration: f64, dt: f64) -> Held {
     let robot = Robot::dual_planar();
     let block = ObjectSpec::new("block", BLOCK_WIDTH, 0.4, mass, BLOCK_CENTRE, 0.0);
     let (mut plant, control) = grasp(&robot, block, &[], push);
@@ -100,87 +119,139 @@ fn slip(push: f64, mass: f64, duration: f64, dt: f64) -> (f64, [TipSensor; 2]) {
         plant.object(0).map_or(f64::NAN, |o| o.position.y) - (tips[0] + tips[1]) / 2.0
     };
     let start = relative(&plant);
-    for _ in 0..(duration / dt).round() as usize {
+    let steps = (duration / dt).round() as usize;
+    let mut sag_halfway = f64::NAN;
+    let mut grip = 0.0;
+    for n in 0..steps {
+        if n == steps / 2 {
+            sag_halfway = start - relative(&plant);
+        }
         control.apply(&mut plant);
+        let before: f64 = plant.tip_sensors().iter().map(|s| s.normal).sum();
         plant.step(dt).unwrap_or_else(|e| panic!("{e}"));
+        let after: f64 = plant.tip_sensors().iter().map(|s| s.normal).sum();
+        grip += 0.5 * (before + after) / steps as f64;
     }
     let sensors = plant.tip_sensors();
     assert!(
         sensors.iter().all(|s| s.object == Some(0)),
         "the tips must still touch the block"
     );
-    (start - relative(&plant), sensors)
+    Held {
+        sag_halfway,
+        sag: start - relative(&plant),
+        slid: ArmSide::BOTH
+            .map(|side| plant.grip_slip(side, 0).unwrap_or(f64::NAN))
+            .iter()
+            .sum(),
+        grip,
+        elastic: plant.energy().elastic,
+        position: plant
+            .object(0)
+            .map_or(Vector2::repeat(f64::NAN), |o| o.position),
+        velocity: plant
+            .object(0)
+            .map_or(Vector2::repeat(f64::NAN), |o| o.velocity),
+        sensors,
+    }
 }
 
+/// docs/dynamics.md: a grip with 2·μ·F > m·g holds the block still at every
+/// step up to 1 ms. It sags by the anchor springs' stretch, m·g / (2·k) —
+/// elastic, not sliding — and stops there.
 #[test]
-fn a_block_squeezed_with_enough_friction_creeps_less_than_the_bound() {
+fn a_block_squeezed_with_enough_friction_holds_without_creep_at_every_step() {
     let (push, mass, mu) = (10.0, 0.3, Robot::dual_planar().contact.grip_friction);
     let g = 9.81;
     assert!(2.0 * mu * push > mass * g);
-    // docs/dynamics.md: held by regularized friction, the block creeps at
-    // v = v_s·r/√(1 − r²) with r = m·g / (2·μ·F).
-    let r = mass * g / (2.0 * mu * push);
-    let creep = Robot::dual_planar().contact.slip_velocity * r / (1.0 - r * r).sqrt();
-    let (slid, sensors) = slip(push, mass, 2.0, 5e-5);
-    eprintln!(
-        "held block slid {slid:e} m in 2 s; creep bound {:e} m",
-        creep * 2.0
-    );
-    // Each tip is pushed back with the grip force and carries half the
-    // weight: the block pulls it down.
-    for (sensor, outward) in sensors.iter().zip([-1.0, 1.0]) {
-        assert!((sensor.normal - push).abs() < 0.01 * push, "{sensor:?}");
-        assert!(
-            (sensor.normal_direction - Vector2::new(outward, 0.0)).norm() < 1e-3,
-            "{sensor:?}"
+    let stretch = mass * g / (2.0 * Robot::dual_planar().contact.tip_stiffness);
+    let mut ends = Vec::new();
+    for dt in STEPS {
+        let held = squeeze(push, mass, 2.0, dt);
+        let creep = held.sag - held.sag_halfway;
+        eprintln!(
+            "dt {dt:e} s: sag {:.4} µm (springs {:.4} µm), creep over the last 1 s {:e} m, slid {:e} m, block at ({:.7}, {:.7})",
+            held.sag * 1e6,
+            stretch * 1e6,
+            creep,
+            held.slid,
+            held.position.x,
+            held.position.y
         );
+        assert!(creep.abs() < 1e-6, "dt {dt}: crept {creep} m");
+        assert!(held.slid < 1e-6, "dt {dt}: slid {} m", held.slid);
         assert!(
-            (sensor.tangential.abs() - mass * g / 2.0).abs() < 0.01 * mass * g,
-            "{sensor:?}"
+            (held.sag - stretch).abs() < 0.02 * stretch,
+            "dt {dt}: sagged {} m, springs stretch {stretch} m",
+            held.sag
         );
-        let expected = Vector2::new(outward * push, -mass * g / 2.0);
-        assert!((sensor.force - expected).norm() < 0.02 * push, "{sensor:?}");
+        // Each tip is pushed back with the grip force and carries half the
+        // weight: the block pulls it down.
+        for (sensor, outward) in held.sensors.iter().zip([-1.0, 1.0]) {
+            assert!((sensor.normal - push).abs() < 0.01 * push, "{sensor:?}");
+            assert!(
+                (sensor.normal_direction - Vector2::new(outward, 0.0)).norm() < 1e-3,
+                "{sensor:?}"
+            );
+            assert!(
+                (sensor.tangential.abs() - mass * g / 2.0).abs() < 0.01 * mass * g,
+                "{sensor:?}"
+            );
+            let expected = Vector2::new(outward * push, -mass * g / 2.0);
+            assert!((sensor.force - expected).norm() < 0.02 * push, "{sensor:?}");
+        }
+        // The springs store ½·k·δ² normal and ½·k·s² along the anchor at
+        // each tip, with k·δ = F and k·s = m·g / 2.
+        let k = Robot::dual_planar().contact.tip_stiffness;
+        let stored = 2.0 * 0.5 * (push * push + (mass * g / 2.0).powi(2)) / k;
+        assert!(
+            (held.elastic - stored).abs() < 1e-3 * stored,
+            "dt {dt}: elastic energy {} J, springs store {stored} J",
+            held.elastic
+        );
+        ends.push((dt, held.position, held.sag));
     }
-    assert!(
-        slid < creep * 2.0 * 1.1 + 1e-5,
-        "slid {slid} m, bound {} m",
-        creep * 2.0
-    );
-    assert!(slid < 1e-3, "slid {slid} m");
-    assert!(slid > 0.0);
-}
-
-/// docs/dynamics.md: past the friction's stability bound (8e-5 s for this
-/// grip) the held block chatters but stays held, and its creep grows with
-/// the step: 0.81 mm, 1.2 mm and 3.0 mm in 2 s at 8e-5, 1e-4 and 2e-4 s.
-#[test]
-fn a_step_past_the_friction_bound_chatters_but_holds() {
-    let documented = [(8e-5, 0.81e-3), (1e-4, 1.2e-3), (2e-4, 3.0e-3)];
-    let mut before = 0.0;
-    for (dt, figure) in documented {
-        let (slid, _) = slip(10.0, 0.3, 2.0, dt);
-        eprintln!("dt {dt:e} s: slid {slid:e} m in 2 s");
+    // Converged: the same final state whatever the step.
+    for (dt, position, sag) in &ends {
+        let (_, reference, reference_sag) = ends[0];
         assert!(
-            (slid - figure).abs() < 0.1 * figure,
-            "dt {dt}: slid {slid} m, docs say {figure} m"
+            (position - reference).norm() < 1e-5 && (sag - reference_sag).abs() < 1e-5,
+            "dt {dt}: block at {position:?}, {reference:?} at {}",
+            STEPS[0]
         );
-        assert!(slid > before, "creep must grow with the step");
-        before = slid;
     }
 }
 
 #[test]
 fn a_block_squeezed_too_lightly_slides_down() {
-    let (push, mass) = (2.0, 0.3);
-    assert!(2.0 * 0.5 * push < mass * 9.81);
-    let (slid, _) = slip(push, mass, 0.2, 5e-5);
-    // Sliding against full friction: a = g − 2μF/m = 3.1 m/s², 6 cm in 0.2 s.
-    let expected = 0.5 * (9.81 - 2.0 * 0.5 * push / mass) * 0.2 * 0.2;
-    eprintln!("light grip: slid {slid} m in 0.2 s, {expected} m expected");
-    assert!(
-        (slid - expected).abs() < 0.15 * expected,
-        "slid {slid} m, expected {expected} m"
-    );
+    let (push, mass, mu, g) = (2.0, 0.3, 0.5, 9.81);
+    assert!(2.0 * mu * push < mass * g);
+    for dt in [1e-4, 1e-3] {
+        let held = squeeze(push, mass, 0.2, dt);
+        // Sliding against full friction μ·Σf_n: a = g − μ·Σf_n / m, about
+        // 3.1 m/s², 0.63 m/s after 0.2 s. Σf_n as the sensors read it: the
+        // arms' own motion makes the grip dip below 2·F while the block
+        // starts. The friction takes about 2 ms to build up from the fresh
+        // anchors (through the damper), 1.2 % of the speed here.
+        let speed = -held.velocity.y;
+        let expected = (g - mu * held.grip / mass) * 0.2;
+        eprintln!(
+            "light grip, dt {dt:e} s: falls at {speed} m/s after 0.2 s with a mean grip of {} N, {expected} m/s expected; tips slid {} m",
+            held.grip, held.slid
+        );
+        assert!(
+            (speed - expected).abs() < 0.025 * expected,
+            "dt {dt}: falls at {speed} m/s, expected {expected} m/s"
+        );
+        assert!((held.grip - 2.0 * push).abs() < 0.1 * push);
+        // Both tips slide the whole way, relative to the tips.
+        assert!(
+            (held.slid / 2.0 - held.sag).abs() < 0.01 * held.sag,
+            "dt {dt}: slid {} m, sank {} m",
+            held.slid,
+            held.sag
+        );
+    }
 }
 
 #[test]
@@ -258,13 +329,31 @@ fn energy_changes_by_actuator_power_minus_dissipation() {
         let lift = 0.01 * (1.0 - (std::f64::consts::TAU * 2.0 * n as f64 * dt).cos());
         control.height = [BLOCK_CENTRE.y + lift; 2];
         control.apply(&mut plant);
-        let (e0, p0) = (plant.energy().total(), plant.power());
+        let slid =
+            |plant: &Plant| ArmSide::BOTH.map(|side| plant.grip_slip(side, 0).unwrap_or(0.0));
+        let (e0, p0, w0, s0) = (
+            plant.energy().total(),
+            plant.power(),
+            plant.slip_dissipation(),
+            slid(&plant),
+        );
         plant.step(dt).unwrap_or_else(|e| panic!("{e}"));
-        // Torques are held over the step, so the end-of-step power uses them.
-        let (e1, p1) = (plant.energy().total(), plant.power());
+        // Torques are held over the step, so the end-of-step power uses
+        // them. The anchors are too, but the end-of-step power is read after
+        // their update, which dissipates in a jump; a tip that slid a
+        // distance d in the step had its spring stretch by d past the cone,
+        // storing ½·k·d² that the dissipated power (−k·s·v_t past the cone)
+        // takes back within the step and the end-of-step reading misses.
+        let (e1, p1, s1) = (plant.energy().total(), plant.power(), slid(&plant));
+        let slip = plant.slip_dissipation() - w0;
+        let missed: f64 = (0..2)
+            .map(|a| 0.5 * robot.contact.tip_stiffness * (s1[a] - s0[a]).powi(2))
+            .sum();
         change += e1 - e0;
-        supplied += 0.5 * dt * ((p0.actuator - p0.dissipated) + (p1.actuator - p1.dissipated));
-        dissipated += 0.5 * dt * (p0.dissipated + p1.dissipated);
+        supplied += 0.5 * dt * ((p0.actuator - p0.dissipated) + (p1.actuator - p1.dissipated))
+            + missed
+            - slip;
+        dissipated += 0.5 * dt * (p0.dissipated + p1.dissipated) - missed + slip;
         actuated += 0.5 * dt * (p0.actuator.abs() + p1.actuator.abs());
         // The block's bottom is BLOCK_WIDTH / 2 below its centre, the table
         // top at BLOCK_CENTRE.y − BLOCK_WIDTH / 2.

@@ -7,9 +7,9 @@
 use nalgebra::{Vector2, Vector3};
 
 use super::body::{BodyState, FixtureBox};
-use super::contact::{self, ContactForce, Frame, Law};
+use super::contact::{self, Anchors, ContactForce, Frame, Law};
 use super::{MAX_FIXTURES, MAX_OBJECTS, TipSensor};
-use crate::model::{ArmModel, Terms, Trig, sin_cos};
+use crate::model::{ArmModel, Trig, sin_cos};
 use crate::robot::ContactParams;
 
 /// Angles and angular velocities of one arm (absolute angles, see
@@ -114,6 +114,38 @@ pub(crate) struct Scene {
     pub grip: [[f64; MAX_OBJECTS]; 2],
 }
 
+/// Who takes a contact's force: body A gets it at the contact point, B the
+/// opposite.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Party {
+    Tip(usize),
+    Object(usize),
+    World,
+}
+
+/// One contact found at a state (see [`contact`]).
+struct Touch {
+    /// Where its anchor is kept.
+    slot: usize,
+    a: Party,
+    b: Party,
+    /// P, world, where the force acts.
+    point: Vector2<f64>,
+    depth: f64,
+    /// Out of B, world.
+    normal: Vector2<f64>,
+    /// v_A(P) − v_B(P).
+    v_rel: Vector2<f64>,
+    /// P and the tangent in B's frame (the world's for a fixture).
+    local: Vector2<f64>,
+    local_tangent: Vector2<f64>,
+    law: Law,
+    mu: f64,
+}
+
+/// A tip's position and velocity, world.
+type TipMotion = (Vector2<f64>, Vector2<f64>);
+
 /// Forces and moments accumulated on the bodies during one evaluation.
 struct Loads {
     tip: [Vector2<f64>; 2],
@@ -128,17 +160,36 @@ impl Loads {
         self.force[i] += f;
         self.moment[i] += frame.moment(p, f);
     }
+
+    /// A force `f` on `party` at world point `p`.
+    #[inline]
+    fn apply(&mut self, party: Party, frames: &[Frame], p: &Vector2<f64>, f: &Vector2<f64>) {
+        match party {
+            Party::Tip(a) => self.tip[a] += f,
+            Party::Object(i) => self.push(i, &frames[i], p, f),
+            Party::World => {}
+        }
+    }
 }
 
 /// The corners of a rectangle, as signs of its half extents.
 const CORNER_SIGNS: [(f64, f64); 4] = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+
+/// The tip's velocity J·ω (its x and y rows).
+#[inline]
+fn tip_motion(tip: Vector2<f64>, j: &nalgebra::Matrix3<f64>, omega: &Vector3<f64>) -> TipMotion {
+    let velocity = Vector2::new(
+        j[(0, 0)] * omega[0] + j[(0, 1)] * omega[1] + j[(0, 2)] * omega[2],
+        j[(1, 0)] * omega[0] + j[(1, 1)] * omega[1] + j[(1, 2)] * omega[2],
+    );
+    (tip, velocity)
+}
 
 impl Scene {
     fn tip_law(&self) -> Law {
         Law {
             stiffness: self.contact.tip_stiffness,
             damping: self.contact.tip_damping,
-            slip_velocity: self.contact.slip_velocity,
         }
     }
 
@@ -146,29 +197,12 @@ impl Scene {
         Law {
             stiffness: self.contact.surface_stiffness,
             damping: self.contact.surface_damping,
-            slip_velocity: self.contact.slip_velocity,
         }
     }
 
-    /// Writes the rates of `state` under `torques` (already saturated) to
-    /// the arms and the first bodies of `rate`; `trig` holds the sines and
-    /// cosines of both arms' angles in `state`. With `RECORD` the elastic
-    /// energy, the contact dissipation and the tip sensors are added to
-    /// `extras`; without it the compiler drops that work.
+    /// The placement of the first bodies of `state`.
     #[inline]
-    pub fn rates<const RECORD: bool>(
-        &self,
-        state: &State,
-        trig: &[Trig; 2],
-        torques: &[Vector3<f64>; 2],
-        extras: &mut Extras,
-        rate: &mut State,
-    ) {
-        let n = self.n_bodies;
-        let arms = [
-            self.models[0].terms_trig(&trig[0], &state.arms[0].omega),
-            self.models[1].terms_trig(&trig[1], &state.arms[1].omega),
-        ];
+    fn frames(&self, state: &State) -> [Frame; MAX_OBJECTS] {
         let mut frames = [Frame {
             centre: Vector2::zeros(),
             cos: 1.0,
@@ -176,7 +210,10 @@ impl Scene {
             velocity: Vector2::zeros(),
             omega: 0.0,
         }; MAX_OBJECTS];
-        for (frame, body) in frames[..n].iter_mut().zip(&state.bodies[..n]) {
+        for (frame, body) in frames[..self.n_bodies]
+            .iter_mut()
+            .zip(&state.bodies[..self.n_bodies])
+        {
             let (sin, cos) = sin_cos(body.angle);
             *frame = Frame {
                 centre: body.position,
@@ -186,6 +223,32 @@ impl Scene {
                 omega: body.omega,
             };
         }
+        frames
+    }
+
+    /// Writes the rates of `state` under `torques` (already saturated) to
+    /// the arms and the first bodies of `rate`; `trig` holds the sines and
+    /// cosines of both arms' angles in `state`, `anchors` the friction
+    /// anchors, fixed over a step. With `RECORD` the elastic energy, the
+    /// contact dissipation and the tip sensors are added to `extras`; without
+    /// it the compiler drops that work.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub fn rates<const RECORD: bool>(
+        &self,
+        state: &State,
+        trig: &[Trig; 2],
+        torques: &[Vector3<f64>; 2],
+        anchors: &Anchors,
+        extras: &mut Extras,
+        rate: &mut State,
+    ) {
+        let n = self.n_bodies;
+        let arms = [
+            self.models[0].terms_trig(&trig[0], &state.arms[0].omega),
+            self.models[1].terms_trig(&trig[1], &state.arms[1].omega),
+        ];
+        let frames = self.frames(state);
         let mut loads = Loads {
             tip: [Vector2::zeros(); 2],
             force: [Vector2::zeros(); MAX_OBJECTS],
@@ -195,15 +258,28 @@ impl Scene {
             loads.force[i].y = -body.mass * self.gravity;
         }
 
-        self.tip_contacts::<RECORD>(&arms, state, &frames[..n], &mut loads, extras);
-        for i in 0..n {
-            for fixture in &self.fixtures[..self.n_fixtures] {
-                self.fixture_contacts::<RECORD>(i, &frames[i], fixture, &mut loads, extras);
+        let tips = [0, 1].map(|a| tip_motion(arms[a].tip, &arms[a].jacobian, &state.arms[a].omega));
+        self.contacts(&tips, &frames, |c| {
+            let stretch = anchors
+                .stretch(c.slot, &c.local, &c.local_tangent)
+                .unwrap_or(0.0);
+            let f = contact::resolve(c.depth, &c.normal, &c.v_rel, &c.law, c.mu, stretch);
+            loads.apply(c.a, &frames, &c.point, &f.force);
+            loads.apply(c.b, &frames, &c.point, &(-f.force));
+            if RECORD {
+                record(extras, &f);
+                if let (Party::Tip(a), Party::Object(i)) = (c.a, c.b) {
+                    let sensor = &mut extras.tips[a];
+                    sensor.force += f.force;
+                    if sensor.object.is_none() || f.normal > sensor.normal {
+                        sensor.object = Some(i);
+                        sensor.normal = f.normal;
+                        sensor.tangential = f.tangential;
+                        sensor.normal_direction = c.normal;
+                    }
+                }
             }
-            for k in (i + 1)..n {
-                self.object_contacts::<RECORD>([i, k], &frames, &mut loads, extras);
-            }
-        }
+        });
 
         for (a, terms) in arms.iter().enumerate() {
             let model = &self.models[a];
@@ -234,65 +310,108 @@ impl Scene {
         }
     }
 
+    /// The anchor update at the end of a step, at `state`: every contact
+    /// found keeps its anchor, dragged onto the friction cone if its spring
+    /// pulls harder than μ·f_n (a new contact anchors where it is), and every
+    /// other anchor is dropped.
+    pub fn update_anchors(&self, state: &State, anchors: &mut Anchors) {
+        let trig = state.arm_trig();
+        let tips = [0, 1].map(|a| {
+            let model = &self.models[a];
+            tip_motion(
+                model.tip_position_trig(&trig[a]),
+                &model.jacobian_trig(&trig[a]),
+                &state.arms[a].omega,
+            )
+        });
+        let frames = self.frames(state);
+        let next = anchors.next_generation();
+        self.contacts(&tips, &frames, |c| {
+            let stretch = anchors
+                .stretch(c.slot, &c.local, &c.local_tangent)
+                .unwrap_or(0.0);
+            let f = contact::resolve(c.depth, &c.normal, &c.v_rel, &c.law, c.mu, stretch);
+            let slid = anchors.keep(
+                next,
+                c.slot,
+                &c.local,
+                &c.local_tangent,
+                f.normal,
+                &c.law,
+                c.mu,
+            );
+            if let (Party::Tip(a), Party::Object(i)) = (c.a, c.b) {
+                anchors.grip_slip[a][i] += slid.abs();
+            }
+        });
+        anchors.finish(next);
+    }
+
+    /// Every contact at a state with the tips at `tips` and the bodies at
+    /// `frames`: each tip's pad against each object, each object against
+    /// each fixture box, each pair of objects.
+    #[inline]
+    fn contacts(&self, tips: &[TipMotion; 2], frames: &[Frame], mut visit: impl FnMut(&Touch)) {
+        let n = self.n_bodies;
+        self.tip_contacts(tips, &frames[..n], &mut visit);
+        for i in 0..n {
+            for (f, fixture) in self.fixtures[..self.n_fixtures].iter().enumerate() {
+                self.fixture_contacts([i, f], &frames[i], fixture, &mut visit);
+            }
+            for k in (i + 1)..n {
+                self.object_contacts([i, k], frames, &mut visit);
+            }
+        }
+    }
+
     /// Each tip's pad against each object.
-    fn tip_contacts<const RECORD: bool>(
+    #[inline]
+    fn tip_contacts(
         &self,
-        arms: &[Terms; 2],
-        state: &State,
+        tips: &[TipMotion; 2],
         frames: &[Frame],
-        loads: &mut Loads,
-        extras: &mut Extras,
+        visit: &mut impl FnMut(&Touch),
     ) {
         let law = self.tip_law();
         let pad = self.contact.pad_radius;
-        for (a, terms) in arms.iter().enumerate() {
-            let omega = &state.arms[a].omega;
-            let tip = terms.tip;
-            let j = &terms.jacobian;
-            let tip_velocity = Vector2::new(
-                j[(0, 0)] * omega[0] + j[(0, 1)] * omega[1] + j[(0, 2)] * omega[2],
-                j[(1, 0)] * omega[0] + j[(1, 1)] * omega[1] + j[(1, 2)] * omega[2],
-            );
+        for (a, (tip, tip_velocity)) in tips.iter().enumerate() {
             for (i, frame) in frames.iter().enumerate() {
                 let reach = self.bodies[i].radius + pad;
                 if (tip - frame.centre).norm_squared() > reach * reach {
                     continue;
                 }
-                let local = frame.local_point(&tip);
+                let local = frame.local_point(tip);
                 let Some((depth, n_local)) =
                     contact::disc_in_rect(&local, &self.bodies[i].half, pad)
                 else {
                     continue;
                 };
-                let normal = frame.rotate(&n_local);
-                let v_rel = tip_velocity - frame.velocity_at(&tip);
-                let f = contact::resolve(depth, &normal, &v_rel, &law, self.grip[a][i]);
-                loads.tip[a] += f.force;
-                loads.push(i, frame, &tip, &(-f.force));
-                if RECORD {
-                    record(extras, &f);
-                    let sensor = &mut extras.tips[a];
-                    sensor.force += f.force;
-                    if sensor.object.is_none() || f.normal > sensor.normal {
-                        sensor.object = Some(i);
-                        sensor.normal = f.normal;
-                        sensor.tangential = f.tangential;
-                        sensor.normal_direction = normal;
-                    }
-                }
+                visit(&Touch {
+                    slot: contact::tip_slot(a, i),
+                    a: Party::Tip(a),
+                    b: Party::Object(i),
+                    point: *tip,
+                    depth,
+                    normal: frame.rotate(&n_local),
+                    v_rel: tip_velocity - frame.velocity_at(tip),
+                    local,
+                    local_tangent: contact::tangent(&n_local),
+                    law,
+                    mu: self.grip[a][i],
+                });
             }
         }
     }
 
-    /// Object `i` against one fixture box: its corners in the box, and the
+    /// Object `i` against fixture box `f`: its corners in the box, and the
     /// box's corners in it.
-    fn fixture_contacts<const RECORD: bool>(
+    #[inline]
+    fn fixture_contacts(
         &self,
-        i: usize,
+        [i, f]: [usize; 2],
         frame: &Frame,
         fixture: &FixtureBox,
-        loads: &mut Loads,
-        extras: &mut Extras,
+        visit: &mut impl FnMut(&Touch),
     ) {
         let body = &self.bodies[i];
         let c = frame.centre;
@@ -305,38 +424,47 @@ impl Scene {
         }
         let law = self.surface_law();
         let mu = self.contact.surface_friction;
-        for (sx, sy) in CORNER_SIGNS {
+        for (corner, (sx, sy)) in CORNER_SIGNS.into_iter().enumerate() {
             let p = frame.world_point(&Vector2::new(sx * body.half.x, sy * body.half.y));
             if let Some((depth, normal)) = contact::point_in_box(&p, &fixture.min, &fixture.max) {
-                let f = contact::resolve(depth, &normal, &frame.velocity_at(&p), &law, mu);
-                loads.push(i, frame, &p, &f.force);
-                if RECORD {
-                    record(extras, &f);
-                }
+                visit(&Touch {
+                    slot: contact::corner_in_fixture_slot(i, corner, f),
+                    a: Party::Object(i),
+                    b: Party::World,
+                    point: p,
+                    depth,
+                    normal,
+                    v_rel: frame.velocity_at(&p),
+                    local: p,
+                    local_tangent: contact::tangent(&normal),
+                    law,
+                    mu,
+                });
             }
         }
-        for p in &fixture.corners() {
-            if let Some((depth, n_local)) =
-                contact::point_in_rect(&frame.local_point(p), &body.half)
-            {
-                let normal = frame.rotate(&n_local);
-                let f = contact::resolve(depth, &normal, &(-frame.velocity_at(p)), &law, mu);
-                loads.push(i, frame, p, &(-f.force));
-                if RECORD {
-                    record(extras, &f);
-                }
+        for (corner, p) in fixture.corners().iter().enumerate() {
+            let local = frame.local_point(p);
+            if let Some((depth, n_local)) = contact::point_in_rect(&local, &body.half) {
+                visit(&Touch {
+                    slot: contact::fixture_in_object_slot(i, corner, f),
+                    a: Party::World,
+                    b: Party::Object(i),
+                    point: *p,
+                    depth,
+                    normal: frame.rotate(&n_local),
+                    v_rel: -frame.velocity_at(p),
+                    local,
+                    local_tangent: contact::tangent(&n_local),
+                    law,
+                    mu,
+                });
             }
         }
     }
 
     /// Two objects: the corners of each inside the other.
-    fn object_contacts<const RECORD: bool>(
-        &self,
-        pair: [usize; 2],
-        frames: &[Frame; MAX_OBJECTS],
-        loads: &mut Loads,
-        extras: &mut Extras,
-    ) {
+    #[inline]
+    fn object_contacts(&self, pair: [usize; 2], frames: &[Frame], visit: &mut impl FnMut(&Touch)) {
         let [i, k] = pair;
         let reach = self.bodies[i].radius + self.bodies[k].radius;
         if (frames[i].centre - frames[k].centre).norm_squared() >= reach * reach {
@@ -347,20 +475,25 @@ impl Scene {
         for (a, b) in [(i, k), (k, i)] {
             let (fa, fb) = (&frames[a], &frames[b]);
             let (ha, hb) = (self.bodies[a].half, self.bodies[b].half);
-            for (sx, sy) in CORNER_SIGNS {
+            for (corner, (sx, sy)) in CORNER_SIGNS.into_iter().enumerate() {
                 let p = fa.world_point(&Vector2::new(sx * ha.x, sy * ha.y));
-                let Some((depth, n_local)) = contact::point_in_rect(&fb.local_point(&p), &hb)
-                else {
+                let local = fb.local_point(&p);
+                let Some((depth, n_local)) = contact::point_in_rect(&local, &hb) else {
                     continue;
                 };
-                let normal = fb.rotate(&n_local);
-                let v_rel = fa.velocity_at(&p) - fb.velocity_at(&p);
-                let f = contact::resolve(depth, &normal, &v_rel, &law, mu);
-                loads.push(a, fa, &p, &f.force);
-                loads.push(b, fb, &p, &(-f.force));
-                if RECORD {
-                    record(extras, &f);
-                }
+                visit(&Touch {
+                    slot: contact::pair_slot(a, corner, b),
+                    a: Party::Object(a),
+                    b: Party::Object(b),
+                    point: p,
+                    depth,
+                    normal: fb.rotate(&n_local),
+                    v_rel: fa.velocity_at(&p) - fb.velocity_at(&p),
+                    local,
+                    local_tangent: contact::tangent(&n_local),
+                    law,
+                    mu,
+                });
             }
         }
     }

@@ -3,6 +3,7 @@
 
 use nalgebra::Vector3;
 
+use super::contact::Anchors;
 use super::eval::{Extras, Scene, State};
 
 /// How [`crate::plant::Plant::step`] advances the state.
@@ -28,14 +29,16 @@ pub(crate) struct Scratch {
 }
 
 impl Integrator {
-    /// One step of `dt` from `state` with torques held constant, into
-    /// `scratch.next`.
+    /// One step of `dt` from `state` with torques and friction anchors held
+    /// constant, into `scratch.next`.
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn advance(
         self,
         scene: &Scene,
         state: &State,
         torques: &[Vector3<f64>; 2],
+        anchors: &Anchors,
         dt: f64,
         scratch: &mut Scratch,
     ) {
@@ -49,17 +52,24 @@ impl Integrator {
                 // next = state + dt/6·(k1 + 2·k2 + 2·k3 + k4), summed as the
                 // stages come so that only one rate is kept.
                 let trig = state.arm_trig();
-                scene.rates::<false>(state, &trig, torques, &mut extras, rate);
+                scene.rates::<false>(state, &trig, torques, anchors, &mut extras, rate);
                 next.accumulate(dt / 6.0, rate, n);
                 for (h, weight) in [(0.5 * dt, dt / 3.0), (0.5 * dt, dt / 3.0), (dt, dt / 6.0)] {
                     stage.set_scaled(state, h, rate, n);
                     let stage_trig = stage.arm_trig_near(state, &trig);
-                    scene.rates::<false>(stage, &stage_trig, torques, &mut extras, rate);
+                    scene.rates::<false>(stage, &stage_trig, torques, anchors, &mut extras, rate);
                     next.accumulate(weight, rate, n);
                 }
             }
             Integrator::SemiImplicitEuler => {
-                scene.rates::<false>(state, &state.arm_trig(), torques, &mut extras, rate);
+                scene.rates::<false>(
+                    state,
+                    &state.arm_trig(),
+                    torques,
+                    anchors,
+                    &mut extras,
+                    rate,
+                );
                 for (s, r) in next.arms.iter_mut().zip(&rate.arms) {
                     s.omega += dt * r.omega;
                     s.theta += dt * s.omega;

@@ -26,6 +26,7 @@ use nalgebra::{Vector2, Vector3};
 
 use crate::model::ArmModel;
 use crate::robot::{ArmSide, ContactParams, Robot};
+use contact::Anchors;
 use eval::{BodyParams, Scene, State};
 use integrate::Scratch;
 
@@ -47,6 +48,8 @@ pub struct Plant {
     /// Whether `state` has passed [`Plant::check`] since it last changed.
     checked: bool,
     scratch: Box<Scratch>,
+    /// Friction anchors, updated after each step.
+    anchors: Box<Anchors>,
 }
 
 fn check_object(spec: &ObjectSpec) -> Result<(), PlantError> {
@@ -158,6 +161,7 @@ impl Plant {
             integrator: Integrator::Rk4,
             checked: false,
             scratch: Box::default(),
+            anchors: Box::default(),
         })
     }
 
@@ -196,10 +200,17 @@ impl Plant {
     }
 
     /// Puts an arm in a state. Not checked here: the next [`Plant::step`]
-    /// reports a non-finite value by name.
+    /// reports a non-finite value by name. Every contact's friction anchor
+    /// is dropped: the next step anchors each contact where it then is.
     pub fn set_arm(&mut self, side: ArmSide, state: ArmState) {
         self.state.arms[side.index()] = state;
+        self.placed();
+    }
+
+    /// After a body was put somewhere: check the state and re-anchor.
+    fn placed(&mut self) {
         self.checked = false;
+        self.anchors.clear();
     }
 
     pub fn object_count(&self) -> usize {
@@ -218,11 +229,12 @@ impl Plant {
         self.names.iter().position(|n| n == name)
     }
 
-    /// Puts an object in a state (checked like [`Plant::set_arm`], at the next step).
+    /// Puts an object in a state (checked and re-anchored like
+    /// [`Plant::set_arm`], at the next step).
     pub fn set_object(&mut self, index: usize, state: BodyState) -> Result<(), PlantError> {
         self.object_slot(index)?;
         self.state.bodies[index] = state;
-        self.checked = false;
+        self.placed();
         Ok(())
     }
 
@@ -291,19 +303,24 @@ impl Plant {
         self.saturated[side.index()]
     }
 
-    /// Advances the simulation by `dt` seconds with the commanded torques held.
-    /// On error the state is left as it was before the step.
+    /// Advances the simulation by `dt` seconds with the commanded torques
+    /// and the friction anchors held, then updates the anchors at the new
+    /// state. On error the state and the anchors are left as they were
+    /// before the step.
     pub fn step(&mut self, dt: f64) -> Result<(), SimError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(SimError::InvalidStep { dt });
         }
         if !self.checked {
             self.check(&self.state, self.time)?;
+            // The contacts of a state put in place anchor where they are.
+            self.scene.update_anchors(&self.state, &mut self.anchors);
         }
         self.integrator.advance(
             &self.scene,
             &self.state,
             &self.torques,
+            &self.anchors,
             dt,
             &mut self.scratch,
         );
@@ -312,6 +329,7 @@ impl Plant {
         self.state = self.scratch.next;
         self.time = time;
         self.checked = true;
+        self.scene.update_anchors(&self.state, &mut self.anchors);
         Ok(())
     }
 

@@ -45,12 +45,18 @@ impl Energy {
     }
 }
 
-/// Power flows, W: d(energy)/dt = actuator − dissipated.
+/// Power flows, W: d(energy)/dt = actuator − dissipated within a step.
+/// The friction anchors' updates between steps dissipate besides, in jumps
+/// that [`Plant::slip_dissipation`] adds up.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Power {
     /// Σ T_j·q̇_j over both arms, with the saturated torques.
     pub actuator: f64,
-    /// Joint friction, contact damping and sliding friction (≥ 0).
+    /// Joint friction, contact damping and tangential damping (≥ 0 while
+    /// every contact sticks). A sliding contact's anchor spring stretches
+    /// past the friction cone within a step, storing k·s·v_t more than the
+    /// capped force takes: that counts here as negative, and comes back as
+    /// [`Plant::slip_dissipation`] when the anchor is dragged back.
     pub dissipated: f64,
 }
 
@@ -61,6 +67,7 @@ impl Plant {
             &self.state,
             &self.state.arm_trig(),
             &self.torques,
+            &self.anchors,
             &mut extras,
             &mut State::default(),
         );
@@ -85,6 +92,7 @@ impl Plant {
             &self.state,
             &self.state.arm_trig(),
             &self.torques,
+            &self.anchors,
             &mut Extras::default(),
             &mut rate,
         );
@@ -112,6 +120,22 @@ impl Plant {
             energy.potential += body.mass * g * s.position.y;
         }
         energy
+    }
+
+    /// Energy the friction anchors' updates have dissipated since the plant
+    /// was built, J: each time a contact slid, ½·k·(s² − s'²) for its
+    /// spring's stretch s cut back to s'. With it the books close over steps:
+    /// E(t₁) − E(t₀) = ∫ (P_actuator − P_dissipated) dt − ΔW_slip.
+    pub fn slip_dissipation(&self) -> f64 {
+        self.anchors.dissipated
+    }
+
+    /// How far one tip has slid on one object since the plant was built, m:
+    /// the sum of the distances its friction anchor was dragged. It stays 0
+    /// while the grasp holds (the spring's stretch, up to μ·f_n / k, is not
+    /// sliding).
+    pub fn grip_slip(&self, side: ArmSide, object: usize) -> Option<f64> {
+        (object < self.scene.n_bodies).then(|| self.anchors.grip_slip[side.index()][object])
     }
 
     pub fn power(&self) -> Power {
