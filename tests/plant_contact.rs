@@ -49,6 +49,21 @@ impl Squeeze {
     }
 }
 
+/// Puts one arm still with its tip at `pose` (default elbow).
+fn place_tip(plant: &mut Plant, side: ArmSide, pose: &TipPose) {
+    let theta = plant
+        .model(side)
+        .inverse_kinematics(pose, Elbow::default_for(side))
+        .unwrap_or_else(|e| panic!("{e}"));
+    plant.set_arm(
+        side,
+        ArmState {
+            theta,
+            omega: Vector3::zeros(),
+        },
+    );
+}
+
 /// Both tips against the sides of a block, pressed in by push / stiffness.
 fn grasp(robot: &Robot, block: ObjectSpec, fixtures: &[FixtureBox], push: f64) -> (Plant, Squeeze) {
     let mut plant = Plant::new(robot, &[block], fixtures).unwrap_or_else(|e| panic!("{e}"));
@@ -68,17 +83,7 @@ fn grasp(robot: &Robot, block: ObjectSpec, fixtures: &[FixtureBox], push: f64) -
         ),
     ];
     for (side, pose) in ArmSide::BOTH.into_iter().zip(poses) {
-        let theta = plant
-            .model(side)
-            .inverse_kinematics(&pose, Elbow::default_for(side))
-            .unwrap_or_else(|e| panic!("{e}"));
-        plant.set_arm(
-            side,
-            ArmState {
-                theta,
-                omega: Vector3::zeros(),
-            },
-        );
+        place_tip(&mut plant, side, &pose);
     }
     let control = Squeeze {
         push,
@@ -251,6 +256,142 @@ fn a_block_squeezed_too_lightly_slides_down() {
             held.slid,
             held.sag
         );
+    }
+}
+
+/// A 0.1 m, 0.5 kg block resting on a table (sunk by its resting
+/// penetration), its centre at x = 0.3.
+fn block_on_table(velocity: f64) -> (Plant, f64) {
+    let robot = Robot::dual_planar();
+    let (mass, size, table_top) = (0.5, 0.1, -0.75);
+    let table = FixtureBox::slab(Vector2::new(0.3, table_top), 0.6, 0.05);
+    let sink = mass * 9.81 / (2.0 * robot.contact.surface_stiffness);
+    let mut block = ObjectSpec::new(
+        "block",
+        size,
+        size,
+        mass,
+        Vector2::new(0.3, table_top + size / 2.0 - sink),
+        0.0,
+    );
+    block.state.velocity.x = velocity;
+    let plant = Plant::new(&robot, &[block], &[table]).unwrap_or_else(|e| panic!("{e}"));
+    (plant, robot.contact.surface_friction * mass * 9.81)
+}
+
+/// docs/dynamics.md: a block sliding on a table decelerates at μ·g and
+/// stops after v₀² / (2·μ·g), then stays (20 µm short: the anchor springs,
+/// stretched to the cone while it slid, pull it back as it stops).
+#[test]
+fn a_block_sliding_on_a_table_stops_at_the_coulomb_distance() {
+    let v0 = 0.2;
+    let mu = Robot::dual_planar().contact.surface_friction;
+    let g = 9.81;
+    let distance = v0 * v0 / (2.0 * mu * g);
+    for dt in STEPS {
+        let (mut plant, _) = block_on_table(v0);
+        let x = |plant: &Plant| plant.object(0).map_or(f64::NAN, |o| o.position.x);
+        let start = x(&plant);
+        let mut halfway = f64::NAN;
+        let mut stopped = f64::NAN;
+        let steps = (0.5 / dt).round() as usize;
+        for n in 1..=steps {
+            plant.step(dt).unwrap_or_else(|e| panic!("{e}"));
+            if n == (0.025 / dt).round() as usize {
+                halfway = plant.object(0).map_or(f64::NAN, |o| o.velocity.x);
+            }
+            if n == (0.2 / dt).round() as usize {
+                stopped = x(&plant);
+            }
+        }
+        let slid = x(&plant) - start;
+        eprintln!(
+            "dt {dt:e} s: {halfway} m/s after 25 ms ({} expected), slid {slid:e} m ({distance:e} expected), moved {:e} m after stopping",
+            v0 - mu * g * 0.025,
+            x(&plant) - stopped
+        );
+        let expected = v0 - mu * g * 0.025;
+        assert!(
+            (halfway - expected).abs() < 0.01 * expected,
+            "dt {dt}: {halfway} m/s after 25 ms, expected {expected} m/s"
+        );
+        assert!(
+            (slid - distance).abs() < 0.01 * distance,
+            "dt {dt}: slid {slid} m, expected {distance} m"
+        );
+        assert!(
+            (x(&plant) - stopped).abs() < 1e-6,
+            "dt {dt}: crept after stopping"
+        );
+        assert!(plant.object(0).is_some_and(|o| o.velocity.norm() < 1e-4));
+    }
+}
+
+/// The left tip pushes the resting block sideways at mid-height with
+/// `push` newtons for `duration` seconds; how far the block moved, m, by
+/// then and at a quarter of it.
+fn push_on_table(push: f64, duration: f64, dt: f64) -> (f64, f64) {
+    let (mut plant, _) = block_on_table(0.0);
+    let robot = Robot::dual_planar();
+    let centre = plant.object(0).map_or(Vector2::zeros(), |o| o.position);
+    let pose = TipPose::new(
+        centre.x - 0.05 - robot.contact.pad_radius + push / robot.contact.tip_stiffness,
+        centre.y,
+        std::f64::consts::FRAC_PI_2,
+    );
+    place_tip(&mut plant, ArmSide::Left, &pose);
+    let control = Squeeze {
+        push,
+        height: [centre.y; 2],
+        phi: [pose.phi; 2],
+    };
+    let x = |plant: &Plant| plant.object(0).map_or(f64::NAN, |o| o.position.x) - centre.x;
+    let steps = (duration / dt).round() as usize;
+    let mut quarter = f64::NAN;
+    for n in 0..steps {
+        if n == steps / 4 {
+            quarter = x(&plant);
+        }
+        let torque = control.torques(&plant, ArmSide::Left);
+        plant
+            .set_torques(ArmSide::Left, torque)
+            .unwrap_or_else(|e| panic!("{e}"));
+        plant.step(dt).unwrap_or_else(|e| panic!("{e}"));
+    }
+    assert!(plant.tip_sensor(ArmSide::Left).object == Some(0));
+    (quarter, x(&plant))
+}
+
+/// A push below μ·m·g only strains the springs: F / (2·k) along the table
+/// at the two corners, as much again from the block leaning over on them
+/// (the push at mid-height loads the far corner by F·h/w more); above it
+/// the block slides.
+#[test]
+fn a_block_on_a_table_holds_against_a_push_below_friction_and_slides_above() {
+    let (_, limit) = block_on_table(0.0);
+    let k = Robot::dual_planar().contact.surface_stiffness;
+    for dt in STEPS {
+        let push = 0.8 * limit;
+        let (quarter, end) = push_on_table(push, 1.0, dt);
+        eprintln!(
+            "dt {dt:e} s: pushed with {push} N (friction {limit} N): moved {end:e} m, {:e} m in the last 3/4",
+            end - quarter
+        );
+        assert!(
+            (end - quarter).abs() < 1e-6,
+            "dt {dt}: crept {} m",
+            end - quarter
+        );
+        assert!(
+            end > 0.0 && end < 1.25 * 2.0 * push / (2.0 * k),
+            "dt {dt}: moved {end} m"
+        );
+    }
+    for dt in [1e-4, 1e-3] {
+        let push = 1.5 * limit;
+        let (_, end) = push_on_table(push, 0.5, dt);
+        eprintln!("dt {dt:e} s: pushed with {push} N: slid {end} m in 0.5 s");
+        assert!(end > 5e-3, "dt {dt}: slid only {end} m");
     }
 }
 
