@@ -150,7 +150,7 @@ impl LinkController {
         let delta = c.inertia * input.bound;
         let (u, phi) = match g.law {
             Law::Equivalent => {
-                let (s, c_th) = input.theta.sin_cos();
+                let (s, c_th) = crate::model::sin_cos(input.theta);
                 let compensation = if g.compensate {
                     c.gravity_moment * s
                         - c.length * (input.tip_force.x * c_th + input.tip_force.y * s)

@@ -117,7 +117,7 @@ pub struct Coordinator<'p> {
 }
 
 fn rotate(v: Vector2<f64>, angle: f64) -> Vector2<f64> {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = crate::model::sin_cos(angle);
     Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
 }
 
@@ -217,7 +217,7 @@ impl<'p> Coordinator<'p> {
                         ForceSource::Measured => sensed[a].force,
                         ForceSource::Planned => planned_force,
                     };
-                    let ff = crate::plan::bound::coupling(self.plan, &self.models[a], a, k);
+                    let ff = self.plan.coupling[a].get(k).copied().unwrap_or_default();
                     let mut u = Vector3::zeros();
                     for i in 0..3 {
                         let input = LinkInput {
@@ -260,12 +260,47 @@ impl<'p> Coordinator<'p> {
     }
 
     /// The joint offsets that move arm `a`'s tip by `dp` at the planned pose
-    /// `theta`, its angle kept.
+    /// `theta`, its angle kept: link 3 stays, links 1 and 2 solve the 2×2
+    /// position Jacobian, whose determinant is L₁L₂·sin(θ₂ − θ₁).
     fn joint_shift(&self, a: usize, theta: &Vector3<f64>, dp: Vector2<f64>) -> Vector3<f64> {
-        let j = self.models[a].jacobian(theta);
-        j.lu()
-            .solve(&Vector3::new(dp.x, dp.y, 0.0))
-            .filter(|d| d.iter().all(|v| v.is_finite()))
-            .unwrap_or_else(Vector3::zeros)
+        joint_shift(&self.models[a], theta, dp)
+    }
+}
+
+/// See [`Coordinator::joint_shift`].
+fn joint_shift(model: &ArmModel, theta: &Vector3<f64>, dp: Vector2<f64>) -> Vector3<f64> {
+    let l = model.lengths();
+    let (s1, c1) = crate::model::sin_cos(theta[0]);
+    let (s2, c2) = crate::model::sin_cos(theta[1]);
+    // [L₁c₁ L₂c₂; L₁s₁ L₂s₂]·(δθ₁, δθ₂) = δp.
+    let det = l[0] * l[1] * (c1 * s2 - s1 * c2);
+    if det.is_nan() || det.abs() <= 1e-9 {
+        return Vector3::zeros();
+    }
+    let d1 = (l[1] * s2 * dp.x - l[1] * c2 * dp.y) / det;
+    let d2 = (-l[0] * s1 * dp.x + l[0] * c1 * dp.y) / det;
+    Vector3::new(d1, d2, 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::Robot;
+
+    #[test]
+    fn a_joint_shift_moves_the_tip_by_the_given_offset_and_keeps_its_angle() {
+        let model = ArmModel::of(&Robot::dual_planar(), ArmSide::Left);
+        let theta = Vector3::new(0.3, 1.1, 1.6);
+        let dp = Vector2::new(2e-6, -1e-6);
+        let d = joint_shift(&model, &theta, dp);
+        let before = model.tip_pose(&theta);
+        let after = model.tip_pose(&(theta + d));
+        let moved = after.position() - before.position();
+        // Linear in dp: the rest is second order, ~1e-12 m here.
+        assert!((moved - dp).norm() < 1e-10, "{moved:?} vs {dp:?}");
+        assert_eq!(after.phi, before.phi);
+        // Links 1 and 2 aligned: no solution, no shift.
+        let singular = Vector3::new(0.4, 0.4, 1.0);
+        assert_eq!(joint_shift(&model, &singular, dp), Vector3::zeros());
     }
 }

@@ -26,21 +26,29 @@ pub fn coupling(plan: &Plan, model: &ArmModel, arm: usize, k: usize) -> Vector3<
     let mii = model.inertia_coefficients();
     let (g, gm, len) = (model.gravity(), model.gravity_moments(), model.lengths());
     Vector3::from_fn(|i, _| {
-        let (s, c) = theta[i].sin_cos();
+        let (s, c) = crate::model::sin_cos(theta[i]);
         q[i] - mii[(i, i)] * alpha[i] - g * gm[i] * s + len[i] * (f[0] * c + f[1] * s)
     })
 }
 
-/// Δ_iu per phase and link (left 1–3, right 1–3), rad/s².
-pub fn unmeasured(plan: &Plan, models: &[ArmModel; 2], margin: f64) -> Vec<[f64; 6]> {
+/// The planned coupling input of every link at every sample, and Δ_iu per
+/// phase and link (left 1–3, right 1–3, rad/s²).
+pub fn unmeasured(
+    plan: &Plan,
+    models: &[ArmModel; 2],
+    margin: f64,
+) -> ([Vec<[f64; 3]>; 2], Vec<[f64; 6]>) {
     let s = &plan.samples;
+    let n = s.time.len();
+    let mut table = [Vec::with_capacity(n), Vec::with_capacity(n)];
     let mut peak = vec![[0.0f64; 6]; plan.phases.len()];
-    for k in 0..s.time.len() {
-        let Some(p) = peak.get_mut(s.phase[k] as usize) else {
-            continue;
-        };
+    for k in 0..n {
         for (a, model) in models.iter().enumerate() {
             let c = coupling(plan, model, a, k);
+            table[a].push([c[0], c[1], c[2]]);
+            let Some(p) = peak.get_mut(s.phase[k] as usize) else {
+                continue;
+            };
             let mii = model.inertia_coefficients();
             for i in 0..3 {
                 let load = mii[(i, i)] * s.arms[a].alpha[k][i].abs() + c[i].abs();
@@ -53,7 +61,8 @@ pub fn unmeasured(plan: &Plan, models: &[ArmModel; 2], margin: f64) -> Vec<[f64;
             }
         }
     }
-    peak.iter()
+    let bounds = peak
+        .iter()
         .map(|p| {
             std::array::from_fn(|k| {
                 let model = &models[k / 3];
@@ -62,5 +71,6 @@ pub fn unmeasured(plan: &Plan, models: &[ArmModel; 2], margin: f64) -> Vec<[f64;
                 margin * (gravity + p[k]) / model.inertia_coefficients()[(i, i)]
             })
         })
-        .collect()
+        .collect();
+    (table, bounds)
 }

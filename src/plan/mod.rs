@@ -43,6 +43,12 @@ pub struct Plan {
     /// Δ_i·(C_i B_i)⁻¹·‖C_i‖ = Δ_i·M_ii·√(1 + λ²), with C_i = (λ, 1) the
     /// sliding surface and B_i = (0, 1/M_ii) the link's input.
     pub switching_gain: Vec<[f64; 6]>,
+    /// Δ_iu per phase and link, rad/s²: the bound of what interaction
+    /// compensation leaves out ([`bound`]).
+    pub unmeasured: Vec<[f64; 6]>,
+    /// The planned coupling input of each arm's links at every sample, N·m
+    /// ([`bound::coupling`]): reference information for the local controllers.
+    pub coupling: [Vec<[f64; 3]>; 2],
     pub reference: ReferenceModel,
     pub samples: Samples,
 }
@@ -91,6 +97,8 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
                 stats: vec![PhaseStats::default(); phases.len()],
                 delta: vec![[0.0; 6]; phases.len()],
                 switching_gain: vec![[0.0; 6]; phases.len()],
+                unmeasured: vec![[0.0; 6]; phases.len()],
+                coupling: [Vec::new(), Vec::new()],
                 phases,
                 margin,
                 reference,
@@ -132,18 +140,20 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         let (_, arm, joint) = i.error.key();
         (i.op, arm.map_or(0, |a| a.index() + 1), joint)
     });
-    Planned {
-        plan: Plan {
-            phases,
-            stats,
-            delta,
-            margin,
-            switching_gain,
-            reference,
-            samples,
-        },
-        issues,
-    }
+    let mut plan = Plan {
+        unmeasured: vec![[0.0; 6]; phases.len()],
+        coupling: [Vec::new(), Vec::new()],
+        phases,
+        stats,
+        delta,
+        margin,
+        switching_gain,
+        reference,
+        samples,
+    };
+    let models = ArmSide::BOTH.map(|s| ArmModel::of(robot, s));
+    (plan.coupling, plan.unmeasured) = bound::unmeasured(&plan, &models, margin);
+    Planned { plan, issues }
 }
 
 /// Drops findings that follow from another one of the same operation and

@@ -5,12 +5,11 @@
 use super::{Actual, Setup, Tolerances};
 use crate::control::{Bandwidth, Gains, Law};
 use crate::coord::{Config, ControllerKind, ForceSource, GripGains};
-use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::plant::Integrator;
 use crate::program::Program;
 use crate::program::settings::{CompensationChoice, IntegratorChoice, LawChoice};
-use crate::robot::{ArmSide, Robot};
+use crate::robot::Robot;
 
 /// What the command line adds to a script's settings.
 #[derive(Debug, Clone, Default)]
@@ -25,7 +24,7 @@ pub struct Choices {
 }
 
 /// The run of `plan` as `program`'s settings and `choices` ask.
-pub fn setup(program: &Program, plan: &Plan, robot: &Robot, choices: &Choices) -> Setup {
+pub fn setup(program: &Program, plan: &Plan, _robot: &Robot, choices: &Choices) -> Setup {
     let s = &program.settings;
     let controller = choices.controller.unwrap_or(ControllerKind::Vss);
     let tau = std::f64::consts::TAU;
@@ -38,9 +37,8 @@ pub fn setup(program: &Program, plan: &Plan, robot: &Robot, choices: &Choices) -
         },
         compensate: s.vss.compensation != CompensationChoice::Off,
     };
-    let models = ArmSide::BOTH.map(|side| ArmModel::of(robot, side));
     let bounds = if vss.compensate && vss.law == Law::Equivalent {
-        crate::plan::bound::unmeasured(plan, &models, s.vss.margin)
+        plan.unmeasured.clone()
     } else {
         plan.delta.clone()
     };

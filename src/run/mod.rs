@@ -169,6 +169,7 @@ pub fn run(
             plant.applied_torques(ArmSide::Left),
             plant.applied_torques(ArmSide::Right),
         ];
+        let joints = [0, 1].map(|a| models[a].joint_positions(&readings.arms[a].theta));
         let mut joint_error = [0.0; 6];
         let mut tip_error = [0.0; 2];
         for a in 0..2 {
@@ -176,9 +177,8 @@ pub fn run(
             for i in 0..3 {
                 joint_error[3 * a + i] = s.arms[a].theta[k][i] - arm.theta[i];
             }
-            let tip = models[a].joint_positions(&arm.theta)[3];
             let p = s.arms[a].tip[k];
-            tip_error[a] = (tip - Vector2::new(p[0], p[1])).norm();
+            tip_error[a] = (joints[a][3] - Vector2::new(p[0], p[1])).norm();
         }
         let held = phase.object.is_some() && phase.chain == crate::plan::Chain::Closed;
         meter.add(&metrics::Sample {
@@ -194,7 +194,7 @@ pub fn run(
             let row = trace::row(&readings, &tick, &applied, body.as_ref());
             trace.push(s.time[k], s.phase[k], &row);
         }
-        watch.check(k, &plant, &tick);
+        watch.check(k, &plant, &tick, &joints);
         if let Some(e) = failed {
             watch.events.push(Event {
                 phase: index,

@@ -57,6 +57,14 @@ pub struct Watch<'a> {
 
 /// How deep the deepest of a few points along a segment lies inside a box.
 fn depth_in_box(a: Vector2<f64>, b: Vector2<f64>, min: Vector2<f64>, max: Vector2<f64>) -> f64 {
+    // Most segments are nowhere near most boxes.
+    if a.x.max(b.x) <= min.x
+        || a.x.min(b.x) >= max.x
+        || a.y.max(b.y) <= min.y
+        || a.y.min(b.y) >= max.y
+    {
+        return 0.0;
+    }
     let mut deepest: f64 = 0.0;
     for k in 0..=8 {
         let p = a + (b - a) * (k as f64 / 8.0);
@@ -100,8 +108,9 @@ impl<'a> Watch<'a> {
         self.events.iter().any(|e| e.kind.is_failure())
     }
 
-    /// Looks at the plant after tick `k` set its torques.
-    pub fn check(&mut self, k: usize, plant: &Plant, tick: &Tick) {
+    /// Looks at the plant after tick `k` set its torques; `joints` are both
+    /// arms' joint and tip positions now.
+    pub fn check(&mut self, k: usize, plant: &Plant, tick: &Tick, joints: &[[Vector2<f64>; 4]; 2]) {
         let s = &self.plan.samples;
         let (t, dt) = (s.time[k], s.dt);
         let index = s.phase[k] as usize;
@@ -111,7 +120,7 @@ impl<'a> Watch<'a> {
             let a = side.index();
             let arm = plant.arm(side);
             let model = self.models[a];
-            let joints = model.joint_positions(&arm.theta);
+            let joints = joints[a];
             tips[a] = joints[3];
             let planned = s.arms[a].tip[k];
             let error = (joints[3] - Vector2::new(planned[0], planned[1])).norm();
@@ -218,7 +227,7 @@ impl<'a> Watch<'a> {
                     continue;
                 }
                 let half = self.halves.get(o).copied().unwrap_or_default();
-                let (s, c) = body.angle.sin_cos();
+                let (s, c) = crate::model::sin_cos(body.angle);
                 let local = |p: Vector2<f64>| {
                     let d = p - body.position;
                     Vector2::new(c * d.x + s * d.y, -s * d.x + c * d.y)
@@ -296,7 +305,12 @@ impl<'a> Watch<'a> {
                 }
             }
         }
-        let planned = crate::plan::sample::evaluate(phase, t - phase.start, self.robot).object;
+        // Where the plan has the object matters only for these two checks.
+        let planned = if lost == 2 || phase.name == "insert" {
+            crate::plan::sample::evaluate(phase, t - phase.start, self.robot).object
+        } else {
+            None
+        };
         if let (Some((pose, _, _)), Some(body)) = (planned, plant.object(object)) {
             let below = pose[1] - body.position.y;
             if lost == 2 && below > 0.01 {
