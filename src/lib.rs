@@ -1,15 +1,25 @@
 //! duet interprets dual-arm assembly task scripts (`.task` files) and runs them
 //! on a simulated pair of planar three-link arms.
 //!
-//! The modules follow the control hierarchy of the method duet implements:
+//! The rooms follow the control hierarchy of the method duet implements
+//! (docs/architecture.md draws them, with the one direction imports go; the
+//! test `tests/layering.rs` holds every room to it). Top to bottom:
 //!
-//! - [`lang`] — Level I: the `.task` language: parse, check, decode commands,
-//!   report errors to the user.
-//! - [`robot`] — robot description files (TOML) and the built-in dual arm.
-//! - [`model`] — kinematics and dynamics of one arm, shared by the planner and
-//!   the simulated plant.
+//! - [`report`] — above every level: locates, words and renders the findings
+//!   of all levels ([`report::Finding`]), and failures of duet itself.
+//! - [`lang`] — Level I: the `.task` language: parse, resolve, check, and
+//!   lower every step to operations; hands down a [`program::Program`].
+//! - `run`, `coord` (Level III), `control` (Level IV) — come with `duet run`.
+//! - [`plan`] — Level II: phases, end-effector paths, joint references,
+//!   torques and interaction bounds of a program, and what cannot be done.
 //! - [`plant`] — the simulated dual arm: arms, objects, fixtures, contacts,
 //!   integrator, force sensors.
+//! - [`program`] — the checked program Level I hands to the levels below:
+//!   operations in SI units, typed settings, shared scene geometry and limits.
+//! - [`model`] — kinematics and dynamics of one arm, shared by the planner and
+//!   the simulated plant; the robot-file loader.
+//! - [`robot`] — robot description files (TOML) and the built-in dual arm.
+//! - [`span`] — byte spans and line numbers of a source file.
 
 pub mod lang;
 pub mod model;

@@ -1,8 +1,9 @@
 //! Source locations: a small `Copy` byte range carried by every AST node, and
 //! the map from byte offsets to 1-based lines and columns.
 //!
-//! Offsets are `u32`: sources are limited to [``lang::limits::MAX_SOURCE_BYTES``],
-//! far below 4 GiB, so the conversion from `usize` cannot overflow.
+//! Offsets are `u32`: sources are limited (the language caps them with
+//! `lang::limits::MAX_SOURCE_BYTES`), far below 4 GiB, so the conversion from
+//! `usize` cannot overflow.
 
 /// A byte range `start..end` in one source file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]

@@ -1,9 +1,10 @@
 //! Level I: the `.task` language. A script is parsed into a typed tree
 //! ([`syntax`], [`ast`]), its declarations are resolved ([`resolve`]), its
-//! tasks are interpreted step by step and decoded into SI-unit operations
-//! ([`interp`], [`program`]), and every mistake is reported with its span, a
-//! code and a help line ([`diag`], [`wording`], [`render`]). [`check::check`]
-//! runs it all.
+//! tasks are checked step by step and lowered into SI-unit operations
+//! ([`interp`]), which make the [`crate::program::Program`] handed down to the
+//! levels below. Every mistake is a [`diag::Diagnostic`] with its span, a code
+//! and words ([`wording`]); the report room (`crate::report`) renders them.
+//! [`check::check`] runs it all.
 
 pub mod ast;
 pub mod check;

@@ -1,0 +1,206 @@
+//! The frame stays put: no room of `src/` imports a room it is not allowed
+//! to. The allowed imports are the table of docs/architecture.md (between
+//! `<!-- layering:begin -->` and `<!-- layering:end -->`); this test reads
+//! every `crate::` path of every file of every room and checks it there.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// room → the rooms it may import, from docs/architecture.md.
+fn documented() -> BTreeMap<String, BTreeSet<String>> {
+    let doc = std::fs::read_to_string(root().join("docs/architecture.md"))
+        .unwrap_or_else(|e| panic!("read docs/architecture.md: {e}"));
+    let begin = doc
+        .find("<!-- layering:begin -->")
+        .expect("layering:begin marker");
+    let end = doc
+        .find("<!-- layering:end -->")
+        .expect("layering:end marker");
+    let mut table = BTreeMap::new();
+    for line in doc[begin..end].lines().filter(|l| l.starts_with("| `")) {
+        let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+        let room = cells[1].trim_matches('`').to_string();
+        let allowed = names_in(cells[2]);
+        table.insert(room, allowed);
+    }
+    assert!(
+        table.len() >= 10,
+        "the layering table is too short: {table:?}"
+    );
+    table
+}
+
+/// The back-quoted names of a table cell.
+fn names_in(cell: &str) -> BTreeSet<String> {
+    cell.split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect()
+}
+
+/// The rooms of `src/`: each folder, and each file beside lib.rs and main.rs.
+fn rooms() -> BTreeMap<String, Vec<PathBuf>> {
+    let src = root().join("src");
+    let mut out = BTreeMap::new();
+    for entry in std::fs::read_dir(&src).expect("read src") {
+        let path = entry.expect("dir entry").path();
+        let name = path
+            .file_stem()
+            .and_then(|n| n.to_str())
+            .expect("file name")
+            .to_string();
+        if path.is_dir() {
+            let mut files = Vec::new();
+            rust_files(&path, &mut files);
+            out.entry(name).or_insert_with(Vec::new).extend(files);
+        } else if path.extension().is_some_and(|e| e == "rs") && name != "lib" && name != "main" {
+            out.entry(name).or_insert_with(Vec::new).push(path);
+        }
+    }
+    out
+}
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).expect("read dir") {
+        let path = entry.expect("dir entry").path();
+        if path.is_dir() {
+            rust_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+/// Every room named by a `crate::` path in `source` (comments left out):
+/// `crate::plan::x`, and each member of `crate::{plan::x, model}`.
+fn imports(source: &str) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    for line in source.lines() {
+        let code = line.split("//").next().unwrap_or("");
+        let mut rest = code;
+        while let Some(i) = rest.find("crate::") {
+            let before = rest[..i].chars().next_back();
+            rest = &rest[i + "crate::".len()..];
+            if before.is_some_and(|c| c.is_alphanumeric() || c == '_') {
+                continue; // e.g. `mycrate::`
+            }
+            if let Some(group) = rest.strip_prefix('{') {
+                let mut depth = 0;
+                let mut item = String::new();
+                for c in group.chars() {
+                    match c {
+                        '{' => depth += 1,
+                        '}' if depth == 0 => break,
+                        '}' => depth -= 1,
+                        ',' if depth == 0 => {
+                            out.insert(head(&item));
+                            item.clear();
+                            continue;
+                        }
+                        _ => {}
+                    }
+                    if depth == 0 {
+                        item.push(c);
+                    }
+                }
+                out.insert(head(&item));
+            } else {
+                out.insert(head(rest));
+            }
+        }
+    }
+    out.remove("");
+    out
+}
+
+/// The first path segment of `text`.
+fn head(text: &str) -> String {
+    text.trim_start()
+        .chars()
+        .take_while(|c| c.is_alphanumeric() || *c == '_')
+        .collect()
+}
+
+#[test]
+fn the_scanner_sees_plain_and_grouped_paths() {
+    let src = "use crate::plan::PlanError;\n\
+               use crate::{model::{ArmModel, Elbow}, span::Span};\n\
+               // crate::lang in a comment\n\
+               let x = crate::robot::Robot::dual_planar();\n";
+    let found = imports(src);
+    let expected: BTreeSet<String> = ["plan", "model", "span", "robot"].map(String::from).into();
+    assert_eq!(found, expected);
+}
+
+#[test]
+fn every_room_of_src_is_in_the_documented_order() {
+    let table = documented();
+    for room in rooms().keys() {
+        assert!(
+            table.contains_key(room),
+            "src/{room} is not in the layering table of docs/architecture.md"
+        );
+    }
+    for allowed in table.values() {
+        for name in allowed {
+            assert!(
+                table.contains_key(name),
+                "`{name}` is not a room of the table"
+            );
+        }
+    }
+}
+
+#[test]
+fn no_room_imports_a_room_above_it() {
+    let table = documented();
+    let mut wrong = Vec::new();
+    for (room, files) in rooms() {
+        let Some(allowed) = table.get(&room) else {
+            continue; // the test above names it
+        };
+        for file in files {
+            let source = std::fs::read_to_string(&file).expect("read source");
+            for import in imports(&source) {
+                if import != room && table.contains_key(&import) && !allowed.contains(&import) {
+                    let shown = file.strip_prefix(root()).unwrap_or(&file).display();
+                    wrong.push(format!("{shown} ({room}) imports crate::{import}"));
+                }
+            }
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "imports against docs/architecture.md:\n{}",
+        wrong.join("\n")
+    );
+}
+
+#[test]
+fn the_order_has_no_circle() {
+    let table = documented();
+    // Depth-first: a room may not reach itself through what it may import.
+    fn reaches(
+        table: &BTreeMap<String, BTreeSet<String>>,
+        from: &str,
+        to: &str,
+        seen: &mut BTreeSet<String>,
+    ) -> bool {
+        let Some(next) = table.get(from) else {
+            return false;
+        };
+        next.iter()
+            .any(|n| n == to || (seen.insert(n.clone()) && reaches(table, n, to, seen)))
+    }
+    for room in table.keys() {
+        assert!(
+            !reaches(&table, room, room, &mut BTreeSet::new()),
+            "`{room}` can reach itself in the layering table"
+        );
+    }
+}
