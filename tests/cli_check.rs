@@ -1,29 +1,12 @@
 //! `duet check` as a user runs it: exit codes, standard input, JSON output,
 //! files that cannot be read.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod common;
 
+/// `duet ARGS` from the crate root: exit code, standard output, standard error.
 fn duet(args: &[&str], stdin: Option<&[u8]>) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_duet"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn duet");
-    let mut input = child.stdin.take().expect("stdin");
-    if let Some(bytes) = stdin {
-        input.write_all(bytes).expect("write stdin");
-    }
-    drop(input);
-    let out = child.wait_with_output().expect("wait");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    let run = common::duet_in(common::root(), args, stdin);
+    (run.code, run.stdout, run.stderr)
 }
 
 const BAD: &str = "\

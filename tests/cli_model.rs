@@ -1,38 +1,20 @@
 //! `duet model` run as a program: its numbers against the library and
 //! independent checks, and its exit codes for bad input.
 
-use std::process::{Command, Output};
+mod common;
 
 use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
 
+use common::{duet, matrix, vector};
 use duet::model::ArmModel;
 use duet::robot::{ArmSide, Robot};
 
-fn duet(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_duet"))
-        .args(args)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run duet: {e}"))
-}
-
+/// The JSON `duet ARGS` prints, which must succeed.
 fn json(args: &[&str]) -> Value {
     let out = duet(args);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("not JSON: {e}"))
-}
-
-fn vector(v: &Value) -> Vector3<f64> {
-    Vector3::from_fn(|i, _| v[i].as_f64().unwrap_or(f64::NAN))
-}
-
-fn matrix(v: &Value) -> Matrix3<f64> {
-    Matrix3::from_fn(|i, j| v[i][j].as_f64().unwrap_or(f64::NAN))
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    serde_json::from_str(&out.stdout).unwrap_or_else(|e| panic!("not JSON: {e}"))
 }
 
 #[test]
@@ -162,8 +144,8 @@ fn bad_input_exits_1_with_a_clear_message() {
         let mut all = vec!["model", "--arm", "left"];
         all.extend_from_slice(args);
         let out = duet(&all);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        let stderr = &out.stderr;
+        assert_eq!(out.code, 1, "{args:?}: {stderr}");
         assert!(stderr.contains(message), "{args:?}: {stderr}");
         assert!(out.stdout.is_empty());
     }
@@ -176,14 +158,12 @@ fn bad_input_exits_1_with_a_clear_message() {
         "--theta",
         "0,0,0",
     ]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read robot file"));
+    assert_eq!(out.code, 1);
+    assert!(out.stderr.contains("cannot read robot file"));
     // A wrong arm name is a bad command line: clap's exit code 2.
     assert_eq!(
-        duet(&["model", "--arm", "middle", "--theta", "0,0,0"])
-            .status
-            .code(),
-        Some(2)
+        duet(&["model", "--arm", "middle", "--theta", "0,0,0"]).code,
+        2
     );
 }
 
@@ -199,7 +179,7 @@ fn overflowing_accelerations_are_an_error() {
         "--omega",
         "1e160,0,0",
     ]);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.code, 1);
     assert!(out.stdout.is_empty());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not finite"));
+    assert!(out.stderr.contains("not finite"));
 }

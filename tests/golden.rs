@@ -11,9 +11,12 @@
 //!
 //! then review the diff. A snapshot without its script fails the test.
 
+mod common;
+
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
+
+use common::task_files as scripts;
 
 const BLESS: &str = "DUET_BLESS";
 
@@ -27,29 +30,13 @@ fn header(script: &str, command: &str, code: i32) -> String {
 /// Runs `duet --color never <command> <file>` in `dir`: the exit code, and
 /// standard error followed by standard output (when there is any).
 fn run(dir: &Path, command: &str, file: &str) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_duet"))
-        .current_dir(dir)
-        .args(["--color", "never", command, file])
-        .env_remove("NO_COLOR")
-        .output()
-        .expect("run duet");
-    let code = out.status.code().unwrap_or(-1);
-    let mut text = String::from_utf8_lossy(&out.stderr).into_owned();
+    let out = common::duet_in(dir, &["--color", "never", command, file], None);
+    let mut text = out.stderr;
     if !out.stdout.is_empty() {
         text.push_str("----- stdout\n");
-        text.push_str(&String::from_utf8_lossy(&out.stdout));
+        text.push_str(&out.stdout);
     }
-    (code, text)
-}
-
-fn scripts(dir: &Path) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("read {}: {e}", dir.display()))
-        .map(|e| e.expect("dir entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "task"))
-        .collect();
-    files.sort();
-    files
+    (out.code, text)
 }
 
 /// Compares every script of `tests/golden/<command>/<kind>` with its snapshot.
@@ -169,7 +156,7 @@ fn plan_shipped_tasks() {
 #[test]
 fn shipped_tasks_check_clean() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let files = scripts(&root.join("tasks"));
+    let files = common::shipped_scripts();
     assert!(files.len() >= 4);
     for path in files {
         let name = format!(

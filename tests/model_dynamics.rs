@@ -2,21 +2,13 @@
 //! pendulum, the mass matrix from the centre-of-mass Jacobians, the bias from
 //! numerical derivatives of the Lagrangian, and forward/inverse consistency.
 
+mod common;
+
+use common::{FiniteMax, random_vector, rng};
 use nalgebra::{Matrix2x3, Matrix3, Vector2, Vector3};
-use proptest::prelude::RngExt;
-use proptest::test_runner::{RngAlgorithm, TestRng};
 
 use duet::model::ArmModel;
 use duet::robot::{Arm, ArmSide, Robot};
-
-/// A seeded generator, so failures reproduce.
-fn rng(seed: u8) -> TestRng {
-    TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32])
-}
-
-fn random_vector(rng: &mut TestRng, lo: f64, hi: f64) -> Vector3<f64> {
-    Vector3::from_fn(|_, _| rng.random_range(lo..hi))
-}
 
 fn models() -> [(ArmSide, ArmModel, Arm); 2] {
     let robot = Robot::dual_planar();
@@ -101,7 +93,7 @@ fn mass_matrix_is_symmetric_positive_definite_and_matches_the_geometry() {
             let eigen = m.symmetric_eigenvalues();
             // M = Σ m·JᵀJ + diag(J): no eigenvalue below the smallest J.
             assert!(eigen.min() >= smallest_inertia * (1.0 - 1e-12), "{eigen}");
-            worst = worst.max((m - independent_mass_matrix(&arm, &theta)).amax());
+            worst = worst.finite_max((m - independent_mass_matrix(&arm, &theta)).amax());
         }
     }
     assert!(
@@ -168,7 +160,7 @@ fn inverse_dynamics_undoes_forward_dynamics() {
             let wrench = (i % 2 == 0).then_some(&wrench);
             let acc = model.forward_dynamics(&theta, &omega, &torque, wrench);
             let back = model.inverse_dynamics(&theta, &omega, &acc, wrench);
-            worst = worst.max((back - torque).amax());
+            worst = worst.finite_max((back - torque).amax());
         }
     }
     eprintln!("inverse(forward(T)) − T: worst {worst:e} N·m");

@@ -2,21 +2,13 @@
 //! inverse kinematics round trip, the elbow default of the dual arm, reach and
 //! singularity.
 
+mod common;
+
+use common::{FiniteMax, random_vector, rng};
 use nalgebra::{Vector2, Vector3};
-use proptest::prelude::RngExt;
-use proptest::test_runner::{RngAlgorithm, TestRng};
 
 use duet::model::{ArmModel, Elbow, IkError, TipPose};
 use duet::robot::{ArmSide, Robot};
-
-/// A seeded generator, so failures reproduce.
-fn rng(seed: u8) -> TestRng {
-    TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32])
-}
-
-fn random_vector(rng: &mut TestRng, lo: f64, hi: f64) -> Vector3<f64> {
-    Vector3::from_fn(|_, _| rng.random_range(lo..hi))
-}
 
 fn model(side: ArmSide) -> ArmModel {
     ArmModel::of(&Robot::dual_planar(), side)
@@ -57,7 +49,7 @@ fn jacobian_matches_finite_differences() {
                 let column = (m.tip_pose(&(theta + e)).to_vector()
                     - m.tip_pose(&(theta - e)).to_vector())
                     / (2.0 * h);
-                worst = worst.max((column - jac.column(k)).amax());
+                worst = worst.finite_max((column - jac.column(k)).amax());
             }
             // J̇·ω as the rate of J·ω along ω.
             let jdot = (m.jacobian(&(theta + h * omega)) - m.jacobian(&(theta - h * omega)))
@@ -85,7 +77,7 @@ fn inverse_kinematics_round_trips_to_a_nanometre() {
                     panic!("a pose the arm reached must be reachable: {pose:?}");
                 };
                 let back = m.tip_pose(&ik);
-                worst = worst.max((back.position() - pose.position()).norm());
+                worst = worst.finite_max((back.position() - pose.position()).norm());
                 assert_eq!(Elbow::of(&ik), elbow);
                 assert_eq!(ik[2], pose.phi);
                 solved += 1;

@@ -5,28 +5,25 @@
 //! the lower-triangular matrix of ones; its joint torques are duet's T. So
 //! M_q = Pᵀ·M_θ·P, bias_q = Pᵀ·h_θ and θ̈ = P·q̈.
 
-use nalgebra::{Matrix3, Vector3};
+mod common;
+
+use nalgebra::Matrix3;
 use serde_json::Value;
 
+use common::{FiniteMax, field, matrix, vector};
 use duet::model::ArmModel;
 use duet::robot::{ArmSide, Robot};
 
 const REFERENCE: &str = include_str!("fixtures/mujoco_reference.json");
 
-fn vector(v: &Value) -> Vector3<f64> {
-    Vector3::from_fn(|i, _| v[i].as_f64().unwrap_or(f64::NAN))
-}
-
-fn matrix(v: &Value) -> Matrix3<f64> {
-    Matrix3::from_fn(|i, j| v[i][j].as_f64().unwrap_or(f64::NAN))
-}
-
-/// Largest difference relative to the largest entry of the reference.
+/// Largest difference relative to the largest entry of the reference; fails
+/// on a NaN or an infinity on either side.
 fn relative(ours: &[f64], theirs: &[f64]) -> f64 {
-    let scale = theirs.iter().fold(1e-300f64, |m, v| m.max(v.abs()));
+    assert_eq!(ours.len(), theirs.len());
+    let scale = theirs.iter().fold(1e-300f64, |m, v| m.finite_max(v.abs()));
     ours.iter()
         .zip(theirs)
-        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+        .fold(0.0f64, |m, (a, b)| m.finite_max((a - b).abs()))
         / scale
 }
 
@@ -36,10 +33,15 @@ fn mass_matrix_bias_and_accelerations_agree_with_mujoco() {
     let robot = Robot::dual_planar();
     assert_eq!(reference["gravity"].as_f64(), Some(robot.gravity));
     let p = Matrix3::new(1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0, 1.0);
-    let cases = reference["cases"].as_array().map_or(&[][..], Vec::as_slice);
+    let cases = field(&reference, "cases")
+        .as_array()
+        .map_or(&[][..], Vec::as_slice);
     assert_eq!(cases.len(), 80);
     let (mut worst_m, mut worst_h, mut worst_a) = (0.0f64, 0.0f64, 0.0f64);
     for case in cases {
+        for key in ["arm", "q", "qdot", "tau", "mass_matrix_q", "bias_q", "qacc"] {
+            field(case, key);
+        }
         let side = match case["arm"].as_str() {
             Some("left") => ArmSide::Left,
             Some("right") => ArmSide::Right,
@@ -51,15 +53,15 @@ fn mass_matrix_bias_and_accelerations_agree_with_mujoco() {
         let torque = vector(&case["tau"]);
 
         let m_q = p.transpose() * model.mass_matrix(&theta) * p;
-        worst_m = worst_m.max(relative(
+        worst_m = worst_m.finite_max(relative(
             m_q.as_slice(),
             matrix(&case["mass_matrix_q"]).as_slice(),
         ));
         let h_q = p.transpose() * model.bias(&theta, &omega).total();
-        worst_h = worst_h.max(relative(h_q.as_slice(), vector(&case["bias_q"]).as_slice()));
+        worst_h = worst_h.finite_max(relative(h_q.as_slice(), vector(&case["bias_q"]).as_slice()));
         let acc = model.forward_dynamics(&theta, &omega, &torque, None);
         let mujoco_acc = p * vector(&case["qacc"]);
-        worst_a = worst_a.max(relative(acc.as_slice(), mujoco_acc.as_slice()));
+        worst_a = worst_a.finite_max(relative(acc.as_slice(), mujoco_acc.as_slice()));
     }
     eprintln!("relative difference from MuJoCo: M {worst_m:e}, bias {worst_h:e}, θ̈ {worst_a:e}");
     assert!(worst_m < 1e-9, "mass matrix off by {worst_m:e}");

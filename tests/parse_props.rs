@@ -2,6 +2,8 @@
 //! panic, and every span they report lies inside the input, on character
 //! boundaries.
 
+mod common;
+
 use duet::lang::ast::visit_spans;
 use duet::lang::diag::validate_spans;
 use duet::lang::{Context, check, source, syntax};
@@ -132,18 +134,14 @@ const TOKENS: &[&str] = &[
     "\u{feff}",
 ];
 
-/// The acceptance scripts, for mutation.
+/// The acceptance scripts (the shipped ones), for mutation.
 fn scripts() -> Vec<String> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tasks");
-    let mut out = Vec::new();
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.extension().is_some_and(|x| x == "task") {
-            out.push(std::fs::read_to_string(p).unwrap());
-        }
-    }
-    out.sort();
-    out
+    let texts: Vec<String> = common::shipped_scripts()
+        .iter()
+        .map(|p| std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{e}")))
+        .collect();
+    assert!(!texts.is_empty());
+    texts
 }
 
 proptest! {
@@ -170,10 +168,11 @@ proptest! {
 
     #[test]
     fn mutated_scripts_never_panic(
-        which in 0usize..4,
+        which in any::<prop::sample::Index>(),
         cuts in proptest::collection::vec((any::<prop::sample::Index>(), 0usize..8, proptest::sample::select(TOKENS)), 1..6),
     ) {
-        let mut text = scripts()[which].clone();
+        let scripts = scripts();
+        let mut text = scripts[which.index(scripts.len())].clone();
         for (at, len, insert) in cuts {
             let mut i = at.index(text.len() + 1);
             while !text.is_char_boundary(i) { i -= 1; }

@@ -3,6 +3,9 @@
 //! finite differences, the forward dynamics, Newton's law for the held
 //! object, and the reference model integrated on its own.
 
+mod common;
+
+use common::FiniteMax;
 use duet::lang::{Context, check};
 use duet::model::ArmModel;
 use duet::plan::sample::evaluate;
@@ -20,24 +23,27 @@ fn plan_of(name: &str) -> (duet::program::Program, Plan) {
     (program, planned.plan)
 }
 
-const SCRIPTS: [&str; 4] = [
-    "pick_and_place",
-    "pin_in_hole",
-    "rotate_translate",
-    "generic_primitives",
-];
+/// The shipped scripts, by name.
+fn scripts() -> Vec<String> {
+    let names: Vec<String> = common::shipped_scripts()
+        .iter()
+        .filter_map(|p| p.file_stem()?.to_str().map(str::to_string))
+        .collect();
+    assert!(names.len() >= 4, "{names:?}");
+    names
+}
 
 #[test]
 fn tip_paths_start_and_end_on_the_commanded_poses_and_join_up() {
     let robot = Robot::dual_planar();
     let mut worst: f64 = 0.0;
-    for name in SCRIPTS {
-        let (_, plan) = plan_of(name);
+    for name in scripts() {
+        let (_, plan) = plan_of(&name);
         // The first phase starts at the home poses.
         let first = evaluate(&plan.phases[0], 0.0, &robot);
         for side in ArmSide::BOTH {
             let home = robot.arm(side).home;
-            worst = worst.max((first.tips[side.index()].pose - home).norm());
+            worst = worst.finite_max((first.tips[side.index()].pose - home).norm());
         }
         for (k, phase) in plan.phases.iter().enumerate() {
             let start = evaluate(phase, 0.0, &robot);
@@ -46,8 +52,8 @@ fn tip_paths_start_and_end_on_the_commanded_poses_and_join_up() {
                 if let TipMotion::Free { from, to, .. } = phase.tips[i] {
                     let from = Vector3::new(from.x, from.y, from.phi);
                     let to = Vector3::new(to.x, to.y, to.phi);
-                    worst = worst.max((start.tips[i].pose - from).norm());
-                    worst = worst.max((end.tips[i].pose - to).norm());
+                    worst = worst.finite_max((start.tips[i].pose - from).norm());
+                    worst = worst.finite_max((end.tips[i].pose - to).norm());
                 }
             }
             if let (Some(o), Some((p0, ..)), Some((p1, ..))) =
@@ -55,7 +61,9 @@ fn tip_paths_start_and_end_on_the_commanded_poses_and_join_up() {
             {
                 let from = Vector3::new(o.from.position.x, o.from.position.y, o.from.angle);
                 let to = Vector3::new(o.to.position.x, o.to.position.y, o.to.angle);
-                worst = worst.max((p0 - from).norm()).max((p1 - to).norm());
+                worst = worst
+                    .finite_max((p0 - from).norm())
+                    .finite_max((p1 - to).norm());
             }
             // Where one phase ends the next begins, position and velocity.
             if let Some(next) = plan.phases.get(k + 1) {
@@ -86,8 +94,9 @@ fn in_a_closed_chain_both_tips_keep_their_grasp_offset() {
     let robot = Robot::dual_planar();
     let k = robot.contact.tip_stiffness;
     let mut worst: f64 = 0.0;
-    for name in SCRIPTS {
-        let (_, plan) = plan_of(name);
+    let mut checked = 0;
+    for name in scripts() {
+        let (_, plan) = plan_of(&name);
         let s = &plan.samples;
         for (k_phase, phase) in plan.phases.iter().enumerate() {
             if phase.chain != Chain::Closed {
@@ -114,11 +123,16 @@ fn in_a_closed_chain_both_tips_keep_their_grasp_offset() {
             };
             let reference = offset(first);
             for &i in &samples {
-                worst = worst.max((offset(i) - reference).norm());
+                worst = worst.finite_max((offset(i) - reference).norm());
+                checked += 1;
             }
         }
     }
-    println!("worst change of the grasp offset: {worst:.2e} m");
+    println!("worst change of the grasp offset: {worst:.2e} m over {checked} samples");
+    assert!(
+        checked > 1000,
+        "only {checked} closed-chain samples were checked"
+    );
     assert!(worst < 1e-9, "{worst}");
 }
 
@@ -137,10 +151,11 @@ fn sampled_rates_match_finite_differences_of_the_samples() {
             for j in 0..3 {
                 let fd = (arm.theta[i + 1][j] - arm.theta[i - 1][j]) / (2.0 * dt);
                 let scale = 1.0 + arm.omega[i][j].abs();
-                worst = worst.max((fd - arm.omega[i][j]).abs() / scale);
+                worst = worst.finite_max((fd - arm.omega[i][j]).abs() / scale);
                 let fd2 = (arm.omega[i + 1][j] - arm.omega[i - 1][j]) / (2.0 * dt);
-                worst = worst
-                    .max((fd2 - arm.alpha[i][j]).abs() / (10.0 + arm.alpha[i][j].abs()) / 10.0);
+                worst = worst.finite_max(
+                    (fd2 - arm.alpha[i][j]).abs() / (10.0 + arm.alpha[i][j].abs()) / 10.0,
+                );
             }
         }
     }
@@ -152,8 +167,8 @@ fn sampled_rates_match_finite_differences_of_the_samples() {
 fn planned_torques_produce_the_planned_accelerations() {
     let robot = Robot::dual_planar();
     let mut worst: f64 = 0.0;
-    for name in SCRIPTS {
-        let (_, plan) = plan_of(name);
+    for name in scripts() {
+        let (_, plan) = plan_of(&name);
         for side in ArmSide::BOTH {
             let model = ArmModel::of(&robot, side);
             let t = &plan.samples.arms[side.index()];
@@ -163,7 +178,7 @@ fn planned_torques_produce_the_planned_accelerations() {
                 let torque = Vector3::from(t.torque[i]);
                 let wrench = Vector3::new(t.contact[i][0], t.contact[i][1], 0.0);
                 let alpha = model.forward_dynamics(&theta, &omega, &torque, Some(&wrench));
-                worst = worst.max((alpha - Vector3::from(t.alpha[i])).norm());
+                worst = worst.finite_max((alpha - Vector3::from(t.alpha[i])).norm());
             }
         }
     }
@@ -176,8 +191,8 @@ fn the_tips_carry_the_held_object_by_newtons_law() {
     let robot = Robot::dual_planar();
     let mut worst: f64 = 0.0;
     let mut checked = 0;
-    for name in SCRIPTS {
-        let (program, plan) = plan_of(name);
+    for name in scripts() {
+        let (program, plan) = plan_of(&name);
         let s = &plan.samples;
         for i in 0..s.time.len() {
             let phase = &plan.phases[s.phase[i] as usize];
@@ -192,7 +207,7 @@ fn the_tips_carry_the_held_object_by_newtons_law() {
                 .map(|k| -Vector2::new(s.arms[k].contact[i][0], s.arms[k].contact[i][1]))
                 .sum();
             let net = on_object + Vector2::new(0.0, -obj.mass * robot.gravity);
-            worst = worst.max((net - Vector2::new(a[0], a[1]) * obj.mass).norm());
+            worst = worst.finite_max((net - Vector2::new(a[0], a[1]) * obj.mass).norm());
             checked += 1;
         }
     }
@@ -235,8 +250,8 @@ fn state_at(
 #[test]
 fn reference_models_driven_by_r_reproduce_the_planned_angles() {
     let robot = Robot::dual_planar();
-    for name in SCRIPTS {
-        let (_, plan) = plan_of(name);
+    for name in scripts() {
+        let (_, plan) = plan_of(&name);
         let m = plan.reference;
         let s = &plan.samples;
         let mut worst: f64 = 0.0;
@@ -269,7 +284,7 @@ fn reference_models_driven_by_r_reproduce_the_planned_angles() {
                     let k3 = m.rate(&(xj + k2 * (h / 2.0)), rm[j]);
                     let k4 = m.rate(&(xj + k3 * h), r1[j]);
                     x[j] = xj + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
-                    worst = worst.max((x[j][0] - arm.theta[i + 1][j]).abs());
+                    worst = worst.finite_max((x[j][0] - arm.theta[i + 1][j]).abs());
                 }
             }
         }
@@ -311,7 +326,7 @@ fn delta_is_the_margined_peak_of_each_phase() {
             let peak = (0..s.time.len())
                 .filter(|&i| s.phase[i] as usize == k)
                 .map(|i| s.arms[slot / 3].interaction[i][slot % 3].abs())
-                .fold(0.0, f64::max);
+                .fold(0.0, |m, x| m.finite_max(x));
             assert!((d - (1.0 + plan.margin) * peak).abs() < 1e-12);
         }
     }
