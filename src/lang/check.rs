@@ -1,9 +1,9 @@
 //! The whole of Level I on one script: parse, resolve the declarations,
-//! interpret the tasks; every diagnostic of every pass, sorted by position.
+//! check and lower the tasks; every diagnostic of every pass, sorted by position.
 
 use super::defaults::Context;
 use super::diag::{self, Diagnostic};
-use super::interp;
+use super::lower;
 use super::resolve;
 use super::syntax;
 use crate::program::Program;
@@ -54,7 +54,7 @@ pub fn check_with(
         diagnostics.push(d);
         Context::default()
     });
-    let tasks = interp::interpret(&world, ctx, &mut diagnostics);
+    let tasks = lower::lower(&world, ctx, &mut diagnostics);
     diag::sort(&mut diagnostics);
     diagnostics.dedup();
     let ok = !diagnostics.iter().any(Diagnostic::is_error);

@@ -6,8 +6,8 @@ use super::ast::{
     BlockKind, FixtureShape as AstShape, HolePropKind, Item, ObjectPropKind, Script, SettingsBlock,
     TaskDecl,
 };
+use super::consteval::{Binding, Eval, Names, Value, check_bound};
 use super::diag::{Bound, Diagnostic, Error, NameKind, Role};
-use super::eval::{Binding, Eval, Names, Value, check_bound};
 use super::geometry::Rect;
 use super::settings::{self, Given, SettingValue, SpecKind};
 use super::suggest;

@@ -1,4 +1,4 @@
-//! Interpreting the tasks: each step is followed through a symbolic scene
+//! Lowering the tasks: each step is followed through a symbolic scene
 //! (where each object is, what the arms hold, where the tips are) to check
 //! that it makes sense where it stands — nothing lifted before it is grasped,
 //! no grip too weak for the weight, nothing set down inside a fixture — and
@@ -9,9 +9,9 @@ mod clauses;
 mod ops;
 
 use super::ast::{Arms, Ident, Step, StepKind, TaskDecl};
+use super::consteval::{Binding, Eval, Value};
 use super::defaults::{self, Context};
 use super::diag::{Bound, Diagnostic, Error, NameKind};
-use super::eval::{Binding, Eval, Value};
 use super::geometry::Rect;
 use super::resolve::World;
 use super::units::Dim;
@@ -33,7 +33,7 @@ struct Held {
     contacts: [FaceRef; 2],
 }
 
-pub struct Interp<'w, 'd> {
+pub struct Lowering<'w, 'd> {
     world: &'w World<'w>,
     ctx: Context,
     diagnostics: &'d mut Vec<Diagnostic>,
@@ -61,8 +61,8 @@ pub struct Interp<'w, 'd> {
 
 /// Checks and decodes every task of `world`, in order; the scene carries
 /// over from one task to the next.
-pub fn interpret(world: &World<'_>, ctx: Context, diagnostics: &mut Vec<Diagnostic>) -> Vec<Task> {
-    let mut interp = Interp {
+pub fn lower(world: &World<'_>, ctx: Context, diagnostics: &mut Vec<Diagnostic>) -> Vec<Task> {
+    let mut lowering = Lowering {
         world,
         ctx,
         diagnostics,
@@ -81,12 +81,12 @@ pub fn interpret(world: &World<'_>, ctx: Context, diagnostics: &mut Vec<Diagnost
     // Past the scene limit (reported already) the scene is not checked:
     // checking every pair of thousands of objects would take minutes.
     if world.objects.len() <= crate::program::MAX_OBJECTS {
-        interp.check_placement();
+        lowering.check_placement();
     }
-    world.tasks.iter().map(|t| interp.task(t)).collect()
+    world.tasks.iter().map(|t| lowering.task(t)).collect()
 }
 
-impl Interp<'_, '_> {
+impl Lowering<'_, '_> {
     fn task(&mut self, t: &TaskDecl) -> Task {
         self.lost = false;
         if t.steps.is_empty() {

@@ -7,7 +7,7 @@ use super::super::defaults::*;
 use super::super::diag::{Diagnostic, Error, Role};
 use super::super::geometry::{self, Rect, Surface};
 use super::clauses::{Force, Tail};
-use super::{Held, Interp};
+use super::{Held, Lowering};
 use crate::program::{
     ArmSide, CarryKind, FaceRef, FixtureId, FixtureShape, ForceProfile, ObjectId, OpKind, PathKind,
     Pose, Primitive, TipGoal, Vec2,
@@ -34,7 +34,7 @@ fn off_upright(angle: f64) -> f64 {
     geometry::wrap(angle - (angle / half).round() * half)
 }
 
-impl Interp<'_, '_> {
+impl Lowering<'_, '_> {
     fn rect(&self, id: ObjectId) -> Option<Rect> {
         self.rects.get(id).copied().flatten()
     }
@@ -911,7 +911,7 @@ impl Interp<'_, '_> {
         let approach_tail = Tail::default();
         self.approach(
             Arms::Both,
-            super::super::eval::Value::Object(id),
+            super::super::consteval::Value::Object(id),
             name.span,
             span,
             &approach_tail,

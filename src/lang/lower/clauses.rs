@@ -5,7 +5,7 @@ use super::super::ast::{Clause, ClauseKind, ForceSpec, PathSpec, Step, StepKind,
 use super::super::diag::{Bound, Diagnostic, Error, Role};
 use super::super::suggest;
 use super::super::units::Dim;
-use super::Interp;
+use super::Lowering;
 use crate::program::PathKind;
 use crate::span::Span;
 
@@ -25,7 +25,7 @@ pub(super) enum Force {
     Ramp { from: f64, to: f64, over: f64 },
 }
 
-impl Interp<'_, '_> {
+impl Lowering<'_, '_> {
     pub(super) fn tail(&mut self, step: &Step) -> Tail {
         let allowed = allowed_clauses(step.kind.keyword());
         let mut tail = Tail::default();
