@@ -9,6 +9,9 @@
 //! reports every syntax error in the file. `unreachable!` is used only for
 //! shapes the grammar guarantees; everything a user can write returns a
 //! diagnostic.
+//!
+//! Here: the builder of items, steps and clauses. `expr.rs` builds
+//! expressions; `errors.rs` turns pest's errors into diagnostics.
 
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -19,12 +22,24 @@ use super::ast::*;
 use super::diag::{Diagnostic, Error, Found};
 use super::limits;
 use super::suggest;
-use super::units::Unit;
 use crate::span::{Span, Spanned};
 
-#[derive(pest_derive::Parser)]
-#[grammar = "../grammar/task.pest"]
-struct TaskParser;
+mod errors;
+mod expr;
+
+use expr::unescape;
+
+use errors::{ITEM_KEYWORDS, find_word, form_of, is_keyword, is_name, syntax_error};
+
+/// The grammar, in a module of its own so that pest's `Rule` stays inside
+/// this folder.
+mod grammar {
+    #[derive(pest_derive::Parser)]
+    #[grammar = "../grammar/task.pest"]
+    pub struct TaskParser;
+}
+
+use grammar::{Rule, TaskParser};
 
 /// The result of parsing: the tree of everything that parsed, and the syntax
 /// errors of everything that did not.
@@ -48,6 +63,7 @@ pub fn parse(source: &str) -> Parsed {
     }
     let mut builder = Builder {
         diagnostics: Vec::new(),
+        base: 0,
     };
     let script = match TaskParser::parse(Rule::script, source) {
         Ok(mut pairs) => match pairs.next() {
@@ -72,27 +88,22 @@ pub fn parse(source: &str) -> Parsed {
 
 struct Builder {
     diagnostics: Vec<Diagnostic>,
+    /// Where in the file the text being built starts: a task body is parsed
+    /// on its own (see `Builder::steps`), so pest's positions in it are
+    /// shifted by this.
+    base: usize,
 }
 
 /// Task bodies at least this long (bytes) are read in two pieces at once.
 const PARALLEL_BODY: usize = 64 * 1024;
 
-thread_local! {
-    /// Where in the file the text being built starts: a task body is parsed
-    /// on its own (see `Builder::steps`), so pest's positions in it are
-    /// shifted by this. Per thread, because bodies are built on two threads.
-    static BASE: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
-}
-
-fn base() -> usize {
-    BASE.with(|b| b.get())
-}
-
-/// The span of a pair without the whitespace and comments pest leaves at
-/// the end of a rule that ends in an optional or repeated part.
-fn span_of(pair: &Pair<'_, Rule>) -> Span {
-    let start = base() + pair.as_span().start();
-    Span::new(start, start + trimmed_len(pair.as_str()))
+impl Builder {
+    /// The span of a pair without the whitespace and comments pest leaves at
+    /// the end of a rule that ends in an optional or repeated part.
+    fn span_of(&self, pair: &Pair<'_, Rule>) -> Span {
+        let start = self.base + pair.as_span().start();
+        Span::new(start, start + trimmed_len(pair.as_str()))
+    }
 }
 
 /// The length of `text` without trailing blanks and comments. A `#` starts a
@@ -133,16 +144,20 @@ fn pair_is_reserved(id: &Ident) -> bool {
     is_keyword(&id.name)
 }
 
-/// The span of a token-like pair (an atomic rule: nothing trails it).
-fn leaf_span(pair: &Pair<'_, Rule>) -> Span {
-    let s = pair.as_span();
-    Span::new(s.start(), s.end()).shifted(base())
+impl Builder {
+    /// The span of a token-like pair (an atomic rule: nothing trails it).
+    fn leaf_span(&self, pair: &Pair<'_, Rule>) -> Span {
+        let s = pair.as_span();
+        Span::new(s.start(), s.end()).shifted(self.base)
+    }
 }
 
-fn ident(pair: Pair<'_, Rule>) -> Ident {
-    Ident {
-        name: pair.as_str().to_string(),
-        span: leaf_span(&pair),
+impl Builder {
+    fn ident(&self, pair: Pair<'_, Rule>) -> Ident {
+        Ident {
+            name: pair.as_str().to_string(),
+            span: self.leaf_span(&pair),
+        }
     }
 }
 
@@ -226,7 +241,7 @@ impl Builder {
     /// rest of the item is still checked.
     fn name(&mut self, pair: Pair<'_, Rule>) -> Ident {
         let reservable = pair.as_rule() == Rule::ident;
-        let id = ident(pair);
+        let id = self.ident(pair);
         if reservable && pair_is_reserved(&id) {
             self.diagnostics.push(Diagnostic::new(
                 Error::KeywordAsName {
@@ -248,7 +263,7 @@ impl Builder {
                     // An item whose value could not be built (a number too
                     // large, reported already) is kept as broken so its name
                     // stays known.
-                    let fallback = broken_from(&p);
+                    let fallback = self.broken_from(&p);
                     items.push(self.item(p).unwrap_or(Item::Broken(fallback)));
                 }
             }
@@ -257,7 +272,7 @@ impl Builder {
     }
 
     fn item(&mut self, pair: Pair<'_, Rule>) -> Option<Item> {
-        let span = span_of(&pair);
+        let span = self.span_of(&pair);
         let rule = pair.as_rule();
         let mut inner = pair.into_inner();
         Some(match rule {
@@ -268,7 +283,7 @@ impl Builder {
             }
             Rule::robot_item => {
                 let string = next_node(&mut inner)?;
-                let path_span = leaf_span(&string);
+                let path_span = self.leaf_span(&string);
                 let text = string.into_inner().next().map(|p| p.as_str()).unwrap_or("");
                 Item::Robot(RobotDecl {
                     path: Spanned::new(unescape(text), path_span),
@@ -294,14 +309,14 @@ impl Builder {
                     Rule::sensor_item => BlockKind::Sensor,
                     _ => BlockKind::Sim,
                 };
-                let keyword = leaf_span(&inner.next()?);
+                let keyword = self.leaf_span(&inner.next()?);
                 let mut name = None;
                 let mut settings = Vec::new();
                 for p in inner.filter(|p| !is_token(p.as_rule())) {
                     match p.as_rule() {
-                        Rule::block_name => name = Some(ident(p)),
+                        Rule::block_name => name = Some(self.ident(p)),
                         _ => {
-                            let span = span_of(&p);
+                            let span = self.span_of(&p);
                             let mut kv = p.into_inner();
                             let key = self.name(kv.next()?);
                             let value = self.expr(kv.next()?)?;
@@ -320,7 +335,7 @@ impl Builder {
             Rule::task_item => {
                 let name = self.name(next_node(&mut inner)?);
                 let body = next_node(&mut inner)?;
-                let start = base() + body.as_span().start();
+                let start = self.base + body.as_span().start();
                 let steps = self.task_body(body.as_str(), start);
                 Item::Task(TaskDecl { name, steps, span })
             }
@@ -329,10 +344,10 @@ impl Builder {
     }
 
     fn object_prop(&mut self, pair: Pair<'_, Rule>) -> Option<ObjectProp> {
-        let span = span_of(&pair);
+        let span = self.span_of(&pair);
         let rule = pair.as_rule();
         let mut inner = pair.into_inner();
-        let keyword = leaf_span(&inner.next()?);
+        let keyword = self.leaf_span(&inner.next()?);
         let kind = match rule {
             Rule::size_prop => ObjectPropKind::Size {
                 width: self.expr(next_node(&mut inner)?)?,
@@ -367,7 +382,7 @@ impl Builder {
                         _ => HolePropKind::Depth,
                     };
                     let mut kv = p.into_inner();
-                    let keyword = leaf_span(&kv.next()?);
+                    let keyword = self.leaf_span(&kv.next()?);
                     let value = self.expr(next_node(&mut kv)?)?;
                     props.push(HoleProp {
                         kind,
@@ -384,10 +399,10 @@ impl Builder {
     fn step(&mut self, pair: Pair<'_, Rule>) -> Option<Step> {
         // `step` wraps exactly one concrete step rule.
         let pair = pair.into_inner().next()?;
-        let span = span_of(&pair);
+        let span = self.span_of(&pair);
         let rule = pair.as_rule();
         let mut inner = pair.into_inner();
-        let keyword = leaf_span(&inner.next()?);
+        let keyword = self.leaf_span(&inner.next()?);
         let mut nodes: Vec<Pair<'_, Rule>> = inner.filter(|p| !is_token(p.as_rule())).collect();
         // Clauses come last, after the fixed head of the step.
         let split = nodes
@@ -398,7 +413,7 @@ impl Builder {
         let mut head = nodes.into_iter();
         let kind = match rule {
             Rule::approach => StepKind::Approach {
-                arms: arms(head.next()?),
+                arms: self.arms(head.next()?),
                 target: self.expr(head.next()?)?,
             },
             Rule::grasp => StepKind::Grasp {
@@ -433,7 +448,7 @@ impl Builder {
                 object: self.name(head.next()?),
             },
             Rule::retreat => StepKind::Retreat {
-                arms: arms(head.next()?),
+                arms: self.arms(head.next()?),
                 by: match head.next() {
                     Some(p) => Some(self.expr(p)?),
                     None => None,
@@ -471,10 +486,10 @@ impl Builder {
     }
 
     fn clause(&mut self, pair: Pair<'_, Rule>) -> Option<Clause> {
-        let span = span_of(&pair);
+        let span = self.span_of(&pair);
         let rule = pair.as_rule();
         let mut inner = pair.into_inner();
-        let keyword = leaf_span(&inner.next()?);
+        let keyword = self.leaf_span(&inner.next()?);
         let kind = match rule {
             Rule::in_clause => ClauseKind::In(self.expr(next_node(&mut inner)?)?),
             Rule::rotate_clause => ClauseKind::Rotate(self.expr(next_node(&mut inner)?)?),
@@ -520,7 +535,7 @@ impl Builder {
     /// Builds an expression; a literal that is not a finite number is reported
     /// and makes the whole expression (and so its item or step) unavailable.
     fn expr(&mut self, pair: Pair<'_, Rule>) -> Option<Expr> {
-        match build_expr(pair) {
+        match self.build_expr(pair) {
             Ok(e) => Some(e),
             Err(d) => {
                 self.diagnostics.push(d);
@@ -556,7 +571,7 @@ impl Builder {
                     .find(|p| matches!(p.as_rule(), Rule::ident | Rule::task_name))
                     .map(|p| Ident {
                         name: p.as_str().to_string(),
-                        span: leaf_span(&p).shifted(start),
+                        span: self.leaf_span(&p).shifted(start),
                     });
                 (keyword, name)
             }
@@ -597,6 +612,7 @@ impl Builder {
         let read_second = || {
             let mut builder = Builder {
                 diagnostics: Vec::new(),
+                base: 0,
             };
             let steps = builder.steps(second, start + split);
             (steps, builder.diagnostics)
@@ -621,7 +637,7 @@ impl Builder {
 
     /// The steps in `text`, which starts at byte `start` of the file.
     fn steps(&mut self, text: &str, start: usize) -> Vec<Step> {
-        let outer = BASE.with(|b| b.replace(start));
+        let outer = std::mem::replace(&mut self.base, start);
         let mut steps = Vec::new();
         match TaskParser::parse(Rule::steps, text) {
             Ok(pairs) => {
@@ -630,7 +646,7 @@ impl Builder {
                     match p.as_rule() {
                         Rule::bad_step => steps.push(self.bad_step(&p)),
                         Rule::step => {
-                            let span = span_of(&p);
+                            let span = self.span_of(&p);
                             steps.push(self.step(p).unwrap_or(Step {
                                 kind: StepKind::Broken,
                                 keyword: Span::at(span.start as usize),
@@ -648,7 +664,7 @@ impl Builder {
                 self.diagnostics.push(d);
             }
         }
-        BASE.with(|b| b.set(outer));
+        self.base = outer;
         steps
     }
 
@@ -656,7 +672,7 @@ impl Builder {
         let at = pair.as_span().start();
         let line = pair.as_str().trim_end();
         let text = pair.get_input();
-        let span = Span::new(at, at + line.len()).shifted(base());
+        let span = Span::new(at, at + line.len()).shifted(self.base);
         let mut d = match TaskParser::parse(Rule::step_alone, line) {
             Err(e) => syntax_error(&e, text, at, line.len()),
             Ok(_) => Diagnostic::new(
@@ -668,7 +684,7 @@ impl Builder {
                 Span::new(at, at + line.len()),
             ),
         };
-        d.span = d.span.shifted(base());
+        d.span = d.span.shifted(self.base);
         self.diagnostics.push(d);
         Step {
             kind: StepKind::Broken,
@@ -679,17 +695,19 @@ impl Builder {
     }
 }
 
-/// The keyword and name of an item that parsed but could not be built.
-fn broken_from(pair: &Pair<'_, Rule>) -> BrokenItem {
-    let mut inner = pair.clone().into_inner();
-    let keyword = inner.next().map(|k| k.as_str().to_string());
-    let name = inner
-        .find(|p| matches!(p.as_rule(), Rule::ident | Rule::task_name))
-        .map(ident);
-    BrokenItem {
-        keyword,
-        name,
-        span: span_of(pair),
+impl Builder {
+    /// The keyword and name of an item that parsed but could not be built.
+    fn broken_from(&self, pair: &Pair<'_, Rule>) -> BrokenItem {
+        let mut inner = pair.clone().into_inner();
+        let keyword = inner.next().map(|k| k.as_str().to_string());
+        let name = inner
+            .find(|p| matches!(p.as_rule(), Rule::ident | Rule::task_name))
+            .map(|p| self.ident(p));
+        BrokenItem {
+            keyword,
+            name,
+            span: self.span_of(pair),
+        }
     }
 }
 
@@ -704,568 +722,21 @@ fn is_clause(rule: Rule) -> bool {
     )
 }
 
-fn arms(pair: Pair<'_, Rule>) -> Spanned<Arms> {
-    let arms = match pair.as_str() {
-        "left" => Arms::Left,
-        "right" => Arms::Right,
-        _ => Arms::Both,
-    };
-    Spanned::new(arms, leaf_span(&pair))
-}
-
-fn unescape(text: &str) -> String {
-    text.replace("\\\"", "\"").replace("\\\\", "\\")
-}
-
-fn primary(pair: Pair<'_, Rule>) -> Result<Expr, Diagnostic> {
-    let span = span_of(&pair);
-    let rule = pair.as_rule();
-    let kind = match rule {
-        Rule::quantity => {
-            let (number, unit) = split_quantity(pair.as_str());
-            let start = span.start as usize;
-            let number_span = Span::new(start, start + number.len());
-            let value: f64 = number
-                .parse()
-                .map_err(|_| Diagnostic::new(Error::NumberNotFinite, number_span))?;
-            if !value.is_finite() {
-                return Err(Diagnostic::new(Error::NumberNotFinite, number_span));
-            }
-            let unit = match unit {
-                Some((at, symbol)) => {
-                    let unit_span = Span::new(start + at, start + at + symbol.len());
-                    let unit = Unit::from_symbol(symbol).ok_or_else(|| {
-                        Diagnostic::new(
-                            Error::UnknownUnit {
-                                word: symbol.to_string(),
-                                suggestion: None,
-                            },
-                            unit_span,
-                        )
-                    })?;
-                    Some(Spanned::new(unit, unit_span))
-                }
-                None => None,
-            };
-            ExprKind::Number { value, unit }
-        }
-        Rule::group => {
-            let mut inner = pair.into_inner().filter(|p| p.as_rule() == Rule::expr);
-            let Some(first) = inner.next() else {
-                unreachable!("grammar: parentheses hold an expression")
-            };
-            match inner.next() {
-                Some(second) => {
-                    ExprKind::Point(Box::new(build_expr(first)?), Box::new(build_expr(second)?))
-                }
-                None => return build_expr(first).map(|e| Expr { span, ..e }),
-            }
-        }
-        Rule::name => {
-            let text = pair.as_str();
-            let start = span.start as usize;
-            let (base, member) = match text.split_once('.') {
-                Some((b, m)) => (b, Some(m)),
-                None => (text, None),
-            };
-            let base = Ident {
-                name: base.to_string(),
-                span: Span::new(start, start + base.len()),
-            };
-            if pair_is_reserved(&base) {
-                let word = base.name.clone();
-                return Err(Diagnostic::new(Error::KeywordAsName { word }, base.span));
-            }
-            match member {
-                Some(m) => {
-                    let at = start + base.name.len() + 1;
-                    ExprKind::Anchor {
-                        base,
-                        member: Ident {
-                            name: m.to_string(),
-                            span: Span::new(at, at + m.len()),
-                        },
-                    }
-                }
-                None => ExprKind::Name(base),
-            }
-        }
-        Rule::neg => {
-            let Some(inner) = pair.into_inner().next() else {
-                unreachable!("grammar: a minus sign has an operand")
-            };
-            ExprKind::Neg(Box::new(primary(inner)?))
-        }
-        _ => unreachable!("grammar: not a primary: {rule:?}"),
-    };
-    Ok(Expr { kind, span })
-}
-
-/// Splits the text of a `quantity` into its number and, if written, its
-/// unit with the unit's offset (the grammar guarantees the shape).
-fn split_quantity(text: &str) -> (&str, Option<(usize, &str)>) {
-    let b = text.as_bytes();
-    let mut i = usize::from(b.first() == Some(&b'-'));
-    while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.') {
-        i += 1;
-    }
-    // An exponent: e, an optional sign, digits.
-    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
-        let mut j = i + 1;
-        if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
-            j += 1;
-        }
-        if j < b.len() && b[j].is_ascii_digit() {
-            while j < b.len() && b[j].is_ascii_digit() {
-                j += 1;
-            }
-            i = j;
-        }
-    }
-    let rest = &text[i..];
-    let unit = rest.trim_start_matches([' ', '\t']);
-    if unit.is_empty() {
-        (&text[..i], None)
-    } else {
-        (&text[..i], Some((text.len() - unit.len(), unit)))
-    }
-}
-
-/// Orders the flat list `primary (op primary)*` of an `expr` pair by
-/// precedence: `*` and `/` before `+` and `-`, each left to right. Nesting
-/// depth is bounded by `limits::check_nesting`, which runs before pest.
-fn build_expr(pair: Pair<'_, Rule>) -> Result<Expr, Diagnostic> {
-    fn join(op: BinOp, l: Expr, r: Expr) -> Expr {
-        Expr {
-            span: l.span.to(r.span),
-            kind: ExprKind::Binary(op, Box::new(l), Box::new(r)),
-        }
-    }
-    // Operators and operands alternate; evaluation recurses once per operator.
-    let span = span_of(&pair);
-    let mut parts = pair.into_inner();
-    if parts.len() > 2 * limits::MAX_OPERATORS + 1 {
-        let limit = limits::MAX_OPERATORS;
-        return Err(Diagnostic::new(Error::ExpressionTooLong { limit }, span));
-    }
-    let Some(first) = parts.next() else {
-        unreachable!("grammar: an expression has a first operand")
-    };
-    // `product` is the run of `*` and `/` being built; `sum` what comes
-    // before it, with the `+` or `-` that joins them.
-    let mut product = primary(first)?;
-    let mut sum: Option<(Expr, BinOp)> = None;
-    while let (Some(op), Some(operand)) = (parts.next(), parts.next()) {
-        let rhs = primary(operand)?;
-        let op = match op.as_str() {
-            "+" => BinOp::Add,
-            "-" => BinOp::Sub,
-            "*" => BinOp::Mul,
-            _ => BinOp::Div,
+impl Builder {
+    fn arms(&self, pair: Pair<'_, Rule>) -> Spanned<Arms> {
+        let arms = match pair.as_str() {
+            "left" => Arms::Left,
+            "right" => Arms::Right,
+            _ => Arms::Both,
         };
-        match op {
-            BinOp::Mul | BinOp::Div => product = join(op, product, rhs),
-            BinOp::Add | BinOp::Sub => {
-                let left = match sum.take() {
-                    Some((l, lop)) => join(lop, l, product),
-                    None => product,
-                };
-                sum = Some((left, op));
-                product = rhs;
-            }
-        }
+        Spanned::new(arms, self.leaf_span(&pair))
     }
-    Ok(match sum {
-        Some((l, op)) => join(op, l, product),
-        None => product,
-    })
-}
-
-// ---------------------------------------------------------------- errors
-
-/// How a rule is named in "expected ..." (pest's `renamed_rules`). `None`
-/// hides rules a user would not think of at that point.
-fn token_name(rule: Rule) -> Option<&'static str> {
-    Some(match rule {
-        Rule::item_alone | Rule::script => "an item (`object`, `fixture`, `task`, `let`, ...)",
-        Rule::step | Rule::step_alone | Rule::steps => "a step",
-        Rule::expr => "a value",
-        Rule::ident | Rule::task_name | Rule::block_name => "a name",
-        Rule::name => "a value",
-        Rule::unit => "a unit",
-        Rule::number | Rule::quantity => "a number",
-        Rule::string => "a quoted file path",
-        Rule::arms => "`left`, `right` or `both`",
-        Rule::object_item => "an object",
-        Rule::size_prop => "`size`",
-        Rule::mass_prop => "`mass`",
-        Rule::at_prop => "`at`",
-        Rule::friction_prop | Rule::friction_clause => "`friction`",
-        Rule::box_shape => "`box`",
-        Rule::hole_shape => "`hole`",
-        Rule::width_prop => "`width`",
-        Rule::depth_prop => "`depth`",
-        Rule::setting => "a setting",
-        Rule::in_clause => "`in`",
-        Rule::rotate_clause => "`rotate`",
-        Rule::path_clause => "`path`",
-        Rule::force_clause => "`with force`",
-        Rule::exponential => "`exponential(...)`",
-        Rule::path_arg => "a path parameter such as `alpha 4`",
-        Rule::ramp => "`ramp`",
-        Rule::lbrace => "`{`",
-        Rule::rbrace => "`}`",
-        Rule::lparen => "`(`",
-        Rule::rparen => "`)`",
-        Rule::comma => "`,`",
-        Rule::equals => "`=`",
-        Rule::arrow => "`->`",
-        Rule::EOI => "the end of the line",
-        Rule::op | Rule::neg => return None,
-        other => {
-            let name = format!("{other:?}");
-            return name.strip_prefix("kw_").map(keyword_name);
-        }
-    })
-}
-
-/// Keyword rule names as `` `keyword` ``, interned for the `&'static str` list.
-fn keyword_name(kw: &str) -> &'static str {
-    KEYWORD_NAMES
-        .iter()
-        .find(|(k, _)| *k == kw)
-        .map(|(_, n)| *n)
-        .unwrap_or("a keyword")
-}
-
-const KEYWORD_NAMES: &[(&str, &str)] = &[
-    ("let", "`let`"),
-    ("robot", "`robot`"),
-    ("object", "`object`"),
-    ("fixture", "`fixture`"),
-    ("controller", "`controller`"),
-    ("sensor", "`sensor`"),
-    ("sim", "`sim`"),
-    ("task", "`task`"),
-    ("approach", "`approach`"),
-    ("grasp", "`grasp`"),
-    ("lift", "`lift`"),
-    ("move", "`move`"),
-    ("rotate", "`rotate`"),
-    ("place", "`place`"),
-    ("insert", "`insert`"),
-    ("release", "`release`"),
-    ("retreat", "`retreat`"),
-    ("wait", "`wait`"),
-    ("pick_and_place", "`pick_and_place`"),
-    ("pin_in_hole", "`pin_in_hole`"),
-    ("rotate_translate", "`rotate_translate`"),
-    ("to", "`to`"),
-    ("in", "`in`"),
-    ("into", "`into`"),
-    ("with", "`with`"),
-    ("by", "`by`"),
-    ("on", "`on`"),
-    ("depth", "`depth`"),
-    ("friction", "`friction`"),
-    ("path", "`path`"),
-    ("force", "`force`"),
-    ("ramp", "`ramp`"),
-    ("over", "`over`"),
-    ("x", "`x`"),
-    ("from", "`from`"),
-    ("at", "`at`"),
-    ("size", "`size`"),
-    ("mass", "`mass`"),
-    ("box", "`box`"),
-    ("hole", "`hole`"),
-    ("width", "`width`"),
-    ("quintic", "`quintic`"),
-    ("exponential", "`exponential`"),
-];
-
-/// Words that start a step and words that start an item, for suggestions.
-pub const STEP_KEYWORDS: &[&str] = &[
-    "approach",
-    "grasp",
-    "lift",
-    "move",
-    "rotate",
-    "place",
-    "insert",
-    "release",
-    "retreat",
-    "wait",
-    "pick_and_place",
-    "pin_in_hole",
-    "rotate_translate",
-];
-pub const ITEM_KEYWORDS: &[&str] = &[
-    "let",
-    "robot",
-    "object",
-    "fixture",
-    "controller",
-    "sensor",
-    "sim",
-    "task",
-];
-
-fn is_name(word: &str) -> bool {
-    let mut chars = word.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && !is_keyword(word)
-}
-
-/// The span of the first whole occurrence of `word` in `text` after its first word.
-fn find_word(text: &str, word: &str) -> Span {
-    let skip = text.find(char::is_whitespace).unwrap_or(0);
-    let at = text[skip..].find(word).map_or(0, |i| i + skip);
-    Span::new(at, at + word.len())
-}
-
-fn is_keyword(word: &str) -> bool {
-    KEYWORD_NAMES.iter().any(|(k, _)| *k == word)
-}
-
-/// Turns a pest error found in a piece of `source` (`len` bytes from byte
-/// `offset`) into a diagnostic located in the whole source.
-fn syntax_error(
-    e: &pest::error::Error<Rule>,
-    source: &str,
-    offset: usize,
-    len: usize,
-) -> Diagnostic {
-    let pos = match e.location {
-        pest::error::InputLocation::Pos(p) => p,
-        pest::error::InputLocation::Span((s, _)) => s,
-    } + offset;
-    let pos = pos.min(source.len());
-    let rules = match &e.variant {
-        pest::error::ErrorVariant::ParsingError { positives, .. } => positives.clone(),
-        pest::error::ErrorVariant::CustomError { .. } => Vec::new(),
-    };
-    // At the start of a step, a keyword tried after its first letter matched
-    // stands for "a step" (see the grammar's `step`).
-    let mut rules = rules;
-    if rules.iter().any(|r| is_step_keyword_rule(*r)) {
-        rules.retain(|r| !is_step_keyword_rule(*r));
-        rules.push(Rule::step);
-    }
-    let mut expected: Vec<&'static str> = Vec::new();
-    for r in &rules {
-        if let Some(n) = token_name(*r) {
-            if !expected.contains(&n) {
-                expected.push(n);
-            }
-        }
-    }
-    // After a whole step, offer only the clauses that step takes.
-    if rules.contains(&Rule::EOI) {
-        let chunk = &source[offset..(offset + len).min(source.len())];
-        let step = chunk.split_whitespace().next().unwrap_or("");
-        if STEP_KEYWORDS.contains(&step) {
-            let allowed = allowed_clauses(step);
-            expected.retain(|e| match clause_of_token(e) {
-                Some(c) => allowed.contains(&c),
-                None => true,
-            });
-            // The grammar looks ahead before it tries a clause, so the
-            // clauses are not among pest's attempts: name them here.
-            for c in allowed {
-                let token = clause_token(c);
-                if !expected.contains(&token) {
-                    expected.push(token);
-                }
-            }
-        }
-    }
-    let (found, found_span) = found_at(source, pos);
-    let word = match &found {
-        Found::Token(t) if t.chars().all(|c| c.is_alphanumeric() || c == '_') => Some(t.clone()),
-        _ => None,
-    };
-
-    if let Some(word) = &word {
-        if follows_number(source, pos) && !is_keyword(word) {
-            let error = Error::UnknownUnit {
-                word: word.clone(),
-                suggestion: Unit::suggest(word),
-            };
-            return Diagnostic::new(error, found_span);
-        }
-        if is_keyword(word) && (expected.contains(&"a name") || expected.contains(&"a value")) {
-            return Diagnostic::new(Error::KeywordAsName { word: word.clone() }, found_span);
-        }
-        if STEP_KEYWORDS.contains(&word.as_str()) && rules.contains(&Rule::item_alone) {
-            return Diagnostic::new(Error::StepOutsideTask { word: word.clone() }, found_span);
-        }
-        let candidates: Vec<&'static str> = if rules.contains(&Rule::step) {
-            STEP_KEYWORDS.to_vec()
-        } else if rules.contains(&Rule::item_alone) {
-            ITEM_KEYWORDS.to_vec()
-        } else {
-            expected
-                .iter()
-                .filter_map(|n| n.strip_prefix('`')?.strip_suffix('`'))
-                .collect()
-        };
-        if let Some(s) = suggest::closest(word, candidates.iter().copied()) {
-            if !is_keyword(word) {
-                let suggestion = candidates.iter().copied().find(|c| *c == s);
-                let error = Error::UnknownKeyword {
-                    word: word.clone(),
-                    suggestion,
-                };
-                return Diagnostic::new(error, found_span);
-            }
-        }
-    }
-    if pos >= offset + len {
-        if let Some(b) = unclosed_brace(&source[offset..pos]) {
-            return Diagnostic::new(Error::Unclosed, Span::new(offset + b, offset + b + 1));
-        }
-    }
-    if expected.is_empty() {
-        expected.push("something else");
-    }
-    let chunk = &source[offset..(offset + len).min(source.len())];
-    let form = form_of(chunk);
-    Diagnostic::new(
-        Error::Unexpected {
-            expected,
-            found,
-            form,
-        },
-        found_span,
-    )
-}
-
-/// The form of the step or item that `text` starts with, for help lines.
-fn form_of(text: &str) -> Option<&'static str> {
-    let word = text
-        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
-        .find(|w| !w.is_empty())?;
-    Some(match word {
-        "approach" => "approach left|right|both to OBJECT-or-POINT [in T] [path ...]",
-        "grasp" => "grasp OBJECT [with F] [friction MU] [in T]",
-        "lift" => "lift OBJECT by D [in T] [path ...] [with force ...]",
-        "move" => "move OBJECT to (x, y) [rotate A] [in T] [path ...] [with force ...]",
-        "rotate" => "rotate OBJECT by A [in T] [path ...] [with force ...]",
-        "place" => "place OBJECT on FIXTURE [in T] [path ...] [with force ...]",
-        "insert" => "insert OBJECT into HOLE depth D [in T] [path ...] [with force ...]",
-        "release" => "release OBJECT [in T]",
-        "retreat" => "retreat left|right|both [by D] [in T] [path ...]",
-        "wait" => "wait T",
-        "pick_and_place" => "pick_and_place OBJECT to (x, y) [with force F] [friction MU]",
-        "pin_in_hole" => "pin_in_hole OBJECT into HOLE depth D [with force F] [friction MU]",
-        "rotate_translate" => {
-            "rotate_translate OBJECT to (x, y) by A [in T] [path ...] [with force F] [friction MU]"
-        }
-        "let" => "let NAME = VALUE",
-        "robot" => "robot \"FILE\"",
-        "object" => "object NAME { size W x H  mass M  at (x, y)  [friction MU] }",
-        "fixture" => {
-            "fixture NAME { box from (x, y) to (x, y) }, or fixture NAME { hole at (x, y) width W depth D }"
-        }
-        "controller" => "controller vss|pd|computed_torque { SETTING VALUE ... }",
-        "sensor" => "sensor force { noise F  rate HZ }",
-        "sim" => "sim { step T  control HZ  integrator rk4|euler }",
-        "task" => "task NAME { one step per line }",
-        _ => return None,
-    })
-}
-
-/// The clause a clause keyword starts, as `allowed_clauses` names it.
-fn clause_of_token(token: &str) -> Option<&'static str> {
-    Some(match token {
-        "`in`" => "in",
-        "`rotate`" => "rotate",
-        "`path`" => "path",
-        "`with`" | "`with force`" => "with force",
-        "`friction`" => "friction",
-        _ => return None,
-    })
-}
-
-/// How a clause is named in "expected ...".
-fn clause_token(clause: &str) -> &'static str {
-    match clause {
-        "in" => "`in`",
-        "rotate" => "`rotate`",
-        "path" => "`path`",
-        "with force" => "`with force`",
-        _ => "`friction`",
-    }
-}
-
-/// What stands at `pos`: a word, a number, one character, or the end of the
-/// line or file.
-fn found_at(source: &str, pos: usize) -> (Found, Span) {
-    let rest = &source[pos..];
-    let Some(c) = rest.chars().next() else {
-        return (Found::EndOfFile, Span::at(pos));
-    };
-    if c == '\n' || rest.starts_with("\r\n") {
-        return (Found::EndOfLine, Span::at(pos));
-    }
-    let len = if c.is_alphanumeric() || c == '_' || c == '.' {
-        rest.find(|ch: char| !(ch.is_alphanumeric() || ch == '_' || ch == '.'))
-            .unwrap_or(rest.len())
-    } else {
-        c.len_utf8()
-    };
-    let token = rest[..len].trim_end_matches('.');
-    let len = if token.is_empty() { len } else { token.len() };
-    (
-        Found::Token(rest[..len].to_string()),
-        Span::new(pos, pos + len),
-    )
-}
-
-/// Whether the text just before `pos` (spaces aside) is the end of a number.
-fn follows_number(source: &str, pos: usize) -> bool {
-    let before = source[..pos].trim_end_matches([' ', '\t']);
-    let Some(last) = before.chars().next_back() else {
-        return false;
-    };
-    if !(last.is_ascii_digit() || last == '.') {
-        return false;
-    }
-    // The number must not be the tail of a name such as `p2`.
-    let word_start = before
-        .rfind(|c: char| !(c.is_alphanumeric() || c == '_' || c == '.'))
-        .map_or(0, |i| i + 1);
-    before[word_start..]
-        .chars()
-        .next()
-        .is_some_and(|c| c.is_ascii_digit() || c == '.')
-}
-
-/// The offset of the first `{` in `text` that has no matching `}`.
-fn unclosed_brace(text: &str) -> Option<usize> {
-    let mut open = Vec::new();
-    let mut in_comment = false;
-    for (i, c) in text.char_indices() {
-        match c {
-            '#' => in_comment = true,
-            '\n' => in_comment = false,
-            '{' if !in_comment => open.push(i),
-            '}' if !in_comment => {
-                open.pop();
-            }
-            _ => {}
-        }
-    }
-    open.first().copied()
 }
 
 #[cfg(test)]
 #[allow(clippy::panic, clippy::unwrap_used)]
 mod tests {
+    use super::expr::split_quantity;
     use super::*;
 
     #[test]

@@ -1,0 +1,184 @@
+//! Expressions: quantities with their units, points, names and strings, and
+//! the binary operators ordered by precedence.
+
+use pest::iterators::Pair;
+
+use super::{Builder, Rule, pair_is_reserved};
+use crate::lang::ast::*;
+use crate::lang::diag::{Diagnostic, Error};
+use crate::lang::limits;
+use crate::lang::units::Unit;
+use crate::span::{Span, Spanned};
+
+pub(super) fn unescape(text: &str) -> String {
+    text.replace("\\\"", "\"").replace("\\\\", "\\")
+}
+
+impl Builder {
+    pub(super) fn primary(&self, pair: Pair<'_, Rule>) -> Result<Expr, Diagnostic> {
+        let span = self.span_of(&pair);
+        let rule = pair.as_rule();
+        let kind = match rule {
+            Rule::quantity => {
+                let (number, unit) = split_quantity(pair.as_str());
+                let start = span.start as usize;
+                let number_span = Span::new(start, start + number.len());
+                let value: f64 = number
+                    .parse()
+                    .map_err(|_| Diagnostic::new(Error::NumberNotFinite, number_span))?;
+                if !value.is_finite() {
+                    return Err(Diagnostic::new(Error::NumberNotFinite, number_span));
+                }
+                let unit = match unit {
+                    Some((at, symbol)) => {
+                        let unit_span = Span::new(start + at, start + at + symbol.len());
+                        let unit = Unit::from_symbol(symbol).ok_or_else(|| {
+                            Diagnostic::new(
+                                Error::UnknownUnit {
+                                    word: symbol.to_string(),
+                                    suggestion: None,
+                                },
+                                unit_span,
+                            )
+                        })?;
+                        Some(Spanned::new(unit, unit_span))
+                    }
+                    None => None,
+                };
+                ExprKind::Number { value, unit }
+            }
+            Rule::group => {
+                let mut inner = pair.into_inner().filter(|p| p.as_rule() == Rule::expr);
+                let Some(first) = inner.next() else {
+                    unreachable!("grammar: parentheses hold an expression")
+                };
+                match inner.next() {
+                    Some(second) => ExprKind::Point(
+                        Box::new(self.build_expr(first)?),
+                        Box::new(self.build_expr(second)?),
+                    ),
+                    None => return self.build_expr(first).map(|e| Expr { span, ..e }),
+                }
+            }
+            Rule::name => {
+                let text = pair.as_str();
+                let start = span.start as usize;
+                let (base, member) = match text.split_once('.') {
+                    Some((b, m)) => (b, Some(m)),
+                    None => (text, None),
+                };
+                let base = Ident {
+                    name: base.to_string(),
+                    span: Span::new(start, start + base.len()),
+                };
+                if pair_is_reserved(&base) {
+                    let word = base.name.clone();
+                    return Err(Diagnostic::new(Error::KeywordAsName { word }, base.span));
+                }
+                match member {
+                    Some(m) => {
+                        let at = start + base.name.len() + 1;
+                        ExprKind::Anchor {
+                            base,
+                            member: Ident {
+                                name: m.to_string(),
+                                span: Span::new(at, at + m.len()),
+                            },
+                        }
+                    }
+                    None => ExprKind::Name(base),
+                }
+            }
+            Rule::neg => {
+                let Some(inner) = pair.into_inner().next() else {
+                    unreachable!("grammar: a minus sign has an operand")
+                };
+                ExprKind::Neg(Box::new(self.primary(inner)?))
+            }
+            _ => unreachable!("grammar: not a primary: {rule:?}"),
+        };
+        Ok(Expr { kind, span })
+    }
+}
+
+/// Splits the text of a `quantity` into its number and, if written, its
+/// unit with the unit's offset (the grammar guarantees the shape).
+pub(super) fn split_quantity(text: &str) -> (&str, Option<(usize, &str)>) {
+    let b = text.as_bytes();
+    let mut i = usize::from(b.first() == Some(&b'-'));
+    while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.') {
+        i += 1;
+    }
+    // An exponent: e, an optional sign, digits.
+    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+        let mut j = i + 1;
+        if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
+            j += 1;
+        }
+        if j < b.len() && b[j].is_ascii_digit() {
+            while j < b.len() && b[j].is_ascii_digit() {
+                j += 1;
+            }
+            i = j;
+        }
+    }
+    let rest = &text[i..];
+    let unit = rest.trim_start_matches([' ', '\t']);
+    if unit.is_empty() {
+        (&text[..i], None)
+    } else {
+        (&text[..i], Some((text.len() - unit.len(), unit)))
+    }
+}
+
+impl Builder {
+    /// Orders the flat list `primary (op primary)*` of an `expr` pair by
+    /// precedence: `*` and `/` before `+` and `-`, each left to right. Nesting
+    /// depth is bounded by `limits::check_nesting`, which runs before pest.
+    pub(super) fn build_expr(&self, pair: Pair<'_, Rule>) -> Result<Expr, Diagnostic> {
+        fn join(op: BinOp, l: Expr, r: Expr) -> Expr {
+            Expr {
+                span: l.span.to(r.span),
+                kind: ExprKind::Binary(op, Box::new(l), Box::new(r)),
+            }
+        }
+        // Operators and operands alternate; evaluation recurses once per operator.
+        let span = self.span_of(&pair);
+        let mut parts = pair.into_inner();
+        if parts.len() > 2 * limits::MAX_OPERATORS + 1 {
+            let limit = limits::MAX_OPERATORS;
+            return Err(Diagnostic::new(Error::ExpressionTooLong { limit }, span));
+        }
+        let Some(first) = parts.next() else {
+            unreachable!("grammar: an expression has a first operand")
+        };
+        // `product` is the run of `*` and `/` being built; `sum` what comes
+        // before it, with the `+` or `-` that joins them.
+        let mut product = self.primary(first)?;
+        let mut sum: Option<(Expr, BinOp)> = None;
+        while let (Some(op), Some(operand)) = (parts.next(), parts.next()) {
+            let rhs = self.primary(operand)?;
+            let op = match op.as_str() {
+                "+" => BinOp::Add,
+                "-" => BinOp::Sub,
+                "*" => BinOp::Mul,
+                _ => BinOp::Div,
+            };
+            match op {
+                BinOp::Mul | BinOp::Div => product = join(op, product, rhs),
+                BinOp::Add | BinOp::Sub => {
+                    let left = match sum.take() {
+                        Some((l, lop)) => join(lop, l, product),
+                        None => product,
+                    };
+                    sum = Some((left, op));
+                    product = rhs;
+                }
+            }
+        }
+        Ok(match sum {
+            Some((l, op)) => join(op, l, product),
+            None => product,
+        })
+    }
+}
