@@ -7,6 +7,11 @@
 
 mod clauses;
 mod ops;
+mod primitives;
+mod scene;
+
+use clauses::Tail;
+use ops::StepCtx;
 
 use super::ast::{Arms, Ident, Step, StepKind, TaskDecl};
 use super::consteval::{Binding, Eval, Value};
@@ -229,103 +234,6 @@ impl Lowering<'_, '_> {
                 let target_value = self.eval(|e| e.value(target));
                 self.approach(arms.node, target_value, target.span, span, &tail, None);
             }
-            StepKind::Grasp { object, force } => {
-                let Some(id) = self.object(object) else {
-                    return;
-                };
-                let head = force.as_ref().and_then(|f| {
-                    self.positive(f, Dim::FORCE, "the grip force")
-                        .map(|v| (v, f.span))
-                });
-                if head.is_some() && tail.force.is_some() {
-                    self.diagnostics.push(Diagnostic::new(
-                        Error::DuplicateClause {
-                            clause: "with force",
-                        },
-                        tail.force.map_or(span, |(_, s)| s),
-                    ));
-                }
-                self.grasp(id, object, head, &tail, span, None);
-            }
-            StepKind::Lift { object, by } => {
-                let by = self.positive(by, Dim::LENGTH, "the lift height");
-                let Some(id) = self.object(object) else {
-                    return;
-                };
-                if let Some(by) = by {
-                    self.carry_by(
-                        id,
-                        object,
-                        CarryKind::Lift,
-                        Vec2::new(0.0, by),
-                        0.0,
-                        &tail,
-                        span,
-                        None,
-                    );
-                }
-            }
-            StepKind::Move { object, to } => {
-                let to = self.eval(|e| e.point(to, "the goal of a move"));
-                let Some(id) = self.object(object) else {
-                    return;
-                };
-                if let Some(to) = to {
-                    self.carry_to(
-                        id,
-                        object,
-                        CarryKind::Move,
-                        to,
-                        tail.rotate.unwrap_or(0.0),
-                        &tail,
-                        span,
-                        None,
-                    );
-                }
-            }
-            StepKind::Rotate { object, by } => {
-                let by = self.eval(|e| e.quantity(by, Dim::ANGLE, "a rotation"));
-                let Some(id) = self.object(object) else {
-                    return;
-                };
-                if let Some(by) = by {
-                    self.carry_by(
-                        id,
-                        object,
-                        CarryKind::Rotate,
-                        Vec2::zeros(),
-                        by,
-                        &tail,
-                        span,
-                        None,
-                    );
-                }
-            }
-            StepKind::Place { object, on } => {
-                let (Some(id), Some(fixture)) = (self.object(object), self.fixture(on)) else {
-                    return;
-                };
-                self.place(id, object, fixture, on, &tail, span, None);
-            }
-            StepKind::Insert {
-                object,
-                into,
-                depth,
-            } => {
-                let depth = self.positive(depth, Dim::LENGTH, "an insertion depth");
-                let (Some(id), Some(fixture)) = (self.object(object), self.fixture(into)) else {
-                    return;
-                };
-                if let Some(depth) = depth {
-                    self.insert(id, object, fixture, into, depth, &tail, span, None);
-                }
-            }
-            StepKind::Release { object } => {
-                let Some(id) = self.object(object) else {
-                    return;
-                };
-                self.release(id, object, &tail, span, None);
-            }
             StepKind::Retreat { arms, by } => {
                 let by = match by {
                     Some(e) => self.positive(e, Dim::LENGTH, "a retreat distance"),
@@ -341,26 +249,95 @@ impl Lowering<'_, '_> {
                     self.push(crate::program::OpKind::Wait, span, None, t);
                 }
             }
-            StepKind::PickAndPlace { object, to } => {
-                let to = self.eval(|e| e.point(to, "the goal of pick_and_place"));
+            _ => self.object_step(step, &tail),
+        }
+    }
+
+    /// A step about one object: its arguments are evaluated first, then the
+    /// object (and fixture) looked up, so every mistake is reported.
+    fn object_step(&mut self, step: &Step, tail: &Tail) {
+        let at = |id, name| StepCtx {
+            id,
+            name,
+            tail,
+            span: step.span,
+            primitive: None,
+        };
+        match &step.kind {
+            StepKind::Grasp { object, force } => {
                 let Some(id) = self.object(object) else {
                     return;
                 };
-                if let Some(to) = to {
-                    self.pick_and_place(id, object, to, &tail, span);
+                let head = force.as_ref().and_then(|f| {
+                    self.positive(f, Dim::FORCE, "the grip force")
+                        .map(|v| (v, f.span))
+                });
+                if head.is_some() && tail.force.is_some() {
+                    self.diagnostics.push(Diagnostic::new(
+                        Error::DuplicateClause {
+                            clause: "with force",
+                        },
+                        tail.force.map_or(step.span, |(_, s)| s),
+                    ));
+                }
+                self.grasp(at(id, object), head);
+            }
+            StepKind::Lift { object, by } => {
+                let by = self.positive(by, Dim::LENGTH, "the lift height");
+                if let (Some(id), Some(by)) = (self.object(object), by) {
+                    let shift = Vec2::new(0.0, by);
+                    self.carry_by(at(id, object), CarryKind::Lift, shift, 0.0);
                 }
             }
-            StepKind::PinInHole {
+            StepKind::Move { object, to } => {
+                let to = self.eval(|e| e.point(to, "the goal of a move"));
+                if let (Some(id), Some(to)) = (self.object(object), to) {
+                    let turn = tail.rotate.unwrap_or(0.0);
+                    self.carry_to(at(id, object), CarryKind::Move, to, turn);
+                }
+            }
+            StepKind::Rotate { object, by } => {
+                let by = self.eval(|e| e.quantity(by, Dim::ANGLE, "a rotation"));
+                if let (Some(id), Some(by)) = (self.object(object), by) {
+                    self.carry_by(at(id, object), CarryKind::Rotate, Vec2::zeros(), by);
+                }
+            }
+            StepKind::Place { object, on } => {
+                if let Some((id, fixture)) = self.object_and_fixture(object, on) {
+                    self.place(at(id, object), fixture, on);
+                }
+            }
+            StepKind::Insert {
+                object,
+                into,
+                depth,
+            }
+            | StepKind::PinInHole {
                 object,
                 into,
                 depth,
             } => {
                 let depth = self.positive(depth, Dim::LENGTH, "an insertion depth");
-                let (Some(id), Some(hole)) = (self.object(object), self.fixture(into)) else {
+                let (Some((id, hole)), Some(depth)) =
+                    (self.object_and_fixture(object, into), depth)
+                else {
                     return;
                 };
-                if let Some(depth) = depth {
-                    self.pin_in_hole(id, object, hole, into, depth, &tail, span);
+                if matches!(step.kind, StepKind::Insert { .. }) {
+                    self.insert(at(id, object), hole, into, depth);
+                } else {
+                    self.pin_in_hole(at(id, object), hole, into, depth);
+                }
+            }
+            StepKind::Release { object } => {
+                if let Some(id) = self.object(object) {
+                    self.release(at(id, object));
+                }
+            }
+            StepKind::PickAndPlace { object, to } => {
+                let to = self.eval(|e| e.point(to, "the goal of pick_and_place"));
+                if let (Some(id), Some(to)) = (self.object(object), to) {
+                    self.pick_and_place(at(id, object), to);
                 }
             }
             StepKind::RotateTranslate { object, to, by } => {
@@ -370,13 +347,27 @@ impl Lowering<'_, '_> {
                         e.quantity(by, Dim::ANGLE, "a rotation"),
                     )
                 });
-                let Some(id) = self.object(object) else {
-                    return;
-                };
-                if let (Some(to), Some(by)) = (to, by) {
-                    self.rotate_translate(id, object, to, by, &tail, span);
+                if let (Some(id), Some(to), Some(by)) = (self.object(object), to, by) {
+                    self.rotate_translate(at(id, object), to, by);
                 }
             }
+            StepKind::Broken
+            | StepKind::Approach { .. }
+            | StepKind::Retreat { .. }
+            | StepKind::Wait { .. } => {}
+        }
+    }
+
+    /// The object and the fixture a step names, when both are known (each
+    /// unknown one is reported).
+    fn object_and_fixture(
+        &mut self,
+        object: &Ident,
+        fixture: &Ident,
+    ) -> Option<(ObjectId, FixtureId)> {
+        match (self.object(object), self.fixture(fixture)) {
+            (Some(id), Some(f)) => Some((id, f)),
+            _ => None,
         }
     }
 

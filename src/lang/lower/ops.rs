@@ -1,11 +1,11 @@
 //! The operations a step decodes into, with the checks each one makes on the
-//! scene and the change it makes to it, and the generic primitives built
-//! from them.
+//! scene and the change it makes to it. The generic primitives are built
+//! from them in `primitives.rs`.
 
 use super::super::ast::{Arms, Ident};
 use super::super::defaults::*;
 use super::super::diag::{Diagnostic, Error, Role};
-use super::super::geometry::{self, Rect, Surface};
+use super::super::geometry::{self, Rect};
 use super::clauses::{Force, Tail};
 use super::{Held, Lowering};
 use crate::program::{
@@ -22,156 +22,60 @@ fn motion_duration(distance: f64, turn: f64) -> f64 {
 }
 
 /// How far `angle` is from the nearest multiple of 90°.
-fn tilt(angle: f64) -> f64 {
+pub(super) fn tilt(angle: f64) -> f64 {
     let q = std::f64::consts::FRAC_PI_2;
     geometry::wrap(angle - (angle / q).round() * q)
 }
 
 /// How far `angle` is from upright (the declared orientation, or upside
 /// down: a rectangle looks the same turned half a turn).
-fn off_upright(angle: f64) -> f64 {
+pub(super) fn off_upright(angle: f64) -> f64 {
     let half = std::f64::consts::PI;
     geometry::wrap(angle - (angle / half).round() * half)
 }
 
+/// One step's business with one object: the object and its name as
+/// written, the step's clauses and span, and the primitive the step expands,
+/// if any.
+#[derive(Clone, Copy)]
+pub(super) struct StepCtx<'a> {
+    pub id: ObjectId,
+    pub name: &'a Ident,
+    pub tail: &'a Tail,
+    pub span: Span,
+    pub primitive: Option<Primitive>,
+}
+
+impl<'a> StepCtx<'a> {
+    /// The same step with other clauses.
+    pub fn with_tail<'b>(self, tail: &'b Tail) -> StepCtx<'b>
+    where
+        'a: 'b,
+    {
+        StepCtx {
+            id: self.id,
+            name: self.name,
+            tail,
+            span: self.span,
+            primitive: self.primitive,
+        }
+    }
+
+    /// Every field, for a body that reads them all.
+    pub fn parts(self) -> (ObjectId, &'a Ident, &'a Tail, Span, Option<Primitive>) {
+        (self.id, self.name, self.tail, self.span, self.primitive)
+    }
+
+    /// The same step as part of the primitive `p`.
+    pub fn within(self, p: Primitive) -> StepCtx<'a> {
+        StepCtx {
+            primitive: Some(p),
+            ..self
+        }
+    }
+}
+
 impl Lowering<'_, '_> {
-    fn rect(&self, id: ObjectId) -> Option<Rect> {
-        self.rects.get(id).copied().flatten()
-    }
-
-    fn mass(&self, id: ObjectId) -> Option<f64> {
-        self.world.objects.get(id)?.as_ref().map(|o| o.mass)
-    }
-
-    /// Every surface something could rest on, except the top of `exclude`.
-    /// Owners are numbered fixtures first, then objects.
-    fn surfaces(&self, exclude: ObjectId) -> Vec<Surface> {
-        let mut out = Vec::new();
-        for (i, shape) in self.shapes.iter().enumerate() {
-            for s in shape.iter().flat_map(geometry::solids) {
-                out.push(Surface {
-                    y: s.max.y,
-                    x_min: s.min.x,
-                    x_max: s.max.x,
-                    owner: i,
-                });
-            }
-        }
-        for (i, r) in self.rects.iter().enumerate() {
-            if let Some(r) =
-                r.filter(|r| i != exclude && tilt(r.pose.angle).abs() < LEVEL_TOLERANCE)
-            {
-                let b = r.bounds();
-                out.push(Surface {
-                    y: b.max.y,
-                    x_min: b.min.x,
-                    x_max: b.max.x,
-                    owner: self.shapes.len() + i,
-                });
-            }
-        }
-        out
-    }
-
-    fn owner_name(&self, owner: usize) -> String {
-        let f = self.shapes.len();
-        if owner < f {
-            self.world.fixtures[owner]
-                .as_ref()
-                .map_or_else(String::new, |x| x.name.clone())
-        } else {
-            self.object_name(owner - f)
-        }
-    }
-
-    /// The surface under `rect` and the gap down to it.
-    fn support(&self, id: ObjectId, rect: &Rect) -> Option<(Surface, f64)> {
-        let s = geometry::support_below(rect, &self.surfaces(id))?;
-        Some((s, rect.bounds().min.y - s.y))
-    }
-
-    fn resting(&self, id: ObjectId) -> bool {
-        self.rect(id)
-            .and_then(|r| self.support(id, &r))
-            .is_some_and(|(_, gap)| gap <= REST_TOLERANCE)
-    }
-
-    /// Reports every fixture and object that `rect` (object `id`) overlaps;
-    /// of the other objects only those numbered from `others_from` on.
-    fn check_clear(&mut self, id: ObjectId, rect: &Rect, span: Span, others_from: usize) -> bool {
-        let corners = rect.corners();
-        let mut hits: Vec<(String, f64)> = Vec::new();
-        for (i, shape) in self.shapes.iter().enumerate() {
-            let depth = shape
-                .iter()
-                .flat_map(geometry::solids)
-                .map(|s| geometry::penetration(&corners, &s.corners()))
-                .fold(f64::NEG_INFINITY, f64::max);
-            if depth > OVERLAP_TOLERANCE {
-                hits.push((self.owner_name(i), depth));
-            }
-        }
-        for (j, other) in self.rects.iter().enumerate().skip(others_from) {
-            if let Some(o) = other.filter(|_| j != id) {
-                let depth = geometry::penetration(&corners, &o.corners());
-                if depth > OVERLAP_TOLERANCE {
-                    hits.push((self.object_name(j), depth));
-                }
-            }
-        }
-        let object = self.object_name(id);
-        let clear = hits.is_empty();
-        for (other, depth) in hits {
-            self.state_error(Diagnostic::new(
-                Error::Overlap {
-                    object: object.clone(),
-                    other,
-                    depth,
-                },
-                span,
-            ));
-        }
-        clear
-    }
-
-    /// Objects start resting where they are put: not inside anything, not
-    /// in the air.
-    pub(super) fn check_placement(&mut self) {
-        for id in 0..self.rects.len() {
-            let (Some(rect), Some(object)) = (self.rect(id), self.world.objects[id].as_ref())
-            else {
-                continue;
-            };
-            let span = object.at_span;
-            // Each pair of objects once.
-            // Something put inside another thing is not also "floating".
-            if self.check_clear(id, &rect, span, id + 1) {
-                self.check_floating(id, &rect, span);
-            }
-        }
-    }
-
-    fn check_floating(&mut self, id: ObjectId, rect: &Rect, span: Span) {
-        let object = self.object_name(id);
-        match self.support(id, rect) {
-            None => self.state_error(Diagnostic::new(
-                Error::Floating { object, drop: None },
-                span,
-            )),
-            Some((s, gap)) if gap > REST_TOLERANCE => {
-                let onto = self.owner_name(s.owner);
-                self.state_error(Diagnostic::new(
-                    Error::Floating {
-                        object,
-                        drop: Some((gap, onto)),
-                    },
-                    span,
-                ));
-            }
-            Some(_) => {}
-        }
-    }
-
     /// Where a tip goes to grasp object `id` from `side`: the middle of the
     /// face that looks towards the arm, raised if needed so that the pad
     /// clears the surface the object rests on, backed off by the standoff.
@@ -344,15 +248,8 @@ impl Lowering<'_, '_> {
         }
     }
 
-    pub(super) fn grasp(
-        &mut self,
-        id: ObjectId,
-        name: &Ident,
-        head_force: Option<(f64, Span)>,
-        tail: &Tail,
-        span: Span,
-        primitive: Option<Primitive>,
-    ) {
+    pub(super) fn grasp(&mut self, s: StepCtx<'_>, head_force: Option<(f64, Span)>) {
+        let (id, name, tail, span, primitive) = s.parts();
         if let Some(h) = self.held {
             if h.object == id {
                 let d = Diagnostic::new(
@@ -467,36 +364,16 @@ impl Lowering<'_, '_> {
         c
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn carry_by(
-        &mut self,
-        id: ObjectId,
-        name: &Ident,
-        kind: CarryKind,
-        shift: Vec2,
-        turn: f64,
-        tail: &Tail,
-        span: Span,
-        primitive: Option<Primitive>,
-    ) {
+    pub(super) fn carry_by(&mut self, s: StepCtx<'_>, kind: CarryKind, shift: Vec2, turn: f64) {
+        let id = s.id;
         let Some(from) = self.rect(id).map(|r| r.pose.position) else {
             return;
         };
-        self.carry_to(id, name, kind, from + shift, turn, tail, span, primitive);
+        self.carry_to(s, kind, from + shift, turn);
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn carry_to(
-        &mut self,
-        id: ObjectId,
-        name: &Ident,
-        kind: CarryKind,
-        point: Vec2,
-        turn: f64,
-        tail: &Tail,
-        span: Span,
-        primitive: Option<Primitive>,
-    ) {
+    pub(super) fn carry_to(&mut self, s: StepCtx<'_>, kind: CarryKind, point: Vec2, turn: f64) {
+        let id = s.id;
         let Some(from) = self.rect(id).map(|r| r.pose) else {
             return;
         };
@@ -504,22 +381,18 @@ impl Lowering<'_, '_> {
             position: point,
             angle: from.angle + turn,
         };
-        self.carry(id, name, kind, to, None, tail, span, primitive);
+        self.carry(s, kind, to, None);
     }
 
     /// Moves the held object `id` to `to` along a path, tips following.
-    #[allow(clippy::too_many_arguments)]
-    fn carry(
+    pub(super) fn carry(
         &mut self,
-        id: ObjectId,
-        name: &Ident,
+        s: StepCtx<'_>,
         kind: CarryKind,
         to: Pose,
         fixture: Option<FixtureId>,
-        tail: &Tail,
-        span: Span,
-        primitive: Option<Primitive>,
     ) {
+        let (id, name, tail, span, primitive) = s.parts();
         let verb = match kind {
             CarryKind::Lift => "lift",
             CarryKind::Move => "move",
@@ -589,17 +462,8 @@ impl Lowering<'_, '_> {
         );
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn place(
-        &mut self,
-        id: ObjectId,
-        name: &Ident,
-        fixture: FixtureId,
-        fixture_name: &Ident,
-        tail: &Tail,
-        span: Span,
-        primitive: Option<Primitive>,
-    ) {
+    pub(super) fn place(&mut self, s: StepCtx<'_>, fixture: FixtureId, fixture_name: &Ident) {
+        let StepCtx { id, name, span, .. } = s;
         if self.holding(id, name, "place").is_none() {
             return;
         }
@@ -656,21 +520,12 @@ impl Lowering<'_, '_> {
             angle: rect.pose.angle,
         };
         let _ = self.check_clear(id, &Rect { pose: to, ..rect }, span, 0);
-        self.carry(
-            id,
-            name,
-            CarryKind::Place,
-            to,
-            Some(fixture),
-            tail,
-            span,
-            primitive,
-        );
+        self.carry(s, CarryKind::Place, to, Some(fixture));
     }
 
     /// The hole of fixture `hole`, with the checks every insertion makes:
     /// the object fits and the depth does.
-    fn hole_for(
+    pub(super) fn hole_for(
         &mut self,
         id: ObjectId,
         name: &Ident,
@@ -737,18 +592,14 @@ impl Lowering<'_, '_> {
         ))
     }
 
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn insert(
         &mut self,
-        id: ObjectId,
-        name: &Ident,
+        s: StepCtx<'_>,
         hole: FixtureId,
         hole_name: &Ident,
         depth: f64,
-        tail: &Tail,
-        span: Span,
-        primitive: Option<Primitive>,
     ) {
+        let StepCtx { id, name, span, .. } = s;
         if self.holding(id, name, "insert").is_none() {
             return;
         }
@@ -797,26 +648,11 @@ impl Lowering<'_, '_> {
             position: Vec2::new(rect.pose.position.x, top.y - depth + half_h),
             angle: rect.pose.angle,
         };
-        self.carry(
-            id,
-            name,
-            CarryKind::Insert,
-            to,
-            Some(hole),
-            tail,
-            span,
-            primitive,
-        );
+        self.carry(s, CarryKind::Insert, to, Some(hole));
     }
 
-    pub(super) fn release(
-        &mut self,
-        id: ObjectId,
-        name: &Ident,
-        tail: &Tail,
-        span: Span,
-        primitive: Option<Primitive>,
-    ) {
+    pub(super) fn release(&mut self, s: StepCtx<'_>) {
+        let (id, name, tail, span, primitive) = s.parts();
         let Some(held) = self.holding(id, name, "release") else {
             return;
         };
@@ -901,269 +737,5 @@ impl Lowering<'_, '_> {
             });
         }
         self.move_tips(goals, span, tail, primitive, false);
-    }
-
-    /// Approach and grasp with both arms, as a primitive does for a free object.
-    fn take(&mut self, id: ObjectId, name: &Ident, tail: &Tail, span: Span, p: Primitive) -> bool {
-        if self.held.is_some_and(|h| h.object == id) {
-            return true;
-        }
-        let approach_tail = Tail::default();
-        self.approach(
-            Arms::Both,
-            super::super::consteval::Value::Object(id),
-            name.span,
-            span,
-            &approach_tail,
-            Some(p),
-        );
-        let grasp_tail = Tail {
-            duration: None,
-            friction: tail.friction,
-            force: tail.force,
-            ..Tail::default()
-        };
-        self.grasp(id, name, None, &grasp_tail, span, Some(p));
-        self.held.is_some_and(|h| h.object == id)
-    }
-
-    /// Release and retreat both arms, as a primitive ends.
-    fn let_go(&mut self, id: ObjectId, name: &Ident, span: Span, p: Primitive) {
-        self.release(id, name, &Tail::default(), span, Some(p));
-        let tail = Tail::default();
-        self.retreat(Arms::Both, RETREAT_DISTANCE, &tail, span, Some(p));
-    }
-
-    /// A tail with only the force of the primitive's own clause.
-    fn force_only(tail: &Tail) -> Tail {
-        Tail {
-            force: tail.force.filter(|(f, _)| matches!(f, Force::Constant(_))),
-            ..Tail::default()
-        }
-    }
-
-    pub(super) fn pick_and_place(
-        &mut self,
-        id: ObjectId,
-        name: &Ident,
-        to: Vec2,
-        tail: &Tail,
-        span: Span,
-    ) {
-        let p = Primitive::PickAndPlace;
-        let Some(rect) = self.rect(id) else { return };
-        // The goal must be a resting place on a fixture.
-        let goal = Rect {
-            pose: Pose {
-                position: to,
-                angle: rect.pose.angle,
-            },
-            ..rect
-        };
-        let support = self.support(id, &goal);
-        let fixture = match support {
-            Some((s, _)) if s.owner >= self.shapes.len() => {
-                let other = self.owner_name(s.owner);
-                self.diagnostics.push(Diagnostic::new(
-                    Error::StackOnObject {
-                        object: name.name.clone(),
-                        other,
-                    },
-                    span,
-                ));
-                return;
-            }
-            Some((s, gap)) if gap.abs() <= 0.01 => s.owner,
-            Some((s, gap)) => {
-                let fixture = self.owner_name(s.owner);
-                self.diagnostics.push(Diagnostic::new(
-                    Error::NotRestingAt {
-                        object: name.name.clone(),
-                        support: Some((fixture, to.y - gap)),
-                    },
-                    span,
-                ));
-                return;
-            }
-            None => {
-                self.diagnostics.push(Diagnostic::new(
-                    Error::NotRestingAt {
-                        object: name.name.clone(),
-                        support: None,
-                    },
-                    span,
-                ));
-                return;
-            }
-        };
-        if !self.take(id, name, tail, span, p) {
-            return;
-        }
-        let Some(rect) = self.rect(id) else { return };
-        let bottom = rect.bounds().min.y;
-        let goal_bottom = goal.bounds().min.y;
-        let transport = bottom.max(goal_bottom) + LIFT_CLEARANCE;
-        let none = Self::force_only(tail);
-        if transport > bottom + 1e-9 {
-            self.carry_by(
-                id,
-                name,
-                CarryKind::Lift,
-                Vec2::new(0.0, transport - bottom),
-                0.0,
-                &none,
-                span,
-                Some(p),
-            );
-        }
-        let above = Vec2::new(to.x, to.y + (transport - goal_bottom));
-        self.carry_to(
-            id,
-            name,
-            CarryKind::Move,
-            above,
-            0.0,
-            &Tail::default(),
-            span,
-            Some(p),
-        );
-        let fixture_name = Ident {
-            name: self.owner_name(fixture),
-            span,
-        };
-        self.place(
-            id,
-            name,
-            fixture,
-            &fixture_name,
-            &Tail::default(),
-            span,
-            Some(p),
-        );
-        self.let_go(id, name, span, p);
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn pin_in_hole(
-        &mut self,
-        id: ObjectId,
-        name: &Ident,
-        hole: FixtureId,
-        hole_name: &Ident,
-        depth: f64,
-        tail: &Tail,
-        span: Span,
-    ) {
-        let p = Primitive::PinInHole;
-        let Some((top, ..)) = self.hole_for(id, name, hole, hole_name, depth, span) else {
-            return;
-        };
-        let resting = self.resting(id);
-        if !self.take(id, name, tail, span, p) {
-            return;
-        }
-        let none = Self::force_only(tail);
-        let Some(rect) = self.rect(id) else { return };
-        let bottom = rect.bounds().min.y;
-        let clear = top.y + HOLE_CLEARANCE;
-        if resting || bottom < clear {
-            let lift = (bottom + LIFT_CLEARANCE).max(clear) - bottom;
-            self.carry_by(
-                id,
-                name,
-                CarryKind::Lift,
-                Vec2::new(0.0, lift),
-                0.0,
-                &none,
-                span,
-                Some(p),
-            );
-        }
-        let Some(rect) = self.rect(id) else { return };
-        let half_now = rect.pose.position.y - rect.bounds().min.y;
-        let above = Vec2::new(top.x, clear + half_now);
-        self.carry_to(
-            id,
-            name,
-            CarryKind::Move,
-            above,
-            0.0,
-            &Tail::default(),
-            span,
-            Some(p),
-        );
-        // Align: turn upright above the hole, bottom at the clearance.
-        let Some(rect) = self.rect(id) else { return };
-        let turn = -off_upright(rect.pose.angle);
-        let level = Rect {
-            pose: Pose {
-                angle: rect.pose.angle + turn,
-                ..rect.pose
-            },
-            ..rect
-        };
-        let half_level = level.pose.position.y - level.bounds().min.y;
-        let aligned = Pose {
-            position: Vec2::new(top.x, clear + half_level),
-            angle: rect.pose.angle + turn,
-        };
-        self.carry(
-            id,
-            name,
-            CarryKind::Align,
-            aligned,
-            None,
-            &Tail::default(),
-            span,
-            Some(p),
-        );
-        let insert_tail = Self::force_only(tail);
-        self.insert(
-            id,
-            name,
-            hole,
-            hole_name,
-            depth,
-            &insert_tail,
-            span,
-            Some(p),
-        );
-        self.let_go(id, name, span, p);
-    }
-
-    pub(super) fn rotate_translate(
-        &mut self,
-        id: ObjectId,
-        name: &Ident,
-        to: Vec2,
-        by: f64,
-        tail: &Tail,
-        span: Span,
-    ) {
-        let p = Primitive::RotateTranslate;
-        let resting = self.resting(id);
-        if !self.take(id, name, tail, span, p) {
-            return;
-        }
-        if resting {
-            let none = Self::force_only(tail);
-            self.carry_by(
-                id,
-                name,
-                CarryKind::Lift,
-                Vec2::new(0.0, LIFT_CLEARANCE),
-                0.0,
-                &none,
-                span,
-                Some(p),
-            );
-        }
-        let motion = Tail {
-            duration: tail.duration,
-            path: tail.path,
-            force: tail.force,
-            ..Tail::default()
-        };
-        self.carry_to(id, name, CarryKind::Move, to, by, &motion, span, Some(p));
     }
 }
