@@ -133,77 +133,26 @@ struct Held {
 /// Lays the operations of every task of `program` out in time as phases.
 /// The tips start at the robot's home poses.
 pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
-    let pad = robot.contact.pad_radius;
-    let mut tips = [robot.left.home, robot.right.home].map(|h| TipPose::new(h[0], h[1], h[2]));
-    let mut held: Option<Held> = None;
-    // Where each object is now (the approach needs the angle of the face).
-    let mut poses: Vec<Pose> = program.objects.iter().map(|o| o.pose).collect();
-    let mut out = Vec::new();
-    let mut t = 0.0;
+    let mut layout = Layout {
+        pad: robot.contact.pad_radius,
+        tips: [robot.left.home, robot.right.home].map(|h| TipPose::new(h[0], h[1], h[2])),
+        held: None,
+        poses: program.objects.iter().map(|o| o.pose).collect(),
+        out: Vec::new(),
+        t: 0.0,
+        current: Current::default(),
+    };
     let ops = program.tasks.iter().flat_map(|task| task.ops.iter());
     for (index, op) in ops.enumerate() {
-        // Each phase starts where the one before it ends.
-        let make = |name, duration: f64, arms, chain, tips, object, squeeze, friction| Phase {
-            name,
-            op: index,
+        layout.current = Current {
+            index,
             span: op.span,
             primitive: op.primitive,
-            start: 0.0,
-            end: duration,
-            arms,
-            chain,
-            tips,
-            object,
-            squeeze,
-            friction,
-        };
-        let mut push = |out: &mut Vec<Phase>, mut phase: Phase| {
-            phase.start = t;
-            phase.end += t;
-            t = phase.end;
-            out.push(phase);
-        };
-        let no_force = ForceProfile::constant(0.0);
-        // Tips moving on their own, no object carried.
-        let free = |name, duration, arms, tips| {
-            make(name, duration, arms, Chain::Open, tips, None, no_force, 0.0)
+            duration: op.duration,
         };
         match &op.kind {
             OpKind::Approach { tips: goals, path } | OpKind::Retreat { tips: goals, path } => {
-                let mut motion = tips.map(|p| TipMotion::Free {
-                    from: p,
-                    to: p,
-                    path: PathKind::Quintic,
-                });
-                let mut arms = [false; 2];
-                for side in ArmSide::BOTH {
-                    let i = side.index();
-                    let Some(TipGoal { point, face }) = goals[i] else {
-                        continue;
-                    };
-                    let from = tips[i];
-                    // Link 3 turns to point into the face it will grasp.
-                    let phi = match face {
-                        Some(f) => {
-                            let pose = poses
-                                .get(f.object)
-                                .copied()
-                                .unwrap_or(Pose::new(0.0, 0.0, 0.0));
-                            nearest(phi_into(rotate(f.local_normal, pose.angle)), from.phi)
-                        }
-                        None => from.phi,
-                    };
-                    let to = TipPose::new(point.x, point.y, phi);
-                    motion[i] = TipMotion::Free {
-                        from,
-                        to,
-                        path: *path,
-                    };
-                    tips[i] = to;
-                    arms[i] = true;
-                }
-                let name = op.kind.name();
-                push(&mut out, free(name, op.duration, arms, motion));
+                layout.free_motion(op.kind.name(), goals, *path);
             }
             OpKind::Grasp {
                 object,
@@ -211,177 +160,273 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                 contacts,
                 force,
                 friction,
-            } => {
-                // Close: each tip moves onto its face, touching.
-                let mut motion = [TipMotion::Held(dummy_grasp()); 2];
-                let mut grasp = [dummy_grasp(); 2];
-                for side in ArmSide::BOTH {
-                    let i = side.index();
-                    let c = contacts[i];
-                    let p = face_point(pose, &c, pad);
-                    let phi = nearest(phi_into(rotate(c.local_normal, pose.angle)), tips[i].phi);
-                    let to = TipPose::new(p.x, p.y, phi);
-                    motion[i] = TipMotion::Free {
-                        from: tips[i],
-                        to,
-                        path: PathKind::Quintic,
-                    };
-                    tips[i] = to;
-                    grasp[i] = Grasp {
-                        local_point: c.local_point,
-                        local_normal: c.local_normal,
-                        phi_offset: phi - pose.angle,
-                    };
-                }
-                let half = op.duration / 2.0;
-                push(&mut out, free("close", half, [true; 2], motion));
-                let still = ObjectMotion::still(*object, *pose, true);
-                let squeeze = ForceProfile {
-                    start: 0.0,
-                    end: *force,
-                    ramp: half,
-                };
-                let hold = grasp.map(TipMotion::Held);
-                push(
-                    &mut out,
-                    make(
-                        "squeeze",
-                        half,
-                        [true; 2],
-                        Chain::Closed,
-                        hold,
-                        Some(still),
-                        squeeze,
-                        *friction,
-                    ),
-                );
-                held = Some(Held {
-                    object: *object,
-                    pose: *pose,
-                    grasp,
-                    force: *force,
-                    friction: *friction,
-                    supported: true,
-                });
-            }
+            } => layout.grasp(*object, pose, contacts, *force, *friction),
             OpKind::Carry {
                 object,
-                from,
                 to,
                 path,
                 force,
                 rests,
+                from,
                 ..
-            } => {
-                let Some(h) = held.as_mut() else { continue };
-                let motion = ObjectMotion {
-                    object: *object,
-                    from: *from,
-                    to: *to,
-                    path: *path,
-                    supported: false,
-                };
-                let hold = h.grasp.map(TipMotion::Held);
-                let name = op.kind.name();
-                let friction = h.friction;
-                h.pose = *to;
-                if let Some(p) = poses.get_mut(*object) {
-                    *p = *to;
-                }
-                h.force = force.end;
-                h.supported = *rests;
-                for side in ArmSide::BOTH {
-                    tips[side.index()] = held_tip(to, &h.grasp[side.index()], pad);
-                }
-                push(
-                    &mut out,
-                    make(
-                        name,
-                        op.duration,
-                        [true; 2],
-                        Chain::Closed,
-                        hold,
-                        Some(motion),
-                        *force,
-                        friction,
-                    ),
-                );
-            }
-            OpKind::Release { .. } => {
-                let Some(h) = held.take() else { continue };
-                let half = op.duration / 2.0;
-                let still = ObjectMotion::still(h.object, h.pose, h.supported);
-                let unsqueeze = ForceProfile {
-                    start: h.force,
-                    end: 0.0,
-                    ramp: half,
-                };
-                let hold = h.grasp.map(TipMotion::Held);
-                push(
-                    &mut out,
-                    make(
-                        "unsqueeze",
-                        half,
-                        [true; 2],
-                        Chain::Closed,
-                        hold,
-                        Some(still),
-                        unsqueeze,
-                        h.friction,
-                    ),
-                );
-                // Open: each tip backs off its face by the standoff.
-                let mut motion = [TipMotion::Held(dummy_grasp()); 2];
-                for side in ArmSide::BOTH {
-                    let i = side.index();
-                    let g = &h.grasp[i];
-                    let p = h.pose.position
-                        + rotate(
-                            g.local_point + g.local_normal * (pad + STANDOFF),
-                            h.pose.angle,
-                        );
-                    let to = TipPose::new(p.x, p.y, tips[i].phi);
-                    motion[i] = TipMotion::Free {
-                        from: tips[i],
-                        to,
-                        path: PathKind::Quintic,
-                    };
-                    tips[i] = to;
-                }
-                push(&mut out, free("open", half, [true; 2], motion));
-            }
-            OpKind::Wait => match &held {
-                Some(h) => {
-                    let still = ObjectMotion::still(h.object, h.pose, h.supported);
-                    let hold = h.grasp.map(TipMotion::Held);
-                    let squeeze = ForceProfile::constant(h.force);
-                    let friction = h.friction;
-                    push(
-                        &mut out,
-                        make(
-                            "wait",
-                            op.duration,
-                            [true; 2],
-                            Chain::Closed,
-                            hold,
-                            Some(still),
-                            squeeze,
-                            friction,
-                        ),
-                    );
-                }
-                None => {
-                    let motion = tips.map(|p| TipMotion::Free {
-                        from: p,
-                        to: p,
-                        path: PathKind::Quintic,
-                    });
-                    push(&mut out, free("wait", op.duration, [false; 2], motion));
-                }
-            },
+            } => layout.carry(op.kind.name(), *object, [*from, *to], *path, *force, *rests),
+            OpKind::Release { .. } => layout.release(),
+            OpKind::Wait => layout.wait(),
         }
     }
-    out
+    layout.out
+}
+
+/// The operation being laid out.
+#[derive(Debug, Clone, Copy, Default)]
+struct Current {
+    /// Counted across tasks.
+    index: usize,
+    span: Span,
+    primitive: Option<Primitive>,
+    duration: f64,
+}
+
+/// The state of the scene while the operations are laid out one after the
+/// other: where the tips and the objects are, what is held, and the time.
+struct Layout {
+    pad: f64,
+    tips: [TipPose; 2],
+    held: Option<Held>,
+    /// Where each object is now (the approach needs the angle of the face).
+    poses: Vec<Pose>,
+    out: Vec<Phase>,
+    t: f64,
+    current: Current,
+}
+
+impl Layout {
+    /// A phase of the current operation with the tips moving on their own
+    /// and no object carried.
+    fn open(
+        &self,
+        name: &'static str,
+        duration: f64,
+        arms: [bool; 2],
+        tips: [TipMotion; 2],
+    ) -> Phase {
+        Phase {
+            name,
+            op: self.current.index,
+            span: self.current.span,
+            primitive: self.current.primitive,
+            start: 0.0,
+            end: duration,
+            arms,
+            chain: Chain::Open,
+            tips,
+            object: None,
+            squeeze: ForceProfile::constant(0.0),
+            friction: 0.0,
+        }
+    }
+
+    /// A phase of the current operation with both tips holding `object`.
+    fn closed(
+        &self,
+        name: &'static str,
+        duration: f64,
+        grasp: &[Grasp; 2],
+        object: ObjectMotion,
+        squeeze: ForceProfile,
+        friction: f64,
+    ) -> Phase {
+        Phase {
+            chain: Chain::Closed,
+            object: Some(object),
+            squeeze,
+            friction,
+            ..self.open(name, duration, [true; 2], grasp.map(TipMotion::Held))
+        }
+    }
+
+    /// Appends `phase`, starting where the one before it ends.
+    fn push(&mut self, mut phase: Phase) {
+        phase.start = self.t;
+        phase.end += self.t;
+        self.t = phase.end;
+        self.out.push(phase);
+    }
+
+    /// Every tip standing still.
+    fn standing(&self) -> [TipMotion; 2] {
+        self.tips.map(|p| TipMotion::Free {
+            from: p,
+            to: p,
+            path: PathKind::Quintic,
+        })
+    }
+
+    /// An approach or a retreat: each named tip moves on its own.
+    fn free_motion(&mut self, name: &'static str, goals: &[Option<TipGoal>; 2], path: PathKind) {
+        let mut motion = self.standing();
+        let mut arms = [false; 2];
+        for side in ArmSide::BOTH {
+            let i = side.index();
+            let Some(TipGoal { point, face }) = goals[i] else {
+                continue;
+            };
+            let from = self.tips[i];
+            // Link 3 turns to point into the face it will grasp.
+            let phi = match face {
+                Some(f) => {
+                    let pose = self
+                        .poses
+                        .get(f.object)
+                        .copied()
+                        .unwrap_or(Pose::new(0.0, 0.0, 0.0));
+                    nearest(phi_into(rotate(f.local_normal, pose.angle)), from.phi)
+                }
+                None => from.phi,
+            };
+            let to = TipPose::new(point.x, point.y, phi);
+            motion[i] = TipMotion::Free { from, to, path };
+            self.tips[i] = to;
+            arms[i] = true;
+        }
+        let phase = self.open(name, self.current.duration, arms, motion);
+        self.push(phase);
+    }
+
+    /// A grasp: `close` (each tip moves onto its face, touching), then
+    /// `squeeze` (the grip rises to `force`).
+    fn grasp(
+        &mut self,
+        object: ObjectId,
+        pose: &Pose,
+        contacts: &[FaceRef; 2],
+        force: f64,
+        friction: f64,
+    ) {
+        let mut motion = [TipMotion::Held(dummy_grasp()); 2];
+        let mut grasp = [dummy_grasp(); 2];
+        for side in ArmSide::BOTH {
+            let i = side.index();
+            let c = contacts[i];
+            let p = face_point(pose, &c, self.pad);
+            let phi = nearest(
+                phi_into(rotate(c.local_normal, pose.angle)),
+                self.tips[i].phi,
+            );
+            let to = TipPose::new(p.x, p.y, phi);
+            motion[i] = TipMotion::Free {
+                from: self.tips[i],
+                to,
+                path: PathKind::Quintic,
+            };
+            self.tips[i] = to;
+            grasp[i] = Grasp {
+                local_point: c.local_point,
+                local_normal: c.local_normal,
+                phi_offset: phi - pose.angle,
+            };
+        }
+        let half = self.current.duration / 2.0;
+        let close = self.open("close", half, [true; 2], motion);
+        self.push(close);
+        let still = ObjectMotion::still(object, *pose, true);
+        let squeeze = ForceProfile {
+            start: 0.0,
+            end: force,
+            ramp: half,
+        };
+        let squeeze = self.closed("squeeze", half, &grasp, still, squeeze, friction);
+        self.push(squeeze);
+        self.held = Some(Held {
+            object,
+            pose: *pose,
+            grasp,
+            force,
+            friction,
+            supported: true,
+        });
+    }
+
+    /// The held object carried from `from` to `to`, the tips
+    /// following at their grasps.
+    fn carry(
+        &mut self,
+        name: &'static str,
+        object: ObjectId,
+        [from, to]: [Pose; 2],
+        path: PathKind,
+        force: ForceProfile,
+        rests: bool,
+    ) {
+        let Some(h) = self.held.as_mut() else { return };
+        let motion = ObjectMotion {
+            object,
+            from,
+            to,
+            path,
+            supported: false,
+        };
+        let (grasp, friction) = (h.grasp, h.friction);
+        h.pose = to;
+        h.force = force.end;
+        h.supported = rests;
+        if let Some(p) = self.poses.get_mut(object) {
+            *p = to;
+        }
+        for side in ArmSide::BOTH {
+            self.tips[side.index()] = held_tip(&to, &grasp[side.index()], self.pad);
+        }
+        let phase = self.closed(name, self.current.duration, &grasp, motion, force, friction);
+        self.push(phase);
+    }
+
+    /// A release: `unsqueeze` (the grip falls to zero), then `open` (each
+    /// tip backs off its face by the standoff).
+    fn release(&mut self) {
+        let Some(h) = self.held.take() else { return };
+        let half = self.current.duration / 2.0;
+        let still = ObjectMotion::still(h.object, h.pose, h.supported);
+        let unsqueeze = ForceProfile {
+            start: h.force,
+            end: 0.0,
+            ramp: half,
+        };
+        let phase = self.closed("unsqueeze", half, &h.grasp, still, unsqueeze, h.friction);
+        self.push(phase);
+        let mut motion = [TipMotion::Held(dummy_grasp()); 2];
+        for side in ArmSide::BOTH {
+            let i = side.index();
+            let g = &h.grasp[i];
+            let p = h.pose.position
+                + rotate(
+                    g.local_point + g.local_normal * (self.pad + STANDOFF),
+                    h.pose.angle,
+                );
+            let to = TipPose::new(p.x, p.y, self.tips[i].phi);
+            motion[i] = TipMotion::Free {
+                from: self.tips[i],
+                to,
+                path: PathKind::Quintic,
+            };
+            self.tips[i] = to;
+        }
+        let open = self.open("open", half, [true; 2], motion);
+        self.push(open);
+    }
+
+    /// A wait: holding still whatever is held, or the tips standing.
+    fn wait(&mut self) {
+        let duration = self.current.duration;
+        let phase = match &self.held {
+            Some(h) => {
+                let still = ObjectMotion::still(h.object, h.pose, h.supported);
+                let squeeze = ForceProfile::constant(h.force);
+                self.closed("wait", duration, &h.grasp, still, squeeze, h.friction)
+            }
+            None => self.open("wait", duration, [false; 2], self.standing()),
+        };
+        self.push(phase);
+    }
 }
 
 fn dummy_grasp() -> Grasp {
