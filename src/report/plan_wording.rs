@@ -13,7 +13,27 @@ fn length(v: f64) -> String {
     quantity(v, Dim::LENGTH)
 }
 
+/// The words of a finding of the plan.
 pub fn describe(e: &PlanError) -> Wording {
+    match e {
+        PlanError::Unreachable { .. }
+        | PlanError::NearSingular { .. }
+        | PlanError::JointLimit { .. }
+        | PlanError::TorqueLimit { .. }
+        | PlanError::TipTooFast { .. }
+        | PlanError::GripSlips { .. } => arms(e),
+        PlanError::TooShort { .. }
+        | PlanError::NotFinite { .. }
+        | PlanError::FacesNotOpposed { .. }
+        | PlanError::Unsettled { .. }
+        | PlanError::TooLong { .. }
+        | PlanError::AbruptStart { .. } => timing(e),
+    }
+}
+
+/// What the arms cannot do: reach, singular poses, joint and torque limits,
+/// tip speed, grip.
+fn arms(e: &PlanError) -> Wording {
     match *e {
         PlanError::Unreachable {
             arm,
@@ -23,9 +43,17 @@ pub fn describe(e: &PlanError) -> Wording {
             reach_max,
         } => {
             let why = if distance > reach_max {
-                format!("{} from its base, beyond its reach of {}", length(distance), length(reach_max))
+                format!(
+                    "{} from its base, beyond its reach of {}",
+                    length(distance),
+                    length(reach_max)
+                )
             } else {
-                format!("{} from its base, closer than its links allow ({})", length(distance), length(reach_min))
+                format!(
+                    "{} from its base, closer than its links allow ({})",
+                    length(distance),
+                    length(reach_min)
+                )
             };
             let help = if distance > reach_max {
                 "move the target toward the arm's base, or use the other arm"
@@ -125,6 +153,13 @@ pub fn describe(e: &PlanError) -> Wording {
                 Some(help),
             )
         }
+        _ => w(e.code(), "", None),
+    }
+}
+
+/// What the timing, the paths or the numbers do not allow.
+fn timing(e: &PlanError) -> Wording {
+    match *e {
         PlanError::TooShort {
             what,
             duration,
@@ -207,5 +242,6 @@ pub fn describe(e: &PlanError) -> Wording {
                 if axis == "y" { "n" } else { "m" }
             )),
         ),
+        _ => w(e.code(), "", None),
     }
 }

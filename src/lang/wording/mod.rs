@@ -2,8 +2,11 @@
 //! line that says what to write instead. Kept apart from the error data in
 //! `diag.rs` so that the data can be tested and serialized without prose.
 
+mod scene;
+
 use super::diag::{Bound, Error, Found, NameKind, Role, Shape};
 use super::units::{Dim, UNIT_SYMBOLS};
+use scene::{held_and_grip, placement};
 
 pub struct Wording {
     pub message: String,
@@ -153,7 +156,72 @@ pub fn role(role: Role) -> &'static str {
     }
 }
 
+/// The words of `error`: each section of [`Error`] has its own function.
 pub fn describe(error: &Error) -> Wording {
+    match error {
+        Error::Read { .. } | Error::NotUtf8 | Error::TooLarge { .. } | Error::TooDeep { .. } => {
+            input(error)
+        }
+        Error::Unexpected { .. }
+        | Error::UnknownUnit { .. }
+        | Error::KeywordAsName { .. }
+        | Error::StepOutsideTask { .. }
+        | Error::UnknownKeyword { .. }
+        | Error::NumberNotFinite
+        | Error::Unclosed => syntax(error),
+        Error::UnknownName { .. }
+        | Error::DuplicateName { .. }
+        | Error::WrongKind { .. }
+        | Error::DefinedLater { .. }
+        | Error::UnknownMember { .. }
+        | Error::UnknownBlock { .. }
+        | Error::UnknownSetting { .. }
+        | Error::UnknownChoice { .. }
+        | Error::UnknownPathArg { .. } => names(error),
+        Error::Mismatch { .. }
+        | Error::Operands { .. }
+        | Error::Negate { .. }
+        | Error::OutOfRange { .. }
+        | Error::ValueNotFinite { .. }
+        | Error::DimensionTooLarge
+        | Error::StackOnObject { .. }
+        | Error::ObjectGone { .. }
+        | Error::TooMany { .. }
+        | Error::ExpressionTooLong { .. } => units_and_values(error),
+        Error::MissingProp { .. }
+        | Error::DuplicateProp { .. }
+        | Error::ClauseNotAllowed { .. }
+        | Error::DuplicateClause { .. }
+        | Error::DuplicateBlock { .. }
+        | Error::ControlRate { .. }
+        | Error::BothArmsOnePoint
+        | Error::NoTask
+        | Error::EmptyTask { .. }
+        | Error::RobotFile { .. } => structure(error),
+        Error::NotHeld { .. }
+        | Error::AlreadyHeld { .. }
+        | Error::ArmsBusy { .. }
+        | Error::NotAtFace { .. }
+        | Error::NotApproached { .. }
+        | Error::WeakGrip { .. } => held_and_grip(error),
+        Error::Overlap { .. }
+        | Error::Floating { .. }
+        | Error::OffFixture { .. }
+        | Error::NotRestingAt { .. }
+        | Error::BelowTop { .. }
+        | Error::PlaceOnHole { .. }
+        | Error::NotAHole { .. }
+        | Error::HoleTooNarrow { .. }
+        | Error::HoleTooShallow { .. }
+        | Error::Misaligned { .. }
+        | Error::Tilted { .. }
+        | Error::TiltedPlace { .. }
+        | Error::RampTooLong { .. } => placement(error),
+    }
+}
+
+/// Reading the file.
+fn input(error: &Error) -> Wording {
     match error {
         Error::Read { path, reason } => w(
             format!("cannot read `{path}`: {reason}"),
@@ -175,6 +243,13 @@ pub fn describe(error: &Error) -> Wording {
             "this one is too deep",
             Some("name a part of the expression with `let` and use the name".into()),
         ),
+        _ => unlisted(error),
+    }
+}
+
+/// What the parser found.
+fn syntax(error: &Error) -> Wording {
+    match error {
         Error::Unexpected {
             expected,
             found,
@@ -222,6 +297,13 @@ pub fn describe(error: &Error) -> Wording {
             "unclosed `{`",
             Some("add a `}` on a line of its own after the last line of the block".into()),
         ),
+        _ => unlisted(error),
+    }
+}
+
+/// Names, blocks and settings.
+fn names(error: &Error) -> Wording {
+    match error {
         Error::UnknownName {
             name,
             expected,
@@ -325,6 +407,13 @@ pub fn describe(error: &Error) -> Wording {
                 None => "its parameters are `alpha`, `m`, `beta` and `n`".into(),
             }),
         ),
+        _ => unlisted(error),
+    }
+}
+
+/// Units, dimensions and the values of numbers.
+fn units_and_values(error: &Error) -> Wording {
+    match error {
         Error::Mismatch {
             context,
             expected,
@@ -391,7 +480,10 @@ pub fn describe(error: &Error) -> Wording {
                 }
             };
             w(
-                format!("{context} must be {rule}, but it is {}", quantity(*value, *dim)),
+                format!(
+                    "{context} must be {rule}, but it is {}",
+                    quantity(*value, *dim)
+                ),
                 "out of range",
                 Some(format!("give {context} {rule}")),
             )
@@ -410,7 +502,9 @@ pub fn describe(error: &Error) -> Wording {
             Some("no quantity of the language needs this; check the expression".into()),
         ),
         Error::StackOnObject { object, other } => w(
-            format!("`{object}` would come to rest on `{other}`, and pick_and_place sets objects down on fixtures only"),
+            format!(
+                "`{object}` would come to rest on `{other}`, and pick_and_place sets objects down on fixtures only"
+            ),
             "on an object",
             Some(format!(
                 "choose a point over a fixture, or carry `{object}` over `{other}` with `move` and `release` it there"
@@ -419,7 +513,9 @@ pub fn describe(error: &Error) -> Wording {
         Error::ObjectGone { object } => w(
             format!("`{object}` fell out of the scene when it was released with nothing under it"),
             "no longer in the scene",
-            Some(format!("release `{object}` over a fixture so that it lands somewhere")),
+            Some(format!(
+                "release `{object}` over a fixture so that it lands somewhere"
+            )),
         ),
         Error::TooMany { what, limit } => w(
             format!("a scene holds at most {limit} {what}; this one is past that"),
@@ -431,6 +527,13 @@ pub fn describe(error: &Error) -> Wording {
             "too long",
             Some("split it with `let` into smaller parts".into()),
         ),
+        _ => unlisted(error),
+    }
+}
+
+/// The structure of items, steps and clauses.
+fn structure(error: &Error) -> Wording {
+    match error {
         Error::MissingProp { owner, prop } => w(
             format!("{owner} has no `{prop}`"),
             format!("`{prop}` missing"),
@@ -498,197 +601,14 @@ pub fn describe(error: &Error) -> Wording {
             "robot file",
             Some("fix the robot file, or remove this line to use the built-in dual arm".into()),
         ),
-        Error::NotHeld { object, step } => w(
-            format!("cannot {step} `{object}`: the arms are not holding it"),
-            "not held here",
-            Some(format!("grasp it first: `grasp {object}`")),
-        ),
-        Error::AlreadyHeld { object } => w(
-            format!("`{object}` is already held"),
-            "already held",
-            Some("remove this grasp, or release first".into()),
-        ),
-        Error::ArmsBusy { held } => w(
-            format!("the arms are holding `{held}`"),
-            "arms busy",
-            Some(format!("release `{held}` first")),
-        ),
-        Error::NotAtFace {
-            object,
-            arm,
-            distance,
-        } => w(
-            format!(
-                "the {arm} arm is {} away from its face of `{object}`",
-                length(*distance)
-            ),
-            "too far to grasp",
-            Some(format!(
-                "approach the face first: `approach {arm} to {object}.{arm}`"
-            )),
-        ),
-        Error::NotApproached { object } => w(
-            format!("the arms have not approached `{object}`"),
-            "grasp without approach",
-            Some(format!(
-                "add `approach both to {object}` before, or use `pick_and_place`"
-            )),
-        ),
-        Error::WeakGrip {
-            object,
-            force,
-            friction,
-            weight,
-            needed,
-        } => w(
-            format!(
-                "the grip cannot carry `{object}`: 2·μ·F = 2 × {} × {} = {} is less than its weight {}",
-                round(*friction, 3),
-                self::force(*force),
-                self::force(2.0 * friction * force),
-                self::force(*weight)
-            ),
-            "grip too weak",
-            Some(format!(
-                "squeeze with at least {} (or raise the friction)",
-                self::force(*needed)
-            )),
-        ),
-        Error::Overlap {
-            object,
-            other,
-            depth,
-        } => w(
-            format!("`{object}` overlaps `{other}` by {}", length(*depth)),
-            "overlapping",
-            Some(format!("move `{object}` so that it does not overlap `{other}`")),
-        ),
-        Error::Floating { object, drop } => match drop {
-            Some((d, onto)) => w(
-                format!("`{object}` is {} above `{onto}` and will fall", length(*d)),
-                "nothing holds it here",
-                Some(format!("set it down on `{onto}`")),
-            ),
-            None => w(
-                format!("nothing is under `{object}`: it will fall"),
-                "nothing under it",
-                Some("put it on a fixture or another object".into()),
-            ),
-        },
-        Error::OffFixture {
-            object,
-            fixture,
-            x,
-            min,
-            max,
-        } => w(
-            format!(
-                "`{object}` is at x = {}, which is not over `{fixture}` (x from {} to {})",
-                length(*x),
-                length(*min),
-                length(*max)
-            ),
-            "not over the fixture",
-            Some(format!("move `{object}` over `{fixture}` first")),
-        ),
-        Error::NotRestingAt { object, support } => match support {
-            Some((fixture, y)) => w(
-                format!("`{object}` would not rest on `{fixture}` at this point"),
-                "not a resting place",
-                Some(format!(
-                    "resting on `{fixture}`, the centre of `{object}` is at y = {}",
-                    length(*y)
-                )),
-            ),
-            None => w(
-                format!("there is nothing under this point to set `{object}` down on"),
-                "nothing under it",
-                Some("choose a point over a fixture".into()),
-            ),
-        },
-        Error::BelowTop { object, fixture } => w(
-            format!("`{object}` is already below the top of `{fixture}`"),
-            "below the surface",
-            Some(format!("lift `{object}` above `{fixture}` first")),
-        ),
-        Error::PlaceOnHole { fixture } => w(
-            format!("`{fixture}` is a hole: things go into it, not on it"),
-            "a hole",
-            Some(format!("use `insert OBJECT into {fixture} depth D`")),
-        ),
-        Error::NotAHole { fixture } => w(
-            format!("`{fixture}` is a box, not a hole"),
-            "not a hole",
-            Some(format!("use `place OBJECT on {fixture}`, or name a hole fixture")),
-        ),
-        Error::HoleTooNarrow {
-            object,
-            width,
-            hole,
-            hole_width,
-        } => w(
-            format!(
-                "`{object}` is {} wide and does not fit into `{hole}`, which is {} wide",
-                length(*width),
-                length(*hole_width)
-            ),
-            "too narrow",
-            Some("use a narrower object or a wider hole".into()),
-        ),
-        Error::HoleTooShallow {
-            depth,
-            hole,
-            hole_depth,
-        } => w(
-            format!(
-                "the insertion depth {} is deeper than `{hole}` ({})",
-                length(*depth),
-                length(*hole_depth)
-            ),
-            "too deep",
-            Some(format!("insert at most {}", length(*hole_depth))),
-        ),
-        Error::Misaligned {
-            object,
-            offset,
-            allowed,
-        } => w(
-            format!(
-                "`{object}` is {} off the axis of the hole (at most {} fits)",
-                length(*offset),
-                length(*allowed)
-            ),
-            "not above the hole",
-            Some(format!(
-                "move `{object}` above the hole first, or use `pin_in_hole`"
-            )),
-        ),
-        Error::Tilted { object, angle } => w(
-            format!(
-                "`{object}` is turned by {} and will jam in the hole",
-                quantity(*angle, Dim::ANGLE)
-            ),
-            "tilted",
-            Some(format!("rotate it upright first: `rotate {object} by ...`")),
-        ),
-        Error::TiltedPlace { object, angle } => w(
-            format!(
-                "`{object}` is set down turned by {} and rests on one corner",
-                quantity(*angle, Dim::ANGLE)
-            ),
-            "tilted",
-            Some("rotate it level before placing it".into()),
-        ),
-        Error::RampTooLong { over, duration } => w(
-            format!(
-                "the force ramp takes {} but the step lasts {}",
-                quantity(*over, Dim::TIME),
-                quantity(*duration, Dim::TIME)
-            ),
-            "ramp longer than the step",
-            Some("shorten the ramp or lengthen the step with `in`".into()),
-        ),
+        _ => unlisted(error),
     }
+}
+
+/// An error that `describe` sent to the wrong section (cannot happen: the
+/// dispatch lists every variant once).
+fn unlisted(error: &Error) -> Wording {
+    w(error.code(), "", None)
 }
 
 fn unexpected(expected: &[&'static str], found: &Found) -> Wording {
