@@ -365,6 +365,7 @@ impl BinOp {
 
 /// Calls `f` on every span stored in the script, for tests that check that
 /// every span lies inside the source.
+#[doc(hidden)]
 pub fn visit_spans(script: &Script, f: &mut dyn FnMut(Span)) {
     fn ident(i: &Ident, f: &mut dyn FnMut(Span)) {
         f(i.span);

@@ -74,6 +74,7 @@ pub fn check_with(
 /// The body of the `parse_check` fuzz target (fuzz/), also replayed over its
 /// corpus by the tests: any bytes are read as a script and checked; panics
 /// if a reported span falls outside the input.
+#[doc(hidden)]
 pub fn fuzz_one(data: &[u8]) {
     let (text, diagnostics) = match super::source::from_bytes("fuzz.task".into(), data.to_vec()) {
         Ok(loaded) => {

@@ -451,6 +451,7 @@ pub fn sort(diagnostics: &mut [Diagnostic]) {
 
 /// Checks that every span of `diagnostics` lies inside `source` and on
 /// character boundaries; the error names the first one that does not.
+#[doc(hidden)]
 pub fn validate_spans(source: &str, diagnostics: &[Diagnostic]) -> Result<(), String> {
     for d in diagnostics {
         let spans = std::iter::once(d.span).chain(d.related.iter().map(|r| r.span));

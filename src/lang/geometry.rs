@@ -69,7 +69,7 @@ pub struct Rect {
 
 impl Rect {
     /// A point given in the rectangle's own frame, in the world.
-    pub fn to_world(&self, local: Vec2) -> Vec2 {
+    pub fn to_world(self, local: Vec2) -> Vec2 {
         let (s, c) = self.pose.angle.sin_cos();
         self.pose.position + Vec2::new(c * local.x - s * local.y, s * local.x + c * local.y)
     }
@@ -81,7 +81,7 @@ impl Rect {
     }
 
     /// A world point in the rectangle's own frame.
-    pub fn to_local(&self, world: Vec2) -> Vec2 {
+    pub fn to_local(self, world: Vec2) -> Vec2 {
         let (s, c) = self.pose.angle.sin_cos();
         let d = world - self.pose.position;
         Vec2::new(c * d.x + s * d.y, -s * d.x + c * d.y)

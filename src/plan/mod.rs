@@ -3,11 +3,13 @@
 //! ([`path`], eqs. (23)–(24) of the method or quintics), joint trajectories of
 //! all six links through the closed-form inverse kinematics, the torques the
 //! plan needs by inverse dynamics, the reference input of every link's
-//! reference model ([`reference`], eq. (4)), and the upper bound Δ_i of the
+//! reference model ([`reference`](mod@reference), eq. (4)), and the upper bound Δ_i of the
 //! interactions on every link over every phase (eq. (14)), which sets δ_i of
 //! eq. (15). Everything the plan cannot do is a [`PlanIssue`].
 //!
 //! The formulas are in docs/planning.md.
+
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 pub mod error;
 pub mod path;

@@ -9,6 +9,8 @@
 //! objects. Any non-finite or exploding value stops the run with a
 //! [`SimError`] that names it. Models and defaults: `docs/dynamics.md`.
 
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
 mod body;
 mod contact;
 mod error;

@@ -14,7 +14,7 @@ use crate::lang::wording::{self, Wording, w};
 use crate::span::LineIndex;
 
 /// The words of a finding of any level.
-pub fn describe(error: &Error) -> Wording {
+fn describe(error: &Error) -> Wording {
     match error {
         Error::Lang(e) => wording::describe(e),
         Error::Plan(e) => plan_wording::describe(e),

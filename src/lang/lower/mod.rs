@@ -5,6 +5,8 @@
 //! decoded into operations with every default filled in. The generic
 //! primitives expand here into the operations they stand for.
 
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
 mod clauses;
 mod ops;
 mod primitives;
