@@ -12,6 +12,11 @@ fn root() -> &'static Path {
 
 /// room → the rooms it may import, from docs/architecture.md.
 fn documented() -> BTreeMap<String, BTreeSet<String>> {
+    rows().into_iter().collect()
+}
+
+/// The rows of the layering table of docs/architecture.md, top to bottom.
+fn rows() -> Vec<(String, BTreeSet<String>)> {
     let doc = std::fs::read_to_string(root().join("docs/architecture.md"))
         .unwrap_or_else(|e| panic!("read docs/architecture.md: {e}"));
     let begin = doc
@@ -20,12 +25,12 @@ fn documented() -> BTreeMap<String, BTreeSet<String>> {
     let end = doc
         .find("<!-- layering:end -->")
         .expect("layering:end marker");
-    let mut table = BTreeMap::new();
+    let mut table = Vec::new();
     for line in doc[begin..end].lines().filter(|l| l.starts_with("| `")) {
         let cells: Vec<&str> = line.split('|').map(str::trim).collect();
         let room = cells[1].trim_matches('`').to_string();
         let allowed = names_in(cells[2]);
-        table.insert(room, allowed);
+        table.push((room, allowed));
     }
     assert!(
         table.len() >= 10,
@@ -182,25 +187,15 @@ fn no_room_imports_a_room_above_it() {
 }
 
 #[test]
-fn the_order_has_no_circle() {
-    let table = documented();
-    // Depth-first: a room may not reach itself through what it may import.
-    fn reaches(
-        table: &BTreeMap<String, BTreeSet<String>>,
-        from: &str,
-        to: &str,
-        seen: &mut BTreeSet<String>,
-    ) -> bool {
-        let Some(next) = table.get(from) else {
-            return false;
-        };
-        next.iter()
-            .any(|n| n == to || (seen.insert(n.clone()) && reaches(table, n, to, seen)))
-    }
-    for room in table.keys() {
-        assert!(
-            !reaches(&table, room, room, &mut BTreeSet::new()),
-            "`{room}` can reach itself in the layering table"
-        );
+fn each_row_names_only_rooms_below_it() {
+    // So the table is one order from top to bottom, and has no circle.
+    let rows = rows();
+    for (i, (room, allowed)) in rows.iter().enumerate() {
+        for name in allowed {
+            assert!(
+                rows[i + 1..].iter().any(|(r, _)| r == name),
+                "`{room}` may import `{name}`, which is not below it in the table"
+            );
+        }
     }
 }

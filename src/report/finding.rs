@@ -134,3 +134,32 @@ pub fn sort(findings: &mut [Finding]) {
         (a.span.start, a.span.end, a.severity()).cmp(&(b.span.start, b.span.end, b.severity()))
     });
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lang::{Context, check};
+    use crate::plan::PlanError;
+
+    fn program() -> Program {
+        let script = include_str!("../../tasks/pick_and_place.task");
+        match check(script, Context::default()).program {
+            Some(p) => p,
+            None => panic!("the script should check clean"),
+        }
+    }
+
+    #[test]
+    fn a_plan_issue_is_located_at_its_operation_or_is_internal() {
+        let program = program();
+        let issue = |op| PlanIssue {
+            op,
+            error: PlanError::FacesNotOpposed { off: 0.1 },
+        };
+        let found = of_plan(&program, &[issue(0), issue(10_000)]);
+        assert_eq!(found[0].span, program.tasks[0].ops[0].span);
+        assert!(found[0].is_error() && !found[0].is_internal());
+        assert!(found[1].is_internal());
+        assert_eq!(found[1].error.code(), "duet::internal");
+    }
+}
