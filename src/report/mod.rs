@@ -20,3 +20,22 @@ pub mod present;
 pub use draw::{Style, render};
 pub use finding::{Error, Finding, Internal, sort};
 pub use present::{Counts, JsonDiagnostic, JsonRelated, JsonReport, Report, SourceFile, to_json};
+
+#[cfg(all(test, feature = "cli"))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_internal_failure_is_reported_apart_from_the_input() {
+        let file = SourceFile::new("duet", "");
+        let finding = Finding::internal("a plan step names no operation");
+        let text = render(&Report::new(&file, &finding), Style::PLAIN);
+        assert!(text.contains("duet::internal"), "{text}");
+        assert!(
+            text.contains("duet failed: a plan step names no operation"),
+            "{text}"
+        );
+        assert!(text.contains("a bug in duet"), "{text}");
+        assert_eq!(Counts::of(&[finding]).errors, 1);
+    }
+}
