@@ -1,9 +1,9 @@
 //! The whole of Level I on one script: parse, resolve the declarations,
-//! interpret the tasks; every diagnostic of every pass, sorted by position.
+//! check and lower the tasks; every diagnostic of every pass, sorted by position.
 
 use super::defaults::Context;
 use super::diag::{self, Diagnostic};
-use super::interp;
+use super::lower;
 use super::resolve;
 use super::syntax;
 use crate::program::Program;
@@ -54,7 +54,7 @@ pub fn check_with(
         diagnostics.push(d);
         Context::default()
     });
-    let tasks = interp::interpret(&world, ctx, &mut diagnostics);
+    let tasks = lower::lower(&world, ctx, &mut diagnostics);
     diag::sort(&mut diagnostics);
     diagnostics.dedup();
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
@@ -74,6 +74,7 @@ pub fn check_with(
 /// The body of the `parse_check` fuzz target (fuzz/), also replayed over its
 /// corpus by the tests: any bytes are read as a script and checked; panics
 /// if a reported span falls outside the input.
+#[doc(hidden)]
 pub fn fuzz_one(data: &[u8]) {
     let (text, diagnostics) = match super::source::from_bytes("fuzz.task".into(), data.to_vec()) {
         Ok(loaded) => {

@@ -169,7 +169,7 @@ pub const BLOCKS: &[BlockSpec] = &[
         kind: BlockKind::Sim,
         name: "",
         settings: &[
-            q("step", Dim::TIME, Bound::Positive, 1e-4, |s| {
+            q("step", Dim::TIME, Bound::Positive, 1e-3, |s| {
                 &mut s.sim.step
             }),
             q("control", Dim::FREQUENCY, Bound::Positive, 1000.0, |s| {
@@ -268,7 +268,7 @@ mod tests {
     #[test]
     fn defaults_apply_until_a_value_is_given() {
         let mut s = Given::default();
-        assert_eq!(s.typed().sim.step, 1e-4);
+        assert_eq!(s.typed().sim.step, 1e-3);
         assert_eq!(s.typed().vss.surface, 20.0);
         assert_eq!(s.typed().sim.integrator, IntegratorChoice::Rk4);
         s.set("vss", "surface", SettingValue::Number(4.0), Span::new(1, 2));
