@@ -18,6 +18,7 @@ use super::{Context, ExitStatus, Format, output, script, set};
 pub enum ControllerArg {
     Vss,
     Pd,
+    #[value(name = "computed_torque")]
     ComputedTorque,
 }
 
