@@ -5,8 +5,18 @@
 //! The step works on fixed-size state and never allocates
 //! (tests/plant_alloc.rs counts). One plant steps in a loop, put back to the
 //! scene every RESET steps so that every contact stays active.
+//!
+//! With `PLANT_STEPS=N` in the environment the binary skips criterion and
+//! just takes N RK4 steps of the same scene, for an instruction count that
+//! the machine's load does not disturb:
+//!
+//!     cargo bench --bench plant --no-run
+//!     PLANT_STEPS=20000 valgrind --tool=callgrind target/release/deps/plant-…
+//!
+//! and the same with 10000: the difference of the two totals over 10000 is
+//! the count of one step.
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use nalgebra::{Vector2, Vector3};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -63,18 +73,30 @@ fn squeeze() -> Plant {
 const RESET: u64 = 50;
 const STEP: f64 = 1e-4;
 
-/// Times `iters` steps of `scene`, resetting it every RESET steps; the reset
-/// is a copy of fixed-size state, about 1/RESET of the time.
+/// Times `iters` steps of `scene`, putting its arms and object back every
+/// RESET steps; the reset copies a few states (the next step then anchors
+/// the contacts afresh), about 1/RESET of the time.
 fn steps(scene: &Plant, iters: u64) -> Duration {
     let mut plant = scene.clone();
     let start = Instant::now();
     for i in 0..iters {
         if i % RESET == 0 {
-            plant.clone_from(scene);
+            reset(&mut plant, scene);
         }
         let _ = black_box(plant.step(black_box(STEP)));
     }
     start.elapsed()
+}
+
+fn reset(plant: &mut Plant, scene: &Plant) {
+    for side in ArmSide::BOTH {
+        plant.set_arm(side, scene.arm(side));
+    }
+    for i in 0..scene.object_count() {
+        if let Some(state) = scene.object(i) {
+            let _ = plant.set_object(i, state);
+        }
+    }
 }
 
 fn bench(c: &mut Criterion) {
@@ -118,4 +140,16 @@ fn bench(c: &mut Criterion) {
 }
 
 criterion_group!(benches, bench);
-criterion_main!(benches);
+
+fn main() {
+    if let Some(n) = std::env::var("PLANT_STEPS")
+        .ok()
+        .and_then(|n| n.parse::<u64>().ok())
+    {
+        let elapsed = steps(&squeeze(), n);
+        println!("{n} steps in {elapsed:?}");
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

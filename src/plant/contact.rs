@@ -15,9 +15,9 @@
 //! with B (a face), so the books are exact: the springs store
 //! ½·k·δ² + ½·k·s², and (f_n − k·δ)·δ̇ − (f_t + k·s)·v_t is dissipated. That
 //! last term is c·v_t² ≥ 0 while the contact sticks; while it slides, the
-//! spring stretches past the cone within a step and [`Anchors::update`]
-//! dissipates the excess at the step's end, when it drags the anchor back
-//! onto the cone (k·|s| = μ·f_n).
+//! spring stretches past the cone within a step and the anchor update
+//! ([`drag`]) dissipates the excess at the step's end, when it drags the
+//! anchor back onto the cone (k·|s| = μ·f_n).
 
 use nalgebra::Vector2;
 
@@ -48,8 +48,9 @@ pub(crate) fn tangent(n: &Vector2<f64>) -> Vector2<f64> {
     Vector2::new(-n.y, n.x)
 }
 
-/// The force of a contact `depth` deep with normal `n`, relative velocity
-/// `v_rel` and anchor stretch `stretch` (s; 0 for a contact without anchor).
+/// The force of a contact `depth` deep with normal `n` and relative
+/// velocity `v_rel`; `stretch` gives the anchor stretch s from the normal
+/// force (0 for a contact without anchor).
 #[inline]
 pub(crate) fn resolve(
     depth: f64,
@@ -57,11 +58,12 @@ pub(crate) fn resolve(
     v_rel: &Vector2<f64>,
     law: &Law,
     mu: f64,
-    stretch: f64,
+    stretch: impl FnOnce(f64) -> f64,
 ) -> ContactForce {
     let depth_rate = -n.dot(v_rel);
     let spring = law.stiffness * depth;
     let normal = (spring + law.damping * depth_rate).max(0.0);
+    let stretch = stretch(normal);
     let t = tangent(n);
     let v_t = t.dot(v_rel);
     let pull = law.stiffness * stretch;
@@ -76,12 +78,36 @@ pub(crate) fn resolve(
     }
 }
 
-/// The stretch an anchor keeps at the end of a step: s itself while the
-/// spring is inside the cone, else s cut back to k·|s| = μ·f_n.
+/// What the anchor update does to one contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Drag {
+    /// The stretch the anchor keeps, m: s itself while the spring is inside
+    /// the cone, else s cut back to k·|s| = μ·f_n; 0 for a new contact.
+    pub kept: f64,
+    /// How far the anchor was dragged along t, m (s − kept).
+    pub slid: f64,
+    /// ½·k·(s² − kept²), J.
+    pub dissipated: f64,
+}
+
+/// The anchor update of a contact with stretch `held` (`None`: a new
+/// contact) under normal force `normal`.
 #[inline]
-pub(crate) fn stick(stretch: f64, normal: f64, law: &Law, mu: f64) -> f64 {
+pub(crate) fn drag(held: Option<f64>, normal: f64, law: &Law, mu: f64) -> Drag {
+    let Some(stretch) = held else {
+        return Drag {
+            kept: 0.0,
+            slid: 0.0,
+            dissipated: 0.0,
+        };
+    };
     let reach = mu * normal / law.stiffness;
-    stretch.clamp(-reach, reach)
+    let kept = stretch.clamp(-reach, reach);
+    Drag {
+        kept,
+        slid: stretch - kept,
+        dissipated: 0.5 * law.stiffness * (stretch * stretch - kept * kept),
+    }
 }
 
 /// Anchors of the tip pads, one per (arm, object).
@@ -172,9 +198,8 @@ impl Anchors {
         self.generation + 1
     }
 
-    /// Updates the anchor of one contact found at the end of a step: a new
-    /// contact anchors at its point, a held one is dragged onto the cone.
-    /// Returns how far it slid along t, m.
+    /// Updates the anchor of one contact (see [`drag`]): a new contact
+    /// anchors at its point, a held one is dragged onto the cone.
     #[inline]
     #[allow(clippy::too_many_arguments)]
     pub fn keep(
@@ -186,20 +211,17 @@ impl Anchors {
         normal: f64,
         law: &Law,
         mu: f64,
-    ) -> f64 {
+    ) -> Drag {
         let held = self.stretch(slot, local, t_local);
-        self.stamp[slot] = next;
-        let Some(stretch) = held else {
+        let drag = drag(held, normal, law, mu);
+        if held.is_none() {
             self.point[slot] = *local;
-            return 0.0;
-        };
-        let kept = stick(stretch, normal, law, mu);
-        let slid = stretch - kept;
-        if slid != 0.0 {
-            self.point[slot] += slid * t_local;
-            self.dissipated += 0.5 * law.stiffness * (stretch * stretch - kept * kept);
+        } else if drag.slid != 0.0 {
+            self.point[slot] += drag.slid * t_local;
+            self.dissipated += drag.dissipated;
         }
-        slid
+        self.stamp[slot] = next;
+        drag
     }
 
     /// Ends an update begun with [`Anchors::next_generation`].
@@ -326,10 +348,10 @@ mod tests {
     fn normal_force_never_pulls() {
         let n = Vector2::new(0.0, 1.0);
         // Leaving fast: the damper would pull, the force is clamped to zero.
-        let f = resolve(0.001, &n, &Vector2::new(0.0, 1.0), &LAW, 0.5, 0.0);
+        let f = resolve(0.001, &n, &Vector2::new(0.0, 1.0), &LAW, 0.5, |_| 0.0);
         assert_eq!(f.normal, 0.0);
         assert!(f.dissipated > 0.0);
-        let f = resolve(0.001, &n, &Vector2::new(0.0, -0.01), &LAW, 0.5, 0.0);
+        let f = resolve(0.001, &n, &Vector2::new(0.0, -0.01), &LAW, 0.5, |_| 0.0);
         assert!((f.normal - (1.0 + 0.1)).abs() < 1e-12);
     }
 
@@ -339,22 +361,22 @@ mod tests {
         // t = (−1, 0) here. Stretched by 1 mm along t and still: the spring
         // pulls back with k·s = 1 N, inside the cone μ·f_n = 5 N, and stores
         // ½·k·s² on top of ½·k·δ².
-        let f = resolve(0.01, &n, &Vector2::zeros(), &LAW, 0.5, 0.001);
+        let f = resolve(0.01, &n, &Vector2::zeros(), &LAW, 0.5, |_| 0.001);
         assert!((f.tangential + 1.0).abs() < 1e-12, "{f:?}");
         assert!((f.force - Vector2::new(1.0, 10.0)).norm() < 1e-12, "{f:?}");
         assert!((f.elastic - 0.5 * (1000.0 * 1e-4 + 1000.0 * 1e-6)).abs() < 1e-15);
         assert!(f.dissipated.abs() < 1e-15);
         // Sticking and moving along t at 0.1 m/s: the damper adds c·v_t and
         // dissipates c·v_t²; the spring's power k·s·v_t is stored, not lost.
-        let f = resolve(0.01, &n, &Vector2::new(-0.1, 0.0), &LAW, 0.5, 0.001);
+        let f = resolve(0.01, &n, &Vector2::new(-0.1, 0.0), &LAW, 0.5, |_| 0.001);
         assert!((f.tangential + 2.0).abs() < 1e-12, "{f:?}");
         assert!((f.dissipated - 10.0 * 0.01).abs() < 1e-12, "{f:?}");
         // Sliding fast: capped at μ·f_n, opposing the slip.
-        let f = resolve(0.01, &n, &Vector2::new(10.0, 0.0), &LAW, 0.5, 0.0);
+        let f = resolve(0.01, &n, &Vector2::new(10.0, 0.0), &LAW, 0.5, |_| 0.0);
         assert!(f.force.x < 0.0 && f.tangential > 0.0);
         assert!((f.tangential - 0.5 * f.normal).abs() < 1e-12 * f.normal);
         // Stretched past the cone: capped too, whatever the stretch.
-        let f = resolve(0.01, &n, &Vector2::zeros(), &LAW, 0.5, 0.02);
+        let f = resolve(0.01, &n, &Vector2::zeros(), &LAW, 0.5, |_| 0.02);
         assert!((f.tangential + 5.0).abs() < 1e-12, "{f:?}");
     }
 
@@ -366,22 +388,24 @@ mod tests {
         assert_eq!(anchors.stretch(slot, &Vector2::zeros(), &t), None);
         // A new contact anchors where it is.
         let next = anchors.next_generation();
-        assert_eq!(
-            anchors.keep(next, slot, &Vector2::new(0.1, 0.2), &t, 10.0, &LAW, 0.5),
-            0.0
-        );
+        let drag = anchors.keep(next, slot, &Vector2::new(0.1, 0.2), &t, 10.0, &LAW, 0.5);
+        assert_eq!(drag.slid, 0.0);
         anchors.finish(next);
         let s = anchors.stretch(slot, &Vector2::new(0.103, 0.5), &t);
         assert!(s.is_some_and(|s| (s - 0.003).abs() < 1e-15), "{s:?}");
         // 3 mm stretch, cone at μ·f_n / k = 5 mm: stays.
         let next = anchors.next_generation();
-        let slid = anchors.keep(next, slot, &Vector2::new(0.103, 0.2), &t, 10.0, &LAW, 0.5);
+        let slid = anchors
+            .keep(next, slot, &Vector2::new(0.103, 0.2), &t, 10.0, &LAW, 0.5)
+            .slid;
         anchors.finish(next);
         assert_eq!(slid, 0.0);
         assert_eq!(anchors.dissipated, 0.0);
         // 8 mm: dragged 3 mm, to 5 mm behind, ½·k·(s² − s'²) dissipated.
         let next = anchors.next_generation();
-        let slid = anchors.keep(next, slot, &Vector2::new(0.108, 0.2), &t, 10.0, &LAW, 0.5);
+        let slid = anchors
+            .keep(next, slot, &Vector2::new(0.108, 0.2), &t, 10.0, &LAW, 0.5)
+            .slid;
         anchors.finish(next);
         assert!((slid - 0.003).abs() < 1e-12, "{slid}");
         let s = anchors.stretch(slot, &Vector2::new(0.108, 0.2), &t);

@@ -117,14 +117,14 @@ pub(crate) struct Scene {
 /// Who takes a contact's force: body A gets it at the contact point, B the
 /// opposite.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Party {
+pub(crate) enum Party {
     Tip(usize),
     Object(usize),
     World,
 }
 
 /// One contact found at a state (see [`contact`]).
-struct Touch {
+pub(crate) struct Touch {
     /// Where its anchor is kept.
     slot: usize,
     a: Party,
@@ -145,6 +145,99 @@ struct Touch {
 
 /// A tip's position and velocity, world.
 type TipMotion = (Vector2<f64>, Vector2<f64>);
+
+/// How an evaluation treats the friction anchors. The anchor update that
+/// ends a step is done by the first evaluation of the next step, at the same
+/// state ([`Update`]), so that it costs no evaluation of its own; readouts
+/// in between see the anchors as that update will leave them ([`Preview`]).
+pub(crate) trait Friction {
+    /// The stretch contact `c` pulls with, given its normal force.
+    fn stretch(&mut self, c: &Touch, normal: f64) -> f64;
+}
+
+/// The anchors as they are: the stages of a step after the first.
+pub(crate) struct Held<'a>(pub &'a Anchors);
+
+impl Friction for Held<'_> {
+    #[inline]
+    fn stretch(&mut self, c: &Touch, _normal: f64) -> f64 {
+        self.0
+            .stretch(c.slot, &c.local, &c.local_tangent)
+            .unwrap_or(0.0)
+    }
+}
+
+/// The anchor update, at the state a step starts from: every contact found
+/// keeps its anchor, dragged onto the friction cone if its spring pulls
+/// harder than μ·f_n (a new contact anchors where it is); [`Update::finish`]
+/// drops every other anchor.
+pub(crate) struct Update<'a> {
+    anchors: &'a mut Anchors,
+    next: u64,
+}
+
+impl<'a> Update<'a> {
+    pub fn new(anchors: &'a mut Anchors) -> Update<'a> {
+        let next = anchors.next_generation();
+        Update { anchors, next }
+    }
+
+    pub fn finish(self) {
+        self.anchors.finish(self.next);
+    }
+}
+
+impl Friction for Update<'_> {
+    #[inline]
+    fn stretch(&mut self, c: &Touch, normal: f64) -> f64 {
+        let drag = self.anchors.keep(
+            self.next,
+            c.slot,
+            &c.local,
+            &c.local_tangent,
+            normal,
+            &c.law,
+            c.mu,
+        );
+        if let (Party::Tip(a), Party::Object(i)) = (c.a, c.b) {
+            self.anchors.grip_slip[a][i] += drag.slid.abs();
+        }
+        drag.kept
+    }
+}
+
+/// The anchors as the next update will leave them, and what that update
+/// will dissipate and slide, without changing them: readouts between steps.
+pub(crate) struct Preview<'a> {
+    anchors: &'a Anchors,
+    /// J.
+    pub dissipated: f64,
+    /// m, per (arm, object).
+    pub grip_slip: [[f64; MAX_OBJECTS]; 2],
+}
+
+impl<'a> Preview<'a> {
+    pub fn new(anchors: &'a Anchors) -> Preview<'a> {
+        Preview {
+            anchors,
+            dissipated: anchors.dissipated,
+            grip_slip: anchors.grip_slip,
+        }
+    }
+}
+
+impl Friction for Preview<'_> {
+    #[inline]
+    fn stretch(&mut self, c: &Touch, normal: f64) -> f64 {
+        let held = self.anchors.stretch(c.slot, &c.local, &c.local_tangent);
+        let drag = contact::drag(held, normal, &c.law, c.mu);
+        self.dissipated += drag.dissipated;
+        if let (Party::Tip(a), Party::Object(i)) = (c.a, c.b) {
+            self.grip_slip[a][i] += drag.slid.abs();
+        }
+        drag.kept
+    }
+}
 
 /// Forces and moments accumulated on the bodies during one evaluation.
 struct Loads {
@@ -228,8 +321,8 @@ impl Scene {
 
     /// Writes the rates of `state` under `torques` (already saturated) to
     /// the arms and the first bodies of `rate`; `trig` holds the sines and
-    /// cosines of both arms' angles in `state`, `anchors` the friction
-    /// anchors, fixed over a step. With `RECORD` the elastic energy, the
+    /// cosines of both arms' angles in `state`; `friction` gives each
+    /// contact's anchor stretch. With `RECORD` the elastic energy, the
     /// contact dissipation and the tip sensors are added to `extras`; without
     /// it the compiler drops that work.
     #[inline]
@@ -239,7 +332,7 @@ impl Scene {
         state: &State,
         trig: &[Trig; 2],
         torques: &[Vector3<f64>; 2],
-        anchors: &Anchors,
+        friction: &mut impl Friction,
         extras: &mut Extras,
         rate: &mut State,
     ) {
@@ -260,10 +353,9 @@ impl Scene {
 
         let tips = [0, 1].map(|a| tip_motion(arms[a].tip, &arms[a].jacobian, &state.arms[a].omega));
         self.contacts(&tips, &frames, |c| {
-            let stretch = anchors
-                .stretch(c.slot, &c.local, &c.local_tangent)
-                .unwrap_or(0.0);
-            let f = contact::resolve(c.depth, &c.normal, &c.v_rel, &c.law, c.mu, stretch);
+            let f = contact::resolve(c.depth, &c.normal, &c.v_rel, &c.law, c.mu, |normal| {
+                friction.stretch(c, normal)
+            });
             loads.apply(c.a, &frames, &c.point, &f.force);
             loads.apply(c.b, &frames, &c.point, &(-f.force));
             if RECORD {
@@ -308,43 +400,6 @@ impl Scene {
                 omega: loads.moment[i] * body.inverse_inertia,
             };
         }
-    }
-
-    /// The anchor update at the end of a step, at `state`: every contact
-    /// found keeps its anchor, dragged onto the friction cone if its spring
-    /// pulls harder than μ·f_n (a new contact anchors where it is), and every
-    /// other anchor is dropped.
-    pub fn update_anchors(&self, state: &State, anchors: &mut Anchors) {
-        let trig = state.arm_trig();
-        let tips = [0, 1].map(|a| {
-            let model = &self.models[a];
-            tip_motion(
-                model.tip_position_trig(&trig[a]),
-                &model.jacobian_trig(&trig[a]),
-                &state.arms[a].omega,
-            )
-        });
-        let frames = self.frames(state);
-        let next = anchors.next_generation();
-        self.contacts(&tips, &frames, |c| {
-            let stretch = anchors
-                .stretch(c.slot, &c.local, &c.local_tangent)
-                .unwrap_or(0.0);
-            let f = contact::resolve(c.depth, &c.normal, &c.v_rel, &c.law, c.mu, stretch);
-            let slid = anchors.keep(
-                next,
-                c.slot,
-                &c.local,
-                &c.local_tangent,
-                f.normal,
-                &c.law,
-                c.mu,
-            );
-            if let (Party::Tip(a), Party::Object(i)) = (c.a, c.b) {
-                anchors.grip_slip[a][i] += slid.abs();
-            }
-        });
-        anchors.finish(next);
     }
 
     /// Every contact at a state with the tips at `tips` and the bodies at

@@ -304,23 +304,21 @@ impl Plant {
     }
 
     /// Advances the simulation by `dt` seconds with the commanded torques
-    /// and the friction anchors held, then updates the anchors at the new
-    /// state. On error the state and the anchors are left as they were
-    /// before the step.
+    /// and the friction anchors held; the anchors are updated at the state
+    /// the step starts from, i.e. after the previous step. On error the
+    /// state is left as it was before the step (its anchors updated).
     pub fn step(&mut self, dt: f64) -> Result<(), SimError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(SimError::InvalidStep { dt });
         }
         if !self.checked {
             self.check(&self.state, self.time)?;
-            // The contacts of a state put in place anchor where they are.
-            self.scene.update_anchors(&self.state, &mut self.anchors);
         }
         self.integrator.advance(
             &self.scene,
             &self.state,
             &self.torques,
-            &self.anchors,
+            &mut self.anchors,
             dt,
             &mut self.scratch,
         );
@@ -329,7 +327,6 @@ impl Plant {
         self.state = self.scratch.next;
         self.time = time;
         self.checked = true;
-        self.scene.update_anchors(&self.state, &mut self.anchors);
         Ok(())
     }
 

@@ -4,7 +4,7 @@
 use nalgebra::{Vector2, Vector3};
 
 use super::Plant;
-use super::eval::{Extras, State};
+use super::eval::{Extras, Preview, State};
 use crate::model::ArmModel;
 use crate::robot::ArmSide;
 
@@ -61,27 +61,30 @@ pub struct Power {
 }
 
 impl Plant {
-    fn extras(&self) -> Extras {
+    /// One evaluation now, with the anchors as the next step's update will
+    /// leave them.
+    fn extras(&self) -> (Extras, Preview<'_>) {
         let mut extras = Extras::default();
+        let mut preview = Preview::new(&self.anchors);
         self.scene.rates::<true>(
             &self.state,
             &self.state.arm_trig(),
             &self.torques,
-            &self.anchors,
+            &mut preview,
             &mut extras,
             &mut State::default(),
         );
-        extras
+        (extras, preview)
     }
 
     /// What the tip force sensor of one arm reads now.
     pub fn tip_sensor(&self, side: ArmSide) -> TipSensor {
-        self.extras().tips[side.index()]
+        self.extras().0.tips[side.index()]
     }
 
     /// Both tip sensors from one evaluation.
     pub fn tip_sensors(&self) -> [TipSensor; 2] {
-        self.extras().tips
+        self.extras().0.tips
     }
 
     /// Absolute-angle accelerations of both arms now, with the commanded
@@ -92,7 +95,7 @@ impl Plant {
             &self.state,
             &self.state.arm_trig(),
             &self.torques,
-            &self.anchors,
+            &mut Preview::new(&self.anchors),
             &mut Extras::default(),
             &mut rate,
         );
@@ -102,7 +105,7 @@ impl Plant {
     pub fn energy(&self) -> Energy {
         let g = self.scene.gravity;
         let mut energy = Energy {
-            elastic: self.extras().elastic,
+            elastic: self.extras().0.elastic,
             ..Energy::default()
         };
         for (model, arm) in self.scene.models.iter().zip(&self.state.arms) {
@@ -127,7 +130,7 @@ impl Plant {
     /// spring's stretch s cut back to s'. With it the books close over steps:
     /// E(t₁) − E(t₀) = ∫ (P_actuator − P_dissipated) dt − ΔW_slip.
     pub fn slip_dissipation(&self) -> f64 {
-        self.anchors.dissipated
+        self.extras().1.dissipated
     }
 
     /// How far one tip has slid on one object since the plant was built, m:
@@ -135,12 +138,12 @@ impl Plant {
     /// while the grasp holds (the spring's stretch, up to μ·f_n / k, is not
     /// sliding).
     pub fn grip_slip(&self, side: ArmSide, object: usize) -> Option<f64> {
-        (object < self.scene.n_bodies).then(|| self.anchors.grip_slip[side.index()][object])
+        (object < self.scene.n_bodies).then(|| self.extras().1.grip_slip[side.index()][object])
     }
 
     pub fn power(&self) -> Power {
         let mut power = Power {
-            dissipated: self.extras().dissipated,
+            dissipated: self.extras().0.dissipated,
             ..Power::default()
         };
         for (a, (model, arm)) in self.scene.models.iter().zip(&self.state.arms).enumerate() {
