@@ -97,6 +97,13 @@ fn grasp(robot: &Robot, block: ObjectSpec, fixtures: &[FixtureBox], push: f64) -
 /// one step per 1 kHz control period.
 const STEPS: [f64; 4] = [1e-4, 2.5e-4, 5e-4, 1e-3];
 
+/// The steps at which a light object resting on corners (a 0.2 kg block on
+/// another, a peg on a rim) comes to rest: docs/dynamics.md, "The step".
+/// At 5e-4 s and 1e-3 s it keeps rocking (|ω| ≈ 0.01 and 0.1 rad/s): the
+/// contact dampers of its rocking mode, tangential and normal together,
+/// exceed RK4's bound for a damper.
+const SETTLING_STEPS: [f64; 2] = [1e-4, 2.5e-4];
+
 /// A block squeezed between the tips for some time at one step.
 struct Held {
     /// How far the block sank relative to the mean tip height, halfway
@@ -219,6 +226,12 @@ fn a_block_squeezed_with_enough_friction_holds_without_creep_at_every_step() {
     // Converged: the same final state whatever the step.
     for (dt, position, sag) in &ends {
         let (_, reference, reference_sag) = ends[0];
+        eprintln!(
+            "dt {dt:e} s: block {:e} m from where it ends at {:e} s, sag {:e} m apart",
+            (position - reference).norm(),
+            STEPS[0],
+            sag - reference_sag
+        );
         assert!(
             (position - reference).norm() < 1e-5 && (sag - reference_sag).abs() < 1e-5,
             "dt {dt}: block at {position:?}, {reference:?} at {}",
@@ -409,12 +422,20 @@ fn a_dropped_block_comes_to_rest_on_the_table() {
         Vector2::new(0.3, table_top + size / 2.0 + 0.02),
         0.05,
     );
-    let mut plant = Plant::new(&robot, &[block], &[table]).unwrap_or_else(|e| panic!("{e}"));
-    let dt = 1e-4;
-    for _ in 0..15_000 {
-        plant.step(dt).unwrap_or_else(|e| panic!("{e}"));
+    for dt in STEPS {
+        let mut plant = Plant::new(&robot, std::slice::from_ref(&block), &[table])
+            .unwrap_or_else(|e| panic!("{e}"));
+        for _ in 0..(1.5 / dt).round() as usize {
+            plant.step(dt).unwrap_or_else(|e| panic!("{e}"));
+        }
+        let rest = plant.object(0).unwrap_or_default();
+        check_rest(&robot, rest, table_top, size, mass);
     }
-    let rest = plant.object(0).unwrap_or_default();
+}
+
+/// The block of the drop test lies still, flat, sunk by its resting
+/// penetration.
+fn check_rest(robot: &Robot, rest: duet::plant::BodyState, table_top: f64, size: f64, mass: f64) {
     let (s, c) = rest.angle.sin_cos();
     let lowest = (0..4)
         .map(|k| {
@@ -516,7 +537,7 @@ fn energy_changes_by_actuator_power_minus_dissipation() {
 
 /// A peg dropped over a hole: centred, it falls to the floor; straddling the
 /// left rim's inner corner, it stays on top of the socket.
-fn drop_peg(offset: f64) -> (f64, Plant) {
+fn drop_peg(offset: f64, dt: f64) -> (f64, Plant) {
     let top = Vector2::new(0.3, -0.8);
     let (width, depth) = (0.06, 0.05);
     let hole = FixtureBox::hole(top, width, depth);
@@ -525,8 +546,8 @@ fn drop_peg(offset: f64) -> (f64, Plant) {
     let peg = ObjectSpec::new("peg", 0.04, peg_height, 0.2, start, 0.0);
     let mut plant =
         Plant::new(&Robot::dual_planar(), &[peg], &hole).unwrap_or_else(|e| panic!("{e}"));
-    for _ in 0..10_000 {
-        plant.step(1e-4).unwrap_or_else(|e| panic!("{e}"));
+    for _ in 0..(1.0 / dt).round() as usize {
+        plant.step(dt).unwrap_or_else(|e| panic!("{e}"));
     }
     let bottom = plant
         .object(0)
@@ -536,12 +557,14 @@ fn drop_peg(offset: f64) -> (f64, Plant) {
 
 #[test]
 fn a_centred_peg_falls_into_the_hole_and_rests_on_its_floor() {
-    let (bottom, plant) = drop_peg(0.0);
-    assert!(
-        (bottom + 0.05).abs() < 1e-4,
-        "peg bottom {bottom} m from the opening, floor at −0.05 m"
-    );
-    assert!(plant.object(0).is_some_and(|o| o.velocity.norm() < 1e-4));
+    for dt in SETTLING_STEPS {
+        let (bottom, plant) = drop_peg(0.0, dt);
+        assert!(
+            (bottom + 0.05).abs() < 1e-4,
+            "dt {dt}: peg bottom {bottom} m from the opening, floor at −0.05 m"
+        );
+        assert!(plant.object(0).is_some_and(|o| o.velocity.norm() < 1e-4));
+    }
 }
 
 #[test]
@@ -549,15 +572,17 @@ fn a_peg_over_the_rim_corner_stays_on_top() {
     // The peg spans x ∈ [0.245, 0.285] and the left rim ends at 0.27: the
     // rim's corner holds the peg's bottom face, its centre of mass is over
     // the rim.
-    let (bottom, plant) = drop_peg(-0.035);
-    let peg = plant.object(0).unwrap_or_default();
-    eprintln!("peg on the rim: {peg:?}, bottom {bottom}");
-    assert!(
-        bottom.abs() < 1e-4,
-        "peg bottom {bottom} m from the rim top"
-    );
-    assert!(peg.angle.abs() < 1e-3, "{peg:?}");
-    assert!(peg.velocity.norm() < 1e-4, "{peg:?}");
+    for dt in SETTLING_STEPS {
+        let (bottom, plant) = drop_peg(-0.035, dt);
+        let peg = plant.object(0).unwrap_or_default();
+        eprintln!("dt {dt:e} s: peg on the rim: {peg:?}, bottom {bottom}");
+        assert!(
+            bottom.abs() < 1e-4,
+            "dt {dt}: peg bottom {bottom} m from the rim top"
+        );
+        assert!(peg.angle.abs() < 1e-3, "dt {dt}: {peg:?}");
+        assert!(peg.velocity.norm() < 1e-4, "dt {dt}: {peg:?}");
+    }
 }
 
 #[test]
@@ -581,24 +606,30 @@ fn a_block_dropped_on_another_stacks_on_it() {
         Vector2::new(0.32, table_top + 0.15),
         0.0,
     );
-    let mut plant = Plant::new(&robot, &[lower, upper], &[table]).unwrap_or_else(|e| panic!("{e}"));
-    for _ in 0..15_000 {
-        plant.step(1e-4).unwrap_or_else(|e| panic!("{e}"));
+    for dt in SETTLING_STEPS {
+        let mut plant = Plant::new(&robot, &[lower.clone(), upper.clone()], &[table])
+            .unwrap_or_else(|e| panic!("{e}"));
+        for _ in 0..(1.5 / dt).round() as usize {
+            plant.step(dt).unwrap_or_else(|e| panic!("{e}"));
+        }
+        let [lower, upper] = [0, 1].map(|i| plant.object(i).unwrap_or_default());
+        // The upper block stands on two corners (0.1 kg each) on the lower
+        // one, which stands on two corners (0.6 kg each) on the table.
+        let k = robot.contact.surface_stiffness;
+        let lower_sink = 0.6 * 9.81 / k;
+        let upper_sink = 0.1 * 9.81 / k;
+        let expected = table_top + 0.1 - lower_sink + 0.03 - upper_sink;
+        assert!(
+            (lower.position.y - (table_top + 0.05 - lower_sink)).abs() < 2e-6,
+            "dt {dt}: {lower:?}"
+        );
+        assert!(
+            (upper.position.y - expected).abs() < 2e-6,
+            "dt {dt}: {upper:?}"
+        );
+        assert!(
+            upper.velocity.norm() < 1e-5 && (upper.position.x - 0.32).abs() < 1e-4,
+            "dt {dt}: {upper:?}"
+        );
     }
-    let [lower, upper] = [0, 1].map(|i| plant.object(i).unwrap_or_default());
-    // The upper block stands on two corners (0.1 kg each) on the lower one,
-    // which stands on two corners (0.6 kg each) on the table.
-    let k = robot.contact.surface_stiffness;
-    let lower_sink = 0.6 * 9.81 / k;
-    let upper_sink = 0.1 * 9.81 / k;
-    let expected = table_top + 0.1 - lower_sink + 0.03 - upper_sink;
-    assert!(
-        (lower.position.y - (table_top + 0.05 - lower_sink)).abs() < 2e-6,
-        "{lower:?}"
-    );
-    assert!((upper.position.y - expected).abs() < 2e-6, "{upper:?}");
-    assert!(
-        upper.velocity.norm() < 1e-5 && (upper.position.x - 0.32).abs() < 1e-4,
-        "{upper:?}"
-    );
 }
