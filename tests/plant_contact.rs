@@ -98,11 +98,10 @@ fn grasp(robot: &Robot, block: ObjectSpec, fixtures: &[FixtureBox], push: f64) -
 const STEPS: [f64; 4] = [1e-4, 2.5e-4, 5e-4, 1e-3];
 
 /// The steps at which a light object resting on corners (a 0.2 kg block on
-/// another, a peg on a rim) comes to rest: docs/dynamics.md, "The step".
-/// At 5e-4 s and 1e-3 s it keeps rocking (|ω| ≈ 0.01 and 0.1 rad/s): the
-/// contact dampers of its rocking mode, tangential and normal together,
-/// exceed RK4's bound for a damper.
-const SETTLING_STEPS: [f64; 2] = [1e-4, 2.5e-4];
+/// another, a peg on a rim) must come to rest: all of them. Without the cap
+/// on a surface contact's tangential damper (docs/dynamics.md, "The step")
+/// it keeps rocking at 5e-4 s and 1e-3 s (|ω| ≈ 0.01 and 0.1 rad/s).
+const SETTLING_STEPS: [f64; 4] = STEPS;
 
 /// A block squeezed between the tips for some time at one step.
 struct Held {

@@ -59,13 +59,20 @@ fn every_shipped_task_runs_to_ok_within_the_acceptance_bounds() {
         let error = num(&s, "final_object_error_m");
         let angle = num(&s, "final_object_error_rad");
         assert!(error <= 1e-3, "{path}: final error {error} m");
-        assert!(angle <= 0.5f64.to_radians(), "{path}: final angle error {angle} rad");
+        assert!(
+            angle <= 0.5f64.to_radians(),
+            "{path}: final angle error {angle} rad"
+        );
         let mut held = 0;
         for p in phases(&s) {
             let (want, got) = (num(p, "rms_force_n"), num(p, "rms_force_error_n"));
             if want > 0.0 {
                 held += 1;
-                assert!(got <= 0.05 * want, "{path} {}: squeeze off by {got} N of {want} N", p["name"]);
+                assert!(
+                    got <= 0.05 * want,
+                    "{path} {}: squeeze off by {got} N of {want} N",
+                    p["name"]
+                );
             }
         }
         assert!(held >= 3, "{path}: only {held} held phases");
@@ -136,12 +143,19 @@ fn the_boundary_layer_keeps_chattering_near_computed_torque() {
     let (_, ct) = run(&[&path, "--controller", "computed_torque"]);
     let (a, b) = (chattering(&vss), chattering(&ct));
     assert!(a.is_finite() && b > 0.0);
-    assert!(a <= 3.0 * b, "vss {a} N·m/s against computed torque {b} N·m/s");
+    assert!(
+        a <= 3.0 * b,
+        "vss {a} N·m/s against computed torque {b} N·m/s"
+    );
     // Pure switching chatters: the layer is what keeps it down.
     let dir = tempfile::tempdir().expect("temp dir");
     let script = strong_grip_script(dir.path(), "controller vss {\n  boundary 0\n}");
     let (_, switching) = run(&[&script]);
-    assert!(chattering(&switching) > 10.0 * a, "{}", chattering(&switching));
+    assert!(
+        chattering(&switching) > 10.0 * a,
+        "{}",
+        chattering(&switching)
+    );
 }
 
 #[test]
@@ -181,7 +195,11 @@ fn the_same_seed_gives_the_same_trace_and_noise_makes_seeds_differ() {
     let trace = |seed: &str, out: &str| {
         let out_dir = dir.path().join(out);
         let o = out_dir.to_string_lossy().into_owned();
-        let r = duet_in(dir.path(), &["run", &script, "--seed", seed, "--out", &o], None);
+        let r = duet_in(
+            dir.path(),
+            &["run", &script, "--seed", seed, "--out", &o],
+            None,
+        );
         assert_eq!(r.code, 0, "{}", r.stderr);
         std::fs::read(out_dir.join("trace.csv")).expect("trace.csv")
     };
@@ -191,7 +209,8 @@ fn the_same_seed_gives_the_same_trace_and_noise_makes_seeds_differ() {
     assert!(a.len() > 100_000);
     assert!(a == b, "the same seed gave different traces");
     assert!(a != c, "different seeds gave the same noisy trace");
-    let header = String::from_utf8_lossy(&a[..a.iter().position(|&x| x == b'\n').unwrap_or(0)]).into_owned();
+    let header =
+        String::from_utf8_lossy(&a[..a.iter().position(|&x| x == b'\n').unwrap_or(0)]).into_owned();
     assert!(header.starts_with("time_s,phase,l1_theta,") && header.ends_with("object_angle"));
 }
 
@@ -208,7 +227,10 @@ fn a_grip_too_weak_for_the_real_object_fails_at_the_lift() {
         .find(|e| e["severity"] == "error")
         .unwrap_or_else(|| panic!("no failure in {s}"));
     assert!(
-        matches!(first["kind"].as_str(), Some("slip" | "dropped" | "contact_lost")),
+        matches!(
+            first["kind"].as_str(),
+            Some("slip" | "dropped" | "contact_lost")
+        ),
         "{first}"
     );
     // Line 16 of the script: `lift crate by 8 cm in 1.5 s`.

@@ -23,11 +23,14 @@ use nalgebra::Vector2;
 
 use super::{MAX_FIXTURES, MAX_OBJECTS};
 
-/// Stiffness and damping of one kind of contact, normal and tangential alike.
+/// Stiffness and damping of one contact. The tangential spring has the
+/// normal stiffness; the tangential damper is the normal one, capped for
+/// light bodies on surfaces (see `Scene::surface_law`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Law {
     pub stiffness: f64,
     pub damping: f64,
+    pub tangential_damping: f64,
 }
 
 /// The force a contact puts on body A (B gets the opposite), and its energy.
@@ -68,7 +71,7 @@ pub(crate) fn resolve(
     let v_t = t.dot(v_rel);
     let pull = law.stiffness * stretch;
     let limit = mu * normal;
-    let tangential = (-pull - law.damping * v_t).clamp(-limit, limit);
+    let tangential = (-pull - law.tangential_damping * v_t).clamp(-limit, limit);
     ContactForce {
         force: normal * n + tangential * t,
         normal,
@@ -342,6 +345,7 @@ mod tests {
     const LAW: Law = Law {
         stiffness: 1000.0,
         damping: 10.0,
+        tangential_damping: 10.0,
     };
 
     #[test]

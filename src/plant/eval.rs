@@ -90,6 +90,9 @@ pub(crate) struct BodyParams {
     pub inverse_inertia: f64,
     /// Half diagonal: no point of the body is farther from its centre.
     pub radius: f64,
+    /// The smallest effective mass at a point of the body, 1/(1/m + r²/I),
+    /// kg: what a corner's tangential damper pushes against.
+    pub corner_mass: f64,
 }
 
 /// Energy and power side results of one evaluation.
@@ -265,6 +268,9 @@ impl Loads {
     }
 }
 
+/// Damping ratio that caps a surface contact's tangential damper.
+pub(crate) const TANGENTIAL_DAMPING_RATIO: f64 = 0.3;
+
 /// The corners of a rectangle, as signs of its half extents.
 const CORNER_SIGNS: [(f64, f64); 4] = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
 
@@ -283,13 +289,23 @@ impl Scene {
         Law {
             stiffness: self.contact.tip_stiffness,
             damping: self.contact.tip_damping,
+            tangential_damping: self.contact.tip_damping,
         }
     }
 
-    fn surface_law(&self) -> Law {
+    /// The law of a surface contact of a body whose effective mass at the
+    /// contact is at least `mass`. The tangential damper is capped at
+    /// 2·ζ_t·√(k·m) (ζ_t = [`TANGENTIAL_DAMPING_RATIO`]): a light body
+    /// rocking on its corners would otherwise see a damper past what RK4
+    /// can integrate at a 1 ms step, and never come to rest.
+    fn surface_law(&self, mass: f64) -> Law {
+        let k = self.contact.surface_stiffness;
+        let c = self.contact.surface_damping;
+        let cap = 2.0 * TANGENTIAL_DAMPING_RATIO * (k * mass).sqrt();
         Law {
-            stiffness: self.contact.surface_stiffness,
-            damping: self.contact.surface_damping,
+            stiffness: k,
+            damping: c,
+            tangential_damping: c.min(cap),
         }
     }
 
@@ -477,7 +493,7 @@ impl Scene {
         {
             return;
         }
-        let law = self.surface_law();
+        let law = self.surface_law(body.corner_mass);
         let mu = self.contact.surface_friction;
         for (corner, (sx, sy)) in CORNER_SIGNS.into_iter().enumerate() {
             let p = frame.world_point(&Vector2::new(sx * body.half.x, sy * body.half.y));
@@ -525,7 +541,9 @@ impl Scene {
         if (frames[i].centre - frames[k].centre).norm_squared() >= reach * reach {
             return;
         }
-        let law = self.surface_law();
+        // The two bodies' corner masses in series.
+        let (mi, mk) = (self.bodies[i].corner_mass, self.bodies[k].corner_mass);
+        let law = self.surface_law(mi * mk / (mi + mk));
         let mu = self.contact.surface_friction;
         for (a, b) in [(i, k), (k, i)] {
             let (fa, fb) = (&frames[a], &frames[b]);

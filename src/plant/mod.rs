@@ -126,6 +126,7 @@ impl Plant {
                 inverse_mass: 1.0 / spec.mass,
                 inverse_inertia: 1.0 / spec.inertia(),
                 radius: half.norm(),
+                corner_mass: 1.0 / (1.0 / spec.mass + half.norm_squared() / spec.inertia()),
             };
             state.bodies[i] = spec.state;
         }
