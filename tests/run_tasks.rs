@@ -257,3 +257,36 @@ fn a_bad_set_is_a_command_line_error() {
         assert!(r.stderr.contains(says), "{bad}: {}", r.stderr);
     }
 }
+
+#[test]
+fn the_script_can_say_what_the_plant_really_is_and_which_controller_runs() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(root().join("tasks/pick_and_place.task")).expect("read");
+    // The same weak grip as above, said in the script.
+    let heavy = dir.path().join("heavy.task");
+    std::fs::write(
+        &heavy,
+        format!("sim {{\n  actual crate.mass 3 kg\n}}\n{text}"),
+    )
+    .expect("write");
+    let (code, s) = run(&[&heavy.to_string_lossy()]);
+    assert_eq!(code, 3, "{s}");
+    // Without it the same script runs clean.
+    let light = dir.path().join("light.task");
+    std::fs::write(
+        &light,
+        format!("sim {{\n  actual crate.mass 0.5 kg\n}}\n{text}"),
+    )
+    .expect("write");
+    assert_eq!(run(&[&light.to_string_lossy()]).0, 0);
+    // The first controller block chooses the controller; --controller wins.
+    let pd = dir.path().join("pd.task");
+    std::fs::write(
+        &pd,
+        format!("controller pd {{\n  bandwidth 16 Hz\n}}\n{text}"),
+    )
+    .expect("write");
+    let pd = pd.to_string_lossy();
+    assert_eq!(run(&[&pd]).1["controller"], "pd");
+    assert_eq!(run(&[&pd, "--controller", "vss"]).1["controller"], "vss");
+}

@@ -126,6 +126,8 @@ pub struct SettingsBlock {
 pub struct Setting {
     pub key: Ident,
     pub value: Expr,
+    /// A second expression: the value of `actual NAME.PROPERTY VALUE`.
+    pub then: Option<Expr>,
     pub span: Span,
 }
 

@@ -63,6 +63,8 @@ pub fn check_with(
         objects: world.objects.iter().flatten().cloned().collect(),
         fixtures: world.fixtures.iter().flatten().cloned().collect(),
         settings: world.settings.typed(),
+        actual: world.actual.clone(),
+        controller: world.controller,
         tasks,
     });
     Checked {

@@ -196,6 +196,23 @@ pub enum Error {
         name: String,
         suggestion: Option<String>,
     },
+    /// `actual` outside `sim { }`.
+    ActualOutsideSim {
+        block: String,
+    },
+    /// `actual` not followed by `NAME.PROPERTY VALUE`.
+    ActualForm,
+    /// `actual NAME.x` where NAME is not an object, `left`, `right` or `links`.
+    ActualOwner {
+        name: String,
+        suggestion: Option<String>,
+    },
+    ActualProperty {
+        owner: String,
+        property: String,
+        valid: &'static [&'static str],
+        suggestion: Option<String>,
+    },
 
     // ---- units and values
     Mismatch {
@@ -398,6 +415,10 @@ impl Error {
             Error::UnknownSetting { .. } => "duet::setting::unknown",
             Error::UnknownChoice { .. } => "duet::setting::choice",
             Error::UnknownPathArg { .. } => "duet::path::argument",
+            Error::ActualOutsideSim { .. } => "duet::actual::block",
+            Error::ActualForm => "duet::actual::form",
+            Error::ActualOwner { .. } => "duet::actual::unknown",
+            Error::ActualProperty { .. } => "duet::actual::property",
             Error::Mismatch { .. } => "duet::unit::mismatch",
             Error::Operands { .. } => "duet::unit::operands",
             Error::OutOfRange { .. } => "duet::value::range",

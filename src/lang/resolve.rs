@@ -3,8 +3,8 @@
 //! (a name must be declared above the line that uses it; tasks see them all).
 
 use super::ast::{
-    BlockKind, FixtureShape as AstShape, HolePropKind, Item, ObjectPropKind, Script, SettingsBlock,
-    TaskDecl,
+    BlockKind, Expr, ExprKind, FixtureShape as AstShape, HolePropKind, Item, ObjectPropKind,
+    Script, Setting, SettingsBlock, TaskDecl,
 };
 use super::consteval::{Binding, Eval, Names, Value, check_bound};
 use super::diag::{Bound, Diagnostic, Error, NameKind, Role};
@@ -14,6 +14,7 @@ use super::suggest;
 use super::units::Dim;
 use crate::program::{Fixture, FixtureShape, Object, Pose};
 use crate::program::{MAX_FIXTURE_BOXES, MAX_OBJECTS};
+use crate::robot::ArmSide;
 use crate::span::Span;
 use std::collections::{HashMap, HashSet};
 
@@ -25,6 +26,10 @@ pub struct World<'s> {
     pub objects: Vec<Option<Object>>,
     pub fixtures: Vec<Option<Fixture>>,
     pub settings: Given,
+    /// `sim { actual ... }`.
+    pub actual: Vec<crate::program::actual::Actual>,
+    /// The first `controller` block's controller.
+    pub controller: Option<crate::program::settings::ControllerChoice>,
     pub robot: Option<(String, Span)>,
     pub tasks: Vec<&'s TaskDecl>,
     /// The objects' rectangles and the fixtures' shapes, as the evaluator
@@ -499,8 +504,27 @@ fn settings_block(
         return;
     }
     blocks.push((b.kind, spec.name, name_span));
+    if b.kind == BlockKind::Controller && world.controller.is_none() {
+        use crate::program::settings::ControllerChoice;
+        world.controller = match spec.name {
+            "pd" => Some(ControllerChoice::Pd),
+            "computed_torque" => Some(ControllerChoice::ComputedTorque),
+            _ => Some(ControllerChoice::Vss),
+        };
+    }
     let mut seen: Vec<(&'static str, Span)> = Vec::new();
     for s in &b.settings {
+        if s.key.name == "actual" {
+            if b.kind == BlockKind::Sim {
+                actual_setting(world, s, diagnostics);
+            } else {
+                let error = Error::ActualOutsideSim {
+                    block: label.clone(),
+                };
+                diagnostics.push(Diagnostic::new(error, s.key.span));
+            }
+            continue;
+        }
         let Some(setting) = spec.settings.iter().find(|x| x.key == s.key.name) else {
             let valid: Vec<&'static str> = spec.settings.iter().map(|x| x.key).collect();
             diagnostics.push(Diagnostic::new(
@@ -553,6 +577,96 @@ fn settings_block(
             world.settings.set(spec.name, setting.key, v, s.span);
         }
     }
+}
+
+/// `actual OWNER.PROPERTY VALUE` of a `sim` block: how the simulated plant
+/// differs from the script (`program::actual`).
+fn actual_setting(world: &mut World<'_>, s: &Setting, diagnostics: &mut Vec<Diagnostic>) {
+    use crate::program::actual::{ARM_PROPERTIES, Actual, LINKS_PROPERTIES, OBJECT_PROPERTIES};
+    // `actual left.m2 -1 kg` reads as a subtraction: take it as the name and
+    // a negative value, so that the value's own check reports it.
+    let negated;
+    let (base, member, value) = match (&s.value.kind, &s.then) {
+        (ExprKind::Anchor { base, member }, Some(value)) => (base, member, value),
+        (ExprKind::Binary(super::ast::BinOp::Sub, a, b), None) => match &a.kind {
+            ExprKind::Anchor { base, member } => {
+                negated = Expr {
+                    kind: ExprKind::Neg(b.clone()),
+                    span: Span::new(a.span.end as usize, b.span.end as usize),
+                };
+                (base, member, &negated)
+            }
+            _ => {
+                diagnostics.push(Diagnostic::new(Error::ActualForm, s.span));
+                return;
+            }
+        },
+        _ => {
+            diagnostics.push(Diagnostic::new(Error::ActualForm, s.span));
+            return;
+        }
+    };
+    let side = match base.name.as_str() {
+        "left" => Some(ArmSide::Left),
+        "right" => Some(ArmSide::Right),
+        _ => None,
+    };
+    let object = match world.names.get(&base.name).map(|e| e.binding.clone()) {
+        Some(Binding::Object(id)) => Some(id),
+        _ => None,
+    };
+    let valid: &'static [&'static str] = match (side, object, base.name.as_str()) {
+        (Some(_), _, _) => ARM_PROPERTIES,
+        (_, Some(_), _) => OBJECT_PROPERTIES,
+        (_, _, "links") => LINKS_PROPERTIES,
+        _ => {
+            let objects = world.objects.iter().flatten().map(|o| o.name.as_str());
+            let mut names: Vec<&str> = objects.collect();
+            names.extend(["left", "right", "links"]);
+            let error = Error::ActualOwner {
+                name: base.name.clone(),
+                suggestion: suggest::closest(&base.name, names.iter().copied()).map(str::to_string),
+            };
+            diagnostics.push(Diagnostic::new(error, base.span));
+            return;
+        }
+    };
+    let Some(&property) = valid.iter().find(|p| **p == member.name) else {
+        let error = Error::ActualProperty {
+            owner: base.name.clone(),
+            property: member.name.clone(),
+            valid,
+            suggestion: suggest::closest(&member.name, valid.iter().copied()).map(str::to_string),
+        };
+        diagnostics.push(Diagnostic::new(error, member.span));
+        return;
+    };
+    let (dim, bound) = match property {
+        "friction" => (Dim::PLAIN, Bound::NonNegative),
+        "mass_scale" => (Dim::PLAIN, Bound::Positive),
+        _ => (Dim::MASS, Bound::Positive),
+    };
+    let context = match property {
+        "friction" => "the plant's real friction coefficient",
+        "mass_scale" => "the factor on the link masses",
+        _ => "the plant's real mass",
+    };
+    let Some(v) = eval(world, diagnostics, |e| {
+        e.bounded(value, dim, bound, context)
+    }) else {
+        return;
+    };
+    let actual = match (side, object, property) {
+        (Some(side), _, p) => Actual::LinkMass {
+            side,
+            link: ARM_PROPERTIES.iter().position(|x| *x == p).unwrap_or(0) + 1,
+            value: v,
+        },
+        (_, Some(object), "mass") => Actual::ObjectMass { object, value: v },
+        (_, Some(object), _) => Actual::ObjectFriction { object, value: v },
+        _ => Actual::LinkMassScale { value: v },
+    };
+    world.actual.push(actual);
 }
 
 /// The phrase used for a setting in "X must be ...".

@@ -8,6 +8,7 @@ use nalgebra::Vector2;
 
 use crate::span::Span;
 
+pub mod actual;
 pub mod geometry;
 pub mod settings;
 
@@ -52,6 +53,11 @@ pub struct Program {
     pub objects: Vec<Object>,
     pub fixtures: Vec<Fixture>,
     pub settings: Settings,
+    /// `sim { actual ... }`: how the simulated plant differs from the script.
+    pub actual: Vec<actual::Actual>,
+    /// The script's first `controller` block, which `duet run` uses unless
+    /// told otherwise.
+    pub controller: Option<settings::ControllerChoice>,
     pub tasks: Vec<Task>,
 }
 

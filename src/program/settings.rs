@@ -39,6 +39,14 @@ pub struct VssSettings {
     pub compensation: CompensationChoice,
 }
 
+/// Which controller a script asks for: its first `controller` block.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ControllerChoice {
+    Vss,
+    Pd,
+    ComputedTorque,
+}
+
 /// `controller vss { law ... }`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LawChoice {

@@ -8,7 +8,7 @@ use crate::coord::{Config, ControllerKind, ForceSource, GripGains};
 use crate::plan::Plan;
 use crate::plant::Integrator;
 use crate::program::Program;
-use crate::program::settings::{CompensationChoice, IntegratorChoice, LawChoice};
+use crate::program::settings::{CompensationChoice, ControllerChoice, IntegratorChoice, LawChoice};
 use crate::robot::Robot;
 
 /// What the command line adds to a script's settings.
@@ -26,7 +26,11 @@ pub struct Choices {
 /// The run of `plan` as `program`'s settings and `choices` ask.
 pub fn setup(program: &Program, plan: &Plan, _robot: &Robot, choices: &Choices) -> Setup {
     let s = &program.settings;
-    let controller = choices.controller.unwrap_or(ControllerKind::Vss);
+    let controller = choices.controller.unwrap_or(match program.controller {
+        Some(ControllerChoice::Pd) => ControllerKind::Pd,
+        Some(ControllerChoice::ComputedTorque) => ControllerKind::ComputedTorque,
+        Some(ControllerChoice::Vss) | None => ControllerKind::Vss,
+    });
     let tau = std::f64::consts::TAU;
     let vss = Gains {
         surface: s.vss.surface,
@@ -69,7 +73,13 @@ pub fn setup(program: &Program, plan: &Plan, _robot: &Robot, choices: &Choices) 
             IntegratorChoice::Rk4 => Integrator::Rk4,
             IntegratorChoice::Euler => Integrator::SemiImplicitEuler,
         },
-        actual: choices.actual.clone(),
+        // The script's `sim { actual ... }`, then `--set` (later ones win).
+        actual: program
+            .actual
+            .iter()
+            .chain(&choices.actual)
+            .copied()
+            .collect(),
         tolerances: Tolerances::default(),
         record: choices.record,
     }

@@ -8,22 +8,7 @@ use crate::plant::{FixtureBox, ObjectSpec, Plant, PlantError};
 use crate::program::{FixtureShape, Program};
 use crate::robot::{ArmSide, Robot};
 
-/// One way the real plant differs from the believed one.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Actual {
-    /// An object's mass, kg.
-    ObjectMass { object: usize, value: f64 },
-    /// The tip–object friction coefficient of an object.
-    ObjectFriction { object: usize, value: f64 },
-    /// A link's mass, kg (`link` 1–3).
-    LinkMass {
-        side: ArmSide,
-        link: usize,
-        value: f64,
-    },
-    /// Every link's mass scaled by a factor.
-    LinkMassScale { value: f64 },
-}
+pub use crate::program::actual::Actual;
 
 /// The robot as it really is.
 pub fn actual_robot(robot: &Robot, actual: &[Actual]) -> Robot {

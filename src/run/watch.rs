@@ -14,12 +14,21 @@ use crate::plan::{Chain, Plan};
 use crate::plant::{FixtureBox, Plant};
 use crate::robot::{ArmSide, Robot};
 
-/// The held object's place in the frame of the two tips.
+/// The held object's place in the frame of the two tips: its centre, and
+/// the direction from tip to tip with the object's angle (the turn is worked
+/// out only when the object slips, to word it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Relative {
     along: f64,
     across: f64,
-    turn: f64,
+    axis: Vector2<f64>,
+    angle: f64,
+}
+
+impl Relative {
+    fn turn(&self) -> f64 {
+        self.angle - self.axis.y.atan2(self.axis.x)
+    }
 }
 
 fn relative(plant: &Plant, object: usize, tips: &[Vector2<f64>; 2]) -> Option<Relative> {
@@ -35,7 +44,8 @@ fn relative(plant: &Plant, object: usize, tips: &[Vector2<f64>; 2]) -> Option<Re
     Some(Relative {
         along: d.dot(&u),
         across: u.x * d.y - u.y * d.x,
-        turn: body.angle - u.y.atan2(u.x),
+        axis: u,
+        angle: body.angle,
     })
 }
 
@@ -227,6 +237,13 @@ impl<'a> Watch<'a> {
                     continue;
                 }
                 let half = self.halves.get(o).copied().unwrap_or_default();
+                // Far from the object's circumscribed circle: no contact.
+                let d = b - a;
+                let along =
+                    ((body.position - a).dot(&d) / d.norm_squared().max(1e-12)).clamp(0.0, 1.0);
+                if (a + d * along - body.position).norm_squared() >= half.norm_squared() {
+                    continue;
+                }
                 let (s, c) = crate::model::sin_cos(body.angle);
                 let local = |p: Vector2<f64>| {
                     let d = p - body.position;
@@ -273,17 +290,17 @@ impl<'a> Watch<'a> {
             }
             return;
         }
-        let name = plant.object_name(object).unwrap_or("").to_string();
+        let name = || plant.object_name(object).unwrap_or("").to_string();
         let now = relative(plant, object, tips);
         match (self.hold, now) {
             (None, Some(r)) => self.hold = Some(r),
             (Some(r0), Some(r)) => {
                 let slip = ((r.along - r0.along).powi(2) + (r.across - r0.across).powi(2)).sqrt();
-                let turn = r.turn - r0.turn;
                 if slip.is_nan() || slip > self.tolerances.slip {
+                    let turn = r.turn() - r0.turn();
                     let tolerance = self.tolerances.slip;
                     let kind = EventKind::Slipped {
-                        object: name.clone(),
+                        object: name(),
                         slip,
                         turn,
                         tolerance,
@@ -318,7 +335,7 @@ impl<'a> Watch<'a> {
                     index,
                     t,
                     EventKind::Dropped {
-                        object: name.clone(),
+                        object: name(),
                         below,
                     },
                 );
@@ -332,7 +349,7 @@ impl<'a> Watch<'a> {
                         index,
                         t,
                         EventKind::Jammed {
-                            object: name.clone(),
+                            object: name(),
                             behind,
                             force,
                         },
@@ -348,7 +365,7 @@ impl<'a> Watch<'a> {
                 let duration = self.off_contact[a];
                 let kind = EventKind::ContactLost {
                     side,
-                    object: name.clone(),
+                    object: name(),
                     duration,
                 };
                 self.push(index, t, kind);

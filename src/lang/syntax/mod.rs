@@ -320,7 +320,16 @@ impl Builder {
                             let mut kv = p.into_inner();
                             let key = self.name(kv.next()?);
                             let value = self.expr(kv.next()?)?;
-                            settings.push(Setting { key, value, span });
+                            let then = match kv.next() {
+                                Some(p) => Some(self.expr(p)?),
+                                None => None,
+                            };
+                            settings.push(Setting {
+                                key,
+                                value,
+                                then,
+                                span,
+                            });
                         }
                     }
                 }

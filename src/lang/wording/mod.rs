@@ -177,7 +177,11 @@ pub fn describe(error: &Error) -> Wording {
         | Error::UnknownBlock { .. }
         | Error::UnknownSetting { .. }
         | Error::UnknownChoice { .. }
-        | Error::UnknownPathArg { .. } => names(error),
+        | Error::UnknownPathArg { .. }
+        | Error::ActualOutsideSim { .. }
+        | Error::ActualForm
+        | Error::ActualOwner { .. }
+        | Error::ActualProperty { .. } => names(error),
         Error::Mismatch { .. }
         | Error::Operands { .. }
         | Error::Negate { .. }
@@ -388,6 +392,37 @@ fn names(error: &Error) -> Wording {
             Some(match suggestion {
                 Some(s) => format!("did you mean `{s}`?"),
                 None => format!("its settings are {}", ticks(valid)),
+            }),
+        ),
+        Error::ActualOutsideSim { block } => w(
+            format!("`actual` belongs in `sim {{ }}`, not in `{block}`"),
+            "not a setting of this block",
+            Some("move the line into a `sim { }` block: `sim { actual crate.mass 1.5 kg }`".into()),
+        ),
+        Error::ActualForm => w(
+            "`actual` names what the real plant has, then its value",
+            "expected NAME.PROPERTY VALUE",
+            Some("write e.g. `actual crate.mass 1.5 kg`, `actual left.m2 3.6 kg` or `actual crate.friction 0.3`".into()),
+        ),
+        Error::ActualOwner { name, suggestion } => w(
+            format!("`{name}` is not an object of the script, nor `left`, `right` or `links`"),
+            "unknown name",
+            Some(match suggestion {
+                Some(s) => format!("did you mean `{s}`?"),
+                None => "name an object (`crate.mass`), an arm's link (`left.m2`) or every link (`links.mass_scale`)".into(),
+            }),
+        ),
+        Error::ActualProperty {
+            owner,
+            property,
+            valid,
+            suggestion,
+        } => w(
+            format!("`{owner}` has no property `{property}` the plant can differ in"),
+            "unknown property",
+            Some(match suggestion {
+                Some(s) => format!("did you mean `{owner}.{s}`?"),
+                None => format!("it has {}", ticks(valid)),
             }),
         ),
         Error::UnknownChoice {
