@@ -1,7 +1,7 @@
 //! Golden tests of what `duet` prints for scripts.
 //!
 //! `tests/golden/<command>/pass/*.task` must succeed and `.../fail/*.task`
-//! must fail; beside each script, `NAME.stderr` holds what the command prints
+//! must fail (`duet run` failures while running: exit 3); beside each script, `NAME.stderr` holds what the command prints
 //! (no colour, fixed width, the file named by its bare file name) and the exit
 //! code. The shipped scripts in `tasks/` have their `duet plan` tables in
 //! `tests/golden/plan/tasks/`. To update every snapshot after an intended
@@ -61,7 +61,12 @@ fn compare(command: &str, dir: &Path, snapshots: &Path, pass: bool) {
             .and_then(|n| n.to_str())
             .expect("file name");
         let (code, stderr) = run(dir, command, name);
-        let expected_code = if pass { 0 } else { 1 };
+        // A run that starts and fails exits with 3; a rejected script with 1.
+        let expected_code = match (pass, command) {
+            (true, _) => 0,
+            (false, "run") => 3,
+            (false, _) => 1,
+        };
         if code != expected_code {
             let _ = writeln!(
                 failures,
@@ -144,6 +149,11 @@ fn plan_fail() {
 }
 
 /// Every shipped script plans clean; its table is a snapshot.
+#[test]
+fn run_fail() {
+    golden("run", "fail");
+}
+
 #[test]
 fn plan_shipped_tasks() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
