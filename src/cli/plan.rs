@@ -92,7 +92,7 @@ pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
     #[allow(clippy::write_literal)] // the header's words line up with the rows' format
     let _ = writeln!(
         out,
-        "{:>3}  {:<10} {:>4}  {:>7} {:>7}  {:<5}  {:<6} {:>7}  {:<16}  {:<16}  {:<24}  {:<24}  {}",
+        "{:>3}  {:<10} {:>4}  {:>7} {:>7}  {:<5}  {:<6} {:>7}  {:<16}  {:<16}  {:<30}  {:<30}  {}",
         "#",
         "phase",
         "line",
@@ -103,13 +103,14 @@ pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
         "θ̇ max",
         "τ left (margin)",
         "τ right (margin)",
-        "Δ left 1-3 (rad/s²)",
-        "Δ right 1-3 (rad/s²)",
+        "Δ/Δu left 1-3 (rad/s²)",
+        "Δ/Δu right 1-3 (rad/s²)",
         "squeeze (N)"
     );
     for (i, phase) in plan.phases.iter().enumerate() {
         let stats = &plan.stats[i];
         let delta = &plan.delta[i];
+        let unmeasured = plan.unmeasured.get(i).copied().unwrap_or([f64::NAN; 6]);
         let arms = match phase.arms {
             [true, true] => "both",
             [true, false] => "left",
@@ -127,16 +128,12 @@ pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
             format!("{lo:.1}-{hi:.1}")
         };
         let d = |k: usize| {
-            format!(
-                "{:>7.1} {:>7.1} {:>7.1}",
-                delta[k],
-                delta[k + 1],
-                delta[k + 2]
-            )
+            let cell = |j: usize| format!("{:>5.0}/{:<4.0}", delta[j], unmeasured[j]);
+            format!("{} {} {}", cell(k), cell(k + 1), cell(k + 2))
         };
         let _ = writeln!(
             out,
-            "{:>3}  {:<10} {:>4}  {:>7.3} {:>7.3}  {:<5}  {:<6} {:>7.2}  {:<16}  {:<16}  {:<24}  {:<24}  {}",
+            "{:>3}  {:<10} {:>4}  {:>7.3} {:>7.3}  {:<5}  {:<6} {:>7.2}  {:<16}  {:<16}  {:<30}  {:<30}  {}",
             i + 1,
             phase.name,
             file.line(phase.span.start as usize),
@@ -191,6 +188,8 @@ struct PhaseJson<'a> {
     peak_speed: [f64; 2],
     peak_torque: ArmsJson<[f64; 3]>,
     delta: [f64; 6],
+    /// Δ_iu: what interaction compensation leaves out, rad/s².
+    unmeasured_bound: [f64; 6],
     switching_gain: [f64; 6],
     squeeze: [f64; 2],
 }
@@ -271,6 +270,7 @@ fn write_json(
                     right: stats.peak_torque[1],
                 },
                 delta: plan.delta[i],
+                unmeasured_bound: plan.unmeasured.get(i).copied().unwrap_or([f64::NAN; 6]),
                 switching_gain: plan.switching_gain[i],
                 squeeze: {
                     let (lo, hi) = squeeze_range(p);
