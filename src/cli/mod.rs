@@ -7,6 +7,7 @@
 mod check;
 mod model;
 mod output;
+mod page;
 mod plan;
 mod run;
 mod script;

@@ -19,6 +19,10 @@ pub struct PlanArgs {
     /// sampled joint references, torques, Δ_i) as JSON on standard output.
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
+    /// Write plan.html (the replay of the planned motion) and the workspace,
+    /// joint, torque and squeeze plots as .svg into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
 }
 
 pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
@@ -39,6 +43,19 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
     let planned = duet::plan::plan(program, &script.robot);
     diagnostics.extend(report::finding::of_plan(program, &planned.issues));
     report::sort(&mut diagnostics);
+    if let Some(dir) = &args.out {
+        let page = report::html::PlanPage {
+            file: &script.file,
+            program,
+            robot: &script.robot,
+            plan: &planned.plan,
+            findings: &diagnostics,
+        };
+        if let Err(e) = super::page::write(dir, "plan.html", &report::html::plan_page(&page)) {
+            eprintln!("error: cannot write into `{}`: {e}", dir.display());
+            return ExitStatus::Failure;
+        }
+    }
     match args.format {
         Format::Human => {
             let status = output::emit(ctx, Format::Human, &script.file, &diagnostics);

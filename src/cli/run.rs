@@ -117,6 +117,19 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
             eprintln!("error: cannot write into `{}`: {e}", dir.display());
             return ExitStatus::Failure;
         }
+        let page = duet::report::html::RunPage {
+            file: &script.file,
+            program,
+            robot: &script.robot,
+            plan,
+            summary: &summary,
+            trace: outcome.trace.as_ref(),
+        };
+        if let Err(e) = super::page::write(dir, "report.html", &duet::report::html::run_page(&page))
+        {
+            eprintln!("error: cannot write into `{}`: {e}", dir.display());
+            return ExitStatus::Failure;
+        }
     }
     summary.wall_time_s = started.elapsed().as_secs_f64();
     match args.format {

@@ -23,8 +23,49 @@ pub struct Summary {
     pub final_object_error_m: Option<f64>,
     pub final_object_error_rad: Option<f64>,
     pub final_object_pose: Option<PoseJson>,
+    /// The run's figures over all its phases, as `duet compare` lists them.
+    #[serde(flatten)]
+    pub overall: Overall,
     pub phases: Vec<PhaseJson>,
     pub events: Vec<EventJson>,
+}
+
+/// The figures of a whole run, from its phases' figures: the largest
+/// tracking error and torque of any phase; the RMS force error and the
+/// chattering over the time the run spent in each phase (the RMS over the
+/// phases that hold an object).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Overall {
+    pub max_tracking_error_rad: f64,
+    pub rms_force_error_n: f64,
+    pub chattering_nm_per_s: f64,
+    pub peak_torque_nm: f64,
+}
+
+impl Overall {
+    /// The figures of phases run until `sim_time`.
+    pub fn of(phases: &[PhaseJson], sim_time: f64) -> Overall {
+        let mut o = Overall::default();
+        let (mut force, mut held, mut variation, mut time) = (0.0, 0.0, 0.0, 0.0);
+        for p in phases {
+            o.max_tracking_error_rad = o.max_tracking_error_rad.max(p.max_tracking_error_rad);
+            o.peak_torque_nm = o.peak_torque_nm.max(p.peak_torque_nm);
+            let w = (p.end_s.min(sim_time) - p.start_s).max(0.0);
+            variation += p.chattering_nm_per_s * w;
+            time += w;
+            if p.rms_force_n > 0.0 {
+                force += p.rms_force_error_n * p.rms_force_error_n * w;
+                held += w;
+            }
+        }
+        if time > 0.0 {
+            o.chattering_nm_per_s = variation / time;
+        }
+        if held > 0.0 {
+            o.rms_force_error_n = (force / held).sqrt();
+        }
+        o
+    }
 }
 
 #[derive(Debug, Clone, serde::Serialize)]
@@ -91,7 +132,8 @@ pub fn summary(
             peak_torque_nm: f.peak_torque_nm,
             peak_torque_ratio: f.peak_torque_ratio,
         })
-        .collect();
+        .collect::<Vec<PhaseJson>>();
+    let overall = Overall::of(&phases, outcome.sim_time);
     let events = outcome
         .events
         .iter()
@@ -128,6 +170,7 @@ pub fn summary(
             y_m: p.y_m,
             angle_rad: p.angle_rad,
         }),
+        overall,
         phases,
         events,
     }

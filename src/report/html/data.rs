@@ -1,0 +1,295 @@
+//! What the pages draw, taken from a run's trace or a plan's samples: time
+//! series thinned for plotting, the scene, and the frames of the replay.
+
+use nalgebra::{Vector2, Vector3};
+
+use crate::model::ArmModel;
+use crate::plan::Plan;
+use crate::program::Program;
+use crate::robot::{ArmSide, Robot};
+use crate::run::Trace;
+
+/// Buckets a time plot keeps per curve: each holds the smallest and the
+/// largest value of its span of ticks, so chattering keeps its envelope.
+pub const PLOT_BUCKETS: usize = 500;
+/// Most frames the replay embeds.
+pub const REPLAY_FRAMES: usize = 600;
+
+/// Values per link per trace row, in the trace's order.
+const PER_LINK: usize = 7;
+const THETA: usize = 0;
+const MODEL: usize = 2;
+const SIGMA: usize = 4;
+const TORQUE: usize = 6;
+const FORCES: usize = 6 * PER_LINK;
+
+/// One motion as the pages see it, from a run or from a plan.
+pub struct Motion<'a> {
+    pub time: &'a [f64],
+    pub phase: &'a [u32],
+    source: Source<'a>,
+}
+
+enum Source<'a> {
+    Run(&'a Trace),
+    Plan(&'a Plan),
+}
+
+impl<'a> Motion<'a> {
+    pub fn of_trace(trace: &'a Trace) -> Motion<'a> {
+        Motion {
+            time: &trace.time,
+            phase: &trace.phase,
+            source: Source::Run(trace),
+        }
+    }
+
+    pub fn of_plan(plan: &'a Plan) -> Motion<'a> {
+        Motion {
+            time: &plan.samples.time,
+            phase: &plan.samples.phase,
+            source: Source::Plan(plan),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.time.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
+    }
+
+    pub fn is_run(&self) -> bool {
+        matches!(self.source, Source::Run(_))
+    }
+
+    /// Link `l`'s (0–5: left 1–3, right 1–3) angle at tick `k`, rad.
+    pub fn theta(&self, k: usize, l: usize) -> f64 {
+        match self.source {
+            Source::Run(t) => t.row(k)[PER_LINK * l + THETA],
+            Source::Plan(p) => p.samples.arms[l / 3].theta[k][l % 3],
+        }
+    }
+
+    /// The reference model's state x̂ of link `l` (a run's only).
+    pub fn model(&self, k: usize, l: usize) -> f64 {
+        match self.source {
+            Source::Run(t) => t.row(k)[PER_LINK * l + MODEL],
+            Source::Plan(_) => f64::NAN,
+        }
+    }
+
+    /// The sliding surface σ of link `l` (a run's only), rad/s.
+    pub fn sigma(&self, k: usize, l: usize) -> f64 {
+        match self.source {
+            Source::Run(t) => t.row(k)[PER_LINK * l + SIGMA],
+            Source::Plan(_) => f64::NAN,
+        }
+    }
+
+    /// Joint torque of link `l`: applied in a run, needed in a plan, N·m.
+    pub fn torque(&self, k: usize, l: usize) -> f64 {
+        match self.source {
+            Source::Run(t) => t.row(k)[PER_LINK * l + TORQUE],
+            Source::Plan(p) => p.samples.arms[l / 3].torque[k][l % 3],
+        }
+    }
+
+    /// The force on tip `a` (0 left, 1 right): measured in a run, planned
+    /// contact force in a plan, N.
+    pub fn force(&self, k: usize, a: usize) -> Vector2<f64> {
+        match self.source {
+            Source::Run(t) => {
+                let r = t.row(k);
+                Vector2::new(r[FORCES + 2 * a], r[FORCES + 2 * a + 1])
+            }
+            Source::Plan(p) => {
+                let c = p.samples.arms[a].contact[k];
+                Vector2::new(c[0], c[1])
+            }
+        }
+    }
+
+    /// The pose of the phase's object (x, y, angle), if the run has it.
+    pub fn object(&self, k: usize) -> Option<Vector3<f64>> {
+        match self.source {
+            Source::Run(t) => {
+                let r = t.row(k);
+                let v = Vector3::new(r[FORCES + 4], r[FORCES + 5], r[FORCES + 6]);
+                (!v.x.is_nan()).then_some(v)
+            }
+            Source::Plan(_) => None,
+        }
+    }
+}
+
+/// The planned squeeze at tick `k` of the plan, N.
+pub fn planned_squeeze(plan: &Plan, k: usize) -> f64 {
+    plan.samples.squeeze.get(k).copied().unwrap_or(f64::NAN)
+}
+
+/// The planned pose of the object that phase `index` moves, `time` s into
+/// the plan.
+pub fn planned_object(
+    plan: &Plan,
+    robot: &Robot,
+    index: usize,
+    time: f64,
+) -> Option<(usize, Vector3<f64>)> {
+    let phase = plan.phases.get(index)?;
+    let motion = phase.object?;
+    let snap = crate::plan::sample::evaluate(phase, time - phase.start, robot);
+    snap.object.map(|(p, _, _)| (motion.object, p))
+}
+
+/// Thins `y` over `time` into (t, y) points: per bucket of ticks the first
+/// smallest and largest values, in time order. NaN values are left out.
+pub fn thin(time: &[f64], y: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
+    let n = time.len();
+    let per = n.div_ceil(PLOT_BUCKETS).max(1);
+    let mut out = Vec::with_capacity(2 * PLOT_BUCKETS + 2);
+    let mut k = 0;
+    while k < n {
+        let end = (k + per).min(n);
+        let mut lo: Option<(usize, f64)> = None;
+        let mut hi: Option<(usize, f64)> = None;
+        for j in k..end {
+            let v = y(j);
+            if v.is_nan() {
+                continue;
+            }
+            if lo.is_none_or(|(_, l)| v < l) {
+                lo = Some((j, v));
+            }
+            if hi.is_none_or(|(_, h)| v > h) {
+                hi = Some((j, v));
+            }
+        }
+        if let (Some(a), Some(b)) = (lo, hi) {
+            let (a, b) = if a.0 <= b.0 { (a, b) } else { (b, a) };
+            out.push((time[a.0], a.1));
+            if b.0 != a.0 {
+                out.push((time[b.0], b.1));
+            }
+        }
+        k = end;
+    }
+    out
+}
+
+/// The ticks the replay shows: at most [`REPLAY_FRAMES`], evenly spaced,
+/// the last one included.
+pub fn frame_ticks(n: usize) -> Vec<usize> {
+    if n == 0 {
+        return Vec::new();
+    }
+    let step = n.div_ceil(REPLAY_FRAMES).max(1);
+    let mut ticks: Vec<usize> = (0..n).step_by(step).collect();
+    if ticks.last() != Some(&(n - 1)) {
+        ticks.push(n - 1);
+    }
+    ticks
+}
+
+/// The joints and tips of both arms at tick `k`.
+pub fn arm_points(motion: &Motion, models: &[ArmModel; 2], k: usize) -> [[Vector2<f64>; 4]; 2] {
+    ArmSide::BOTH.map(|side| {
+        let a = side.index();
+        let theta = Vector3::new(
+            motion.theta(k, 3 * a),
+            motion.theta(k, 3 * a + 1),
+            motion.theta(k, 3 * a + 2),
+        );
+        models[a].joint_positions(&theta)
+    })
+}
+
+/// Where every object is, tick by tick: the trace's pose of the phase's
+/// object (or the plan's), and the last known pose of the others.
+pub struct Objects {
+    poses: Vec<Vector3<f64>>,
+}
+
+impl Objects {
+    pub fn new(program: &Program) -> Objects {
+        Objects {
+            poses: program
+                .objects
+                .iter()
+                .map(|o| Vector3::new(o.pose.position.x, o.pose.position.y, o.pose.angle))
+                .collect(),
+        }
+    }
+
+    /// Moves on to tick `k`.
+    pub fn update(&mut self, motion: &Motion, plan: &Plan, robot: &Robot, k: usize) {
+        let index = motion.phase[k] as usize;
+        let object = plan.phases.get(index).and_then(|p| p.object);
+        let Some(o) = object else { return };
+        let pose = if motion.is_run() {
+            motion.object(k)
+        } else {
+            planned_object(plan, robot, index, motion.time[k]).map(|(_, p)| p)
+        };
+        if let (Some(p), Some(slot)) = (pose, self.poses.get_mut(o.object)) {
+            *slot = p;
+        }
+    }
+
+    pub fn poses(&self) -> &[Vector3<f64>] {
+        &self.poses
+    }
+}
+
+/// The corners of an object of `width` × `height` at `pose`.
+pub fn corners(width: f64, height: f64, pose: &Vector3<f64>) -> [Vector2<f64>; 4] {
+    let (s, c) = pose.z.sin_cos();
+    let (w, h) = (width / 2.0, height / 2.0);
+    [(-w, -h), (w, -h), (w, h), (-w, h)]
+        .map(|(x, y)| Vector2::new(pose.x + c * x - s * y, pose.y + s * x + c * y))
+}
+
+/// The fixtures as boxes (min, max), holes as their three walls.
+pub fn fixture_boxes(program: &Program) -> Vec<(Vector2<f64>, Vector2<f64>)> {
+    crate::run::scene::fixture_boxes(program)
+        .iter()
+        .map(|b| (b.min, b.max))
+        .collect()
+}
+
+/// A box around everything the pages draw: fixtures, objects, both arms'
+/// reach, with a margin.
+pub fn bounds(program: &Program, models: &[ArmModel; 2]) -> [f64; 4] {
+    let mut b = [
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    let mut add = |p: Vector2<f64>| {
+        b[0] = b[0].min(p.x);
+        b[1] = b[1].max(p.x);
+        b[2] = b[2].min(p.y);
+        b[3] = b[3].max(p.y);
+    };
+    for (lo, hi) in fixture_boxes(program) {
+        add(lo);
+        add(hi);
+    }
+    for o in &program.objects {
+        let pose = Vector3::new(o.pose.position.x, o.pose.position.y, o.pose.angle);
+        for c in corners(o.width, o.height, &pose) {
+            add(c);
+        }
+    }
+    for m in models {
+        let reach: f64 = m.lengths().iter().sum();
+        add(m.base() + Vector2::new(0.0, 0.05));
+        add(m.base() - Vector2::new(0.0, reach));
+        add(m.base() + Vector2::new(reach * 0.3, 0.0));
+        add(m.base() - Vector2::new(reach * 0.3, 0.0));
+    }
+    let pad = 0.05;
+    [b[0] - pad, b[1] + pad, b[2] - pad, b[3] + pad]
+}

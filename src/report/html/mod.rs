@@ -1,0 +1,901 @@
+//! The pages a person opens: `report.html` of a run and `plan.html` of a
+//! dry run. Each is one self-contained file: its styles, its figures as
+//! inline SVG (drawn by [`plots`]), a decimated copy of the motion and the
+//! small script of the replay are all inside it. Everything that comes from
+//! the script (its text, names, diagnostics) is escaped. What each figure
+//! shows: docs/report.md.
+
+pub mod data;
+pub mod plots;
+mod replay;
+
+use std::fmt::Write as _;
+
+use data::Motion;
+use plots::{Band, Curve, Panel, PhaseSpan, Scene, TimeFigure};
+
+use super::SourceFile;
+use super::finding::Finding;
+use super::summary::Summary;
+use crate::model::ArmModel;
+use crate::plan::Plan;
+use crate::program::Program;
+use crate::robot::{ArmSide, Robot};
+use crate::run::{Status, Trace};
+
+const STYLE: &str = include_str!("style.css");
+
+/// A run's page.
+pub struct RunPage<'a> {
+    pub file: &'a SourceFile,
+    pub program: &'a Program,
+    pub robot: &'a Robot,
+    pub plan: &'a Plan,
+    pub summary: &'a Summary,
+    /// The run's trace (the plots and the replay need it).
+    pub trace: Option<&'a Trace>,
+}
+
+/// A dry run's page.
+pub struct PlanPage<'a> {
+    pub file: &'a SourceFile,
+    pub program: &'a Program,
+    pub robot: &'a Robot,
+    pub plan: &'a Plan,
+    /// What the check and the plan found, marked on the script.
+    pub findings: &'a [Finding],
+}
+
+/// A page and its figures, each also written as its own file.
+pub struct Rendered {
+    pub html: String,
+    /// (file name, SVG text).
+    pub figures: Vec<(&'static str, String)>,
+}
+
+/// Appends `text` with `& < > " '` escaped.
+pub fn escape_into(out: &mut String, text: &str) {
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+}
+
+/// `text` escaped for HTML text and attribute values.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    escape_into(&mut out, text);
+    out
+}
+
+const LINKS: [&str; 6] = [
+    "left link 1",
+    "left link 2",
+    "left link 3",
+    "right link 1",
+    "right link 2",
+    "right link 3",
+];
+
+fn phase_spans(plan: &Plan) -> Vec<PhaseSpan> {
+    plan.phases
+        .iter()
+        .map(|p| PhaseSpan {
+            name: p.name,
+            start: p.start,
+            end: p.end,
+        })
+        .collect()
+}
+
+fn models(robot: &Robot) -> [ArmModel; 2] {
+    ArmSide::BOTH.map(|side| ArmModel::of(robot, side))
+}
+
+fn xy(v: nalgebra::Vector2<f64>) -> (f64, f64) {
+    (v.x, v.y)
+}
+
+/// The ticks where each phase starts, and the last one.
+fn boundaries(motion: &Motion) -> Vec<usize> {
+    let mut ticks = Vec::new();
+    for k in 0..motion.len() {
+        if k == 0 || motion.phase[k] != motion.phase[k - 1] {
+            ticks.push(k);
+        }
+    }
+    if motion.len() > 1 {
+        ticks.push(motion.len() - 1);
+    }
+    ticks
+}
+
+fn workspace_scene(program: &Program, robot: &Robot, plan: &Plan, run: Option<&Motion>) -> Scene {
+    let models = models(robot);
+    let planned = Motion::of_plan(plan);
+    let shown = run.unwrap_or(&planned);
+    let arms = boundaries(shown)
+        .into_iter()
+        .map(|k| data::arm_points(shown, &models, k).map(|a| a.iter().map(|p| xy(*p)).collect()))
+        .collect();
+    let tip_path = |m: &Motion| -> [Vec<(f64, f64)>; 2] {
+        let ticks = data::frame_ticks(m.len());
+        [0, 1].map(|a| {
+            ticks
+                .iter()
+                .map(|&k| xy(data::arm_points(m, &models, k)[a][3]))
+                .collect()
+        })
+    };
+    let mut end = data::Objects::new(program);
+    for p in &plan.phases {
+        if let Some(o) = p.object {
+            let _ = o;
+        }
+    }
+    for k in 0..planned.len() {
+        if k + 1 == planned.len() || planned.phase[k] != planned.phase[k + 1] {
+            end.update(&planned, plan, robot, k);
+        }
+    }
+    let corners = |w: f64, h: f64, pose: &nalgebra::Vector3<f64>| {
+        data::corners(w, h, pose)
+            .iter()
+            .map(|c| xy(*c))
+            .collect::<Vec<_>>()
+    };
+    Scene {
+        bounds: data::bounds(program, &models),
+        fixtures: data::fixture_boxes(program)
+            .into_iter()
+            .map(|(lo, hi)| (xy(lo), xy(hi)))
+            .collect(),
+        objects_start: program
+            .objects
+            .iter()
+            .map(|o| {
+                let pose =
+                    nalgebra::Vector3::new(o.pose.position.x, o.pose.position.y, o.pose.angle);
+                corners(o.width, o.height, &pose)
+            })
+            .collect(),
+        objects_end: program
+            .objects
+            .iter()
+            .zip(end.poses())
+            .map(|(o, pose)| corners(o.width, o.height, pose))
+            .collect(),
+        arms,
+        planned_tips: tip_path(&planned),
+        run_tips: run.map(tip_path),
+    }
+}
+
+fn link_panels(
+    motion: &Motion,
+    unit: &'static str,
+    mut curves: impl FnMut(usize) -> Vec<Curve>,
+    mut band: impl FnMut(usize) -> Option<Band>,
+    mut limit: impl FnMut(usize) -> Option<f64>,
+) -> Vec<Panel> {
+    let _ = motion;
+    // Left arm in the first column, right in the second.
+    [0, 3, 1, 4, 2, 5]
+        .into_iter()
+        .map(|l| Panel {
+            title: LINKS[l].to_string(),
+            unit,
+            curves: curves(l),
+            band: band(l),
+            limit: limit(l),
+        })
+        .collect()
+}
+
+fn torque_limits(robot: &Robot) -> [f64; 6] {
+    let m = models(robot);
+    let (a, b) = (m[0].torque_limits(), m[1].torque_limits());
+    [a[0], a[1], a[2], b[0], b[1], b[2]]
+}
+
+/// The run's figures, in the order of the page.
+fn run_figures(page: &RunPage, motion: &Motion) -> Vec<(&'static str, &'static str, String)> {
+    let plan = page.plan;
+    let phases = phase_spans(plan);
+    let end = motion
+        .time
+        .last()
+        .copied()
+        .unwrap_or(0.0)
+        .max(plan.duration());
+    let t = motion.time;
+    let mut out = Vec::new();
+    let joints = TimeFigure {
+        title: "Link angles θ against the reference-model state x̂".into(),
+        cols: 2,
+        panels: link_panels(
+            motion,
+            "angle (rad)",
+            |l| {
+                vec![
+                    Curve {
+                        label: "θ measured",
+                        color: plots::BLUE_,
+                        dashed: false,
+                        points: data::thin(t, |k| motion.theta(k, l)),
+                    },
+                    Curve {
+                        label: "x̂ reference model",
+                        color: plots::ORANGE_,
+                        dashed: true,
+                        points: data::thin(t, |k| motion.model(k, l)),
+                    },
+                ]
+            },
+            |_| None,
+            |_| None,
+        ),
+    };
+    out.push((
+        "joints.svg",
+        "Link angles against the reference model",
+        plots::time_figure(&joints, &phases, end),
+    ));
+    // The boundary layer φ_i = κ·δ_i·T_s/M_ii, phase by phase (vss only).
+    let vss = page.summary.controller == "vss";
+    let inertia: Vec<f64> = models(page.robot)
+        .iter()
+        .flat_map(|m| {
+            let c = m.inertia_coefficients();
+            [c[(0, 0)], c[(1, 1)], c[(2, 2)]]
+        })
+        .collect();
+    let kappa = page.program.settings.vss.boundary;
+    let dt = plan.samples.dt;
+    let sigma = TimeFigure {
+        title: "Sliding surfaces σ_i with the boundary layer ±φ_i".into(),
+        cols: 2,
+        panels: link_panels(
+            motion,
+            "σ (rad/s)",
+            |l| {
+                vec![Curve {
+                    label: "σ",
+                    color: plots::BLUE_,
+                    dashed: false,
+                    points: data::thin(t, |k| motion.sigma(k, l)),
+                }]
+            },
+            |l| {
+                (vss && kappa > 0.0).then(|| Band {
+                    label: "boundary layer ±φ",
+                    color: plots::ORANGE_,
+                    points: plan
+                        .phases
+                        .iter()
+                        .zip(&plan.switching_gain)
+                        .flat_map(|(p, g)| {
+                            let phi = kappa * g[l] * dt / inertia[l];
+                            [(p.start, -phi, phi), (p.end, -phi, phi)]
+                        })
+                        .collect(),
+                })
+            },
+            |_| None,
+        ),
+    };
+    out.push((
+        "sigma.svg",
+        "Sliding surfaces and the boundary layer",
+        plots::time_figure(&sigma, &phases, end),
+    ));
+    let torques = torque_figure(
+        "Joint torques with their limits",
+        motion,
+        page.robot,
+        Some(plan),
+    );
+    out.push((
+        "torques.svg",
+        "Joint torques",
+        plots::time_figure(&torques, &phases, end),
+    ));
+    out.push((
+        "squeeze.svg",
+        "Squeeze force",
+        plots::time_figure(&squeeze_figure(motion, plan), &phases, end),
+    ));
+    out.push((
+        "pose_error.svg",
+        "Object pose error",
+        plots::time_figure(&pose_error_figure(motion, plan, page.robot), &phases, end),
+    ));
+    let scene = workspace_scene(page.program, page.robot, plan, Some(motion));
+    out.push((
+        "workspace.svg",
+        "Workspace",
+        plots::workspace(
+            &scene,
+            "Workspace: both arms at every phase boundary, the tip paths",
+        ),
+    ));
+    out
+}
+
+/// Joint torques against their limits; a run's with the planned ones.
+fn torque_figure(
+    title: &str,
+    motion: &Motion,
+    robot: &Robot,
+    planned: Option<&Plan>,
+) -> TimeFigure {
+    let limits = torque_limits(robot);
+    let t = motion.time;
+    TimeFigure {
+        title: title.into(),
+        cols: 2,
+        panels: link_panels(
+            motion,
+            "torque (N·m)",
+            |l| {
+                let mut curves = vec![Curve {
+                    label: if planned.is_some() {
+                        "applied"
+                    } else {
+                        "planned"
+                    },
+                    color: plots::BLUE_,
+                    dashed: false,
+                    points: data::thin(t, |k| motion.torque(k, l)),
+                }];
+                if let Some(plan) = planned {
+                    curves.push(Curve {
+                        label: "planned",
+                        color: plots::GREY_,
+                        dashed: true,
+                        points: data::thin(&plan.samples.time, |k| {
+                            plan.samples.arms[l / 3].torque[k][l % 3]
+                        }),
+                    });
+                }
+                curves
+            },
+            |_| None,
+            |l| Some(limits[l]),
+        ),
+    }
+}
+
+fn squeeze_figure(motion: &Motion, plan: &Plan) -> TimeFigure {
+    let t = motion.time;
+    let which = if motion.is_run() {
+        "measured"
+    } else {
+        "planned"
+    };
+    TimeFigure {
+        title: format!("Squeeze force at both tips ({which}) against the script's profile"),
+        cols: 1,
+        panels: vec![Panel {
+            title: "force on each tip".into(),
+            unit: "force (N)",
+            curves: vec![
+                Curve {
+                    label: "|F| left tip",
+                    color: plots::BLUE_,
+                    dashed: false,
+                    points: data::thin(t, |k| motion.force(k, 0).norm()),
+                },
+                Curve {
+                    label: "|F| right tip",
+                    color: plots::GREEN_,
+                    dashed: false,
+                    points: data::thin(t, |k| motion.force(k, 1).norm()),
+                },
+                Curve {
+                    label: "profile",
+                    color: RGB_BLACK,
+                    dashed: true,
+                    points: data::thin(&plan.samples.time, |k| data::planned_squeeze(plan, k)),
+                },
+            ],
+            band: None,
+            limit: None,
+        }],
+    }
+}
+
+const RGB_BLACK: plotters::style::RGBColor = plotters::style::RGBColor(0, 0, 0);
+
+fn pose_error_figure(motion: &Motion, plan: &Plan, robot: &Robot) -> TimeFigure {
+    let n = motion.len();
+    let mut position = vec![f64::NAN; n];
+    let mut angle = vec![f64::NAN; n];
+    for k in 0..n {
+        let Some(actual) = motion.object(k) else {
+            continue;
+        };
+        let Some((_, want)) =
+            data::planned_object(plan, robot, motion.phase[k] as usize, motion.time[k])
+        else {
+            continue;
+        };
+        position[k] = 1e3 * ((actual.x - want.x).powi(2) + (actual.y - want.y).powi(2)).sqrt();
+        let turn = actual.z - want.z;
+        let turn = turn - (turn / std::f64::consts::TAU).round() * std::f64::consts::TAU;
+        angle[k] = turn.to_degrees();
+    }
+    let t = motion.time;
+    TimeFigure {
+        title: "Pose error of the held object against the plan".into(),
+        cols: 2,
+        panels: vec![
+            Panel {
+                title: "position error".into(),
+                unit: "distance (mm)",
+                curves: vec![Curve {
+                    label: "|p − p_plan|",
+                    color: plots::BLUE_,
+                    dashed: false,
+                    points: data::thin(t, |k| position[k]),
+                }],
+                band: None,
+                limit: None,
+            },
+            Panel {
+                title: "angle error".into(),
+                unit: "angle (deg)",
+                curves: vec![Curve {
+                    label: "ψ − ψ_plan",
+                    color: plots::ORANGE_,
+                    dashed: false,
+                    points: data::thin(t, |k| angle[k]),
+                }],
+                band: None,
+                limit: None,
+            },
+        ],
+    }
+}
+
+fn plan_figures(page: &PlanPage) -> Vec<(&'static str, &'static str, String)> {
+    let plan = page.plan;
+    let motion = Motion::of_plan(plan);
+    let phases = phase_spans(plan);
+    let end = plan.duration();
+    let t = motion.time;
+    let mut out = Vec::new();
+    let scene = workspace_scene(page.program, page.robot, plan, None);
+    out.push((
+        "workspace.svg",
+        "Workspace",
+        plots::workspace(
+            &scene,
+            "Workspace: both arms at every phase boundary, the planned tip paths",
+        ),
+    ));
+    let joints = TimeFigure {
+        title: "Planned link angles θ and reference inputs r".into(),
+        cols: 2,
+        panels: link_panels(
+            &motion,
+            "angle (rad)",
+            |l| {
+                vec![
+                    Curve {
+                        label: "θ planned",
+                        color: plots::BLUE_,
+                        dashed: false,
+                        points: data::thin(t, |k| motion.theta(k, l)),
+                    },
+                    Curve {
+                        label: "r reference input",
+                        color: plots::ORANGE_,
+                        dashed: true,
+                        points: data::thin(t, |k| plan.samples.arms[l / 3].reference[k][l % 3]),
+                    },
+                ]
+            },
+            |_| None,
+            |_| None,
+        ),
+    };
+    out.push((
+        "plan_joints.svg",
+        "Planned link angles",
+        plots::time_figure(&joints, &phases, end),
+    ));
+    let torques = torque_figure(
+        "Planned joint torques with their limits",
+        &motion,
+        page.robot,
+        None,
+    );
+    out.push((
+        "plan_torques.svg",
+        "Planned joint torques",
+        plots::time_figure(&torques, &phases, end),
+    ));
+    out.push((
+        "plan_squeeze.svg",
+        "Planned squeeze force",
+        plots::time_figure(&squeeze_figure(&motion, plan), &phases, end),
+    ));
+    out
+}
+
+/// A mark on a line of the script.
+struct Mark {
+    line: usize,
+    error: bool,
+    message: String,
+}
+
+fn script_listing(out: &mut String, file: &SourceFile, marks: &[Mark]) {
+    out.push_str("<section id=\"script\"><h2>The script</h2><div class=\"listing\">");
+    for (i, text) in file.text.lines().enumerate() {
+        let n = i + 1;
+        let here: Vec<&Mark> = marks.iter().filter(|m| m.line == n).collect();
+        let class = if here.iter().any(|m| m.error) {
+            " fail"
+        } else if !here.is_empty() {
+            " warn"
+        } else {
+            ""
+        };
+        let _ = write!(
+            out,
+            "<div class=\"line{class}\" id=\"L{n}\"><a class=\"ln\" href=\"#L{n}\">{n}</a><code>"
+        );
+        escape_into(out, text.trim_end_matches('\r'));
+        out.push_str("</code></div>");
+        for m in here {
+            let _ = write!(
+                out,
+                "<div class=\"diag {}\">",
+                if m.error { "error" } else { "warning" }
+            );
+            escape_into(out, &m.message);
+            out.push_str("</div>");
+        }
+    }
+    out.push_str("</div></section>");
+}
+
+fn head(out: &mut String, title: &str) {
+    out.push_str("<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">");
+    out.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">");
+    // Nothing may be fetched: no network, inline styles and scripts only.
+    out.push_str("<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'; script-src 'unsafe-inline'; img-src data:\">");
+    out.push_str("<title>");
+    escape_into(out, title);
+    out.push_str("</title><style>");
+    out.push_str(STYLE);
+    out.push_str("</style></head><body data-replay=\"loading\">");
+}
+
+fn figures_section(out: &mut String, figures: &[(&'static str, &'static str, String)]) {
+    out.push_str("<section id=\"plots\"><h2>Plots</h2>");
+    for (name, caption, svg) in figures {
+        let id = name.trim_end_matches(".svg");
+        let _ = write!(out, "<figure id=\"fig-{id}\" class=\"plot\">");
+        out.push_str(strip_xml_prolog(svg));
+        let _ = write!(
+            out,
+            "<figcaption>{} (also <code>{}</code>)</figcaption></figure>",
+            escape(caption),
+            escape(name)
+        );
+    }
+    out.push_str("</section>");
+}
+
+fn strip_xml_prolog(svg: &str) -> &str {
+    match svg.find("<svg") {
+        Some(i) => &svg[i..],
+        None => svg,
+    }
+}
+
+fn dl(out: &mut String, rows: &[(&str, String)]) {
+    out.push_str("<dl class=\"facts\">");
+    for (k, v) in rows {
+        let _ = write!(out, "<dt>{}</dt><dd>{}</dd>", escape(k), escape(v));
+    }
+    out.push_str("</dl>");
+}
+
+fn robot_name(program: &Program) -> String {
+    match &program.robot {
+        Some((path, _)) => path.clone(),
+        None => "the built-in dual planar arm".to_string(),
+    }
+}
+
+/// The settings of the controller that ran, as the header shows them.
+fn controller_settings(program: &Program, controller: &str) -> String {
+    let s = &program.settings;
+    let body = match controller {
+        "vss" => format!(
+            "λ = {} 1/s, κ = {}, reference model {} Hz ζ = {}, margin {}, law {}, compensation {}",
+            s.vss.surface,
+            s.vss.boundary,
+            s.vss.model_frequency,
+            s.vss.model_damping,
+            s.vss.margin,
+            match s.vss.law {
+                crate::program::settings::LawChoice::Equivalent => "equivalent",
+                crate::program::settings::LawChoice::Literal => "literal",
+            },
+            match s.vss.compensation {
+                crate::program::settings::CompensationChoice::Measured => "measured",
+                crate::program::settings::CompensationChoice::Planned => "planned",
+                crate::program::settings::CompensationChoice::Off => "off",
+            }
+        ),
+        "pd" => format!("bandwidth {} Hz, damping {}", s.pd.bandwidth, s.pd.damping),
+        _ => format!(
+            "bandwidth {} Hz, damping {}",
+            s.computed_torque.bandwidth, s.computed_torque.damping
+        ),
+    };
+    format!(
+        "{controller}: {body}; control {} Hz, plant step {} s, force sensors {} Hz σ = {} N",
+        s.sim.control, s.sim.step, s.force.rate, s.force.noise
+    )
+}
+
+fn phase_table(out: &mut String, s: &Summary) {
+    out.push_str("<section id=\"phases\"><h2>Phases</h2><table class=\"phases\"><thead><tr>");
+    for h in [
+        "#",
+        "phase",
+        "line",
+        "start (s)",
+        "end (s)",
+        "θ err max (mrad)",
+        "θ err rms (mrad)",
+        "tip err max (mm)",
+        "F err rms (N)",
+        "peak τ (N·m)",
+        "τ margin (%)",
+        "chattering (N·m/s)",
+    ] {
+        let _ = write!(out, "<th>{}</th>", escape(h));
+    }
+    out.push_str("</tr></thead><tbody>");
+    for (i, p) in s.phases.iter().enumerate() {
+        let force = if p.rms_force_n > 0.0 {
+            format!("{:.3}", p.rms_force_error_n)
+        } else {
+            "–".to_string()
+        };
+        let failed = s
+            .events
+            .iter()
+            .any(|e| e.severity == "error" && e.time_s >= p.start_s && e.time_s <= p.end_s);
+        let _ = write!(
+            out,
+            "<tr{}><td>{}</td><td><a href=\"#L{line}\">{}</a></td><td><a href=\"#L{line}\">{line}</a></td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{:.2}</td><td>{:.0}</td><td>{:.1}</td></tr>",
+            if failed { " class=\"fail\"" } else { "" },
+            i + 1,
+            escape(p.name),
+            p.start_s,
+            p.end_s,
+            p.max_tracking_error_rad * 1e3,
+            p.rms_tracking_error_rad * 1e3,
+            p.max_tip_error_m * 1e3,
+            force,
+            p.peak_torque_nm,
+            100.0 * (1.0 - p.peak_torque_ratio),
+            p.chattering_nm_per_s,
+            line = p.line,
+        );
+    }
+    let o = &s.overall;
+    let _ = write!(
+        out,
+        "</tbody><tfoot><tr><td></td><td>whole run</td><td></td><td></td><td>{:.3}</td><td>{:.3}</td><td></td><td></td><td>{:.3}</td><td>{:.2}</td><td></td><td>{:.1}</td></tr></tfoot></table></section>",
+        s.sim_time_s,
+        o.max_tracking_error_rad * 1e3,
+        o.rms_force_error_n,
+        o.peak_torque_nm,
+        o.chattering_nm_per_s
+    );
+}
+
+fn events_section(out: &mut String, s: &Summary) {
+    out.push_str("<section id=\"events\"><h2>Events</h2>");
+    if s.events.is_empty() {
+        out.push_str("<p>None: nothing slipped, saturated, collided or diverged.</p>");
+    } else {
+        out.push_str("<ul class=\"events\">");
+        for e in &s.events {
+            let _ = write!(
+                out,
+                "<li class=\"{}\"><code>{}</code> at {:.3} s, <a href=\"#L{}\">line {}</a>: ",
+                if e.severity == "error" {
+                    "error"
+                } else {
+                    "warning"
+                },
+                escape(e.code),
+                e.time_s,
+                e.line,
+                e.line
+            );
+            escape_into(out, &e.message);
+            out.push_str("</li>");
+        }
+        out.push_str("</ul>");
+    }
+    out.push_str("</section>");
+}
+
+/// The page of a run.
+pub fn run_page(page: &RunPage) -> Rendered {
+    let s = page.summary;
+    let mut out = String::new();
+    head(&mut out, &format!("duet run of {}", s.script));
+    let status = match s.status {
+        Status::Ok => "ok",
+        Status::Failed => "failed",
+    };
+    let _ = write!(
+        out,
+        "<header><h1>Run of <code>{}</code> <span class=\"status {status}\">{status}</span></h1>",
+        escape(&s.script)
+    );
+    let mut facts = vec![
+        ("script", s.script.clone()),
+        ("robot", robot_name(page.program)),
+        (
+            "controller",
+            controller_settings(page.program, s.controller),
+        ),
+        ("seed", s.seed.to_string()),
+        ("status", status.to_string()),
+        (
+            "simulated time",
+            format!(
+                "{:.3} s of {:.3} s planned ({} plant steps)",
+                s.sim_time_s,
+                page.plan.duration(),
+                s.steps
+            ),
+        ),
+        ("wall time", format!("{:.2} s", s.wall_time_s)),
+    ];
+    if let (Some(name), Some(e), Some(r)) = (
+        &s.final_object,
+        s.final_object_error_m,
+        s.final_object_error_rad,
+    ) {
+        facts.push((
+            "final pose",
+            format!(
+                "`{name}` {:.3} mm and {:.3}° from the plan",
+                e * 1e3,
+                r.to_degrees()
+            ),
+        ));
+    }
+    dl(&mut out, &facts);
+    out.push_str("</header><main>");
+    let motion = page.trace.map(Motion::of_trace);
+    if let Some(m) = motion.as_ref().filter(|m| !m.is_empty()) {
+        replay::section(&mut out, page.program, page.robot, page.plan, m);
+    }
+    phase_table(&mut out, s);
+    events_section(&mut out, s);
+    let figures = match motion.as_ref().filter(|m| !m.is_empty()) {
+        Some(m) => run_figures(page, m),
+        None => Vec::new(),
+    };
+    figures_section(&mut out, &figures);
+    let marks: Vec<Mark> = s
+        .events
+        .iter()
+        .map(|e| Mark {
+            line: e.line,
+            error: e.severity == "error",
+            message: format!("{} at {:.3} s: {}", e.code, e.time_s, e.message),
+        })
+        .collect();
+    script_listing(&mut out, page.file, &marks);
+    out.push_str("</main>");
+    replay::script(&mut out);
+    out.push_str("</body></html>\n");
+    Rendered {
+        html: out,
+        figures: figures.into_iter().map(|(n, _, svg)| (n, svg)).collect(),
+    }
+}
+
+/// The page of a dry run.
+pub fn plan_page(page: &PlanPage) -> Rendered {
+    let mut out = String::new();
+    head(&mut out, &format!("duet plan of {}", page.file.name));
+    let errors = page.findings.iter().filter(|f| f.is_error()).count();
+    let status = if errors == 0 { "ok" } else { "failed" };
+    let _ = write!(
+        out,
+        "<header><h1>Plan of <code>{}</code> <span class=\"status {status}\">{}</span></h1>",
+        escape(&page.file.name),
+        if errors == 0 {
+            "feasible"
+        } else {
+            "not feasible"
+        }
+    );
+    dl(
+        &mut out,
+        &[
+            ("script", page.file.name.clone()),
+            ("robot", robot_name(page.program)),
+            (
+                "duration",
+                format!(
+                    "{:.3} s in {} phases",
+                    page.plan.duration(),
+                    page.plan.phases.len()
+                ),
+            ),
+            (
+                "findings",
+                format!("{errors} errors, {} warnings", page.findings.len() - errors),
+            ),
+        ],
+    );
+    out.push_str("</header><main>");
+    let motion = Motion::of_plan(page.plan);
+    if !motion.is_empty() {
+        replay::section(&mut out, page.program, page.robot, page.plan, &motion);
+    }
+    out.push_str("<section id=\"phases\"><h2>Phases</h2><table class=\"phases\"><thead><tr><th>#</th><th>phase</th><th>line</th><th>start (s)</th><th>end (s)</th></tr></thead><tbody>");
+    for (i, p) in page.plan.phases.iter().enumerate() {
+        let line = page.file.line(p.span.start as usize);
+        let _ = write!(
+            out,
+            "<tr><td>{}</td><td><a href=\"#L{line}\">{}</a></td><td><a href=\"#L{line}\">{line}</a></td><td>{:.3}</td><td>{:.3}</td></tr>",
+            i + 1,
+            escape(p.name),
+            p.start,
+            p.end
+        );
+    }
+    out.push_str("</tbody></table></section>");
+    let figures = if motion.is_empty() {
+        Vec::new()
+    } else {
+        plan_figures(page)
+    };
+    figures_section(&mut out, &figures);
+    let marks: Vec<Mark> = page
+        .findings
+        .iter()
+        .map(|f| Mark {
+            line: page.file.line(f.span.start as usize),
+            error: f.is_error(),
+            message: format!(
+                "{}: {}",
+                f.error.code(),
+                super::present::describe(&f.error).message
+            ),
+        })
+        .collect();
+    script_listing(&mut out, page.file, &marks);
+    out.push_str("</main>");
+    replay::script(&mut out);
+    out.push_str("</body></html>\n");
+    Rendered {
+        html: out,
+        figures: figures.into_iter().map(|(n, _, svg)| (n, svg)).collect(),
+    }
+}

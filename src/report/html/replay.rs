@@ -1,0 +1,150 @@
+//! The replay: a canvas, a time slider and a play button, drawn by a small
+//! script from a decimated copy of the motion embedded in the page as JSON.
+//! Each frame is `[t, phase, left joints and tip (x, y)×4, right ×4, left
+//! tip force (x, y), right tip force, then (x, y, angle) per object]`.
+
+use std::fmt::Write as _;
+
+use super::data::{self, Motion};
+use crate::plan::Plan;
+use crate::program::Program;
+use crate::robot::Robot;
+
+const SCRIPT: &str = include_str!("replay.js");
+
+/// A number with 0.1 mm (or 0.1 mrad, 0.1 mN) resolution, as short as it
+/// goes.
+fn num(out: &mut String, v: f64) {
+    if !v.is_finite() {
+        out.push('0');
+        return;
+    }
+    let s = format!("{:.4}", v);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    out.push_str(if s == "-0" || s.is_empty() { "0" } else { s });
+}
+
+/// The JSON the script reads, `<` written as `\u003c` so that nothing in
+/// it can end the script element.
+fn json(program: &Program, robot: &Robot, plan: &Plan, motion: &Motion) -> String {
+    let models = super::models(robot);
+    let mut out = String::from("{\"bounds\":[");
+    for (i, b) in data::bounds(program, &models).iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        num(&mut out, *b);
+    }
+    out.push_str("],\"fixtures\":[");
+    for (i, (lo, hi)) in data::fixture_boxes(program).iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        out.push('[');
+        for (j, v) in [lo.x, lo.y, hi.x, hi.y].iter().enumerate() {
+            if j > 0 {
+                out.push(',');
+            }
+            num(&mut out, *v);
+        }
+        out.push(']');
+    }
+    out.push_str("],\"objects\":[");
+    for (i, o) in program.objects.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        out.push('[');
+        num(&mut out, o.width);
+        out.push(',');
+        num(&mut out, o.height);
+        out.push(']');
+    }
+    out.push_str("],\"phases\":[");
+    for (i, p) in plan.phases.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        out.push_str("{\"name\":");
+        out.push_str(&serde_json::to_string(p.name).unwrap_or_else(|_| "\"\"".into()));
+        out.push_str(",\"object\":");
+        match p.object {
+            Some(o) => {
+                let _ = write!(out, "{}", o.object);
+            }
+            None => out.push_str("-1"),
+        }
+        out.push('}');
+    }
+    let _ = write!(
+        out,
+        "],\"measured\":{},\"frames\":[",
+        if motion.is_run() { "true" } else { "false" }
+    );
+    let mut objects = data::Objects::new(program);
+    let mut last = 0;
+    for (i, &k) in data::frame_ticks(motion.len()).iter().enumerate() {
+        for j in last..=k {
+            objects.update(motion, plan, robot, j);
+        }
+        last = k + 1;
+        if i > 0 {
+            out.push(',');
+        }
+        out.push('[');
+        num(&mut out, motion.time[k]);
+        let _ = write!(out, ",{}", motion.phase[k]);
+        for arm in data::arm_points(motion, &models, k) {
+            for p in arm {
+                out.push(',');
+                num(&mut out, p.x);
+                out.push(',');
+                num(&mut out, p.y);
+            }
+        }
+        for a in 0..2 {
+            let f = motion.force(k, a);
+            out.push(',');
+            num(&mut out, f.x);
+            out.push(',');
+            num(&mut out, f.y);
+        }
+        for pose in objects.poses() {
+            for v in [pose.x, pose.y, pose.z] {
+                out.push(',');
+                num(&mut out, v);
+            }
+        }
+        out.push(']');
+    }
+    out.push_str("]}");
+    out.replace('<', "\\u003c")
+        .replace('>', "\\u003e")
+        .replace('&', "\\u0026")
+}
+
+/// The replay's section, with its data.
+pub fn section(out: &mut String, program: &Program, robot: &Robot, plan: &Plan, motion: &Motion) {
+    out.push_str("<section id=\"replay\"><h2>Replay</h2>");
+    out.push_str("<canvas id=\"replay-canvas\" width=\"760\" height=\"520\">Both arms, the object and the fixtures, frame by frame.</canvas>");
+    out.push_str(
+        "<div class=\"controls\"><button id=\"replay-play\" type=\"button\">▶ play</button>",
+    );
+    let _ = write!(
+        out,
+        "<input id=\"replay-slider\" type=\"range\" min=\"0\" max=\"{}\" value=\"0\" step=\"1\" aria-label=\"time\">",
+        data::frame_ticks(motion.len()).len().saturating_sub(1)
+    );
+    out.push_str("<span id=\"replay-time\">0.000 s</span></div>");
+    out.push_str("<script type=\"application/json\" id=\"replay-data\">");
+    out.push_str(&json(program, robot, plan, motion));
+    out.push_str("</script></section>");
+}
+
+/// The page's script: the replay, which writes `data-replay` on the body
+/// (`ready` once it has drawn a frame and moved the slider, or the error).
+pub fn script(out: &mut String) {
+    out.push_str("<script>");
+    out.push_str(SCRIPT);
+    out.push_str("</script>");
+}
