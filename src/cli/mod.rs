@@ -5,10 +5,12 @@
 //! command line (clap's own code) or a failure of duet itself.
 
 mod check;
+mod compare;
 mod model;
 mod output;
 mod page;
 mod plan;
+mod progress;
 mod run;
 mod script;
 mod set;
@@ -42,6 +44,9 @@ pub enum Command {
     /// Run a script on the simulated dual arm under the controllers and
     /// report how it went, phase by phase.
     Run(run::RunArgs),
+    /// Run a script over a grid of controllers, plant values and seeds in
+    /// parallel and compare the runs, one row per case.
+    Compare(compare::CompareArgs),
     /// Evaluate the model of one arm at a state and print it as JSON.
     Model(model::ModelArgs),
 }
@@ -117,20 +122,33 @@ impl Context {
     }
 }
 
+/// Colour when standard error is a terminal, unless NO_COLOR is set or
+/// CLICOLOR is 0; CLICOLOR_FORCE (not 0) colours even when it is not.
+fn auto_color() -> bool {
+    let set = |name: &str| std::env::var_os(name).is_some_and(|v| !v.is_empty());
+    let is = |name: &str, value: &str| std::env::var_os(name).is_some_and(|v| v == value);
+    if set("NO_COLOR") {
+        return false;
+    }
+    if set("CLICOLOR_FORCE") && !is("CLICOLOR_FORCE", "0") {
+        return true;
+    }
+    !is("CLICOLOR", "0") && std::io::stderr().is_terminal()
+}
+
 pub fn main() -> ExitCode {
     let args = Args::parse();
     let color = match args.color {
         ColorChoice::Always => true,
         ColorChoice::Never => false,
-        ColorChoice::Auto => {
-            std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
-        }
+        ColorChoice::Auto => auto_color(),
     };
     let ctx = Context { color };
     let run = std::panic::AssertUnwindSafe(|| match &args.command {
         Command::Check(a) => check::run(&ctx, a),
         Command::Plan(a) => plan::run(&ctx, a),
         Command::Run(a) => run::run(&ctx, a),
+        Command::Compare(a) => compare::run(&ctx, a),
         Command::Model(a) => model::run(&ctx, a),
     });
     // A panic is a failure of duet itself: the hook has printed where it

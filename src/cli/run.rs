@@ -53,6 +53,9 @@ pub struct RunArgs {
     /// Seed of the sensor noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// No progress spinner and no table (diagnostics are still printed).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Exit status of a run that failed while running.
@@ -96,7 +99,15 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         record: args.out.is_some(),
     };
     let setup = duet::run::config::setup(program, plan, &script.robot, &choices);
-    let outcome = match duet::run::run(program, &script.robot, plan, &setup) {
+    let progress = super::progress::Progress::start(
+        None,
+        format!("running {}", script.file.name),
+        !args.quiet && args.format == Format::Human,
+        ctx.color,
+    );
+    let ran = duet::run::run(program, &script.robot, plan, &setup);
+    progress.finish();
+    let outcome = match ran {
         Ok(o) => o,
         Err(e) => {
             return output::emit_internal(
@@ -142,9 +153,11 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
             // Warnings and failures go to standard error, the table to
             // standard output.
             let _ = output::emit(ctx, Format::Human, &script.file, &findings);
-            let _ = std::io::stdout()
-                .lock()
-                .write_all(table(&summary).as_bytes());
+            if !args.quiet {
+                let _ = std::io::stdout()
+                    .lock()
+                    .write_all(table(&summary).as_bytes());
+            }
         }
     }
     match outcome.status {

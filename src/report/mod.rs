@@ -10,6 +10,7 @@
 //! - [`render`] and [`Style`] (with the `cli` feature): miette's graphical
 //!   handler, configured in one place.
 
+pub mod compare;
 #[cfg(feature = "cli")]
 mod draw;
 pub mod finding;

@@ -352,3 +352,84 @@ fn legend<'a, DB: DrawingBackend + 'a>(
         .label_font(("sans-serif", 11))
         .draw()
 }
+
+/// A bar chart per quantity, one bar per case; cases that are not `ok` are
+/// drawn red.
+pub fn bars(
+    title: &str,
+    labels: &[String],
+    ok: &[bool],
+    panels: &[(&str, &str, Vec<Option<f64>>)],
+) -> String {
+    let n = labels.len().max(1);
+    let width = (160 + 34 * n).clamp(640, 2400) as u32;
+    let height = (60 + 330 * panels.len()) as u32;
+    let mut svg = String::new();
+    if let Err(e) = draw_bars(&mut svg, (width, height), title, labels, ok, panels) {
+        return error_svg(&e.to_string());
+    }
+    svg
+}
+
+fn draw_bars(
+    svg: &mut String,
+    size: (u32, u32),
+    title: &str,
+    labels: &[String],
+    ok: &[bool],
+    panels: &[(&str, &str, Vec<Option<f64>>)],
+) -> Drawn {
+    let root = SVGBackend::with_string(svg, size).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(title, ("sans-serif", 18))?;
+    let n = labels.len().max(1);
+    for (area, (name, unit, values)) in root
+        .split_evenly((panels.len().max(1), 1))
+        .iter()
+        .zip(panels)
+    {
+        let top = values.iter().flatten().fold(0.0f64, |a, &b| a.max(b));
+        let top = if top > 0.0 { top * 1.1 } else { 1.0 };
+        let mut chart = ChartBuilder::on(area)
+            .caption(*name, ("sans-serif", 14))
+            .margin(8)
+            .x_label_area_size(110)
+            .y_label_area_size(64)
+            .build_cartesian_2d(-0.5..(n as f64 - 0.5), 0.0..top)?;
+        chart
+            .configure_mesh()
+            .y_desc(*unit)
+            .x_labels(n)
+            .x_label_formatter(&|x: &f64| {
+                let i = x.round();
+                if (x - i).abs() < 1e-6 && i >= 0.0 {
+                    labels.get(i as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
+            .x_label_style(
+                ("sans-serif", 10)
+                    .into_font()
+                    .transform(FontTransform::Rotate90),
+            )
+            .label_style(("sans-serif", 11))
+            .light_line_style(WHITE)
+            .bold_line_style(RGBColor(230, 230, 230))
+            .draw()?;
+        chart.draw_series(values.iter().enumerate().filter_map(|(i, v)| {
+            let v = (*v)?;
+            let color = if ok.get(i).copied().unwrap_or(true) {
+                BLUE_
+            } else {
+                RED_
+            };
+            Some(Rectangle::new(
+                [(i as f64 - 0.35, 0.0), (i as f64 + 0.35, v)],
+                color.mix(0.8).filled(),
+            ))
+        }))?;
+    }
+    root.present()?;
+    Ok(())
+}

@@ -1,0 +1,284 @@
+//! `duet compare`'s results: one row per case of the grid (controller ×
+//! plant values × seed) with the figures of its summary.json, the table
+//! people read, compare.csv and the chart. The columns: docs/compare.md.
+
+use std::fmt::Write as _;
+
+use super::summary::Summary;
+use crate::run::Status;
+
+/// One `--set` value of a case, in SI units.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Value {
+    pub name: String,
+    /// As the command line gave it (`1.5kg`).
+    pub text: String,
+    /// In SI units (`1.5`).
+    pub value: f64,
+}
+
+/// One case and how it went.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Row {
+    /// Place of the case in the whole grid.
+    pub case: usize,
+    /// Cases in the whole grid.
+    pub of: usize,
+    pub controller: String,
+    pub set: Vec<Value>,
+    pub seed: u64,
+    /// `ok`, `failed` (the run failed) or `error` (it could not run).
+    pub status: String,
+    pub final_object_error_m: Option<f64>,
+    pub max_tracking_error_rad: Option<f64>,
+    pub rms_force_error_n: Option<f64>,
+    pub chattering_nm_per_s: Option<f64>,
+    pub peak_torque_nm: Option<f64>,
+    /// Why a case failed: its first failure, or why it could not run.
+    pub reason: String,
+}
+
+impl Row {
+    /// A case's row from its run's summary.
+    pub fn of_summary(case: usize, of: usize, set: Vec<Value>, s: &Summary) -> Row {
+        let reason = match s.status {
+            Status::Ok => String::new(),
+            Status::Failed => s
+                .events
+                .iter()
+                .find(|e| e.severity == "error")
+                .map(|e| {
+                    format!(
+                        "{} at {:.3} s (line {}): {}",
+                        e.code, e.time_s, e.line, e.message
+                    )
+                })
+                .unwrap_or_else(|| "the run failed".into()),
+        };
+        Row {
+            case,
+            of,
+            controller: s.controller.to_string(),
+            set,
+            seed: s.seed,
+            status: match s.status {
+                Status::Ok => "ok",
+                Status::Failed => "failed",
+            }
+            .into(),
+            final_object_error_m: s.final_object_error_m,
+            max_tracking_error_rad: Some(s.overall.max_tracking_error_rad),
+            rms_force_error_n: Some(s.overall.rms_force_error_n),
+            chattering_nm_per_s: Some(s.overall.chattering_nm_per_s),
+            peak_torque_nm: Some(s.overall.peak_torque_nm),
+            reason,
+        }
+    }
+
+    /// A case that could not run.
+    pub fn error(
+        case: usize,
+        of: usize,
+        controller: &str,
+        set: Vec<Value>,
+        seed: u64,
+        reason: String,
+    ) -> Row {
+        Row {
+            case,
+            of,
+            controller: controller.into(),
+            set,
+            seed,
+            status: "error".into(),
+            final_object_error_m: None,
+            max_tracking_error_rad: None,
+            rms_force_error_n: None,
+            chattering_nm_per_s: None,
+            peak_torque_nm: None,
+            reason,
+        }
+    }
+
+    fn figures(&self) -> [Option<f64>; 5] {
+        [
+            self.final_object_error_m,
+            self.max_tracking_error_rad,
+            self.rms_force_error_n,
+            self.chattering_nm_per_s,
+            self.peak_torque_nm,
+        ]
+    }
+}
+
+/// What compare.json holds and `--format json` prints.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Comparison {
+    pub script: String,
+    /// The `--set` names, in the order of the columns.
+    pub names: Vec<String>,
+    pub rows: Vec<Row>,
+}
+
+const FIGURES: [&str; 5] = [
+    "final_object_error_m",
+    "max_tracking_error_rad",
+    "rms_force_error_n",
+    "chattering_nm_per_s",
+    "peak_torque_nm",
+];
+
+fn csv_field(out: &mut String, text: &str) {
+    if text.contains([',', '"', '\n', '\r']) {
+        out.push('"');
+        out.push_str(&text.replace('"', "\"\""));
+        out.push('"');
+    } else {
+        out.push_str(text);
+    }
+}
+
+/// compare.csv: a header, then one line per case.
+pub fn to_csv(c: &Comparison) -> String {
+    let mut out = String::from("controller");
+    for n in &c.names {
+        out.push(',');
+        csv_field(&mut out, n);
+    }
+    out.push_str(",seed,status");
+    for f in FIGURES {
+        let _ = write!(out, ",{f}");
+    }
+    out.push_str(",reason\n");
+    for r in &c.rows {
+        csv_field(&mut out, &r.controller);
+        for v in &r.set {
+            let _ = write!(out, ",{}", v.value);
+        }
+        let _ = write!(out, ",{},{}", r.seed, r.status);
+        for f in r.figures() {
+            match f {
+                Some(v) => {
+                    let _ = write!(out, ",{v}");
+                }
+                None => out.push(','),
+            }
+        }
+        out.push(',');
+        csv_field(&mut out, &r.reason);
+        out.push('\n');
+    }
+    out
+}
+
+/// The table `duet compare` prints.
+pub fn table(c: &Comparison) -> String {
+    let mut out = String::new();
+    let mut head = vec!["controller".to_string()];
+    head.extend(c.names.iter().cloned());
+    head.extend(
+        [
+            "seed",
+            "status",
+            "final err mm",
+            "θ err max mrad",
+            "F err rms N",
+            "chatter N·m/s",
+            "peak τ N·m",
+        ]
+        .map(String::from),
+    );
+    let cell = |v: Option<f64>, scale: f64, digits: usize| {
+        v.map_or("-".to_string(), |v| format!("{:.*}", digits, v * scale))
+    };
+    let rows: Vec<Vec<String>> = c
+        .rows
+        .iter()
+        .map(|r| {
+            let mut cells = vec![r.controller.clone()];
+            cells.extend(r.set.iter().map(|v| v.text.clone()));
+            cells.push(r.seed.to_string());
+            cells.push(r.status.clone());
+            cells.push(cell(r.final_object_error_m, 1e3, 3));
+            cells.push(cell(r.max_tracking_error_rad, 1e3, 3));
+            cells.push(cell(r.rms_force_error_n, 1.0, 3));
+            cells.push(cell(r.chattering_nm_per_s, 1.0, 1));
+            cells.push(cell(r.peak_torque_nm, 1.0, 2));
+            cells
+        })
+        .collect();
+    let widths: Vec<usize> = (0..head.len())
+        .map(|i| {
+            rows.iter()
+                .map(|r| r[i].chars().count())
+                .chain([head[i].chars().count()])
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let names = c.names.len();
+    let line = |out: &mut String, cells: &[String], reason: &str| {
+        for (i, (c, w)) in cells.iter().zip(&widths).enumerate() {
+            let pad = w - c.chars().count();
+            if i > 0 {
+                out.push_str("  ");
+            }
+            // Names and words left, numbers right.
+            if i <= names || i == names + 2 {
+                let _ = write!(out, "{c}{}", " ".repeat(pad));
+            } else {
+                let _ = write!(out, "{}{c}", " ".repeat(pad));
+            }
+        }
+        if !reason.is_empty() {
+            let _ = write!(out, "  {reason}");
+        }
+        out.push('\n');
+    };
+    line(&mut out, &head, "reason");
+    for (cells, r) in rows.iter().zip(&c.rows) {
+        line(&mut out, cells, &r.reason);
+    }
+    let failed = c.rows.iter().filter(|r| r.status != "ok").count();
+    let _ = writeln!(out, "{} cases, {} not ok", c.rows.len(), failed);
+    out
+}
+
+/// The chart of final error and chattering per case (SVG).
+pub fn chart(c: &Comparison) -> String {
+    let labels: Vec<String> = c
+        .rows
+        .iter()
+        .map(|r| {
+            let mut l = r.controller.clone();
+            for v in &r.set {
+                let _ = write!(l, " {}", v.text);
+            }
+            if c.rows.iter().any(|o| o.seed != 0) {
+                let _ = write!(l, " s{}", r.seed);
+            }
+            l
+        })
+        .collect();
+    let ok: Vec<bool> = c.rows.iter().map(|r| r.status == "ok").collect();
+    super::html::plots::bars(
+        "Final object error and chattering per case",
+        &labels,
+        &ok,
+        &[
+            (
+                "final object error",
+                "error (mm)",
+                c.rows
+                    .iter()
+                    .map(|r| r.final_object_error_m.map(|v| v * 1e3))
+                    .collect(),
+            ),
+            (
+                "chattering",
+                "chattering (N·m/s)",
+                c.rows.iter().map(|r| r.chattering_nm_per_s).collect(),
+            ),
+        ],
+    )
+}
