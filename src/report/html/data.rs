@@ -293,3 +293,32 @@ pub fn bounds(program: &Program, models: &[ArmModel; 2]) -> [f64; 4] {
     let pad = 0.05;
     [b[0] - pad, b[1] + pad, b[2] - pad, b[3] + pad]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thinning_keeps_every_extreme_in_time_order() {
+        let n = 10 * PLOT_BUCKETS;
+        let time: Vec<f64> = (0..n).map(|k| k as f64).collect();
+        // A spike of one tick must survive.
+        let y = |k: usize| if k == 4321 { 100.0 } else { (k % 7) as f64 };
+        let points = thin(&time, y);
+        assert!(points.len() <= 2 * PLOT_BUCKETS);
+        assert!(points.contains(&(4321.0, 100.0)));
+        assert!(points.windows(2).all(|w| w[0].0 < w[1].0));
+        assert!(thin(&time, |_| f64::NAN).is_empty());
+    }
+
+    #[test]
+    fn frames_are_bounded_and_end_on_the_last_tick() {
+        for n in [1, 2, 599, 600, 601, 12_345] {
+            let t = frame_ticks(n);
+            assert!(t.len() <= REPLAY_FRAMES + 1, "{n}");
+            assert_eq!(t[0], 0);
+            assert_eq!(*t.last().unwrap(), n - 1);
+        }
+        assert!(frame_ticks(0).is_empty());
+    }
+}

@@ -899,3 +899,16 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
         figures: figures.into_iter().map(|(n, _, svg)| (n, svg)).collect(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn markup_is_escaped() {
+        assert_eq!(
+            escape("</script><img src=x onerror=\"a='b'\">&"),
+            "&lt;/script&gt;&lt;img src=x onerror=&quot;a=&#39;b&#39;&quot;&gt;&amp;"
+        );
+    }
+}
