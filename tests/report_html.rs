@@ -53,7 +53,16 @@ fn every_shipped_task_has_a_whole_report_under_the_limit() {
             assert!(svg.contains("<svg"), "{name}: {plot}.svg");
         }
         assert_eq!(select(&doc, "canvas#replay-canvas"), 1);
-        assert_eq!(select(&doc, "script#replay-data"), 1);
+        // The replay's data is JSON, with a frame per drawn instant.
+        let data = doc
+            .select(&Selector::parse("script#replay-data").unwrap())
+            .next()
+            .expect("replay data")
+            .text()
+            .collect::<String>();
+        let data: serde_json::Value = serde_json::from_str(&data).expect("replay JSON");
+        let frames = data["frames"].as_array().expect("frames").len();
+        assert!(frames > 1 && frames <= 601, "{name}: {frames} frames");
         // Nothing is fetched: no external scripts, styles, images or fonts.
         assert_eq!(
             select(&doc, "script[src], link, img, iframe, object"),

@@ -790,7 +790,12 @@ pub fn run_page(page: &RunPage) -> Rendered {
     out.push_str("</header><main>");
     let motion = page.trace.map(Motion::of_trace);
     if let Some(m) = motion.as_ref().filter(|m| !m.is_empty()) {
-        replay::section(&mut out, page.program, page.robot, page.plan, m);
+        let failed = s
+            .events
+            .iter()
+            .find(|e| e.severity == "error")
+            .map(|e| e.time_s);
+        replay::section(&mut out, page.program, page.robot, page.plan, m, failed);
     }
     phase_table(&mut out, s);
     events_section(&mut out, s);
@@ -856,7 +861,7 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
     out.push_str("</header><main>");
     let motion = Motion::of_plan(page.plan);
     if !motion.is_empty() {
-        replay::section(&mut out, page.program, page.robot, page.plan, &motion);
+        replay::section(&mut out, page.program, page.robot, page.plan, &motion, None);
     }
     out.push_str("<section id=\"phases\"><h2>Phases</h2><table class=\"phases\"><thead><tr><th>#</th><th>phase</th><th>line</th><th>start (s)</th><th>end (s)</th></tr></thead><tbody>");
     for (i, p) in page.plan.phases.iter().enumerate() {

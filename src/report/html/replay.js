@@ -83,7 +83,8 @@
     button.addEventListener("click", function () { if (timer === null) play(); else stop(); });
     slider.addEventListener("input", function () { stop(); draw(+slider.value); });
     draw(0);
-    slider.value = Math.min(1, D.frames.length - 1);
+    // Open where the run failed, else one frame in.
+    slider.value = Math.min(D.open > 0 ? D.open : 1, D.frames.length - 1);
     slider.dispatchEvent(new Event("input"));
     if (!body.getAttribute("data-replay").startsWith("error")) body.setAttribute("data-replay", "ready");
   } catch (e) { fail(e); }

@@ -26,7 +26,13 @@ fn num(out: &mut String, v: f64) {
 
 /// The JSON the script reads, `<` written as `\u003c` so that nothing in
 /// it can end the script element.
-fn json(program: &Program, robot: &Robot, plan: &Plan, motion: &Motion) -> String {
+fn json(
+    program: &Program,
+    robot: &Robot,
+    plan: &Plan,
+    motion: &Motion,
+    focus: Option<f64>,
+) -> String {
     let models = super::models(robot);
     let mut out = String::from("{\"bounds\":[");
     for (i, b) in data::bounds(program, &models).iter().enumerate() {
@@ -78,12 +84,20 @@ fn json(program: &Program, robot: &Robot, plan: &Plan, motion: &Motion) -> Strin
     }
     let _ = write!(
         out,
-        "],\"measured\":{},\"frames\":[",
+        "],\"measured\":{}",
         if motion.is_run() { "true" } else { "false" }
     );
+    let ticks = data::frame_ticks(motion.len());
+    let open = focus.map_or(0, |t| {
+        ticks
+            .iter()
+            .position(|&k| motion.time[k] >= t)
+            .unwrap_or(ticks.len().saturating_sub(1))
+    });
+    let _ = write!(out, ",\"open\":{open},\"frames\":[");
     let mut objects = data::Objects::new(program);
     let mut last = 0;
-    for (i, &k) in data::frame_ticks(motion.len()).iter().enumerate() {
+    for (i, &k) in ticks.iter().enumerate() {
         for j in last..=k {
             objects.update(motion, plan, robot, j);
         }
@@ -123,8 +137,16 @@ fn json(program: &Program, robot: &Robot, plan: &Plan, motion: &Motion) -> Strin
         .replace('&', "\\u0026")
 }
 
-/// The replay's section, with its data.
-pub fn section(out: &mut String, program: &Program, robot: &Robot, plan: &Plan, motion: &Motion) {
+/// The replay's section, with its data; it opens at `focus` s (where a run
+/// failed), else at the start.
+pub fn section(
+    out: &mut String,
+    program: &Program,
+    robot: &Robot,
+    plan: &Plan,
+    motion: &Motion,
+    focus: Option<f64>,
+) {
     out.push_str("<section id=\"replay\"><h2>Replay</h2>");
     out.push_str("<canvas id=\"replay-canvas\" width=\"760\" height=\"520\">Both arms, the object and the fixtures, frame by frame.</canvas>");
     out.push_str(
@@ -137,7 +159,7 @@ pub fn section(out: &mut String, program: &Program, robot: &Robot, plan: &Plan, 
     );
     out.push_str("<span id=\"replay-time\">0.000 s</span></div>");
     out.push_str("<script type=\"application/json\" id=\"replay-data\">");
-    out.push_str(&json(program, robot, plan, motion));
+    out.push_str(&json(program, robot, plan, motion, focus));
     out.push_str("</script></section>");
 }
 
