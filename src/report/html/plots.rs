@@ -353,8 +353,8 @@ fn legend<'a, DB: DrawingBackend + 'a>(
         .draw()
 }
 
-/// A bar chart per quantity, one bar per case; cases that are not `ok` are
-/// drawn red.
+/// A horizontal bar chart per quantity, side by side, one bar per case
+/// (the first case on top); cases that are not `ok` are drawn red.
 pub fn bars(
     title: &str,
     labels: &[String],
@@ -362,8 +362,8 @@ pub fn bars(
     panels: &[(&str, &str, Vec<Option<f64>>)],
 ) -> String {
     let n = labels.len().max(1);
-    let width = (160 + 34 * n).clamp(640, 2400) as u32;
-    let height = (60 + 330 * panels.len()) as u32;
+    let width = (260 + 380 * panels.len()) as u32;
+    let height = (110 + 22 * n).clamp(240, 6000) as u32;
     let mut svg = String::new();
     if let Err(e) = draw_bars(&mut svg, (width, height), title, labels, ok, panels) {
         return error_svg(&e.to_string());
@@ -383,8 +383,36 @@ fn draw_bars(
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 18))?;
     let n = labels.len().max(1);
-    for (area, (name, unit, values)) in root
-        .split_evenly((panels.len().max(1), 1))
+    let widest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(4);
+    let (names, rest) = root.split_horizontally((24 + 6 * widest.min(60)) as u32);
+    // The case names, one a row, level with the bars.
+    let row = |i: usize| i as f64;
+    {
+        let mut chart = ChartBuilder::on(&names)
+            .margin(8)
+            .margin_top(30)
+            .x_label_area_size(40)
+            .build_cartesian_2d(0.0..1.0, (n as f64 - 0.5)..-0.5)?;
+        chart.draw_series(labels.iter().enumerate().map(|(i, l)| {
+            Text::new(
+                l.clone(),
+                (0.0, row(i)),
+                ("sans-serif", 11)
+                    .into_font()
+                    .color(if ok.get(i).copied().unwrap_or(true) {
+                        &BLACK
+                    } else {
+                        &RED_
+                    })
+                    .pos(plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Left,
+                        plotters::style::text_anchor::VPos::Center,
+                    )),
+            )
+        }))?;
+    }
+    for (area, (name, unit, values)) in rest
+        .split_evenly((1, panels.len().max(1)))
         .iter()
         .zip(panels)
     {
@@ -393,27 +421,15 @@ fn draw_bars(
         let mut chart = ChartBuilder::on(area)
             .caption(*name, ("sans-serif", 14))
             .margin(8)
-            .x_label_area_size(110)
-            .y_label_area_size(64)
-            .build_cartesian_2d(-0.5..(n as f64 - 0.5), 0.0..top)?;
+            .x_label_area_size(40)
+            .y_label_area_size(8)
+            .build_cartesian_2d(0.0..top, (n as f64 - 0.5)..-0.5)?;
         chart
             .configure_mesh()
-            .y_desc(*unit)
-            .x_labels(n)
-            .x_label_formatter(&|x: &f64| {
-                let i = x.round();
-                if (x - i).abs() < 1e-6 && i >= 0.0 {
-                    labels.get(i as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
-            .x_label_style(
-                ("sans-serif", 10)
-                    .into_font()
-                    .transform(FontTransform::Rotate90),
-            )
+            .x_desc(*unit)
             .label_style(("sans-serif", 11))
+            .y_labels(0)
+            .disable_y_mesh()
             .light_line_style(WHITE)
             .bold_line_style(RGBColor(230, 230, 230))
             .draw()?;
@@ -425,7 +441,7 @@ fn draw_bars(
                 RED_
             };
             Some(Rectangle::new(
-                [(i as f64 - 0.35, 0.0), (i as f64 + 0.35, v)],
+                [(0.0, row(i) - 0.35), (v, row(i) + 0.35)],
                 color.mix(0.8).filled(),
             ))
         }))?;
