@@ -282,3 +282,40 @@ pub fn chart(c: &Comparison) -> String {
         ],
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(reason: &str) -> Row {
+        Row::error(
+            0,
+            1,
+            "pd",
+            vec![Value {
+                name: "crate.mass".into(),
+                text: "1500 g".into(),
+                value: 1.5,
+            }],
+            3,
+            reason.into(),
+        )
+    }
+
+    #[test]
+    fn csv_holds_si_values_and_quotes_what_needs_it() {
+        let c = Comparison {
+            script: "t.task".into(),
+            names: vec!["crate.mass".into()],
+            rows: vec![row("it said \"no\", twice")],
+        };
+        let csv = to_csv(&c);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 2);
+        assert_eq!(
+            lines[1],
+            "pd,1.5,3,error,,,,,,\"it said \"\"no\"\", twice\""
+        );
+        assert!(table(&c).contains("1 cases, 1 not ok"));
+    }
+}

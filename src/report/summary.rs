@@ -259,3 +259,40 @@ pub fn table(s: &Summary) -> String {
     let _ = writeln!(out, "{} events", s.events.len());
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn phase(start: f64, end: f64, force: f64, chatter: f64) -> PhaseJson {
+        PhaseJson {
+            name: "p",
+            line: 1,
+            start_s: start,
+            end_s: end,
+            max_tracking_error_rad: end,
+            rms_tracking_error_rad: 0.0,
+            max_tip_error_m: 0.0,
+            rms_force_error_n: force,
+            rms_force_n: if force > 0.0 { 10.0 } else { 0.0 },
+            chattering_nm_per_s: chatter,
+            peak_torque_nm: start,
+            peak_torque_ratio: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_whole_run_weighs_phases_by_the_time_it_spent_in_them() {
+        let phases = [
+            phase(0.0, 1.0, 0.0, 10.0),
+            phase(1.0, 3.0, 2.0, 40.0),
+            phase(3.0, 4.0, 1.0, 99.0),
+        ];
+        // The run stopped at 3 s: the last phase never ran.
+        let o = Overall::of(&phases, 3.0);
+        assert_eq!(o.chattering_nm_per_s, 30.0);
+        assert_eq!(o.rms_force_error_n, 2.0);
+        assert_eq!(o.max_tracking_error_rad, 4.0);
+        assert_eq!(o.peak_torque_nm, 3.0);
+    }
+}
