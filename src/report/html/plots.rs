@@ -80,7 +80,7 @@ fn y_range(panel: &Panel) -> (f64, f64) {
         return (-1.0, 1.0);
     }
     let span = (hi - lo).max(1e-9 * lo.abs().max(1.0)).max(1e-12);
-    (lo - 0.08 * span, hi + 0.18 * span)
+    (lo - 0.08 * span, hi + 0.26 * span)
 }
 
 /// Draws `figure` over the time `end` s with `phases` shaded; SVG text.
@@ -137,11 +137,12 @@ fn draw_time(
                 )
             },
         ))?;
-        let top = y1 - 0.02 * (y1 - y0);
-        chart.draw_series(phases.iter().map(|p| {
+        // Names on two staggered rows, so that short phases stay legible.
+        let rows = [y1 - 0.02 * (y1 - y0), y1 - 0.08 * (y1 - y0)];
+        chart.draw_series(phases.iter().enumerate().map(|(i, p)| {
             Text::new(
                 p.name,
-                (p.start + 0.01 * end, top),
+                (p.start + 0.005 * end, rows[i % 2]),
                 ("sans-serif", 10).into_font().color(&GREY_),
             )
         }))?;
