@@ -54,6 +54,9 @@ pub struct RunArgs {
     /// Seed of the sensor noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// No progress spinner and no table (diagnostics are still printed).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Exit status of a run that failed while running.
@@ -97,7 +100,15 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         record: args.out.is_some(),
     };
     let setup = duet::run::config::setup(program, plan, &script.robot, &choices);
-    let outcome = match duet::run::run(program, &script.robot, plan, &setup) {
+    let progress = super::progress::Progress::start(
+        None,
+        format!("running {}", script.file.name),
+        !args.quiet && args.format == Format::Human,
+        ctx.color,
+    );
+    let ran = duet::run::run(program, &script.robot, plan, &setup);
+    progress.finish();
+    let outcome = match ran {
         Ok(o) => o,
         Err(e) => {
             return output::emit_internal(
@@ -118,6 +129,19 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
             eprintln!("error: cannot write into `{}`: {e}", dir.display());
             return ExitStatus::Failure;
         }
+        let page = duet::report::html::RunPage {
+            file: &script.file,
+            program,
+            robot: &script.robot,
+            plan,
+            summary: &summary,
+            trace: outcome.trace.as_ref(),
+        };
+        if let Err(e) = super::page::write(dir, "report.html", &duet::report::html::run_page(&page))
+        {
+            eprintln!("error: cannot write into `{}`: {e}", dir.display());
+            return ExitStatus::Failure;
+        }
     }
     summary.wall_time_s = started.elapsed().as_secs_f64();
     match args.format {
@@ -130,9 +154,11 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
             // Warnings and failures go to standard error, the table to
             // standard output.
             let _ = output::emit(ctx, Format::Human, &script.file, &findings);
-            let _ = std::io::stdout()
-                .lock()
-                .write_all(table(&summary).as_bytes());
+            if !args.quiet {
+                let _ = std::io::stdout()
+                    .lock()
+                    .write_all(table(&summary).as_bytes());
+            }
         }
     }
     match outcome.status {

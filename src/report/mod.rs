@@ -10,9 +10,11 @@
 //! - [`render`] and [`Style`] (with the `cli` feature): miette's graphical
 //!   handler, configured in one place.
 
+pub mod compare;
 #[cfg(feature = "cli")]
 mod draw;
 pub mod finding;
+pub mod html;
 mod plan_wording;
 pub mod present;
 pub mod run_wording;
