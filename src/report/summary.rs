@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 
 use super::SourceFile;
 use crate::plan::Plan;
+use crate::run::metrics::nan_max;
 use crate::run::{Outcome, Status};
 
 #[derive(Debug, Clone, serde::Serialize)]
@@ -48,8 +49,9 @@ impl Overall {
         let mut o = Overall::default();
         let (mut force, mut held, mut variation, mut time) = (0.0, 0.0, 0.0, 0.0);
         for p in phases {
-            o.max_tracking_error_rad = o.max_tracking_error_rad.max(p.max_tracking_error_rad);
-            o.peak_torque_nm = o.peak_torque_nm.max(p.peak_torque_nm);
+            // A NaN must show, not vanish behind a max.
+            o.max_tracking_error_rad = nan_max(o.max_tracking_error_rad, p.max_tracking_error_rad);
+            o.peak_torque_nm = nan_max(o.peak_torque_nm, p.peak_torque_nm);
             let w = (p.end_s.min(sim_time) - p.start_s).max(0.0);
             variation += p.chattering_nm_per_s * w;
             time += w;
