@@ -245,7 +245,7 @@ fn a_bad_set_is_a_command_line_error() {
         ("crate.mass=1.5", "needs a unit"),
         ("crate.mass=1.5m", "not a unit of mass"),
         ("box.mass=1kg", "not an object"),
-        ("crate.colour=red", "has `mass` and `friction`"),
+        ("crate.colour=red", "has `mass`, `friction` and `width`"),
         ("left.m4=1kg", "`m1`, `m2` and `m3`"),
         ("crate.mass=-1kg", "positive"),
         ("crate.friction=NaN", "needs a number"),

@@ -77,12 +77,7 @@ struct Axis {
 
 /// The value of an `Actual` in SI units.
 fn si(a: &Actual) -> f64 {
-    match *a {
-        Actual::ObjectMass { value, .. }
-        | Actual::ObjectFriction { value, .. }
-        | Actual::LinkMass { value, .. }
-        | Actual::LinkMassScale { value } => value,
-    }
+    a.value()
 }
 
 fn axes(texts: &[String], program: &duet::program::Program) -> Result<Vec<Axis>, String> {

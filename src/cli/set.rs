@@ -1,6 +1,6 @@
 //! `--set NAME=VALUE`: what the simulated plant really is, given on the
 //! command line (the same names as `sim { actual ... }`): `OBJECT.mass`,
-//! `OBJECT.friction`, `left.m1`–`left.m3`, `right.m1`–`right.m3` (link
+//! `OBJECT.friction`, `OBJECT.width`, `HOLE.width`, `left.m1`–`left.m3`, `right.m1`–`right.m3` (link
 //! masses) and `links.mass_scale` (every link's mass times a factor).
 
 use duet::program::Program;
@@ -39,6 +39,30 @@ fn mass(value: &str, name: &str) -> Result<f64, String> {
         Ok(kg)
     } else {
         Err(format!("`{name}` must be a positive mass, not `{value}`"))
+    }
+}
+
+fn length(value: &str, name: &str) -> Result<f64, String> {
+    let Some((v, unit)) = number(value) else {
+        return Err(format!(
+            "`{name}` needs a length such as `5.1cm`, not `{value}`"
+        ));
+    };
+    let m = match unit {
+        "m" => v,
+        "cm" => v / 100.0,
+        "mm" => v / 1000.0,
+        "" => return Err(format!("`{name}={value}` needs a unit: write `{value}cm`")),
+        other => {
+            return Err(format!(
+                "`{name}` is a length, but `{other}` is not a unit of length (use m, cm or mm)"
+            ));
+        }
+    };
+    if m.is_finite() && m > 0.0 {
+        Ok(m)
+    } else {
+        Err(format!("`{name}` must be a positive length, not `{value}`"))
     }
 }
 
@@ -94,6 +118,18 @@ pub fn parse(text: &str, program: &Program) -> Result<Actual, String> {
         let value = plain(value, name, "factor")?;
         return Ok(Actual::LinkMassScale { value });
     }
+    let hole = program.fixtures.iter().position(|f| {
+        f.name == owner && matches!(f.shape, duet::program::FixtureShape::Hole { .. })
+    });
+    if let Some(fixture) = hole {
+        return match property {
+            "width" => Ok(Actual::HoleWidth {
+                fixture,
+                value: length(value, name)?,
+            }),
+            _ => Err(format!("`{name}`: of a hole, only its `width` can differ")),
+        };
+    }
     let Some(object) = program.objects.iter().position(|o| o.name == owner) else {
         let names: Vec<&str> = program.objects.iter().map(|o| o.name.as_str()).collect();
         return Err(format!(
@@ -114,8 +150,12 @@ pub fn parse(text: &str, program: &Program) -> Result<Actual, String> {
             object,
             value: plain(value, name, "friction coefficient")?,
         }),
+        "width" => Ok(Actual::ObjectWidth {
+            object,
+            value: length(value, name)?,
+        }),
         _ => Err(format!(
-            "`{name}`: an object has `mass` and `friction`, not `{property}`"
+            "`{name}`: an object has `mass`, `friction` and `width`, not `{property}`"
         )),
     }
 }

@@ -28,6 +28,9 @@ pub struct World<'s> {
     pub settings: Given,
     /// `sim { actual ... }`.
     pub actual: Vec<crate::program::actual::Actual>,
+    /// The `actual FIXTURE.width` lines: the fixture's name and the span of
+    /// `width`, checked to be holes after every fixture is read.
+    hole_widths: Vec<(String, Span)>,
     /// The first `controller` block's controller.
     pub controller: Option<crate::program::settings::ControllerChoice>,
     pub robot: Option<(String, Span)>,
@@ -152,6 +155,18 @@ pub fn resolve<'s>(script: &'s Script, diagnostics: &mut Vec<Diagnostic>) -> Wor
         }
     }
     sim_rates(&world.settings, diagnostics);
+    for (name, span) in std::mem::take(&mut world.hole_widths) {
+        let hole = world.fixtures.iter().flatten().find(|f| f.name == name);
+        if !matches!(hole.map(|f| f.shape), Some(FixtureShape::Hole { .. })) {
+            let error = Error::ActualProperty {
+                owner: name,
+                property: "width".into(),
+                valid: &[],
+                suggestion: None,
+            };
+            diagnostics.push(Diagnostic::new(error, span));
+        }
+    }
     let broken_task = script
         .items
         .iter()
@@ -582,7 +597,9 @@ fn settings_block(
 /// `actual OWNER.PROPERTY VALUE` of a `sim` block: how the simulated plant
 /// differs from the script (`program::actual`).
 fn actual_setting(world: &mut World<'_>, s: &Setting, diagnostics: &mut Vec<Diagnostic>) {
-    use crate::program::actual::{ARM_PROPERTIES, Actual, LINKS_PROPERTIES, OBJECT_PROPERTIES};
+    use crate::program::actual::{
+        ARM_PROPERTIES, Actual, HOLE_PROPERTIES, LINKS_PROPERTIES, OBJECT_PROPERTIES,
+    };
     // `actual left.m2 -1 kg` reads as a subtraction: take it as the name and
     // a negative value, so that the value's own check reports it.
     let negated;
@@ -615,10 +632,15 @@ fn actual_setting(world: &mut World<'_>, s: &Setting, diagnostics: &mut Vec<Diag
         Some(Binding::Object(id)) => Some(id),
         _ => None,
     };
+    let fixture = match world.names.get(&base.name).map(|e| e.binding.clone()) {
+        Some(Binding::Fixture(id)) => Some(id),
+        _ => None,
+    };
     let valid: &'static [&'static str] = match (side, object, base.name.as_str()) {
         (Some(_), _, _) => ARM_PROPERTIES,
         (_, Some(_), _) => OBJECT_PROPERTIES,
         (_, _, "links") => LINKS_PROPERTIES,
+        _ if fixture.is_some() => HOLE_PROPERTIES,
         _ => {
             let objects = world.objects.iter().flatten().map(|o| o.name.as_str());
             let mut names: Vec<&str> = objects.collect();
@@ -643,11 +665,13 @@ fn actual_setting(world: &mut World<'_>, s: &Setting, diagnostics: &mut Vec<Diag
     };
     let (dim, bound) = match property {
         "friction" => (Dim::PLAIN, Bound::NonNegative),
+        "width" => (Dim::LENGTH, Bound::Positive),
         "mass_scale" => (Dim::PLAIN, Bound::Positive),
         _ => (Dim::MASS, Bound::Positive),
     };
     let context = match property {
         "friction" => "the plant's real friction coefficient",
+        "width" => "the object's real width",
         "mass_scale" => "the factor on the link masses",
         _ => "the plant's real mass",
     };
@@ -656,6 +680,12 @@ fn actual_setting(world: &mut World<'_>, s: &Setting, diagnostics: &mut Vec<Diag
     }) else {
         return;
     };
+    if let Some(fixture) = fixture {
+        // Whether it is a hole is known once every fixture is read.
+        world.hole_widths.push((base.name.clone(), member.span));
+        world.actual.push(Actual::HoleWidth { fixture, value: v });
+        return;
+    }
     let actual = match (side, object, property) {
         (Some(side), _, p) => Actual::LinkMass {
             side,
@@ -663,6 +693,7 @@ fn actual_setting(world: &mut World<'_>, s: &Setting, diagnostics: &mut Vec<Diag
             value: v,
         },
         (_, Some(object), "mass") => Actual::ObjectMass { object, value: v },
+        (_, Some(object), "width") => Actual::ObjectWidth { object, value: v },
         (_, Some(object), _) => Actual::ObjectFriction { object, value: v },
         _ => Actual::LinkMassScale { value: v },
     };

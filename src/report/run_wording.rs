@@ -139,7 +139,7 @@ pub fn describe(kind: &EventKind, time: f64) -> Wording {
                 round(*force, 1)
             ),
             format!("jammed at {}", at(time)),
-            Some("align the object with the hole before inserting, or insert less deep".into()),
+            Some("the part does not go in as planned: check that the hole and the part are the sizes the script says, align them before inserting, or insert less deep".into()),
         ),
         EventKind::Collision {
             side,

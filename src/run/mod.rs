@@ -110,7 +110,7 @@ pub fn run(
     let models = ArmSide::BOTH.map(|side| ArmModel::of(robot, side));
     let limits = models.map(|m| m.torque_limits());
     let mut coord = Coordinator::new(plan, models, setup.coord.clone());
-    let boxes = scene::fixture_boxes(program);
+    let boxes = scene::fixture_boxes(program, &setup.actual);
     let mut named = Vec::new();
     {
         let mut it = boxes.iter();

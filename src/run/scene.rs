@@ -44,10 +44,15 @@ pub fn actual_friction(actual: &[Actual], object: usize) -> Option<f64> {
     })
 }
 
-/// The fixture boxes of a program, holes as their three boxes.
-pub fn fixture_boxes(program: &Program) -> Vec<FixtureBox> {
+/// The fixture boxes of a program as the plant really has them, holes as
+/// their three boxes.
+pub fn fixture_boxes(program: &Program, actual: &[Actual]) -> Vec<FixtureBox> {
     let mut boxes = Vec::new();
-    for f in &program.fixtures {
+    for (i, f) in program.fixtures.iter().enumerate() {
+        let real_width = actual.iter().rev().find_map(|a| match *a {
+            Actual::HoleWidth { fixture, value } if fixture == i => Some(value),
+            _ => None,
+        });
         match f.shape {
             FixtureShape::Box { min, max } => {
                 boxes.push(FixtureBox::new(
@@ -61,7 +66,7 @@ pub fn fixture_boxes(program: &Program) -> Vec<FixtureBox> {
                 depth,
             } => boxes.extend(FixtureBox::hole(
                 Vector2::new(top_center.x, top_center.y),
-                width,
+                real_width.unwrap_or(width),
                 depth,
             )),
         }
@@ -80,9 +85,13 @@ pub fn build(program: &Program, robot: &Robot, actual: &[Actual]) -> Result<Plan
                 Actual::ObjectMass { object, value } if object == i => Some(value),
                 _ => None,
             });
+            let width = actual.iter().rev().find_map(|a| match *a {
+                Actual::ObjectWidth { object, value } if object == i => Some(value),
+                _ => None,
+            });
             ObjectSpec::new(
                 &o.name,
-                o.width,
+                width.unwrap_or(o.width),
                 o.height,
                 mass.unwrap_or(o.mass),
                 Vector2::new(o.pose.position.x, o.pose.position.y),
@@ -93,6 +102,6 @@ pub fn build(program: &Program, robot: &Robot, actual: &[Actual]) -> Result<Plan
     Plant::new(
         &actual_robot(robot, actual),
         &objects,
-        &fixture_boxes(program),
+        &fixture_boxes(program, actual),
     )
 }

@@ -296,7 +296,9 @@ impl<'a> Watch<'a> {
             (None, Some(r)) => self.hold = Some(r),
             (Some(r0), Some(r)) => {
                 let slip = ((r.along - r0.along).powi(2) + (r.across - r0.across).powi(2)).sqrt();
-                if slip.is_nan() || slip > self.tolerances.slip {
+                // In an insertion, an object held back is a jam, checked below.
+                let inserting = phase.name == "insert";
+                if !inserting && (slip.is_nan() || slip > self.tolerances.slip) {
                     let turn = r.turn() - r0.turn();
                     let tolerance = self.tolerances.slip;
                     let kind = EventKind::Slipped {

@@ -422,6 +422,7 @@ fn names(error: &Error) -> Wording {
             "unknown property",
             Some(match suggestion {
                 Some(s) => format!("did you mean `{owner}.{s}`?"),
+                None if valid.is_empty() => "of a fixture, only a hole's `width` can differ".into(),
                 None => format!("it has {}", ticks(valid)),
             }),
         ),

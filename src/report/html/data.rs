@@ -252,7 +252,7 @@ pub fn corners(width: f64, height: f64, pose: &Vector3<f64>) -> [Vector2<f64>; 4
 
 /// The fixtures as boxes (min, max), holes as their three walls.
 pub fn fixture_boxes(program: &Program) -> Vec<(Vector2<f64>, Vector2<f64>)> {
-    crate::run::scene::fixture_boxes(program)
+    crate::run::scene::fixture_boxes(program, &program.actual)
         .iter()
         .map(|b| (b.min, b.max))
         .collect()
