@@ -418,6 +418,36 @@ impl Scene {
         }
     }
 
+    /// What the two tip sensors read at `state`: the tip–object contacts
+    /// alone, as [`Scene::rates`] records them, without the arms' dynamics
+    /// and the other contacts (a readout costs a fraction of an evaluation).
+    pub fn tip_sensors(&self, state: &State, friction: &mut impl Friction) -> [TipSensor; 2] {
+        let trig = state.arm_trig();
+        let tips = [0, 1].map(|a| {
+            let model = &self.models[a];
+            let tip = model.tip_position_trig(&trig[a]);
+            tip_motion(tip, &model.jacobian_trig(&trig[a]), &state.arms[a].omega)
+        });
+        let frames = self.frames(state);
+        let mut sensors = [TipSensor::default(); 2];
+        self.tip_contacts(&tips, &frames[..self.n_bodies], &mut |c| {
+            let f = contact::resolve(c.depth, &c.normal, &c.v_rel, &c.law, c.mu, |normal| {
+                friction.stretch(c, normal)
+            });
+            if let (Party::Tip(a), Party::Object(i)) = (c.a, c.b) {
+                let sensor = &mut sensors[a];
+                sensor.force += f.force;
+                if sensor.object.is_none() || f.normal > sensor.normal {
+                    sensor.object = Some(i);
+                    sensor.normal = f.normal;
+                    sensor.tangential = f.tangential;
+                    sensor.normal_direction = c.normal;
+                }
+            }
+        });
+        sensors
+    }
+
     /// Every contact at a state with the tips at `tips` and the bodies at
     /// `frames`: each tip's pad against each object, each object against
     /// each fixture box, each pair of objects.

@@ -79,12 +79,13 @@ impl Plant {
 
     /// What the tip force sensor of one arm reads now.
     pub fn tip_sensor(&self, side: ArmSide) -> TipSensor {
-        self.extras().0.tips[side.index()]
+        self.tip_sensors()[side.index()]
     }
 
-    /// Both tip sensors from one evaluation.
+    /// Both tip sensors, from the tip contacts alone.
     pub fn tip_sensors(&self) -> [TipSensor; 2] {
-        self.extras().0.tips
+        self.scene
+            .tip_sensors(&self.state, &mut Preview::new(&self.anchors))
     }
 
     /// Absolute-angle accelerations of both arms now, with the commanded
@@ -153,5 +154,41 @@ impl Plant {
                 ArmModel::joint_power(&model.friction_torque(&arm.omega), &arm.omega);
         }
         power
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+mod tests {
+    use super::*;
+    use crate::model::{Elbow, TipPose};
+    use crate::plant::{ArmState, ObjectSpec};
+    use crate::robot::Robot;
+
+    #[test]
+    fn the_cheap_sensor_readout_equals_a_full_evaluation() {
+        let robot = Robot::dual_planar();
+        // A block whose left face the left pad presses 1 mm deep, moving.
+        let model = ArmModel::of(&robot, ArmSide::Left);
+        let pad = robot.contact.pad_radius;
+        let tip = TipPose::new(0.2, -0.6, std::f64::consts::FRAC_PI_2);
+        let theta = model
+            .inverse_kinematics(&tip, Elbow::default_for(ArmSide::Left))
+            .expect("reachable");
+        let centre = Vector2::new(0.2 + pad - 0.001 + 0.04, -0.6);
+        let mut block = ObjectSpec::new("b", 0.08, 0.12, 0.5, centre, 0.05);
+        block.state.velocity = Vector2::new(0.01, -0.02);
+        let mut plant = Plant::new(&robot, &[block], &[]).expect("plant");
+        let omega = Vector3::new(0.1, -0.2, 0.3);
+        plant.set_arm(ArmSide::Left, ArmState { theta, omega });
+        // A few steps, so that anchors exist and stretch.
+        for _ in 0..5 {
+            plant.step(1e-4).expect("step");
+        }
+        let cheap = plant.tip_sensors();
+        let full = plant.extras().0.tips;
+        assert!(cheap[0].in_contact() && cheap[0].normal > 1.0, "{cheap:?}");
+        assert!(cheap[0].tangential != 0.0);
+        assert_eq!(cheap, full);
     }
 }
