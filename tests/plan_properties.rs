@@ -331,3 +331,55 @@ fn delta_is_the_margined_peak_of_each_phase() {
         }
     }
 }
+
+#[test]
+fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_gravity_error() {
+    let robot = Robot::dual_planar();
+    let mut worst: f64 = 0.0;
+    let mut checked = 0;
+    for name in scripts() {
+        let (program, plan) = plan_of(&name);
+        let margin = program.settings.vss.margin;
+        for side in ArmSide::BOTH {
+            let a = side.index();
+            let m = ArmModel::of(&robot, side);
+            let (mii, gm, len, g) = (
+                m.inertia_coefficients(),
+                m.gravity_moments(),
+                m.lengths(),
+                m.gravity(),
+            );
+            let track = &plan.samples.arms[a];
+            assert_eq!(plan.coupling[a].len(), plan.samples.time.len());
+            for k in 0..plan.samples.time.len() {
+                // Q_i = M_ii θ̈_i + g γ_i sin θ_i − L_i (F·(cos, sin)) + c_i.
+                let q = ArmModel::torque_to_generalized(&Vector3::from(track.torque[k]));
+                let (th, al, f, c) = (
+                    track.theta[k],
+                    track.alpha[k],
+                    track.contact[k],
+                    plan.coupling[a][k],
+                );
+                for i in 0..3 {
+                    let rebuilt = mii[(i, i)] * al[i] + g * gm[i] * th[i].sin()
+                        - len[i] * (f[0] * th[i].cos() + f[1] * th[i].sin())
+                        + c[i];
+                    worst = worst.finite_max((rebuilt - q[i]).abs());
+                    checked += 1;
+                }
+            }
+            for bound in &plan.unmeasured {
+                for i in 0..3 {
+                    let gravity = margin * g * gm[i] / mii[(i, i)];
+                    let b = bound[3 * a + i];
+                    assert!(
+                        b.is_finite() && b >= gravity * (1.0 - 1e-12),
+                        "{name}: Δu {b} < {gravity}"
+                    );
+                }
+            }
+        }
+    }
+    assert!(checked > 10_000, "{checked}");
+    assert!(worst < 1e-9, "coupling off by {worst} N·m");
+}

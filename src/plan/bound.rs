@@ -38,29 +38,24 @@ pub fn unmeasured(
     models: &[ArmModel; 2],
     margin: f64,
 ) -> ([Vec<[f64; 3]>; 2], Vec<[f64; 6]>) {
-    let s = &plan.samples;
-    let n = s.time.len();
-    let mut table = [Vec::with_capacity(n), Vec::with_capacity(n)];
-    let mut peak = vec![[0.0f64; 6]; plan.phases.len()];
-    for k in 0..n {
-        for (a, model) in models.iter().enumerate() {
-            let c = coupling(plan, model, a, k);
-            table[a].push([c[0], c[1], c[2]]);
-            let Some(p) = peak.get_mut(s.phase[k] as usize) else {
-                continue;
-            };
-            let mii = model.inertia_coefficients();
-            for i in 0..3 {
-                let load = mii[(i, i)] * s.arms[a].alpha[k][i].abs() + c[i].abs();
-                // NaN must survive the max.
-                p[3 * a + i] = if load.is_nan() {
-                    load
-                } else {
-                    p[3 * a + i].max(load)
-                };
-            }
-        }
-    }
+    // The arms are independent here: one thread each.
+    let [(left, peak_left), (right, peak_right)] = std::thread::scope(|scope| {
+        let work = |a: usize| arm_coupling(plan, &models[a], a);
+        let right = scope.spawn(move || work(1));
+        let left = work(0);
+        [
+            left,
+            right
+                .join()
+                .unwrap_or_else(|e| std::panic::resume_unwind(e)),
+        ]
+    });
+    let peak: Vec<[f64; 6]> = peak_left
+        .iter()
+        .zip(&peak_right)
+        .map(|(l, r)| [l[0], l[1], l[2], r[0], r[1], r[2]])
+        .collect();
+    let table = [left, right];
     let bounds = peak
         .iter()
         .map(|p| {
@@ -73,4 +68,30 @@ pub fn unmeasured(
         })
         .collect();
     (table, bounds)
+}
+
+/// One arm's coupling input at every sample, and per phase the largest
+/// M_ii·|θ̈_i| + |c_i| of each link (NaN if any is).
+fn arm_coupling(plan: &Plan, model: &ArmModel, a: usize) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
+    let s = &plan.samples;
+    let mut table = Vec::with_capacity(s.time.len());
+    let mut peak = vec![[0.0f64; 3]; plan.phases.len()];
+    let mii = model.inertia_coefficients();
+    for k in 0..s.time.len() {
+        let c = coupling(plan, model, a, k);
+        table.push([c[0], c[1], c[2]]);
+        let Some(p) = peak.get_mut(s.phase[k] as usize) else {
+            continue;
+        };
+        for i in 0..3 {
+            let load = mii[(i, i)] * s.arms[a].alpha[k][i].abs() + c[i].abs();
+            // NaN must survive the max, once in and after.
+            p[i] = if load.is_nan() || p[i].is_nan() {
+                f64::NAN
+            } else {
+                p[i].max(load)
+            };
+        }
+    }
+    (table, peak)
 }
