@@ -19,50 +19,58 @@ fn number(text: &str) -> Option<(f64, &str)> {
     Some((value, unit.trim()))
 }
 
-fn mass(value: &str, name: &str) -> Result<f64, String> {
-    let Some((v, unit)) = number(value) else {
-        return Err(format!(
-            "`{name}` needs a mass such as `1.5kg`, not `{value}`"
-        ));
-    };
-    let kg = match unit {
-        "kg" => v,
-        "g" => v / 1000.0,
-        "" => return Err(format!("`{name}={value}` needs a unit: write `{value}kg`")),
-        other => {
-            return Err(format!(
-                "`{name}` is a mass, but `{other}` is not a unit of mass (use kg or g)"
-            ));
-        }
-    };
-    if kg.is_finite() && kg > 0.0 {
-        Ok(kg)
-    } else {
-        Err(format!("`{name}` must be a positive mass, not `{value}`"))
-    }
+/// A kind of quantity `--set` reads: its name, an example, and its units
+/// with their factors to SI.
+struct Kind {
+    what: &'static str,
+    example: &'static str,
+    units: &'static [(&'static str, f64)],
 }
 
-fn length(value: &str, name: &str) -> Result<f64, String> {
+const MASS: Kind = Kind {
+    what: "mass",
+    example: "1.5kg",
+    units: &[("kg", 1.0), ("g", 1e-3)],
+};
+
+const LENGTH: Kind = Kind {
+    what: "length",
+    example: "5.1cm",
+    units: &[("m", 1.0), ("cm", 1e-2), ("mm", 1e-3)],
+};
+
+/// A positive quantity of `kind`, in SI units.
+fn positive(value: &str, name: &str, kind: &Kind) -> Result<f64, String> {
+    let Kind {
+        what,
+        example,
+        units,
+    } = kind;
     let Some((v, unit)) = number(value) else {
         return Err(format!(
-            "`{name}` needs a length such as `5.1cm`, not `{value}`"
+            "`{name}` needs a {what} such as `{example}`, not `{value}`"
         ));
     };
-    let m = match unit {
-        "m" => v,
-        "cm" => v / 100.0,
-        "mm" => v / 1000.0,
-        "" => return Err(format!("`{name}={value}` needs a unit: write `{value}cm`")),
-        other => {
+    let si = match units.iter().find(|(u, _)| *u == unit) {
+        Some((_, factor)) => v * factor,
+        None if unit.is_empty() => {
             return Err(format!(
-                "`{name}` is a length, but `{other}` is not a unit of length (use m, cm or mm)"
+                "`{name}={value}` needs a unit: write `{value}{}`",
+                units[0].0
+            ));
+        }
+        None => {
+            let names: Vec<&str> = units.iter().map(|(u, _)| *u).collect();
+            return Err(format!(
+                "`{name}` is a {what}, but `{unit}` is not a unit of {what} (use {})",
+                names.join(", ")
             ));
         }
     };
-    if m.is_finite() && m > 0.0 {
-        Ok(m)
+    if si.is_finite() && si > 0.0 {
+        Ok(si)
     } else {
-        Err(format!("`{name}` must be a positive length, not `{value}`"))
+        Err(format!("`{name}` must be a positive {what}, not `{value}`"))
     }
 }
 
@@ -111,7 +119,7 @@ pub fn parse(text: &str, program: &Program) -> Result<Actual, String> {
         return Ok(Actual::LinkMass {
             side,
             link,
-            value: mass(value, name)?,
+            value: positive(value, name, &MASS)?,
         });
     }
     if owner == "links" && property == "mass_scale" {
@@ -125,7 +133,7 @@ pub fn parse(text: &str, program: &Program) -> Result<Actual, String> {
         return match property {
             "width" => Ok(Actual::HoleWidth {
                 fixture,
-                value: length(value, name)?,
+                value: positive(value, name, &LENGTH)?,
             }),
             _ => Err(format!("`{name}`: of a hole, only its `width` can differ")),
         };
@@ -144,7 +152,7 @@ pub fn parse(text: &str, program: &Program) -> Result<Actual, String> {
     match property {
         "mass" => Ok(Actual::ObjectMass {
             object,
-            value: mass(value, name)?,
+            value: positive(value, name, &MASS)?,
         }),
         "friction" => Ok(Actual::ObjectFriction {
             object,
@@ -152,7 +160,7 @@ pub fn parse(text: &str, program: &Program) -> Result<Actual, String> {
         }),
         "width" => Ok(Actual::ObjectWidth {
             object,
-            value: length(value, name)?,
+            value: positive(value, name, &LENGTH)?,
         }),
         _ => Err(format!(
             "`{name}`: an object has `mass`, `friction` and `width`, not `{property}`"

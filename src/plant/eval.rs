@@ -268,6 +268,22 @@ impl Loads {
     }
 }
 
+/// What a tip's sensor reads of contact `c`: the sum of its forces, and
+/// the contact that presses hardest.
+#[inline]
+fn sense(sensors: &mut [TipSensor; 2], c: &Touch, f: &ContactForce) {
+    if let (Party::Tip(a), Party::Object(i)) = (c.a, c.b) {
+        let sensor = &mut sensors[a];
+        sensor.force += f.force;
+        if sensor.object.is_none() || f.normal > sensor.normal {
+            sensor.object = Some(i);
+            sensor.normal = f.normal;
+            sensor.tangential = f.tangential;
+            sensor.normal_direction = c.normal;
+        }
+    }
+}
+
 /// Damping ratio that caps a surface contact's tangential damper.
 pub(crate) const TANGENTIAL_DAMPING_RATIO: f64 = 0.3;
 
@@ -376,16 +392,7 @@ impl Scene {
             loads.apply(c.b, &frames, &c.point, &(-f.force));
             if RECORD {
                 record(extras, &f);
-                if let (Party::Tip(a), Party::Object(i)) = (c.a, c.b) {
-                    let sensor = &mut extras.tips[a];
-                    sensor.force += f.force;
-                    if sensor.object.is_none() || f.normal > sensor.normal {
-                        sensor.object = Some(i);
-                        sensor.normal = f.normal;
-                        sensor.tangential = f.tangential;
-                        sensor.normal_direction = c.normal;
-                    }
-                }
+                sense(&mut extras.tips, c, &f);
             }
         });
 
@@ -434,16 +441,7 @@ impl Scene {
             let f = contact::resolve(c.depth, &c.normal, &c.v_rel, &c.law, c.mu, |normal| {
                 friction.stretch(c, normal)
             });
-            if let (Party::Tip(a), Party::Object(i)) = (c.a, c.b) {
-                let sensor = &mut sensors[a];
-                sensor.force += f.force;
-                if sensor.object.is_none() || f.normal > sensor.normal {
-                    sensor.object = Some(i);
-                    sensor.normal = f.normal;
-                    sensor.tangential = f.tangential;
-                    sensor.normal_direction = c.normal;
-                }
-            }
+            sense(&mut sensors, c, &f);
         });
         sensors
     }
