@@ -195,8 +195,9 @@ fn root_causes(issues: Vec<PlanIssue>) -> Vec<PlanIssue> {
 /// Every phase and force ramp must last at least one control period.
 fn check_durations(phases: &[Phase], dt: f64, findings: &mut sample::Findings) {
     for phase in phases {
-        // A phase of no length (nothing to do) is fine.
-        let d = phase.duration();
+        // A phase of no length (nothing to do) is fine; its given length,
+        // not end − start, which rounds a tiny step away.
+        let d = phase.length;
         if d > 0.0 && d < dt * (1.0 - 1e-9) {
             let error = PlanError::TooShort {
                 what: "step",
@@ -217,24 +218,45 @@ fn check_durations(phases: &[Phase], dt: f64, findings: &mut sample::Findings) {
     }
 }
 
-/// Exponential paths must start at rest and end settled.
+/// Exponential paths must start at rest and end settled. Each finding names
+/// an axis that moves: x (or the angle, when x stays) for (α, m), y for
+/// (β, n); one finding when both pairs are the same.
 fn check_paths(phases: &[Phase], findings: &mut sample::Findings) {
     for phase in phases {
-        let paths = phase.tips.iter().filter_map(|t| match t {
-            phases::TipMotion::Free { path, .. } => Some(*path),
+        // Each path with how far it goes on x, y and the angle.
+        let tips = phase.tips.iter().filter_map(|t| match t {
+            phases::TipMotion::Free { path, from, to } => {
+                Some((*path, [to.x - from.x, to.y - from.y, to.phi - from.phi]))
+            }
             phases::TipMotion::Held(_) => None,
         });
-        for path in paths.chain(phase.object.map(|o| o.path)) {
+        let object = phase.object.map(|o| {
+            let d = o.to.position - o.from.position;
+            (o.path, [d.x, d.y, o.to.angle - o.from.angle])
+        });
+        for (path, [dx, dy, da]) in tips.chain(object) {
             let PathKind::Exponential { alpha, m, beta, n } = path else {
                 continue;
             };
-            // y has its own (β, n) only when they differ from (α, m).
-            let axes = if (beta, n) == (alpha, m) {
-                &[("x", alpha, m)][..]
+            let first = if dx != 0.0 {
+                Some("x")
+            } else if da != 0.0 {
+                Some("angle")
             } else {
-                &[("x", alpha, m), ("y", beta, n)][..]
+                None
             };
-            for &(axis, rate, power) in axes {
+            let second = (dy != 0.0).then_some("y");
+            let axes: Vec<(&'static str, f64, f64)> = if (beta, n) == (alpha, m) {
+                first
+                    .or(second)
+                    .map(|a| (a, alpha, m))
+                    .into_iter()
+                    .collect()
+            } else {
+                let x = first.map(|a| (a, alpha, m));
+                x.into_iter().chain(second.map(|a| (a, beta, n))).collect()
+            };
+            for (axis, rate, power) in axes {
                 let profile = Profile::exponential(rate, power, phase.duration());
                 if power < 2.0 {
                     findings.add(phase.op, PlanError::AbruptStart { axis, power });

@@ -2,11 +2,19 @@
 //! its phase, with the first two derivatives.
 //!
 //! - Quintic: s = 10u³ − 15u⁴ + 6u⁵, u = τ/T; at rest at both ends.
-//! - Exponential, eqs. (23)–(24) of the method: x(τ) = x_f + (x_0 − x_f)·e^(−α τ^m).
-//!   As written it reaches x_f only as τ → ∞; duet rescales it so that it ends
-//!   exactly on x_f at τ = T: s(τ) = (1 − e^(−α τ^m)) / (1 − e^(−α T^m)). A
-//!   path that has not settled (e^(−α T^m) above [`SETTLE`]) is reported, since
-//!   it would end with a jump in velocity.
+//! - Exponential, eqs. (23)–(24) of the method: x(τ) = x_f + (x_0 − x_f)·e^(−α τ^m),
+//!   that is s = 1 − e(τ) with e(τ) = e^(−α τ^m). As written it reaches x_f
+//!   only as τ → ∞, and at τ = T it still moves. duet adds a quintic end
+//!   correction that takes out what is left at T, in position, velocity and
+//!   acceleration, and nothing at the start:
+//!
+//!   s(τ) = 1 − e(τ) + e(T)·h₀(u) + T·ė(T)·h₁(u) + T²·ë(T)·h₂(u),  u = τ/T,
+//!
+//!   h₀ = 10u³ − 15u⁴ + 6u⁵, h₁ = −4u³ + 7u⁴ − 3u⁵, h₂ = (u³ − 2u⁴ + u⁵)/2,
+//!
+//!   so that s, ṡ, s̈ equal those of eq. (23) at τ = 0 and are 1, 0, 0 at
+//!   τ = T. A path that has not settled (e^(−α T^m) above [`SETTLE`]) is
+//!   reported: the correction would then be a large part of the motion.
 
 use crate::program::PathKind;
 
@@ -48,7 +56,9 @@ pub enum Profile {
         rate: f64,
         power: f64,
         duration: f64,
-        norm: f64,
+        /// e(T), T·ė(T), T²·ë(T): what eq. (23) leaves at the end, taken
+        /// out by the quintic end correction.
+        end: [f64; 3],
     },
 }
 
@@ -59,12 +69,16 @@ impl Profile {
 
     /// The exponential profile with rate α and power m over `duration`.
     pub fn exponential(rate: f64, power: f64, duration: f64) -> Profile {
-        let norm = 1.0 - (-rate * duration.powf(power)).exp();
+        let at_end = eq23(rate, power, duration.max(0.0));
         Profile::Exponential {
             rate,
             power,
             duration,
-            norm,
+            end: [
+                at_end[0],
+                duration * at_end[1],
+                duration * duration * at_end[2],
+            ],
         }
     }
 
@@ -102,42 +116,21 @@ impl Profile {
                 rate,
                 power,
                 duration,
-                norm,
+                end,
             } => {
-                if tau >= duration {
+                if duration <= 0.0 {
                     return Progress::END;
                 }
-                let tau = tau.max(0.0);
-                // Whole powers (m = 2 is the common one) by multiplication.
-                let pow = |x: f64, p: f64| {
-                    if p.fract() == 0.0 && p.abs() <= 16.0 {
-                        x.powi(p as i32)
-                    } else {
-                        x.powf(p)
-                    }
-                };
-                let e = (-rate * pow(tau, power)).exp();
-                // τ^(m−1) and τ^(m−2) at τ = 0 are 0 for m > 2, 1 for m = 2.
-                let p1 = if tau == 0.0 && power != 1.0 {
-                    0.0
-                } else {
-                    pow(tau, power - 1.0)
-                };
-                let p2 = if tau == 0.0 && power != 2.0 {
-                    if power > 2.0 { 0.0 } else { f64::INFINITY }
-                } else {
-                    pow(tau, power - 2.0)
-                };
-                let ds = rate * power * p1 * e / norm;
-                let dds = if power == 1.0 {
-                    -rate * rate * e / norm
-                } else {
-                    rate * power * e * ((power - 1.0) * p2 - rate * power * p1 * p1) / norm
-                };
+                // Past the end the path stays where the formula ends.
+                let tau = tau.clamp(0.0, duration);
+                let [e, de, dde] = eq23(rate, power, tau);
+                let u = tau / duration;
+                let h = hermite(u);
+                let corr = |d: usize| end[0] * h[0][d] + end[1] * h[1][d] + end[2] * h[2][d];
                 Progress {
-                    s: (1.0 - e) / norm,
-                    ds,
-                    dds,
+                    s: 1.0 - e + corr(0),
+                    ds: -de + corr(1) / duration,
+                    dds: -dde + corr(2) / (duration * duration),
                 }
             }
         }
@@ -148,7 +141,7 @@ impl Profile {
     pub fn residual(&self) -> f64 {
         match *self {
             Profile::Quintic { .. } => 0.0,
-            Profile::Exponential { norm, .. } => 1.0 - norm,
+            Profile::Exponential { end, .. } => end[0],
         }
     }
 
@@ -161,6 +154,61 @@ impl Profile {
             } => (1.0 / SETTLE).ln() / duration.powf(power),
         }
     }
+}
+
+/// e(τ) = e^(−α τ^m) with its first two derivatives.
+fn eq23(rate: f64, power: f64, tau: f64) -> [f64; 3] {
+    // Whole powers (m = 2 is the common one) by multiplication.
+    let pow = |x: f64, p: f64| {
+        if p.fract() == 0.0 && p.abs() <= 16.0 {
+            x.powi(p as i32)
+        } else {
+            x.powf(p)
+        }
+    };
+    let e = (-rate * pow(tau, power)).exp();
+    // τ^(m−1) and τ^(m−2) at τ = 0 are 0 for m > 2, 1 for m = 2.
+    let p1 = if tau == 0.0 && power != 1.0 {
+        0.0
+    } else {
+        pow(tau, power - 1.0)
+    };
+    let p2 = if tau == 0.0 && power != 2.0 {
+        if power > 2.0 { 0.0 } else { f64::INFINITY }
+    } else {
+        pow(tau, power - 2.0)
+    };
+    let de = -rate * power * p1 * e;
+    let dde = if power == 1.0 {
+        rate * rate * e
+    } else {
+        rate * power * e * (rate * power * p1 * p1 - (power - 1.0) * p2)
+    };
+    [e, de, dde]
+}
+
+/// The quintic Hermite functions that end with value, slope or curvature 1
+/// at u = 1 and start flat at u = 0: h₀, h₁, h₂ with their first two
+/// derivatives in u.
+fn hermite(u: f64) -> [[f64; 3]; 3] {
+    let (u2, u3) = (u * u, u * u * u);
+    [
+        [
+            u3 * (10.0 - 15.0 * u + 6.0 * u2),
+            30.0 * u2 * (1.0 - u) * (1.0 - u),
+            60.0 * u * (1.0 - u) * (1.0 - 2.0 * u),
+        ],
+        [
+            u3 * (-4.0 + 7.0 * u - 3.0 * u2),
+            u2 * (-12.0 + 28.0 * u - 15.0 * u2),
+            u * (-24.0 + 84.0 * u - 60.0 * u2),
+        ],
+        [
+            0.5 * u3 * (1.0 - 2.0 * u + u2),
+            0.5 * u2 * (3.0 - 8.0 * u + 5.0 * u2),
+            0.5 * u * (6.0 - 24.0 * u + 20.0 * u2),
+        ],
+    ]
 }
 
 #[cfg(test)]
@@ -197,26 +245,49 @@ mod tests {
     }
 
     #[test]
-    fn exponential_follows_equation_23_and_ends_exactly() {
+    fn exponential_follows_equation_23_with_the_end_correction() {
         let (alpha, m, t) = (4.0, 2.0, 2.0);
         let p = Profile::exponential(alpha, m, t);
-        let norm = 1.0 - (-alpha * t.powf(m)).exp();
-        for tau in [0.1, 0.5, 1.0, 1.7] {
-            // x(τ) = x_f + (x_0 − x_f) e^(−α τ^m), rescaled by the norm.
-            let x0: f64 = 0.2;
-            let xf: f64 = 0.4;
-            let eq23 = xf + (x0 - xf) * (-alpha * f64::powf(tau, m)).exp();
-            let ours = x0 + (xf - x0) * p.at(tau).s;
-            let rescaled = x0 + (eq23 - x0) / norm;
-            assert!((ours - rescaled).abs() < 1e-15);
+        let e = |tau: f64| (-alpha * tau.powf(m)).exp();
+        let (et, det) = (e(t), -alpha * m * t * e(t));
+        let ddet = alpha * m * e(t) * (alpha * m * t * t - (m - 1.0));
+        for tau in [0.0, 0.1, 0.5, 1.0, 1.7, 2.0] {
+            // The documented formula, written out.
+            let u = tau / t;
+            let h0 = 10.0 * u.powi(3) - 15.0 * u.powi(4) + 6.0 * u.powi(5);
+            let h1 = -4.0 * u.powi(3) + 7.0 * u.powi(4) - 3.0 * u.powi(5);
+            let h2 = (u.powi(3) - 2.0 * u.powi(4) + u.powi(5)) / 2.0;
+            let s = 1.0 - e(tau) + et * h0 + t * det * h1 + t * t * ddet * h2;
+            assert!((p.at(tau).s - s).abs() < 1e-15, "s at {tau}");
         }
-        assert_eq!(p.at(t).s, 1.0);
+        let end = p.at(t);
+        assert!((end.s - 1.0).abs() < 1e-15);
+        assert!(end.ds.abs() < 1e-15 && end.dds.abs() < 1e-14, "{end:?}");
+        // Past the end it stays where the formula ends.
+        assert_eq!(p.at(t + 1.0), end);
         assert!(p.residual() < 1e-6);
         check_derivatives(&p, t);
-        // m = 2 starts at rest with a finite acceleration 2α/norm.
+        // m = 2 starts at rest with the acceleration 2α of eq. (23).
         let start = p.at(0.0);
+        assert_eq!(start.s, 0.0);
         assert_eq!(start.ds, 0.0);
-        assert!((start.dds - 2.0 * alpha / norm).abs() < 1e-12);
+        assert!((start.dds - 2.0 * alpha).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_exponential_that_has_just_settled_ends_at_rest() {
+        // A 4 cm retreat with α 7.5, m 3 over 1 s: eq. (23) as written
+        // still moves at 5e-4 m/s at T.
+        let p = Profile::exponential(7.5, 3.0, 1.0);
+        assert!(p.residual() < SETTLE);
+        let end = p.at(1.0);
+        assert!(end.ds.abs() < 1e-15 && end.dds.abs() < 1e-13, "{end:?}");
+        // Continuous: eq. (23) alone would end at ṡ = 0.0124/s.
+        for (h, ds, dds) in [(1e-3, 1e-5, 1e-2), (1e-5, 1e-9, 1e-4)] {
+            let before = p.at(1.0 - h);
+            assert!(before.ds.abs() < ds && before.dds.abs() < dds, "{before:?}");
+        }
+        check_derivatives(&p, 1.0);
     }
 
     #[test]

@@ -85,6 +85,9 @@ pub struct Phase {
     /// Times from the start of the plan, s.
     pub start: f64,
     pub end: f64,
+    /// The duration it was given, s: `end − start` but for rounding, which
+    /// makes a step far shorter than the time before it last no time at all.
+    pub length: f64,
     /// The arms that move or hold.
     pub arms: [bool; 2],
     pub chain: Chain,
@@ -217,6 +220,7 @@ impl Layout {
             primitive: self.current.primitive,
             start: 0.0,
             end: duration,
+            length: duration,
             arms,
             chain: Chain::Open,
             tips,
