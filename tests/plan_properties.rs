@@ -9,7 +9,10 @@ use common::FiniteMax;
 use duet::lang::{Context, check};
 use duet::model::ArmModel;
 use duet::plan::sample::evaluate;
-use duet::plan::{Chain, Plan, phases::TipMotion};
+use duet::plan::{
+    Chain, Plan,
+    phases::{TipMotion, support_force},
+};
 use duet::robot::{ArmSide, Robot};
 use nalgebra::{Vector2, Vector3};
 
@@ -190,7 +193,9 @@ fn planned_torques_produce_the_planned_accelerations() {
 fn the_tips_carry_the_held_object_by_newtons_law() {
     let robot = Robot::dual_planar();
     let mut worst: f64 = 0.0;
+    let mut worst_moment: f64 = 0.0;
     let mut checked = 0;
+    let mut shared = 0;
     for name in scripts() {
         let (program, plan) = plan_of(&name);
         let s = &plan.samples;
@@ -201,19 +206,94 @@ fn the_tips_carry_the_held_object_by_newtons_law() {
             };
             let obj = &program.objects[o.object];
             let now = evaluate(phase, s.time[i] - phase.start, &robot);
-            let (_, _, a) = now.object.expect("held");
-            // Forces on the object: the tips' (opposite of what the tips feel) and gravity.
-            let on_object: Vector2<f64> = (0..2)
-                .map(|k| -Vector2::new(s.arms[k].contact[i][0], s.arms[k].contact[i][1]))
-                .sum();
-            let net = on_object + Vector2::new(0.0, -obj.mass * robot.gravity);
+            let (p, v, a) = now.object.expect("held");
+            // What the support pushes while the object leaves it or settles
+            // onto it: the plant's corner springs and dampers.
+            let support = o
+                .rest
+                .iter()
+                .flatten()
+                .map(|&touch| support_force(touch, p[1], v[1], &robot.contact))
+                .fold(0.0, f64::max);
+            if support > 0.0 {
+                shared += 1;
+            }
+            // Forces on the object: the tips' (opposite of what the tips
+            // feel) at the pad centres, where the plant applies them, the
+            // support's and gravity.
+            let mut on_object = Vector2::zeros();
+            let mut moment = 0.0;
+            for k in 0..2 {
+                let f = -Vector2::new(s.arms[k].contact[i][0], s.arms[k].contact[i][1]);
+                let r = Vector2::new(s.arms[k].tip[i][0] - p[0], s.arms[k].tip[i][1] - p[1]);
+                on_object += f;
+                moment += r.x * f.y - r.y * f.x;
+            }
+            let net = on_object + Vector2::new(0.0, support - obj.mass * robot.gravity);
             worst = worst.finite_max((net - Vector2::new(a[0], a[1]) * obj.mass).norm());
+            let inertia = obj.mass * (obj.width.powi(2) + obj.height.powi(2)) / 12.0;
+            worst_moment = worst_moment.finite_max((moment - inertia * a[2]).abs());
             checked += 1;
         }
     }
     assert!(checked > 1000, "only {checked} samples of a carried object");
+    assert!(
+        shared > 10,
+        "only {shared} samples where the support shares the load"
+    );
     println!("worst force imbalance of the carried object: {worst:.2e} N");
+    println!("worst moment imbalance about its centre: {worst_moment:.2e} N·m");
     assert!(worst < 1e-9, "{worst}");
+    assert!(worst_moment < 1e-9, "{worst_moment}");
+}
+
+/// The weight passes between the support and the tips over time: across a
+/// lift's start (the squeeze before it, the object rising off its support)
+/// and a place's end (into the unsqueeze), the planned torques change by
+/// no more per sample than a quintic's jerk makes them. (A place's
+/// touchdown, 25 µm before its end, is an impact of the support's damper,
+/// c·v, as in the plant.)
+#[test]
+fn load_passes_between_support_and_tips_without_a_torque_step() {
+    let mut windows = 0;
+    for name in scripts() {
+        let (_, plan) = plan_of(&name);
+        let s = &plan.samples;
+        for (k, phase) in plan.phases.iter().enumerate() {
+            let Some(o) = phase.object else { continue };
+            if o.supported {
+                continue;
+            }
+            let idx: Vec<usize> = (0..s.time.len())
+                .filter(|&i| s.phase[i] as usize == k)
+                .collect();
+            let (first, last) = (idx[0], idx[idx.len() - 1]);
+            let mut ranges = Vec::new();
+            if o.rest[0].is_some() {
+                ranges.push(first.saturating_sub(5)..first + 100);
+            }
+            if o.rest[1].is_some() {
+                ranges.push(last - 5..(last + 5).min(s.time.len() - 1));
+            }
+            for range in ranges {
+                windows += 1;
+                for arm in &s.arms {
+                    for i in range.clone() {
+                        let step = (0..3)
+                            .map(|j| (arm.torque[i + 1][j] - arm.torque[i][j]).abs())
+                            .fold(0.0, f64::max);
+                        assert!(
+                            step < 0.15,
+                            "{name}: phase {k} ({}) torque step {step} N·m at t = {}",
+                            phase.name,
+                            s.time[i + 1]
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(windows >= 8, "only {windows} load transfers");
 }
 
 /// The planned state of one arm at any time, through the plan's tip paths

@@ -50,7 +50,7 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
         }
         Format::Json => {
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-            let _ = write_json(&mut out, &script.file, &planned.plan, &diagnostics);
+            let _ = write_json(&mut out, &script.file, program, &planned.plan, &diagnostics);
             let _ = writeln!(out);
             ExitStatus::of(&diagnostics)
         }
@@ -209,11 +209,20 @@ struct SamplesJson<'a> {
     squeeze: &'a [f64],
     left: TrackJson<'a>,
     right: TrackJson<'a>,
+    objects: Vec<ObjectTrackJson<'a>>,
+}
+
+#[derive(serde::Serialize)]
+struct ObjectTrackJson<'a> {
+    name: &'a str,
+    pose: &'a [[f64; 3]],
 }
 
 #[derive(serde::Serialize)]
 struct TrackJson<'a> {
     tip: &'a [[f64; 3]],
+    tip_velocity: &'a [[f64; 3]],
+    tip_acceleration: &'a [[f64; 3]],
     theta: &'a [[f64; 3]],
     omega: &'a [[f64; 3]],
     alpha: &'a [[f64; 3]],
@@ -227,6 +236,8 @@ impl<'a> TrackJson<'a> {
     fn of(t: &'a duet::plan::ArmTrack) -> TrackJson<'a> {
         TrackJson {
             tip: &t.tip,
+            tip_velocity: &t.tip_velocity,
+            tip_acceleration: &t.tip_acceleration,
             theta: &t.theta,
             omega: &t.omega,
             alpha: &t.alpha,
@@ -241,6 +252,7 @@ impl<'a> TrackJson<'a> {
 fn write_json(
     out: &mut impl std::io::Write,
     file: &SourceFile,
+    program: &duet::program::Program,
     plan: &Plan,
     diagnostics: &[Finding],
 ) -> serde_json::Result<()> {
@@ -297,6 +309,15 @@ fn write_json(
             squeeze: &s.squeeze,
             left: TrackJson::of(&s.arms[0]),
             right: TrackJson::of(&s.arms[1]),
+            objects: program
+                .objects
+                .iter()
+                .zip(&s.objects)
+                .map(|(o, pose)| ObjectTrackJson {
+                    name: &o.name,
+                    pose,
+                })
+                .collect(),
         },
         diagnostics: report.diagnostics,
         errors: report.errors,

@@ -6,14 +6,15 @@
 //!   that is s = 1 − e(τ) with e(τ) = e^(−α τ^m). As written it reaches x_f
 //!   only as τ → ∞, and at τ = T it still moves. duet adds a quintic end
 //!   correction that takes out what is left at T, in position, velocity and
-//!   acceleration, and nothing at the start:
+//!   acceleration, and one that takes out the acceleration it starts with:
 //!
-//!   s(τ) = 1 − e(τ) + e(T)·h₀(u) + T·ė(T)·h₁(u) + T²·ë(T)·h₂(u),  u = τ/T,
+//!   s(τ) = 1 − e(τ) + e(T)·h₀(u) + T·ė(T)·h₁(u) + T²·ë(T)·h₂(u) + T²·ë(0)·g₂(u),
 //!
-//!   h₀ = 10u³ − 15u⁴ + 6u⁵, h₁ = −4u³ + 7u⁴ − 3u⁵, h₂ = (u³ − 2u⁴ + u⁵)/2,
-//!
-//!   so that s, ṡ, s̈ equal those of eq. (23) at τ = 0 and are 1, 0, 0 at
-//!   τ = T. A path that has not settled (e^(−α T^m) above [`SETTLE`]) is
+//!   u = τ/T, h₀ = 10u³ − 15u⁴ + 6u⁵, h₁ = −4u³ + 7u⁴ − 3u⁵,
+//!   h₂ = (u³ − 2u⁴ + u⁵)/2, g₂ = u²(1 − u)³/2, and ë(0) taken as 0 for
+//!   m < 2 (whose unbounded start is reported). The last term takes out the
+//!   acceleration 2α that eq. (23) starts with for m = 2, so that s, ṡ, s̈
+//!   are 0, 0, 0 at τ = 0 and 1, 0, 0 at τ = T. A path that has not settled (e^(−α T^m) above [`SETTLE`]) is
 //!   reported: the correction would then be a large part of the motion.
 
 use crate::program::PathKind;
@@ -59,6 +60,9 @@ pub enum Profile {
         /// e(T), T·ė(T), T²·ë(T): what eq. (23) leaves at the end, taken
         /// out by the quintic end correction.
         end: [f64; 3],
+        /// T²·ë(0): the acceleration eq. (23) starts with (m = 2), taken out
+        /// by the quintic start correction.
+        start: f64,
     },
 }
 
@@ -70,10 +74,17 @@ impl Profile {
     /// The exponential profile with rate α and power m over `duration`.
     pub fn exponential(rate: f64, power: f64, duration: f64) -> Profile {
         let at_end = eq23(rate, power, duration.max(0.0));
+        // ë(0) is −2α for m = 2, 0 above, unbounded below (reported).
+        let at_start = if power >= 2.0 {
+            eq23(rate, power, 0.0)[2]
+        } else {
+            0.0
+        };
         Profile::Exponential {
             rate,
             power,
             duration,
+            start: duration * duration * at_start,
             end: [
                 at_end[0],
                 duration * at_end[1],
@@ -117,6 +128,7 @@ impl Profile {
                 power,
                 duration,
                 end,
+                start,
             } => {
                 if duration <= 0.0 {
                     return Progress::END;
@@ -126,7 +138,9 @@ impl Profile {
                 let [e, de, dde] = eq23(rate, power, tau);
                 let u = tau / duration;
                 let h = hermite(u);
-                let corr = |d: usize| end[0] * h[0][d] + end[1] * h[1][d] + end[2] * h[2][d];
+                let corr = |d: usize| {
+                    end[0] * h[0][d] + end[1] * h[1][d] + end[2] * h[2][d] + start * h[3][d]
+                };
                 Progress {
                     s: 1.0 - e + corr(0),
                     ds: -de + corr(1) / duration,
@@ -188,10 +202,12 @@ fn eq23(rate: f64, power: f64, tau: f64) -> [f64; 3] {
 }
 
 /// The quintic Hermite functions that end with value, slope or curvature 1
-/// at u = 1 and start flat at u = 0: h₀, h₁, h₂ with their first two
-/// derivatives in u.
-fn hermite(u: f64) -> [[f64; 3]; 3] {
+/// at u = 1 and start flat at u = 0: h₀, h₁, h₂; and g₂ = u²(1 − u)³/2,
+/// with curvature 1 at u = 0 and flat at both ends otherwise; each with its
+/// first two derivatives in u.
+fn hermite(u: f64) -> [[f64; 3]; 4] {
     let (u2, u3) = (u * u, u * u * u);
+    let v = 1.0 - u;
     [
         [
             u3 * (10.0 - 15.0 * u + 6.0 * u2),
@@ -207,6 +223,11 @@ fn hermite(u: f64) -> [[f64; 3]; 3] {
             0.5 * u3 * (1.0 - 2.0 * u + u2),
             0.5 * u2 * (3.0 - 8.0 * u + 5.0 * u2),
             0.5 * u * (6.0 - 24.0 * u + 20.0 * u2),
+        ],
+        [
+            0.5 * u2 * v * v * v,
+            0.5 * u * v * v * (2.0 - 5.0 * u),
+            v * (1.0 - 8.0 * u + 10.0 * u2),
         ],
     ]
 }
@@ -257,7 +278,10 @@ mod tests {
             let h0 = 10.0 * u.powi(3) - 15.0 * u.powi(4) + 6.0 * u.powi(5);
             let h1 = -4.0 * u.powi(3) + 7.0 * u.powi(4) - 3.0 * u.powi(5);
             let h2 = (u.powi(3) - 2.0 * u.powi(4) + u.powi(5)) / 2.0;
-            let s = 1.0 - e(tau) + et * h0 + t * det * h1 + t * t * ddet * h2;
+            let g2 = u * u * (1.0 - u).powi(3) / 2.0;
+            // ë(0) = −2α for m = 2.
+            let s = 1.0 - e(tau) + et * h0 + t * det * h1 + t * t * ddet * h2
+                - t * t * 2.0 * alpha * g2;
             assert!((p.at(tau).s - s).abs() < 1e-15, "s at {tau}");
         }
         let end = p.at(t);
@@ -267,11 +291,13 @@ mod tests {
         assert_eq!(p.at(t + 1.0), end);
         assert!(p.residual() < 1e-6);
         check_derivatives(&p, t);
-        // m = 2 starts at rest with the acceleration 2α of eq. (23).
+        // m = 2 starts at rest, without the acceleration 2α of eq. (23).
         let start = p.at(0.0);
         assert_eq!(start.s, 0.0);
         assert_eq!(start.ds, 0.0);
-        assert!((start.dds - 2.0 * alpha).abs() < 1e-12);
+        assert!(start.dds.abs() < 1e-12, "{start:?}");
+        let soon = p.at(1e-4);
+        assert!(soon.dds.abs() < 1e-2, "{soon:?}");
     }
 
     #[test]

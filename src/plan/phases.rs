@@ -58,6 +58,11 @@ pub struct ObjectMotion {
     pub path: PathKind,
     /// The object rests on a surface, which carries its weight.
     pub supported: bool,
+    /// Where a carried object leaves its support (at the start) or comes
+    /// onto one (at the end): the height of its centre when it touches the
+    /// support unloaded. Below that the support pushes up like the plant's
+    /// corner contacts ([`support_force`]).
+    pub rest: [Option<f64>; 2],
 }
 
 impl ObjectMotion {
@@ -69,7 +74,36 @@ impl ObjectMotion {
             to: pose,
             path: PathKind::Quintic,
             supported,
+            rest: [None; 2],
         }
+    }
+}
+
+/// The force, N, with which a support pushes a carried object up when its
+/// centre is at height `y` moving at `vy`, for an object that touches the
+/// support unloaded at `touch`: the plant's corner contacts, two of them
+/// under a flat object, each a spring and damper that never pulls,
+/// N = max(0, 2k·δ + 2c·δ̇) with δ = touch − y.
+pub fn support_force(touch: f64, y: f64, vy: f64, contact: &crate::robot::ContactParams) -> f64 {
+    let depth = touch - y;
+    if depth <= 0.0 {
+        return 0.0;
+    }
+    let (k, c) = (
+        2.0 * contact.surface_stiffness,
+        2.0 * contact.surface_damping,
+    );
+    (k * depth - c * vy).max(0.0)
+}
+
+/// How deep an object of `mass` sinks into what it rests on, m: its weight
+/// on the two corner springs, m·g/(2k).
+pub fn sink(mass: f64, robot: &Robot) -> f64 {
+    let k = 2.0 * robot.contact.surface_stiffness;
+    if k > 0.0 && k.is_finite() {
+        mass * robot.gravity / k
+    } else {
+        0.0
     }
 }
 
@@ -97,6 +131,10 @@ pub struct Phase {
     pub squeeze: ForceProfile,
     /// Grip friction coefficient (when something is held).
     pub friction: f64,
+    /// Where every object is planned to be during the phase (the held one
+    /// at the end of the phase; it follows `object` in between), sunk into
+    /// its support where it rests.
+    pub scene: Vec<Pose>,
 }
 
 impl Phase {
@@ -126,7 +164,11 @@ pub fn face_point(pose: &Pose, face: &FaceRef, gap: f64) -> Vector2<f64> {
 
 struct Held {
     object: ObjectId,
+    /// The planned pose: sunk into its support while it rests.
     pose: Pose,
+    /// The height its centre touches its support at, unloaded, while it
+    /// rests.
+    touch: Option<f64>,
     grasp: [Grasp; 2],
     force: f64,
     friction: f64,
@@ -138,9 +180,21 @@ struct Held {
 pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
     let mut layout = Layout {
         pad: robot.contact.pad_radius,
+        sink: program
+            .objects
+            .iter()
+            .map(|o| sink(o.mass, robot))
+            .collect(),
         tips: [robot.left.home, robot.right.home].map(|h| TipPose::new(h[0], h[1], h[2])),
         held: None,
-        poses: program.objects.iter().map(|o| o.pose).collect(),
+        poses: program
+            .objects
+            .iter()
+            .map(|o| {
+                let d = sink(o.mass, robot);
+                Pose::new(o.pose.position.x, o.pose.position.y - d, o.pose.angle)
+            })
+            .collect(),
         out: Vec::new(),
         t: 0.0,
         current: Current::default(),
@@ -194,9 +248,12 @@ struct Current {
 /// other: where the tips and the objects are, what is held, and the time.
 struct Layout {
     pad: f64,
+    /// How deep each object sinks into what it rests on, m.
+    sink: Vec<f64>,
     tips: [TipPose; 2],
     held: Option<Held>,
-    /// Where each object is now (the approach needs the angle of the face).
+    /// Where each object is now, sunk into its support where it rests (the
+    /// approach needs the angle of the face).
     poses: Vec<Pose>,
     out: Vec<Phase>,
     t: f64,
@@ -227,6 +284,7 @@ impl Layout {
             object: None,
             squeeze: ForceProfile::constant(0.0),
             friction: 0.0,
+            scene: self.poses.clone(),
         }
     }
 
@@ -307,6 +365,13 @@ impl Layout {
         force: f64,
         friction: f64,
     ) {
+        // It rests where it is, sunk into its support by its weight.
+        let touch = pose.position.y;
+        let sunk = self.sunk(object, pose);
+        let pose = &sunk;
+        if let Some(p) = self.poses.get_mut(object) {
+            *p = sunk;
+        }
         let mut motion = [TipMotion::Held(dummy_grasp()); 2];
         let mut grasp = [dummy_grasp(); 2];
         for side in ArmSide::BOTH {
@@ -344,6 +409,7 @@ impl Layout {
         self.held = Some(Held {
             object,
             pose: *pose,
+            touch: Some(touch),
             grasp,
             force,
             friction,
@@ -362,16 +428,22 @@ impl Layout {
         force: ForceProfile,
         rests: bool,
     ) {
+        let end_touch = rests.then_some(to.position.y);
+        let to = if rests { self.sunk(object, &to) } else { to };
         let Some(h) = self.held.as_mut() else { return };
+        // From where it is: sunk into its support if it rested.
+        let from = if h.touch.is_some() { h.pose } else { from };
         let motion = ObjectMotion {
             object,
             from,
             to,
             path,
             supported: false,
+            rest: [h.touch, end_touch],
         };
         let (grasp, friction) = (h.grasp, h.friction);
         h.pose = to;
+        h.touch = end_touch;
         h.force = force.end;
         h.supported = rests;
         if let Some(p) = self.poses.get_mut(object) {
@@ -382,6 +454,12 @@ impl Layout {
         }
         let phase = self.closed(name, self.current.duration, &grasp, motion, force, friction);
         self.push(phase);
+    }
+
+    /// `pose` lowered by how deep `object` sinks into what it rests on.
+    fn sunk(&self, object: ObjectId, pose: &Pose) -> Pose {
+        let d = self.sink.get(object).copied().unwrap_or(0.0);
+        Pose::new(pose.position.x, pose.position.y - d, pose.angle)
     }
 
     /// A release: `unsqueeze` (the grip falls to zero), then `open` (each

@@ -9,7 +9,7 @@ use nalgebra::{Vector2, Vector3};
 
 use super::error::{PlanError, PlanIssue};
 use super::path::Profile;
-use super::phases::{Grasp, Phase, TipMotion};
+use super::phases::{self, Grasp, Phase, TipMotion};
 use super::reference::ReferenceModel;
 use crate::model::{ArmModel, Elbow, IkError, TipPose, Trig};
 use crate::program::{ArmSide, PathKind, Program};
@@ -37,6 +37,10 @@ struct Instant<'p> {
 pub struct ArmTrack {
     /// Tip pose (x, y, φ).
     pub tip: Vec<[f64; 3]>,
+    /// Tip velocity (ẋ, ẏ, φ̇).
+    pub tip_velocity: Vec<[f64; 3]>,
+    /// Tip acceleration (ẍ, ÿ, φ̈).
+    pub tip_acceleration: Vec<[f64; 3]>,
     pub theta: Vec<[f64; 3]>,
     pub omega: Vec<[f64; 3]>,
     pub alpha: Vec<[f64; 3]>,
@@ -61,6 +65,8 @@ pub struct Samples {
     /// Grip force, N.
     pub squeeze: Vec<f64>,
     pub arms: [ArmTrack; 2],
+    /// Each object's planned pose (x, y, ψ) at every sample, by object.
+    pub objects: Vec<Vec<[f64; 3]>>,
 }
 
 /// Per-phase figures gathered while sampling.
@@ -354,11 +360,14 @@ impl Sampler<'_> {
             out.time.reserve(n);
             out.phase.reserve(n);
             out.squeeze.reserve(n);
+            out.objects = vec![Vec::with_capacity(n); self.program.objects.len()];
         }
         for &side in sides {
             let track = &mut out.arms[side.index()];
             for v in [
                 &mut track.tip,
+                &mut track.tip_velocity,
+                &mut track.tip_acceleration,
                 &mut track.theta,
                 &mut track.omega,
                 &mut track.alpha,
@@ -418,6 +427,16 @@ impl Sampler<'_> {
             out.time.push(t);
             out.phase.push(k as u32);
             out.squeeze.push(squeeze.0);
+            for (id, poses) in out.objects.iter_mut().enumerate() {
+                let pose = match (phase.object, now.object) {
+                    (Some(o), Some((p, _, _))) if o.object == id => [p[0], p[1], p[2]],
+                    _ => phase
+                        .scene
+                        .get(id)
+                        .map_or([0.0; 3], |p| [p.position.x, p.position.y, p.angle]),
+                };
+                poses.push(pose);
+            }
         }
         for &side in sides {
             let i = side.index();
@@ -503,6 +522,8 @@ impl Sampler<'_> {
             };
             let track = &mut out.arms[i];
             track.tip.push(tip.pose.into());
+            track.tip_velocity.push(tip.vel.into());
+            track.tip_acceleration.push(tip.acc.into());
             track.theta.push(theta.into());
             track.omega.push(omega.into());
             track.alpha.push(alpha.into());
@@ -525,31 +546,69 @@ impl Sampler<'_> {
         common: bool,
         findings: &mut Findings,
     ) -> [Vector2<f64>; 2] {
-        let (Some(o), Some((p, _, a))) = (phase.object, now.object) else {
+        let (Some(o), Some((p, v, a))) = (phase.object, now.object) else {
             return [Vector2::zeros(); 2];
         };
-        let [TipMotion::Held(gl), TipMotion::Held(gr)] = phase.tips else {
+        let [TipMotion::Held(_), TipMotion::Held(_)] = phase.tips else {
             return [Vector2::zeros(); 2];
         };
-        let squeeze = now.squeeze.0;
+        let contact = &self.robot.contact;
+        // The plant's tip contact is a spring and damper at the pad centre:
+        // commanded F/k inside touching, the pad moves into the face at Ḟ/k,
+        // so each pushes F + c·Ḟ/k, and the forces act at the pad centres.
+        let damping = if contact.tip_stiffness > 0.0 {
+            contact.tip_damping / contact.tip_stiffness
+        } else {
+            0.0
+        };
+        let push = now.squeeze.0 + damping * now.squeeze.1;
         let centre = Vector2::new(p[0], p[1]);
-        let contacts = [gl, gr].map(|g| centre + rot(g.local_point, p[2]));
-        let normals = [gl, gr].map(|g| rot(g.local_normal, p[2]));
+        let contacts = now.tips.map(|tip| tip.pose.xy());
+        let normals = phase.tips.map(|m| match m {
+            TipMotion::Held(g) => rot(g.local_normal, p[2]),
+            TipMotion::Free { .. } => Vector2::zeros(),
+        });
+        // Each tip pushing straight into its face.
+        let pure = normals.map(|n| -n * push);
         if o.supported {
             // What it rests on carries its weight and any moment: the tips
             // only squeeze.
-            return normals.map(|n| -n * squeeze);
+            return pure;
         }
         let spec = &self.program.objects[o.object];
         let inertia = spec.mass * (spec.width.powi(2) + spec.height.powi(2)) / 12.0;
-        let force = Vector2::new(spec.mass * a[0], spec.mass * (a[1] + self.robot.gravity));
-        let Some(f) = contact_forces(contacts, normals, centre, force, inertia * a[2], squeeze)
-        else {
+        let weight = spec.mass * self.robot.gravity;
+        let mut force = Vector2::new(spec.mass * a[0], spec.mass * a[1] + weight);
+        let mut moment = inertia * a[2];
+        // Leaving its support or coming onto it, the support carries what
+        // its corner springs push: the load passes between the support and
+        // the tips as the object rises off it or settles into it. In
+        // proportion w to the weight it carries, the support also takes
+        // what the squeeze alone does not balance, as it does at rest.
+        let support = o
+            .rest
+            .iter()
+            .flatten()
+            .map(|&touch| phases::support_force(touch, p[1], v[1], contact))
+            .fold(0.0, f64::max);
+        if support > 0.0 {
+            let w = if weight > 0.0 {
+                (support / weight).min(1.0)
+            } else {
+                1.0
+            };
+            let cross = |a: Vector2<f64>, b: Vector2<f64>| a.x * b.y - a.y * b.x;
+            let pure_moment =
+                cross(contacts[0] - centre, pure[0]) + cross(contacts[1] - centre, pure[1]);
+            force += (pure[0] + pure[1]) * w - Vector2::new(0.0, support);
+            moment += pure_moment * w;
+        }
+        let Some(f) = contact_forces(contacts, normals, centre, force, moment, push) else {
             return [Vector2::zeros(); 2];
         };
         // Letting go of an object in the air lets it slip, as meant.
         if phase.name != "unsqueeze" && common {
-            self.check_grip(phase, t, f, normals, squeeze, findings);
+            self.check_grip(phase, t, f, normals, push, findings);
         }
         f
     }
