@@ -411,3 +411,50 @@ fn delta_is_the_margined_peak_of_each_phase() {
         }
     }
 }
+
+/// The samples' tip velocities and accelerations are the rates of the tip
+/// poses, and each object's planned pose is the held object's path while it
+/// is carried and stays put otherwise.
+#[test]
+fn tip_rates_and_object_poses_in_the_samples_are_the_plans() {
+    let robot = Robot::dual_planar();
+    for name in scripts() {
+        let (program, plan) = plan_of(&name);
+        let s = &plan.samples;
+        let dt = s.dt;
+        assert_eq!(s.objects.len(), program.objects.len());
+        for arm in &s.arms {
+            for i in 1..s.time.len() - 1 {
+                if s.phase[i - 1] != s.phase[i + 1] {
+                    continue;
+                }
+                for j in 0..3 {
+                    let fd = (arm.tip[i + 1][j] - arm.tip[i - 1][j]) / (2.0 * dt);
+                    let v = arm.tip_velocity[i][j];
+                    assert!((fd - v).abs() < 1e-4 * (1.0 + v.abs()), "{name} at {i}");
+                    let fd2 =
+                        (arm.tip_velocity[i + 1][j] - arm.tip_velocity[i - 1][j]) / (2.0 * dt);
+                    let a = arm.tip_acceleration[i][j];
+                    assert!(
+                        (fd2 - a).abs() < 1e-2 * (1.0 + a.abs()),
+                        "{name} at {i}: {fd2} {a}"
+                    );
+                }
+            }
+        }
+        for i in 0..s.time.len() {
+            let phase = &plan.phases[s.phase[i] as usize];
+            let now = evaluate(phase, s.time[i] - phase.start, &robot);
+            for (id, poses) in s.objects.iter().enumerate() {
+                let expected = match (phase.object, now.object) {
+                    (Some(o), Some((p, _, _))) if o.object == id => [p[0], p[1], p[2]],
+                    _ => {
+                        let p = phase.scene[id];
+                        [p.position.x, p.position.y, p.angle]
+                    }
+                };
+                assert_eq!(poses[i], expected, "{name}: object {id} at sample {i}");
+            }
+        }
+    }
+}
