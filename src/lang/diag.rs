@@ -305,6 +305,15 @@ pub enum Error {
     Floating {
         object: String,
         drop: Option<(f64, String)>,
+        /// Inside a hole, not down to its floor: the depth that is.
+        full_depth: Option<f64>,
+    },
+    /// A step takes away what `object` rests on (`under`): it falls.
+    Unsupported {
+        object: String,
+        under: String,
+        /// How far, and onto what; `None`: out of the scene.
+        drop: Option<(f64, String)>,
     },
     OffFixture {
         object: String,
@@ -368,9 +377,10 @@ pub enum Found {
 impl Error {
     pub fn severity(&self) -> Severity {
         match self {
-            Error::EmptyTask { .. } | Error::Floating { .. } | Error::TiltedPlace { .. } => {
-                Severity::Warning
-            }
+            Error::EmptyTask { .. }
+            | Error::Floating { .. }
+            | Error::Unsupported { .. }
+            | Error::TiltedPlace { .. } => Severity::Warning,
             _ => Severity::Error,
         }
     }
@@ -426,6 +436,7 @@ impl Error {
             Error::WeakGrip { .. } => "duet::grip::weak",
             Error::Overlap { .. } => "duet::place::overlap",
             Error::Floating { .. } => "duet::place::floating",
+            Error::Unsupported { .. } => "duet::place::unsupported",
             Error::OffFixture { .. } => "duet::place::off",
             Error::NotRestingAt { .. } => "duet::place::not_resting",
             Error::BelowTop { .. } => "duet::place::below",

@@ -38,6 +38,9 @@ struct Held {
     friction: f64,
     /// Contact points on the object, left then right.
     contacts: [FaceRef; 2],
+    /// A step has put it inside something (reported there): releasing it
+    /// there is not a second mistake.
+    overlapping: bool,
 }
 
 pub struct Lowering<'w, 'd> {

@@ -333,6 +333,7 @@ impl Lowering<'_, '_> {
             force,
             friction,
             contacts,
+            overlapping: false,
         });
         let duration = tail.duration.map_or(GRASP_DURATION, |d| d.0);
         self.push(
@@ -436,7 +437,19 @@ impl Lowering<'_, '_> {
             *phi += to.angle - from.angle;
         }
         let moved = Rect { pose: to, ..rect };
+        // What rests on it now loses its support when it moves.
+        let riding: Vec<ObjectId> = (0..self.rects.len())
+            .filter(|&k| k != id && self.rests_on(k, id))
+            .collect();
+        // Into a fixture or another object is a mistake of this step (a
+        // place has checked where it sets down already).
+        if kind != CarryKind::Place && !self.check_clear(id, &moved, span, 0) {
+            held.overlapping = true;
+        }
         self.rects[id] = Some(moved);
+        for k in riding {
+            self.fall(k, span, Some(id));
+        }
         let rests = self
             .support(id, &moved)
             .is_some_and(|(_, gap)| gap <= REST_TOLERANCE);
@@ -634,7 +647,10 @@ impl Lowering<'_, '_> {
         }
         // From above the rim, or already part way in: not from below.
         let bottom = rect.bounds().min.y;
-        if bottom < top.y - hole_depth - REST_TOLERANCE {
+        // Put inside the hole's walls by the step before (reported there),
+        // it is not a second mistake.
+        let inside = self.held.is_some_and(|h| h.overlapping);
+        if bottom < top.y - hole_depth - REST_TOLERANCE && !inside {
             self.state_error(Diagnostic::new(
                 Error::BelowTop {
                     object: name.name.clone(),
@@ -658,6 +674,12 @@ impl Lowering<'_, '_> {
         };
         self.held = None;
         let duration = tail.duration.map_or(RELEASE_DURATION, |d| d.0);
+        // Let go inside something: one error, unless the step that put it
+        // there has said so.
+        let clear = held.overlapping
+            || self
+                .rect(id)
+                .is_none_or(|rect| self.check_clear(id, &rect, span, 0));
         self.push(
             OpKind::Release {
                 object: id,
@@ -673,19 +695,71 @@ impl Lowering<'_, '_> {
             let open = self.ctx.pad_radius + STANDOFF;
             self.tips[side.index()] = Some(self.tip_goal(&rect, c, open).point);
         }
-        // The object falls onto whatever is under it.
-        match self.support(id, &rect) {
-            Some((s, gap)) => {
-                if gap > DROP_WARNING {
-                    let onto = self.owner_name(s.owner);
-                    self.diagnostics.push(Diagnostic::new(
-                        Error::Floating {
-                            object: name.name.clone(),
-                            drop: Some((gap, onto)),
-                        },
-                        span,
-                    ));
-                }
+        if clear && !held.overlapping {
+            self.fall(id, span, None);
+        }
+    }
+
+    /// Whether object `k` rests on object `id`.
+    pub(super) fn rests_on(&self, k: ObjectId, id: ObjectId) -> bool {
+        let owner = self.shapes.len() + id;
+        self.rect(k)
+            .and_then(|r| self.support(k, &r))
+            .is_some_and(|(s, gap)| s.owner == owner && gap <= REST_TOLERANCE)
+    }
+
+    /// Object `id`, let go at step `span` or left without support by the
+    /// move of object `under`, falls onto whatever is under it; a drop of
+    /// more than [`DROP_WARNING`] (or any, when its support went) is
+    /// reported there.
+    pub(super) fn fall(&mut self, id: ObjectId, span: Span, under: Option<ObjectId>) {
+        let Some(rect) = self.rect(id) else { return };
+        let object = self.object_name(id);
+        let support = self.support(id, &rect);
+        let drop = support.map(|(s, gap)| (gap.max(0.0), self.owner_name(s.owner)));
+        if let Some(under) = under {
+            let under = self.object_name(under);
+            if support.is_none_or(|(_, gap)| gap > REST_TOLERANCE) {
+                self.diagnostics.push(Diagnostic::new(
+                    Error::Unsupported {
+                        object,
+                        under,
+                        drop,
+                    },
+                    span,
+                ));
+            }
+        } else if let Some((s, gap)) = support {
+            // More than 2 cm, not 2 cm give or take a rounding.
+            if gap > DROP_WARNING * (1.0 + 1e-9) {
+                // Part way into a hole: the depth that reaches its floor.
+                let full_depth = match self.shapes.get(s.owner).copied().flatten() {
+                    Some(FixtureShape::Hole {
+                        top_center, depth, ..
+                    }) if rect.bounds().min.y < top_center.y => Some(depth),
+                    _ => None,
+                };
+                self.diagnostics.push(Diagnostic::new(
+                    Error::Floating {
+                        object,
+                        drop: drop.clone(),
+                        full_depth,
+                    },
+                    span,
+                ));
+            }
+        } else {
+            self.diagnostics.push(Diagnostic::new(
+                Error::Floating {
+                    object,
+                    drop: None,
+                    full_depth: None,
+                },
+                span,
+            ));
+        }
+        match support {
+            Some((_, gap)) => {
                 let pose = Pose {
                     position: rect.pose.position - Vec2::new(0.0, gap.max(0.0)),
                     ..rect.pose
@@ -693,13 +767,6 @@ impl Lowering<'_, '_> {
                 self.rects[id] = Some(Rect { pose, ..rect });
             }
             None => {
-                self.diagnostics.push(Diagnostic::new(
-                    Error::Floating {
-                        object: name.name.clone(),
-                        drop: None,
-                    },
-                    span,
-                ));
                 // It falls out of the scene: later steps cannot use it.
                 self.rects[id] = None;
                 if let Some(g) = self.gone.get_mut(id) {

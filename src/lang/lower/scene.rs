@@ -136,7 +136,11 @@ impl Lowering<'_, '_> {
         let object = self.object_name(id);
         match self.support(id, rect) {
             None => self.state_error(Diagnostic::new(
-                Error::Floating { object, drop: None },
+                Error::Floating {
+                    object,
+                    drop: None,
+                    full_depth: None,
+                },
                 span,
             )),
             Some((s, gap)) if gap > REST_TOLERANCE => {
@@ -145,6 +149,7 @@ impl Lowering<'_, '_> {
                     Error::Floating {
                         object,
                         drop: Some((gap, onto)),
+                        full_depth: None,
                     },
                     span,
                 ));

@@ -206,6 +206,7 @@ pub fn describe(error: &Error) -> Wording {
         | Error::WeakGrip { .. } => held_and_grip(error),
         Error::Overlap { .. }
         | Error::Floating { .. }
+        | Error::Unsupported { .. }
         | Error::OffFixture { .. }
         | Error::NotRestingAt { .. }
         | Error::BelowTop { .. }

@@ -82,11 +82,21 @@ pub(super) fn placement(error: &Error) -> Wording {
                 "move `{object}` so that it does not overlap `{other}`"
             )),
         ),
-        Error::Floating { object, drop } => match drop {
+        Error::Floating {
+            object,
+            drop,
+            full_depth,
+        } => match drop {
             Some((d, onto)) => w(
                 format!("`{object}` is {} above `{onto}` and will fall", length(*d)),
                 "nothing holds it here",
-                Some(format!("set it down on `{onto}`")),
+                Some(match full_depth {
+                    Some(depth) => format!(
+                        "insert it the full depth, `depth {}`, so that it rests on the floor of `{onto}`",
+                        length(*depth)
+                    ),
+                    None => format!("set it down on `{onto}` before letting go"),
+                }),
             ),
             None => w(
                 format!("nothing is under `{object}`: it will fall"),
@@ -94,6 +104,25 @@ pub(super) fn placement(error: &Error) -> Wording {
                 Some("put it on a fixture or another object".into()),
             ),
         },
+        Error::Unsupported {
+            object,
+            under,
+            drop,
+        } => w(
+            match drop {
+                Some((d, onto)) => format!(
+                    "`{object}` rests on `{under}`, which this step moves away: it falls {} onto `{onto}`",
+                    length(*d)
+                ),
+                None => format!(
+                    "`{object}` rests on `{under}`, which this step moves away: nothing is under it, it falls out of the scene"
+                ),
+            },
+            "takes its support away",
+            Some(format!(
+                "move `{object}` off `{under}` first: grasp it, lift it and place it elsewhere"
+            )),
+        ),
         Error::OffFixture {
             object,
             fixture,
