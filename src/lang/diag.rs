@@ -225,6 +225,15 @@ pub enum Error {
         object: String,
         other: String,
     },
+    /// `place X on X`.
+    PlaceOnItself {
+        object: String,
+    },
+    /// `place X on Y` with Y not level.
+    TiltedBase {
+        object: String,
+        angle: f64,
+    },
     Negate {
         shape: Shape,
     },
@@ -414,6 +423,8 @@ impl Error {
             Error::ValueNotFinite { .. } => "duet::value::finite",
             Error::DimensionTooLarge => "duet::unit::overflow",
             Error::StackOnObject { .. } => "duet::place::on_object",
+            Error::PlaceOnItself { .. } => "duet::place::on_itself",
+            Error::TiltedBase { .. } => "duet::place::tilted_base",
             Error::Negate { .. } => "duet::unit::negate",
             Error::ObjectGone { .. } => "duet::state::gone",
             Error::TooMany { .. } => "duet::scene::too_many",

@@ -308,8 +308,13 @@ impl Lowering<'_, '_> {
                 }
             }
             StepKind::Place { object, on } => {
-                if let Some((id, fixture)) = self.object_and_fixture(object, on) {
-                    self.place(at(id, object), fixture, on);
+                // On a fixture, or stacked on another object.
+                let target = match self.world.names.get(&on.name).map(|e| &e.binding) {
+                    Some(Binding::Object(_)) => self.object(on).map(ops::PlaceOn::Object),
+                    _ => self.fixture(on).map(ops::PlaceOn::Fixture),
+                };
+                if let (Some(id), Some(target)) = (self.object(object), target) {
+                    self.place(at(id, object), target, on);
                 }
             }
             StepKind::Insert {

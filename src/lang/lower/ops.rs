@@ -22,6 +22,13 @@ fn motion_duration(distance: f64, turn: f64) -> f64 {
 }
 
 /// How far `angle` is from the nearest multiple of 90°.
+/// What a `place` sets the object down on.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum PlaceOn {
+    Fixture(FixtureId),
+    Object(ObjectId),
+}
+
 pub(super) fn tilt(angle: f64) -> f64 {
     let q = std::f64::consts::FRAC_PI_2;
     geometry::wrap(angle - (angle / q).round() * q)
@@ -475,22 +482,55 @@ impl Lowering<'_, '_> {
         );
     }
 
-    pub(super) fn place(&mut self, s: StepCtx<'_>, fixture: FixtureId, fixture_name: &Ident) {
+    /// `place OBJ on TARGET`: lowers the held object straight down onto the
+    /// top of a box fixture or of another object.
+    pub(super) fn place(&mut self, s: StepCtx<'_>, on: PlaceOn, fixture_name: &Ident) {
         let StepCtx { id, name, span, .. } = s;
         if self.holding(id, name, "place").is_none() {
             return;
         }
-        let (Some(rect), Some(shape)) = (self.rect(id), self.shapes[fixture]) else {
-            return;
-        };
-        let FixtureShape::Box { min, max } = shape else {
-            self.diagnostics.push(Diagnostic::new(
-                Error::PlaceOnHole {
-                    fixture: fixture_name.name.clone(),
-                },
-                fixture_name.span,
-            ));
-            return;
+        let Some(rect) = self.rect(id) else { return };
+        let (min, max, fixture) = match on {
+            PlaceOn::Fixture(fixture) => {
+                let Some(shape) = self.shapes[fixture] else {
+                    return;
+                };
+                let FixtureShape::Box { min, max } = shape else {
+                    self.diagnostics.push(Diagnostic::new(
+                        Error::PlaceOnHole {
+                            fixture: fixture_name.name.clone(),
+                        },
+                        fixture_name.span,
+                    ));
+                    return;
+                };
+                (min, max, Some(fixture))
+            }
+            // Stacking: on the top of another object, which must be level.
+            PlaceOn::Object(other) => {
+                if other == id {
+                    self.diagnostics.push(Diagnostic::new(
+                        Error::PlaceOnItself {
+                            object: name.name.clone(),
+                        },
+                        fixture_name.span,
+                    ));
+                    return;
+                }
+                let Some(base) = self.rect(other) else { return };
+                if tilt(base.pose.angle).abs() > LEVEL_TOLERANCE {
+                    self.state_error(Diagnostic::new(
+                        Error::TiltedBase {
+                            object: fixture_name.name.clone(),
+                            angle: tilt(base.pose.angle),
+                        },
+                        fixture_name.span,
+                    ));
+                    return;
+                }
+                let b = base.bounds();
+                (b.min, b.max, None)
+            }
         };
         let x = rect.pose.position.x;
         if x < min.x || x > max.x {
@@ -533,7 +573,7 @@ impl Lowering<'_, '_> {
             angle: rect.pose.angle,
         };
         let _ = self.check_clear(id, &Rect { pose: to, ..rect }, span, 0);
-        self.carry(s, CarryKind::Place, to, Some(fixture));
+        self.carry(s, CarryKind::Place, to, fixture);
     }
 
     /// The hole of fixture `hole`, with the checks every insertion makes:

@@ -89,7 +89,11 @@ impl Lowering<'_, '_> {
             span,
         };
         let tail = Tail::default();
-        self.place(s.with_tail(&tail), fixture, &fixture_name);
+        self.place(
+            s.with_tail(&tail),
+            super::ops::PlaceOn::Fixture(fixture),
+            &fixture_name,
+        );
         self.let_go(s);
     }
 

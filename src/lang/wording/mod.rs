@@ -185,6 +185,8 @@ pub fn describe(error: &Error) -> Wording {
         | Error::ValueNotFinite { .. }
         | Error::DimensionTooLarge
         | Error::StackOnObject { .. }
+        | Error::PlaceOnItself { .. }
+        | Error::TiltedBase { .. }
         | Error::ObjectGone { .. }
         | Error::TooMany { .. }
         | Error::ExpressionTooLong { .. } => units_and_values(error),
@@ -508,8 +510,23 @@ fn units_and_values(error: &Error) -> Wording {
             ),
             "on an object",
             Some(format!(
-                "choose a point over a fixture, or carry `{object}` over `{other}` with `move` and `release` it there"
+                "choose a point over a fixture, or carry `{object}` over `{other}` with `move` and `place {object} on {other}`"
             )),
+        ),
+        Error::TiltedBase { object, angle } => w(
+            format!(
+                "`{object}` is turned by {}: nothing can be set down level on it",
+                quantity(*angle, Dim::ANGLE)
+            ),
+            "not level",
+            Some(format!(
+                "set it down on a fixture, or turn `{object}` level first"
+            )),
+        ),
+        Error::PlaceOnItself { object } => w(
+            format!("`{object}` cannot be set down on itself"),
+            "on itself",
+            Some("name the fixture or the other object to set it down on".into()),
         ),
         Error::ObjectGone { object } => w(
             format!("`{object}` fell out of the scene when it was released with nothing under it"),
