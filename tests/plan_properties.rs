@@ -458,3 +458,76 @@ fn tip_rates_and_object_poses_in_the_samples_are_the_plans() {
         }
     }
 }
+
+/// Let go in the air, the object slips out of the grip: every tip force
+/// stays inside its friction cone while the grip falls, the torques stay
+/// continuous into the opening, and the object's planned pose afterwards is
+/// where it comes to rest, on the table.
+#[test]
+fn a_release_in_the_air_stays_in_the_friction_cone_and_ends_at_rest() {
+    let path = format!(
+        "{}/tests/golden/plan/pass/release_in_air.task",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(path).expect("read script");
+    let program = check(&text, Context::default()).program.expect("checks");
+    let robot = Robot::dual_planar();
+    let planned = duet::plan::plan(&program, &robot);
+    assert!(planned.issues.is_empty(), "{:?}", planned.issues);
+    let plan = planned.plan;
+    let s = &plan.samples;
+    let k = plan
+        .phases
+        .iter()
+        .position(|p| p.name == "unsqueeze")
+        .expect("unsqueeze");
+    let phase = &plan.phases[k];
+    let mut checked = 0;
+    for i in 0..s.time.len() {
+        if s.phase[i] as usize != k {
+            continue;
+        }
+        let now = evaluate(phase, s.time[i] - phase.start, &robot);
+        let (p, _, _) = now.object.expect("held");
+        let TipMotion::Held(_) = phase.tips[0] else {
+            panic!("held")
+        };
+        for (arm, tip) in s.arms.iter().zip(phase.tips) {
+            let TipMotion::Held(g) = tip else {
+                panic!("held")
+            };
+            let (sn, cs) = p[2].sin_cos();
+            let n = Vector2::new(
+                cs * g.local_normal.x - sn * g.local_normal.y,
+                sn * g.local_normal.x + cs * g.local_normal.y,
+            );
+            // On the object: the opposite of the force on the tip.
+            let f = -Vector2::new(arm.contact[i][0], arm.contact[i][1]);
+            let push = -f.dot(&n);
+            let slide = (f + n * push).norm();
+            assert!(push >= -1e-12, "pulls at {}", s.time[i]);
+            assert!(
+                slide <= phase.friction * push + 1e-9,
+                "outside the cone at {}: {slide} > μ·{push}",
+                s.time[i]
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked > 100);
+    // Continuous into the opening: no torque step there.
+    let first_open = (0..s.time.len())
+        .find(|&i| s.phase[i] as usize == k + 1)
+        .expect("open");
+    for arm in &s.arms {
+        for j in 0..3 {
+            let step = (arm.torque[first_open][j] - arm.torque[first_open - 1][j]).abs();
+            assert!(step < 0.15, "torque step {step} N·m into the opening");
+        }
+    }
+    // Afterwards it lies on the table (top at −0.76 m, half height 6 cm),
+    // sunk by its weight.
+    let last = s.objects[0][s.time.len() - 1];
+    let sink = 0.5 * robot.gravity / (2.0 * robot.contact.surface_stiffness);
+    assert!((last[1] - (-0.70 - sink)).abs() < 1e-9, "{last:?}");
+}

@@ -227,7 +227,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                 from,
                 ..
             } => layout.carry(op.kind.name(), *object, [*from, *to], *path, *force, *rests),
-            OpKind::Release { .. } => layout.release(),
+            OpKind::Release { rest, .. } => layout.release(*rest),
             OpKind::Wait => layout.wait(),
         }
     }
@@ -464,8 +464,15 @@ impl Layout {
 
     /// A release: `unsqueeze` (the grip falls to zero), then `open` (each
     /// tip backs off its face by the standoff).
-    fn release(&mut self) {
+    fn release(&mut self, rest: Option<Pose>) {
         let Some(h) = self.held.take() else { return };
+        // Let go in the air, it falls to where it comes to rest (sunk into
+        // its support); resting, it stays.
+        let after = if h.supported {
+            Some(h.pose)
+        } else {
+            rest.map(|p| self.sunk(h.object, &p))
+        };
         let half = self.current.duration / 2.0;
         let still = ObjectMotion::still(h.object, h.pose, h.supported);
         let unsqueeze = ForceProfile {
@@ -491,6 +498,9 @@ impl Layout {
                 path: PathKind::Quintic,
             };
             self.tips[i] = to;
+        }
+        if let (Some(p), Some(pose)) = (self.poses.get_mut(h.object), after) {
+            *p = pose;
         }
         let open = self.open("open", half, [true; 2], motion);
         self.push(open);

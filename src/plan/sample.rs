@@ -603,11 +603,27 @@ impl Sampler<'_> {
             force += (pure[0] + pure[1]) * w - Vector2::new(0.0, support);
             moment += pure_moment * w;
         }
-        let Some(f) = contact_forces(contacts, normals, centre, force, moment, push) else {
+        let Some(mut f) = contact_forces(contacts, normals, centre, force, moment, push) else {
             return [Vector2::zeros(); 2];
         };
-        // Letting go of an object in the air lets it slip, as meant.
-        if phase.name != "unsqueeze" && common {
+        if phase.name == "unsqueeze" {
+            // Letting go of an object in the air: as the grip falls the
+            // object slips down between the tips, which hold what friction
+            // lets them, μ times their push, and no more.
+            for (f, n) in f.iter_mut().zip(normals) {
+                let along = -f.dot(&n);
+                let normal = along.max(0.0);
+                let tangential = *f + n * along;
+                let limit = phase.friction.max(0.0) * normal;
+                let slide = tangential.norm();
+                let kept = if slide > limit && slide > 0.0 {
+                    tangential * (limit / slide)
+                } else {
+                    tangential
+                };
+                *f = -n * normal + kept;
+            }
+        } else if common {
             self.check_grip(phase, t, f, normals, push, findings);
         }
         f

@@ -238,6 +238,10 @@ pub enum OpKind {
     Release {
         object: ObjectId,
         force: f64,
+        /// Where the object comes to rest once let go: where it is if it
+        /// rests, else where it falls to; `None` if it falls out of the
+        /// scene.
+        rest: Option<Pose>,
     },
     /// Each arm that is named moves its tip away.
     Retreat {

@@ -720,15 +720,6 @@ impl Lowering<'_, '_> {
             || self
                 .rect(id)
                 .is_none_or(|rect| self.check_clear(id, &rect, span, 0));
-        self.push(
-            OpKind::Release {
-                object: id,
-                force: held.force,
-            },
-            span,
-            primitive,
-            duration,
-        );
         let Some(rect) = self.rect(id) else { return };
         for side in ArmSide::BOTH {
             let c = held.contacts[side.index()];
@@ -738,6 +729,17 @@ impl Lowering<'_, '_> {
         if clear && !held.overlapping {
             self.fall(id, span, None);
         }
+        let rest = self.rect(id).map(|r| r.pose);
+        self.push(
+            OpKind::Release {
+                object: id,
+                force: held.force,
+                rest,
+            },
+            span,
+            primitive,
+            duration,
+        );
     }
 
     /// Whether object `k` rests on object `id`.
