@@ -126,3 +126,24 @@ fn colour_is_off_unless_asked_for() {
     let (_, _, coloured) = duet(&["--color", "always", "check", "-"], Some(BAD.as_bytes()));
     assert!(coloured.contains('\u{1b}'));
 }
+
+#[test]
+fn robot_files_are_read_only_from_inside_the_root() {
+    let script = "tests/fixtures/scripts/robot_from_parent.task";
+    // Outside the script's folder: refused, and nothing of the file shown.
+    let (code, _, err) = duet(&["--color", "never", "check", script], None);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("it is outside"), "{err}");
+    assert!(!err.contains("[left]") && !err.contains("mass ="), "{err}");
+    // The crate's folder as the root lets it in.
+    let (code, _, err) = duet(&["--color", "never", "check", "--root", ".", script], None);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = duet(&["--color", "never", "plan", "--root", ".", script], None);
+    assert_eq!(code, 0, "{err}");
+    // An absolute path out of the root shows nothing of the file.
+    let passwd = b"robot \"/etc/passwd\"\ntask t {\n  wait 1 s\n}\n";
+    let (code, _, err) = duet(&["--color", "never", "check", "-"], Some(passwd));
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("nothing of it was read"), "{err}");
+    assert!(!err.contains("root:"), "{err}");
+}

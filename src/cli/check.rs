@@ -12,10 +12,14 @@ pub struct CheckArgs {
     /// (standard output).
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
+    /// Read robot files only from inside this folder (default: the
+    /// script's folder).
+    #[arg(long, value_name = "DIR")]
+    pub root: Option<PathBuf>,
 }
 
 pub fn run(ctx: &Context, args: &CheckArgs) -> ExitStatus {
-    let script = match script::load(ctx, &args.file, args.format) {
+    let script = match script::load_in(ctx, &args.file, args.format, args.root.as_deref()) {
         Ok(s) => s,
         Err(status) => return status,
     };

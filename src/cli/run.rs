@@ -53,6 +53,12 @@ pub struct RunArgs {
     /// Seed of the sensor noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    #[arg(
+        long,
+        value_name = "DIR",
+        help = "Read robot files only from inside this folder (default: the script's folder)"
+    )]
+    pub root: Option<PathBuf>,
 }
 
 /// Exit status of a run that failed while running.
