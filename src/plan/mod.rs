@@ -28,7 +28,8 @@ use crate::program::{PathKind, Program};
 use crate::robot::{ArmSide, Robot};
 use path::{Profile, SETTLE};
 
-/// Most samples a plan keeps: ten minutes at 1 kHz, about 240 MB.
+/// Most control periods a plan spans: ten minutes at 1 kHz (600,001
+/// samples with both ends), about 240 MB.
 pub const MAX_SAMPLES: usize = 600_000;
 
 /// A plan: its phases with their figures, and its samples.
@@ -80,8 +81,11 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
     let phases = phases::phases(program, robot);
     let mut findings = sample::Findings::default();
     let duration = phases.last().map_or(0.0, |p| p.end);
-    let samples = (duration / dt).round() + 1.0;
-    if samples.is_nan() || samples > MAX_SAMPLES as f64 {
+    // Periods, not samples with both ends counted: ten minutes at 1 kHz is
+    // 600,000 periods, and within the limit.
+    let periods = (duration / dt).round();
+    let samples = periods + 1.0;
+    if periods.is_nan() || periods > MAX_SAMPLES as f64 {
         // Report it at the step where the plan passes the limit.
         let limit_time = MAX_SAMPLES as f64 * dt;
         let op = phases
@@ -92,7 +96,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
             duration,
             dt,
             samples: samples.min(usize::MAX as f64) as usize,
-            limit: MAX_SAMPLES,
+            limit: MAX_SAMPLES + 1,
         };
         return Planned {
             plan: Plan {

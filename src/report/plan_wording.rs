@@ -220,8 +220,14 @@ fn timing(e: &PlanError) -> Wording {
         } => w(
             if duration.is_finite() {
                 format!(
-                    "the plan lasts {} and would need {samples} samples of {}, more than the {limit} duet keeps",
+                    "the plan lasts {} and would need {} samples of {}, more than the {limit} duet keeps",
                     quantity(duration, Dim::TIME),
+                    // A count past 10¹⁵ is not worth its digits.
+                    if samples as f64 >= 1e15 {
+                        format!("about {:.1e}", duration / dt)
+                    } else {
+                        samples.to_string()
+                    },
                     quantity(dt, Dim::TIME)
                 )
             } else {

@@ -631,7 +631,7 @@ fn unlisted(error: &Error) -> Wording {
 
 fn unexpected(expected: &[&'static str], found: &Found) -> Wording {
     let found_text = match found {
-        Found::Token(t) if t == "\r" => "a carriage return not followed by a line feed".into(),
+        Found::Token(t) if t == "\r" => "carriage return (not followed by a line feed)".into(),
         Found::Token(t) => format!("`{t}`"),
         Found::EndOfLine => "the end of the line".into(),
         Found::EndOfFile => "the end of the file".into(),
