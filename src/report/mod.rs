@@ -13,6 +13,7 @@
 #[cfg(feature = "cli")]
 mod draw;
 pub mod finding;
+pub mod fuzz;
 mod plan_wording;
 pub mod present;
 pub mod run_wording;
