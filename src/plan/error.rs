@@ -23,6 +23,9 @@ pub enum PlanError {
         distance: f64,
         reach_min: f64,
         reach_max: f64,
+        /// Both arms hold the object (a closed chain): the other arm cannot
+        /// take over.
+        carrying: bool,
     },
     /// Links 1 and 2 (nearly) aligned: |sin(θ2 − θ1)| below the margin.
     NearSingular {

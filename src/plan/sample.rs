@@ -465,6 +465,7 @@ impl Sampler<'_> {
                             distance,
                             reach_min,
                             reach_max,
+                            carrying: phase.chain == super::Chain::Closed,
                         },
                         IkError::NonFinite { .. } => PlanError::NotFinite {
                             arm: side,

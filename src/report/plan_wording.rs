@@ -41,6 +41,7 @@ fn arms(e: &PlanError) -> Wording {
             distance,
             reach_min,
             reach_max,
+            carrying,
         } => {
             let why = if distance > reach_max {
                 format!(
@@ -55,7 +56,10 @@ fn arms(e: &PlanError) -> Wording {
                     length(reach_min)
                 )
             };
-            let help = if distance > reach_max {
+            let help = if distance > reach_max && carrying {
+                // Both arms hold it: neither can hand it to the other.
+                "carry the object closer to both arms' bases"
+            } else if distance > reach_max {
                 "move the target toward the arm's base, or use the other arm"
             } else {
                 "move the target away from the arm's base"
