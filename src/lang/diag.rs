@@ -144,6 +144,8 @@ pub enum Error {
     StepOutsideTask {
         word: String,
     },
+    /// A `let` among the steps of a task.
+    LetInTask,
     UnknownKeyword {
         word: String,
         suggestion: Option<&'static str>,
@@ -405,6 +407,7 @@ impl Error {
             Error::UnknownUnit { .. } => "duet::syntax::unit",
             Error::KeywordAsName { .. } => "duet::syntax::keyword",
             Error::StepOutsideTask { .. } => "duet::syntax::step_outside_task",
+            Error::LetInTask => "duet::syntax::let_in_task",
             Error::UnknownKeyword { .. } => "duet::syntax::unknown_keyword",
             Error::NumberNotFinite => "duet::syntax::number",
             Error::Unclosed => "duet::syntax::unclosed",

@@ -673,7 +673,11 @@ impl Builder {
         let line = pair.as_str().trim_end();
         let text = pair.get_input();
         let span = Span::new(at, at + line.len()).shifted(self.base);
+        let is_let = line
+            .strip_prefix("let")
+            .is_some_and(|rest| rest.starts_with([' ', '\t']) || rest.is_empty());
         let mut d = match TaskParser::parse(Rule::step_alone, line) {
+            Err(_) if is_let => Diagnostic::new(Error::LetInTask, Span::new(at, at + line.len())),
             Err(e) => syntax_error(&e, text, at, line.len()),
             Ok(_) => Diagnostic::new(
                 Error::Unexpected {

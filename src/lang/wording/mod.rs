@@ -166,6 +166,7 @@ pub fn describe(error: &Error) -> Wording {
         | Error::UnknownUnit { .. }
         | Error::KeywordAsName { .. }
         | Error::StepOutsideTask { .. }
+        | Error::LetInTask
         | Error::UnknownKeyword { .. }
         | Error::NumberNotFinite
         | Error::Unclosed => syntax(error),
@@ -279,6 +280,11 @@ fn syntax(error: &Error) -> Wording {
             format!("`{word}` is a keyword and cannot be used as a name"),
             "keyword",
             Some(format!("choose another name, e.g. `{word}_1`")),
+        ),
+        Error::LetInTask => w(
+            String::from("a `let` belongs before the tasks, not among the steps of one"),
+            "inside a task",
+            Some("move this line above the `task` line; the steps can use its name there".into()),
         ),
         Error::StepOutsideTask { word } => w(
             format!("`{word}` is a step, and steps belong inside a task"),
