@@ -9,7 +9,10 @@ use common::FiniteMax;
 use duet::lang::{Context, check};
 use duet::model::ArmModel;
 use duet::plan::sample::evaluate;
-use duet::plan::{Chain, Plan, phases::TipMotion};
+use duet::plan::{
+    Chain, Plan,
+    phases::{TipMotion, support_force},
+};
 use duet::robot::{ArmSide, Robot};
 use nalgebra::{Vector2, Vector3};
 
@@ -190,7 +193,9 @@ fn planned_torques_produce_the_planned_accelerations() {
 fn the_tips_carry_the_held_object_by_newtons_law() {
     let robot = Robot::dual_planar();
     let mut worst: f64 = 0.0;
+    let mut worst_moment: f64 = 0.0;
     let mut checked = 0;
+    let mut shared = 0;
     for name in scripts() {
         let (program, plan) = plan_of(&name);
         let s = &plan.samples;
@@ -201,19 +206,94 @@ fn the_tips_carry_the_held_object_by_newtons_law() {
             };
             let obj = &program.objects[o.object];
             let now = evaluate(phase, s.time[i] - phase.start, &robot);
-            let (_, _, a) = now.object.expect("held");
-            // Forces on the object: the tips' (opposite of what the tips feel) and gravity.
-            let on_object: Vector2<f64> = (0..2)
-                .map(|k| -Vector2::new(s.arms[k].contact[i][0], s.arms[k].contact[i][1]))
-                .sum();
-            let net = on_object + Vector2::new(0.0, -obj.mass * robot.gravity);
+            let (p, v, a) = now.object.expect("held");
+            // What the support pushes while the object leaves it or settles
+            // onto it: the plant's corner springs and dampers.
+            let support = o
+                .rest
+                .iter()
+                .flatten()
+                .map(|&touch| support_force(touch, p[1], v[1], &robot.contact))
+                .fold(0.0, f64::max);
+            if support > 0.0 {
+                shared += 1;
+            }
+            // Forces on the object: the tips' (opposite of what the tips
+            // feel) at the pad centres, where the plant applies them, the
+            // support's and gravity.
+            let mut on_object = Vector2::zeros();
+            let mut moment = 0.0;
+            for k in 0..2 {
+                let f = -Vector2::new(s.arms[k].contact[i][0], s.arms[k].contact[i][1]);
+                let r = Vector2::new(s.arms[k].tip[i][0] - p[0], s.arms[k].tip[i][1] - p[1]);
+                on_object += f;
+                moment += r.x * f.y - r.y * f.x;
+            }
+            let net = on_object + Vector2::new(0.0, support - obj.mass * robot.gravity);
             worst = worst.finite_max((net - Vector2::new(a[0], a[1]) * obj.mass).norm());
+            let inertia = obj.mass * (obj.width.powi(2) + obj.height.powi(2)) / 12.0;
+            worst_moment = worst_moment.finite_max((moment - inertia * a[2]).abs());
             checked += 1;
         }
     }
     assert!(checked > 1000, "only {checked} samples of a carried object");
+    assert!(
+        shared > 10,
+        "only {shared} samples where the support shares the load"
+    );
     println!("worst force imbalance of the carried object: {worst:.2e} N");
+    println!("worst moment imbalance about its centre: {worst_moment:.2e} N·m");
     assert!(worst < 1e-9, "{worst}");
+    assert!(worst_moment < 1e-9, "{worst_moment}");
+}
+
+/// The weight passes between the support and the tips over time: across a
+/// lift's start (the squeeze before it, the object rising off its support)
+/// and a place's end (into the unsqueeze), the planned torques change by
+/// no more per sample than a quintic's jerk makes them. (A place's
+/// touchdown, 25 µm before its end, is an impact of the support's damper,
+/// c·v, as in the plant.)
+#[test]
+fn load_passes_between_support_and_tips_without_a_torque_step() {
+    let mut windows = 0;
+    for name in scripts() {
+        let (_, plan) = plan_of(&name);
+        let s = &plan.samples;
+        for (k, phase) in plan.phases.iter().enumerate() {
+            let Some(o) = phase.object else { continue };
+            if o.supported {
+                continue;
+            }
+            let idx: Vec<usize> = (0..s.time.len())
+                .filter(|&i| s.phase[i] as usize == k)
+                .collect();
+            let (first, last) = (idx[0], idx[idx.len() - 1]);
+            let mut ranges = Vec::new();
+            if o.rest[0].is_some() {
+                ranges.push(first.saturating_sub(5)..first + 100);
+            }
+            if o.rest[1].is_some() {
+                ranges.push(last - 5..(last + 5).min(s.time.len() - 1));
+            }
+            for range in ranges {
+                windows += 1;
+                for arm in &s.arms {
+                    for i in range.clone() {
+                        let step = (0..3)
+                            .map(|j| (arm.torque[i + 1][j] - arm.torque[i][j]).abs())
+                            .fold(0.0, f64::max);
+                        assert!(
+                            step < 0.15,
+                            "{name}: phase {k} ({}) torque step {step} N·m at t = {}",
+                            phase.name,
+                            s.time[i + 1]
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(windows >= 8, "only {windows} load transfers");
 }
 
 /// The planned state of one arm at any time, through the plan's tip paths
@@ -330,6 +410,126 @@ fn delta_is_the_margined_peak_of_each_phase() {
             assert!((d - (1.0 + plan.margin) * peak).abs() < 1e-12);
         }
     }
+}
+
+/// The samples' tip velocities and accelerations are the rates of the tip
+/// poses, and each object's planned pose is the held object's path while it
+/// is carried and stays put otherwise.
+#[test]
+fn tip_rates_and_object_poses_in_the_samples_are_the_plans() {
+    let robot = Robot::dual_planar();
+    for name in scripts() {
+        let (program, plan) = plan_of(&name);
+        let s = &plan.samples;
+        let dt = s.dt;
+        assert_eq!(s.objects.len(), program.objects.len());
+        for arm in &s.arms {
+            for i in 1..s.time.len() - 1 {
+                if s.phase[i - 1] != s.phase[i + 1] {
+                    continue;
+                }
+                for j in 0..3 {
+                    let fd = (arm.tip[i + 1][j] - arm.tip[i - 1][j]) / (2.0 * dt);
+                    let v = arm.tip_velocity[i][j];
+                    assert!((fd - v).abs() < 1e-4 * (1.0 + v.abs()), "{name} at {i}");
+                    let fd2 =
+                        (arm.tip_velocity[i + 1][j] - arm.tip_velocity[i - 1][j]) / (2.0 * dt);
+                    let a = arm.tip_acceleration[i][j];
+                    assert!(
+                        (fd2 - a).abs() < 1e-2 * (1.0 + a.abs()),
+                        "{name} at {i}: {fd2} {a}"
+                    );
+                }
+            }
+        }
+        for i in 0..s.time.len() {
+            let phase = &plan.phases[s.phase[i] as usize];
+            let now = evaluate(phase, s.time[i] - phase.start, &robot);
+            for (id, poses) in s.objects.iter().enumerate() {
+                let expected = match (phase.object, now.object) {
+                    (Some(o), Some((p, _, _))) if o.object == id => [p[0], p[1], p[2]],
+                    _ => {
+                        let p = phase.scene[id];
+                        [p.position.x, p.position.y, p.angle]
+                    }
+                };
+                assert_eq!(poses[i], expected, "{name}: object {id} at sample {i}");
+            }
+        }
+    }
+}
+
+/// Let go in the air, the object slips out of the grip: every tip force
+/// stays inside its friction cone while the grip falls, the torques stay
+/// continuous into the opening, and the object's planned pose afterwards is
+/// where it comes to rest, on the table.
+#[test]
+fn a_release_in_the_air_stays_in_the_friction_cone_and_ends_at_rest() {
+    let path = format!(
+        "{}/tests/golden/plan/pass/release_in_air.task",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(path).expect("read script");
+    let program = check(&text, Context::default()).program.expect("checks");
+    let robot = Robot::dual_planar();
+    let planned = duet::plan::plan(&program, &robot);
+    assert!(planned.issues.is_empty(), "{:?}", planned.issues);
+    let plan = planned.plan;
+    let s = &plan.samples;
+    let k = plan
+        .phases
+        .iter()
+        .position(|p| p.name == "unsqueeze")
+        .expect("unsqueeze");
+    let phase = &plan.phases[k];
+    let mut checked = 0;
+    for i in 0..s.time.len() {
+        if s.phase[i] as usize != k {
+            continue;
+        }
+        let now = evaluate(phase, s.time[i] - phase.start, &robot);
+        let (p, _, _) = now.object.expect("held");
+        let TipMotion::Held(_) = phase.tips[0] else {
+            panic!("held")
+        };
+        for (arm, tip) in s.arms.iter().zip(phase.tips) {
+            let TipMotion::Held(g) = tip else {
+                panic!("held")
+            };
+            let (sn, cs) = p[2].sin_cos();
+            let n = Vector2::new(
+                cs * g.local_normal.x - sn * g.local_normal.y,
+                sn * g.local_normal.x + cs * g.local_normal.y,
+            );
+            // On the object: the opposite of the force on the tip.
+            let f = -Vector2::new(arm.contact[i][0], arm.contact[i][1]);
+            let push = -f.dot(&n);
+            let slide = (f + n * push).norm();
+            assert!(push >= -1e-12, "pulls at {}", s.time[i]);
+            assert!(
+                slide <= phase.friction * push + 1e-9,
+                "outside the cone at {}: {slide} > μ·{push}",
+                s.time[i]
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked > 100);
+    // Continuous into the opening: no torque step there.
+    let first_open = (0..s.time.len())
+        .find(|&i| s.phase[i] as usize == k + 1)
+        .expect("open");
+    for arm in &s.arms {
+        for j in 0..3 {
+            let step = (arm.torque[first_open][j] - arm.torque[first_open - 1][j]).abs();
+            assert!(step < 0.15, "torque step {step} N·m into the opening");
+        }
+    }
+    // Afterwards it lies on the table (top at −0.76 m, half height 6 cm),
+    // sunk by its weight.
+    let last = s.objects[0][s.time.len() - 1];
+    let sink = 0.5 * robot.gravity / (2.0 * robot.contact.surface_stiffness);
+    assert!((last[1] - (-0.70 - sink)).abs() < 1e-9, "{last:?}");
 }
 
 #[test]

@@ -23,10 +23,14 @@ pub struct PlanArgs {
     /// joint, torque and squeeze plots as .svg into this folder.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Read robot files only from inside this folder (default: the
+    /// script's folder).
+    #[arg(long, value_name = "DIR")]
+    pub root: Option<PathBuf>,
 }
 
 pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
-    let script = match script::load(ctx, &args.file, args.format) {
+    let script = match script::load_in(ctx, &args.file, args.format, args.root.as_deref()) {
         Ok(s) => s,
         Err(status) => return status,
     };
@@ -67,7 +71,7 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
         }
         Format::Json => {
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-            let _ = write_json(&mut out, &script.file, &planned.plan, &diagnostics);
+            let _ = write_json(&mut out, &script.file, program, &planned.plan, &diagnostics);
             let _ = writeln!(out);
             ExitStatus::of(&diagnostics)
         }
@@ -225,11 +229,20 @@ struct SamplesJson<'a> {
     squeeze: &'a [f64],
     left: TrackJson<'a>,
     right: TrackJson<'a>,
+    objects: Vec<ObjectTrackJson<'a>>,
+}
+
+#[derive(serde::Serialize)]
+struct ObjectTrackJson<'a> {
+    name: &'a str,
+    pose: &'a [[f64; 3]],
 }
 
 #[derive(serde::Serialize)]
 struct TrackJson<'a> {
     tip: &'a [[f64; 3]],
+    tip_velocity: &'a [[f64; 3]],
+    tip_acceleration: &'a [[f64; 3]],
     theta: &'a [[f64; 3]],
     omega: &'a [[f64; 3]],
     alpha: &'a [[f64; 3]],
@@ -243,6 +256,8 @@ impl<'a> TrackJson<'a> {
     fn of(t: &'a duet::plan::ArmTrack) -> TrackJson<'a> {
         TrackJson {
             tip: &t.tip,
+            tip_velocity: &t.tip_velocity,
+            tip_acceleration: &t.tip_acceleration,
             theta: &t.theta,
             omega: &t.omega,
             alpha: &t.alpha,
@@ -257,6 +272,7 @@ impl<'a> TrackJson<'a> {
 fn write_json(
     out: &mut impl std::io::Write,
     file: &SourceFile,
+    program: &duet::program::Program,
     plan: &Plan,
     diagnostics: &[Finding],
 ) -> serde_json::Result<()> {
@@ -314,6 +330,15 @@ fn write_json(
             squeeze: &s.squeeze,
             left: TrackJson::of(&s.arms[0]),
             right: TrackJson::of(&s.arms[1]),
+            objects: program
+                .objects
+                .iter()
+                .zip(&s.objects)
+                .map(|(o, pose)| ObjectTrackJson {
+                    name: &o.name,
+                    pose,
+                })
+                .collect(),
         },
         diagnostics: report.diagnostics,
         errors: report.errors,

@@ -57,6 +57,12 @@ pub struct RunArgs {
     /// No progress spinner and no table (diagnostics are still printed).
     #[arg(long)]
     pub quiet: bool,
+    #[arg(
+        long,
+        value_name = "DIR",
+        help = "Read robot files only from inside this folder (default: the script's folder)"
+    )]
+    pub root: Option<PathBuf>,
 }
 
 /// Exit status of a run that failed while running.
@@ -64,7 +70,7 @@ pub const RUN_FAILED: u8 = 3;
 
 pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
     let started = Instant::now();
-    let script = match script::load(ctx, &args.file, args.format) {
+    let script = match script::load_in(ctx, &args.file, args.format, args.root.as_deref()) {
         Ok(s) => s,
         Err(status) => return status,
     };

@@ -144,6 +144,8 @@ pub enum Error {
     StepOutsideTask {
         word: String,
     },
+    /// A `let` among the steps of a task.
+    LetInTask,
     UnknownKeyword {
         word: String,
         suggestion: Option<&'static str>,
@@ -242,6 +244,15 @@ pub enum Error {
         object: String,
         other: String,
     },
+    /// `place X on X`.
+    PlaceOnItself {
+        object: String,
+    },
+    /// `place X on Y` with Y not level.
+    TiltedBase {
+        object: String,
+        angle: f64,
+    },
     Negate {
         shape: Shape,
     },
@@ -322,6 +333,15 @@ pub enum Error {
     Floating {
         object: String,
         drop: Option<(f64, String)>,
+        /// Inside a hole, not down to its floor: the depth that is.
+        full_depth: Option<f64>,
+    },
+    /// A step takes away what `object` rests on (`under`): it falls.
+    Unsupported {
+        object: String,
+        under: String,
+        /// How far, and onto what; `None`: out of the scene.
+        drop: Option<(f64, String)>,
     },
     OffFixture {
         object: String,
@@ -385,9 +405,10 @@ pub enum Found {
 impl Error {
     pub fn severity(&self) -> Severity {
         match self {
-            Error::EmptyTask { .. } | Error::Floating { .. } | Error::TiltedPlace { .. } => {
-                Severity::Warning
-            }
+            Error::EmptyTask { .. }
+            | Error::Floating { .. }
+            | Error::Unsupported { .. }
+            | Error::TiltedPlace { .. } => Severity::Warning,
             _ => Severity::Error,
         }
     }
@@ -403,6 +424,7 @@ impl Error {
             Error::UnknownUnit { .. } => "duet::syntax::unit",
             Error::KeywordAsName { .. } => "duet::syntax::keyword",
             Error::StepOutsideTask { .. } => "duet::syntax::step_outside_task",
+            Error::LetInTask => "duet::syntax::let_in_task",
             Error::UnknownKeyword { .. } => "duet::syntax::unknown_keyword",
             Error::NumberNotFinite => "duet::syntax::number",
             Error::Unclosed => "duet::syntax::unclosed",
@@ -425,6 +447,8 @@ impl Error {
             Error::ValueNotFinite { .. } => "duet::value::finite",
             Error::DimensionTooLarge => "duet::unit::overflow",
             Error::StackOnObject { .. } => "duet::place::on_object",
+            Error::PlaceOnItself { .. } => "duet::place::on_itself",
+            Error::TiltedBase { .. } => "duet::place::tilted_base",
             Error::Negate { .. } => "duet::unit::negate",
             Error::ObjectGone { .. } => "duet::state::gone",
             Error::TooMany { .. } => "duet::scene::too_many",
@@ -447,6 +471,7 @@ impl Error {
             Error::WeakGrip { .. } => "duet::grip::weak",
             Error::Overlap { .. } => "duet::place::overlap",
             Error::Floating { .. } => "duet::place::floating",
+            Error::Unsupported { .. } => "duet::place::unsupported",
             Error::OffFixture { .. } => "duet::place::off",
             Error::NotRestingAt { .. } => "duet::place::not_resting",
             Error::BelowTop { .. } => "duet::place::below",

@@ -14,6 +14,7 @@ pub mod compare;
 #[cfg(feature = "cli")]
 mod draw;
 pub mod finding;
+pub mod fuzz;
 pub mod html;
 mod plan_wording;
 pub mod present;

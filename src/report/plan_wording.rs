@@ -41,6 +41,7 @@ fn arms(e: &PlanError) -> Wording {
             distance,
             reach_min,
             reach_max,
+            carrying,
         } => {
             let why = if distance > reach_max {
                 format!(
@@ -55,7 +56,10 @@ fn arms(e: &PlanError) -> Wording {
                     length(reach_min)
                 )
             };
-            let help = if distance > reach_max {
+            let help = if distance > reach_max && carrying {
+                // Both arms hold it: neither can hand it to the other.
+                "carry the object closer to both arms' bases"
+            } else if distance > reach_max {
                 "move the target toward the arm's base, or use the other arm"
             } else {
                 "move the target away from the arm's base"
@@ -220,8 +224,14 @@ fn timing(e: &PlanError) -> Wording {
         } => w(
             if duration.is_finite() {
                 format!(
-                    "the plan lasts {} and would need {samples} samples of {}, more than the {limit} duet keeps",
+                    "the plan lasts {} and would need {} samples of {}, more than the {limit} duet keeps",
                     quantity(duration, Dim::TIME),
+                    // A count past 10¹⁵ is not worth its digits.
+                    if samples as f64 >= 1e15 {
+                        format!("about {:.1e}", duration / dt)
+                    } else {
+                        samples.to_string()
+                    },
                     quantity(dt, Dim::TIME)
                 )
             } else {

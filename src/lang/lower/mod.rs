@@ -38,6 +38,9 @@ struct Held {
     friction: f64,
     /// Contact points on the object, left then right.
     contacts: [FaceRef; 2],
+    /// A step has put it inside something (reported there): releasing it
+    /// there is not a second mistake.
+    overlapping: bool,
 }
 
 pub struct Lowering<'w, 'd> {
@@ -305,8 +308,13 @@ impl Lowering<'_, '_> {
                 }
             }
             StepKind::Place { object, on } => {
-                if let Some((id, fixture)) = self.object_and_fixture(object, on) {
-                    self.place(at(id, object), fixture, on);
+                // On a fixture, or stacked on another object.
+                let target = match self.world.names.get(&on.name).map(|e| &e.binding) {
+                    Some(Binding::Object(_)) => self.object(on).map(ops::PlaceOn::Object),
+                    _ => self.fixture(on).map(ops::PlaceOn::Fixture),
+                };
+                if let (Some(id), Some(target)) = (self.object(object), target) {
+                    self.place(at(id, object), target, on);
                 }
             }
             StepKind::Insert {

@@ -22,6 +22,13 @@ fn motion_duration(distance: f64, turn: f64) -> f64 {
 }
 
 /// How far `angle` is from the nearest multiple of 90°.
+/// What a `place` sets the object down on.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum PlaceOn {
+    Fixture(FixtureId),
+    Object(ObjectId),
+}
+
 pub(super) fn tilt(angle: f64) -> f64 {
     let q = std::f64::consts::FRAC_PI_2;
     geometry::wrap(angle - (angle / q).round() * q)
@@ -333,6 +340,7 @@ impl Lowering<'_, '_> {
             force,
             friction,
             contacts,
+            overlapping: false,
         });
         let duration = tail.duration.map_or(GRASP_DURATION, |d| d.0);
         self.push(
@@ -436,7 +444,19 @@ impl Lowering<'_, '_> {
             *phi += to.angle - from.angle;
         }
         let moved = Rect { pose: to, ..rect };
+        // What rests on it now loses its support when it moves.
+        let riding: Vec<ObjectId> = (0..self.rects.len())
+            .filter(|&k| k != id && self.rests_on(k, id))
+            .collect();
+        // Into a fixture or another object is a mistake of this step (a
+        // place has checked where it sets down already).
+        if kind != CarryKind::Place && !self.check_clear(id, &moved, span, 0) {
+            held.overlapping = true;
+        }
         self.rects[id] = Some(moved);
+        for k in riding {
+            self.fall(k, span, Some(id));
+        }
         let rests = self
             .support(id, &moved)
             .is_some_and(|(_, gap)| gap <= REST_TOLERANCE);
@@ -462,22 +482,55 @@ impl Lowering<'_, '_> {
         );
     }
 
-    pub(super) fn place(&mut self, s: StepCtx<'_>, fixture: FixtureId, fixture_name: &Ident) {
+    /// `place OBJ on TARGET`: lowers the held object straight down onto the
+    /// top of a box fixture or of another object.
+    pub(super) fn place(&mut self, s: StepCtx<'_>, on: PlaceOn, fixture_name: &Ident) {
         let StepCtx { id, name, span, .. } = s;
         if self.holding(id, name, "place").is_none() {
             return;
         }
-        let (Some(rect), Some(shape)) = (self.rect(id), self.shapes[fixture]) else {
-            return;
-        };
-        let FixtureShape::Box { min, max } = shape else {
-            self.diagnostics.push(Diagnostic::new(
-                Error::PlaceOnHole {
-                    fixture: fixture_name.name.clone(),
-                },
-                fixture_name.span,
-            ));
-            return;
+        let Some(rect) = self.rect(id) else { return };
+        let (min, max, fixture) = match on {
+            PlaceOn::Fixture(fixture) => {
+                let Some(shape) = self.shapes[fixture] else {
+                    return;
+                };
+                let FixtureShape::Box { min, max } = shape else {
+                    self.diagnostics.push(Diagnostic::new(
+                        Error::PlaceOnHole {
+                            fixture: fixture_name.name.clone(),
+                        },
+                        fixture_name.span,
+                    ));
+                    return;
+                };
+                (min, max, Some(fixture))
+            }
+            // Stacking: on the top of another object, which must be level.
+            PlaceOn::Object(other) => {
+                if other == id {
+                    self.diagnostics.push(Diagnostic::new(
+                        Error::PlaceOnItself {
+                            object: name.name.clone(),
+                        },
+                        fixture_name.span,
+                    ));
+                    return;
+                }
+                let Some(base) = self.rect(other) else { return };
+                if tilt(base.pose.angle).abs() > LEVEL_TOLERANCE {
+                    self.state_error(Diagnostic::new(
+                        Error::TiltedBase {
+                            object: fixture_name.name.clone(),
+                            angle: tilt(base.pose.angle),
+                        },
+                        fixture_name.span,
+                    ));
+                    return;
+                }
+                let b = base.bounds();
+                (b.min, b.max, None)
+            }
         };
         let x = rect.pose.position.x;
         if x < min.x || x > max.x {
@@ -520,7 +573,7 @@ impl Lowering<'_, '_> {
             angle: rect.pose.angle,
         };
         let _ = self.check_clear(id, &Rect { pose: to, ..rect }, span, 0);
-        self.carry(s, CarryKind::Place, to, Some(fixture));
+        self.carry(s, CarryKind::Place, to, fixture);
     }
 
     /// The hole of fixture `hole`, with the checks every insertion makes:
@@ -634,7 +687,10 @@ impl Lowering<'_, '_> {
         }
         // From above the rim, or already part way in: not from below.
         let bottom = rect.bounds().min.y;
-        if bottom < top.y - hole_depth - REST_TOLERANCE {
+        // Put inside the hole's walls by the step before (reported there),
+        // it is not a second mistake.
+        let inside = self.held.is_some_and(|h| h.overlapping);
+        if bottom < top.y - hole_depth - REST_TOLERANCE && !inside {
             self.state_error(Diagnostic::new(
                 Error::BelowTop {
                     object: name.name.clone(),
@@ -658,34 +714,94 @@ impl Lowering<'_, '_> {
         };
         self.held = None;
         let duration = tail.duration.map_or(RELEASE_DURATION, |d| d.0);
-        self.push(
-            OpKind::Release {
-                object: id,
-                force: held.force,
-            },
-            span,
-            primitive,
-            duration,
-        );
+        // Let go inside something: one error, unless the step that put it
+        // there has said so.
+        let clear = held.overlapping
+            || self
+                .rect(id)
+                .is_none_or(|rect| self.check_clear(id, &rect, span, 0));
         let Some(rect) = self.rect(id) else { return };
         for side in ArmSide::BOTH {
             let c = held.contacts[side.index()];
             let open = self.ctx.pad_radius + STANDOFF;
             self.tips[side.index()] = Some(self.tip_goal(&rect, c, open).point);
         }
-        // The object falls onto whatever is under it.
-        match self.support(id, &rect) {
-            Some((s, gap)) => {
-                if gap > DROP_WARNING {
-                    let onto = self.owner_name(s.owner);
-                    self.diagnostics.push(Diagnostic::new(
-                        Error::Floating {
-                            object: name.name.clone(),
-                            drop: Some((gap, onto)),
-                        },
-                        span,
-                    ));
-                }
+        if clear && !held.overlapping {
+            self.fall(id, span, None);
+        }
+        let rest = self.rect(id).map(|r| r.pose);
+        self.push(
+            OpKind::Release {
+                object: id,
+                force: held.force,
+                rest,
+            },
+            span,
+            primitive,
+            duration,
+        );
+    }
+
+    /// Whether object `k` rests on object `id`.
+    pub(super) fn rests_on(&self, k: ObjectId, id: ObjectId) -> bool {
+        let owner = self.shapes.len() + id;
+        self.rect(k)
+            .and_then(|r| self.support(k, &r))
+            .is_some_and(|(s, gap)| s.owner == owner && gap <= REST_TOLERANCE)
+    }
+
+    /// Object `id`, let go at step `span` or left without support by the
+    /// move of object `under`, falls onto whatever is under it; a drop of
+    /// more than [`DROP_WARNING`] (or any, when its support went) is
+    /// reported there.
+    pub(super) fn fall(&mut self, id: ObjectId, span: Span, under: Option<ObjectId>) {
+        let Some(rect) = self.rect(id) else { return };
+        let object = self.object_name(id);
+        let support = self.support(id, &rect);
+        let drop = support.map(|(s, gap)| (gap.max(0.0), self.owner_name(s.owner)));
+        if let Some(under) = under {
+            let under = self.object_name(under);
+            if support.is_none_or(|(_, gap)| gap > REST_TOLERANCE) {
+                self.diagnostics.push(Diagnostic::new(
+                    Error::Unsupported {
+                        object,
+                        under,
+                        drop,
+                    },
+                    span,
+                ));
+            }
+        } else if let Some((s, gap)) = support {
+            // More than 2 cm, not 2 cm give or take a rounding.
+            if gap > DROP_WARNING * (1.0 + 1e-9) {
+                // Part way into a hole: the depth that reaches its floor.
+                let full_depth = match self.shapes.get(s.owner).copied().flatten() {
+                    Some(FixtureShape::Hole {
+                        top_center, depth, ..
+                    }) if rect.bounds().min.y < top_center.y => Some(depth),
+                    _ => None,
+                };
+                self.diagnostics.push(Diagnostic::new(
+                    Error::Floating {
+                        object,
+                        drop: drop.clone(),
+                        full_depth,
+                    },
+                    span,
+                ));
+            }
+        } else {
+            self.diagnostics.push(Diagnostic::new(
+                Error::Floating {
+                    object,
+                    drop: None,
+                    full_depth: None,
+                },
+                span,
+            ));
+        }
+        match support {
+            Some((_, gap)) => {
                 let pose = Pose {
                     position: rect.pose.position - Vec2::new(0.0, gap.max(0.0)),
                     ..rect.pose
@@ -693,13 +809,6 @@ impl Lowering<'_, '_> {
                 self.rects[id] = Some(Rect { pose, ..rect });
             }
             None => {
-                self.diagnostics.push(Diagnostic::new(
-                    Error::Floating {
-                        object: name.name.clone(),
-                        drop: None,
-                    },
-                    span,
-                ));
                 // It falls out of the scene: later steps cannot use it.
                 self.rects[id] = None;
                 if let Some(g) = self.gone.get_mut(id) {

@@ -166,6 +166,7 @@ pub fn describe(error: &Error) -> Wording {
         | Error::UnknownUnit { .. }
         | Error::KeywordAsName { .. }
         | Error::StepOutsideTask { .. }
+        | Error::LetInTask
         | Error::UnknownKeyword { .. }
         | Error::NumberNotFinite
         | Error::Unclosed => syntax(error),
@@ -189,6 +190,8 @@ pub fn describe(error: &Error) -> Wording {
         | Error::ValueNotFinite { .. }
         | Error::DimensionTooLarge
         | Error::StackOnObject { .. }
+        | Error::PlaceOnItself { .. }
+        | Error::TiltedBase { .. }
         | Error::ObjectGone { .. }
         | Error::TooMany { .. }
         | Error::ExpressionTooLong { .. } => units_and_values(error),
@@ -210,6 +213,7 @@ pub fn describe(error: &Error) -> Wording {
         | Error::WeakGrip { .. } => held_and_grip(error),
         Error::Overlap { .. }
         | Error::Floating { .. }
+        | Error::Unsupported { .. }
         | Error::OffFixture { .. }
         | Error::NotRestingAt { .. }
         | Error::BelowTop { .. }
@@ -280,6 +284,11 @@ fn syntax(error: &Error) -> Wording {
             format!("`{word}` is a keyword and cannot be used as a name"),
             "keyword",
             Some(format!("choose another name, e.g. `{word}_1`")),
+        ),
+        Error::LetInTask => w(
+            String::from("a `let` belongs before the tasks, not among the steps of one"),
+            "inside a task",
+            Some("move this line above the `task` line; the steps can use its name there".into()),
         ),
         Error::StepOutsideTask { word } => w(
             format!("`{word}` is a step, and steps belong inside a task"),
@@ -543,8 +552,23 @@ fn units_and_values(error: &Error) -> Wording {
             ),
             "on an object",
             Some(format!(
-                "choose a point over a fixture, or carry `{object}` over `{other}` with `move` and `release` it there"
+                "choose a point over a fixture, or carry `{object}` over `{other}` with `move` and `place {object} on {other}`"
             )),
+        ),
+        Error::TiltedBase { object, angle } => w(
+            format!(
+                "`{object}` is turned by {}: nothing can be set down level on it",
+                quantity(*angle, Dim::ANGLE)
+            ),
+            "not level",
+            Some(format!(
+                "set it down on a fixture, or turn `{object}` level first"
+            )),
+        ),
+        Error::PlaceOnItself { object } => w(
+            format!("`{object}` cannot be set down on itself"),
+            "on itself",
+            Some("name the fixture or the other object to set it down on".into()),
         ),
         Error::ObjectGone { object } => w(
             format!("`{object}` fell out of the scene when it was released with nothing under it"),
@@ -649,7 +673,7 @@ fn unlisted(error: &Error) -> Wording {
 
 fn unexpected(expected: &[&'static str], found: &Found) -> Wording {
     let found_text = match found {
-        Found::Token(t) if t == "\r" => "a carriage return not followed by a line feed".into(),
+        Found::Token(t) if t == "\r" => "carriage return (not followed by a line feed)".into(),
         Found::Token(t) => format!("`{t}`"),
         Found::EndOfLine => "the end of the line".into(),
         Found::EndOfFile => "the end of the file".into(),
