@@ -110,20 +110,7 @@ pub fn run(
     let models = ArmSide::BOTH.map(|side| ArmModel::of(robot, side));
     let limits = models.map(|m| m.torque_limits());
     let mut coord = Coordinator::new(plan, models, setup.coord.clone());
-    let boxes = scene::fixture_boxes(program, &setup.actual);
-    let mut named = Vec::new();
-    {
-        let mut it = boxes.iter();
-        for f in &program.fixtures {
-            let count = match f.shape {
-                crate::program::FixtureShape::Hole { .. } => 3,
-                _ => 1,
-            };
-            for b in it.by_ref().take(count) {
-                named.push((f.name.clone(), *b));
-            }
-        }
-    }
+    let named = scene::named_fixture_boxes(program, &setup.actual);
     let halves = program
         .objects
         .iter()

@@ -74,6 +74,23 @@ pub fn fixture_boxes(program: &Program, actual: &[Actual]) -> Vec<FixtureBox> {
     boxes
 }
 
+/// [`fixture_boxes`], each with the name of its fixture (a hole's three
+/// boxes all carry the hole's).
+pub fn named_fixture_boxes(program: &Program, actual: &[Actual]) -> Vec<(String, FixtureBox)> {
+    let mut boxes = fixture_boxes(program, actual).into_iter();
+    let mut named = Vec::new();
+    for f in &program.fixtures {
+        let count = match f.shape {
+            FixtureShape::Hole { .. } => 3,
+            FixtureShape::Box { .. } => 1,
+        };
+        for b in boxes.by_ref().take(count) {
+            named.push((f.name.clone(), b));
+        }
+    }
+    named
+}
+
 /// The plant of `program` on `robot` as it really is.
 pub fn build(program: &Program, robot: &Robot, actual: &[Actual]) -> Result<Plant, PlantError> {
     let objects: Vec<ObjectSpec> = program

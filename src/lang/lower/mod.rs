@@ -8,6 +8,7 @@
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod clauses;
+mod insert;
 mod ops;
 mod primitives;
 mod scene;

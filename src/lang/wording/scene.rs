@@ -159,6 +159,13 @@ pub(super) fn placement(error: &Error) -> Wording {
             "below the surface",
             Some(format!("lift `{object}` above `{fixture}` first")),
         ),
+        _ => holes(error),
+    }
+}
+
+/// Placing into holes and inserting, tilts and ramps.
+fn holes(error: &Error) -> Wording {
+    match error {
         Error::PlaceOnHole { fixture } => w(
             format!("`{fixture}` is a hole: things go into it, not on it"),
             "a hole",

@@ -1,0 +1,363 @@
+//! The figures of the pages: each link's angle against its reference model,
+//! the sliding surfaces with their layers, the torques with their limits,
+//! the squeeze against its profile, the object's pose error, the workspace.
+
+use super::data::Motion;
+use super::plots::{self, Band, Curve, Panel, TimeFigure};
+use super::*;
+
+fn link_panels(
+    motion: &Motion,
+    unit: &'static str,
+    mut curves: impl FnMut(usize) -> Vec<Curve>,
+    mut band: impl FnMut(usize) -> Option<Band>,
+    mut limit: impl FnMut(usize) -> Option<f64>,
+) -> Vec<Panel> {
+    let _ = motion;
+    // Left arm in the first column, right in the second.
+    [0, 3, 1, 4, 2, 5]
+        .into_iter()
+        .map(|l| Panel {
+            title: LINKS[l].to_string(),
+            unit,
+            curves: curves(l),
+            band: band(l),
+            limit: limit(l),
+        })
+        .collect()
+}
+
+fn torque_limits(robot: &Robot) -> [f64; 6] {
+    let m = models(robot);
+    let (a, b) = (m[0].torque_limits(), m[1].torque_limits());
+    [a[0], a[1], a[2], b[0], b[1], b[2]]
+}
+
+/// The run's figures, in the order of the page.
+pub(super) fn run_figures(
+    page: &RunPage,
+    motion: &Motion,
+) -> Vec<(&'static str, &'static str, String)> {
+    let plan = page.plan;
+    let phases = phase_spans(plan);
+    let end = motion
+        .time
+        .last()
+        .copied()
+        .unwrap_or(0.0)
+        .max(plan.duration());
+    let t = motion.time;
+    let mut out = Vec::new();
+    let joints = TimeFigure {
+        title: "Link angles θ against the reference-model state x̂".into(),
+        cols: 2,
+        panels: link_panels(
+            motion,
+            "angle (rad)",
+            |l| {
+                vec![
+                    Curve {
+                        label: "θ measured",
+                        color: plots::BLUE_,
+                        dashed: false,
+                        points: data::thin(t, |k| motion.theta(k, l)),
+                    },
+                    Curve {
+                        label: "x̂ reference model",
+                        color: plots::ORANGE_,
+                        dashed: true,
+                        points: data::thin(t, |k| motion.model(k, l)),
+                    },
+                ]
+            },
+            |_| None,
+            |_| None,
+        ),
+    };
+    out.push((
+        "joints.svg",
+        "Link angles against the reference model",
+        plots::time_figure(&joints, &phases, end),
+    ));
+    // The boundary layer φ_i = κ·δ_i·T_s/M_ii, phase by phase (vss only).
+    let vss = page.summary.controller == "vss";
+    let inertia: Vec<f64> = models(page.robot)
+        .iter()
+        .flat_map(|m| {
+            let c = m.inertia_coefficients();
+            [c[(0, 0)], c[(1, 1)], c[(2, 2)]]
+        })
+        .collect();
+    let kappa = page.program.settings.vss.boundary;
+    let dt = plan.samples.dt;
+    let sigma = TimeFigure {
+        title: "Sliding surfaces σ_i with the boundary layer ±φ_i".into(),
+        cols: 2,
+        panels: link_panels(
+            motion,
+            "σ (rad/s)",
+            |l| {
+                vec![Curve {
+                    label: "σ",
+                    color: plots::BLUE_,
+                    dashed: false,
+                    points: data::thin(t, |k| motion.sigma(k, l)),
+                }]
+            },
+            |l| {
+                (vss && kappa > 0.0).then(|| Band {
+                    label: "boundary layer ±φ",
+                    color: plots::ORANGE_,
+                    points: plan
+                        .phases
+                        .iter()
+                        .zip(&plan.switching_gain)
+                        .flat_map(|(p, g)| {
+                            let phi = kappa * g[l] * dt / inertia[l];
+                            [(p.start, -phi, phi), (p.end, -phi, phi)]
+                        })
+                        .collect(),
+                })
+            },
+            |_| None,
+        ),
+    };
+    out.push((
+        "sigma.svg",
+        "Sliding surfaces and the boundary layer",
+        plots::time_figure(&sigma, &phases, end),
+    ));
+    let torques = torque_figure(
+        "Joint torques with their limits",
+        motion,
+        page.robot,
+        Some(plan),
+    );
+    out.push((
+        "torques.svg",
+        "Joint torques",
+        plots::time_figure(&torques, &phases, end),
+    ));
+    out.push((
+        "squeeze.svg",
+        "Squeeze force",
+        plots::time_figure(&squeeze_figure(motion, plan), &phases, end),
+    ));
+    out.push((
+        "pose_error.svg",
+        "Object pose error",
+        plots::time_figure(&pose_error_figure(motion, plan, page.robot), &phases, end),
+    ));
+    let scene = workspace_scene(page.program, page.robot, plan, Some(motion));
+    out.push((
+        "workspace.svg",
+        "Workspace",
+        plots::workspace(
+            &scene,
+            "Workspace: both arms at every phase boundary, the tip paths",
+        ),
+    ));
+    out
+}
+
+/// Joint torques against their limits; a run's with the planned ones.
+fn torque_figure(
+    title: &str,
+    motion: &Motion,
+    robot: &Robot,
+    planned: Option<&Plan>,
+) -> TimeFigure {
+    let limits = torque_limits(robot);
+    let t = motion.time;
+    TimeFigure {
+        title: title.into(),
+        cols: 2,
+        panels: link_panels(
+            motion,
+            "torque (N·m)",
+            |l| {
+                let mut curves = vec![Curve {
+                    label: if planned.is_some() {
+                        "applied"
+                    } else {
+                        "planned"
+                    },
+                    color: plots::BLUE_,
+                    dashed: false,
+                    points: data::thin(t, |k| motion.torque(k, l)),
+                }];
+                if let Some(plan) = planned {
+                    curves.push(Curve {
+                        label: "planned",
+                        color: plots::GREY_,
+                        dashed: true,
+                        points: data::thin(&plan.samples.time, |k| {
+                            plan.samples.arms[l / 3].torque[k][l % 3]
+                        }),
+                    });
+                }
+                curves
+            },
+            |_| None,
+            |l| Some(limits[l]),
+        ),
+    }
+}
+
+fn squeeze_figure(motion: &Motion, plan: &Plan) -> TimeFigure {
+    let t = motion.time;
+    let which = if motion.is_run() {
+        "measured"
+    } else {
+        "planned"
+    };
+    TimeFigure {
+        title: format!("Squeeze force at both tips ({which}) against the script's profile"),
+        cols: 1,
+        panels: vec![Panel {
+            title: "force on each tip".into(),
+            unit: "force (N)",
+            curves: vec![
+                Curve {
+                    label: "|F| left tip",
+                    color: plots::BLUE_,
+                    dashed: false,
+                    points: data::thin(t, |k| motion.force(k, 0).norm()),
+                },
+                Curve {
+                    label: "|F| right tip",
+                    color: plots::GREEN_,
+                    dashed: false,
+                    points: data::thin(t, |k| motion.force(k, 1).norm()),
+                },
+                Curve {
+                    label: "profile",
+                    color: RGB_BLACK,
+                    dashed: true,
+                    points: data::thin(&plan.samples.time, |k| data::planned_squeeze(plan, k)),
+                },
+            ],
+            band: None,
+            limit: None,
+        }],
+    }
+}
+
+const RGB_BLACK: plotters::style::RGBColor = plotters::style::RGBColor(0, 0, 0);
+
+fn pose_error_figure(motion: &Motion, plan: &Plan, robot: &Robot) -> TimeFigure {
+    let n = motion.len();
+    let mut position = vec![f64::NAN; n];
+    let mut angle = vec![f64::NAN; n];
+    for k in 0..n {
+        let Some(actual) = motion.object(k) else {
+            continue;
+        };
+        let Some((_, want)) =
+            data::planned_object(plan, robot, motion.phase[k] as usize, motion.time[k])
+        else {
+            continue;
+        };
+        position[k] = 1e3 * ((actual.x - want.x).powi(2) + (actual.y - want.y).powi(2)).sqrt();
+        let turn = actual.z - want.z;
+        let turn = turn - (turn / std::f64::consts::TAU).round() * std::f64::consts::TAU;
+        angle[k] = turn.to_degrees();
+    }
+    let t = motion.time;
+    TimeFigure {
+        title: "Pose error of the held object against the plan".into(),
+        cols: 2,
+        panels: vec![
+            Panel {
+                title: "position error".into(),
+                unit: "distance (mm)",
+                curves: vec![Curve {
+                    label: "|p − p_plan|",
+                    color: plots::BLUE_,
+                    dashed: false,
+                    points: data::thin(t, |k| position[k]),
+                }],
+                band: None,
+                limit: None,
+            },
+            Panel {
+                title: "angle error".into(),
+                unit: "angle (deg)",
+                curves: vec![Curve {
+                    label: "ψ − ψ_plan",
+                    color: plots::ORANGE_,
+                    dashed: false,
+                    points: data::thin(t, |k| angle[k]),
+                }],
+                band: None,
+                limit: None,
+            },
+        ],
+    }
+}
+
+pub(super) fn plan_figures(page: &PlanPage) -> Vec<(&'static str, &'static str, String)> {
+    let plan = page.plan;
+    let motion = Motion::of_plan(plan);
+    let phases = phase_spans(plan);
+    let end = plan.duration();
+    let t = motion.time;
+    let mut out = Vec::new();
+    let scene = workspace_scene(page.program, page.robot, plan, None);
+    out.push((
+        "workspace.svg",
+        "Workspace",
+        plots::workspace(
+            &scene,
+            "Workspace: both arms at every phase boundary, the planned tip paths",
+        ),
+    ));
+    let joints = TimeFigure {
+        title: "Planned link angles θ and reference inputs r".into(),
+        cols: 2,
+        panels: link_panels(
+            &motion,
+            "angle (rad)",
+            |l| {
+                vec![
+                    Curve {
+                        label: "θ planned",
+                        color: plots::BLUE_,
+                        dashed: false,
+                        points: data::thin(t, |k| motion.theta(k, l)),
+                    },
+                    Curve {
+                        label: "r reference input",
+                        color: plots::ORANGE_,
+                        dashed: true,
+                        points: data::thin(t, |k| plan.samples.arms[l / 3].reference[k][l % 3]),
+                    },
+                ]
+            },
+            |_| None,
+            |_| None,
+        ),
+    };
+    out.push((
+        "plan_joints.svg",
+        "Planned link angles",
+        plots::time_figure(&joints, &phases, end),
+    ));
+    let torques = torque_figure(
+        "Planned joint torques with their limits",
+        &motion,
+        page.robot,
+        None,
+    );
+    out.push((
+        "plan_torques.svg",
+        "Planned joint torques",
+        plots::time_figure(&torques, &phases, end),
+    ));
+    out.push((
+        "plan_squeeze.svg",
+        "Planned squeeze force",
+        plots::time_figure(&squeeze_figure(&motion, plan), &phases, end),
+    ));
+    out
+}
