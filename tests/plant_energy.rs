@@ -1,6 +1,10 @@
 //! Passive arms conserve energy under RK4, and halving the step shows each
 //! integrator's order.
 
+mod common;
+
+use common::FiniteMax;
+
 use nalgebra::Vector3;
 
 use duet::plant::{ArmState, Integrator, Plant};
@@ -53,7 +57,7 @@ fn passive_arms_keep_their_energy_for_ten_seconds() {
         for step in 1..=100_000 {
             plant.step(1e-4).unwrap_or_else(|e| panic!("{e}"));
             if step % 100 == 0 {
-                worst = worst.max((plant.energy().total() - e0).abs());
+                worst = worst.finite_max((plant.energy().total() - e0).abs());
             }
         }
         // Relative to the energy above the resting state, the part that moves.
@@ -124,7 +128,7 @@ fn semi_implicit_euler_drifts_more_than_rk4() {
         let mut worst = 0.0f64;
         for _ in 0..2000 {
             plant.step(1e-3).unwrap_or_else(|e| panic!("{e}"));
-            worst = worst.max((plant.energy().total() - e0).abs());
+            worst = worst.finite_max((plant.energy().total() - e0).abs());
         }
         worst
     };
@@ -164,8 +168,8 @@ fn energy_rate_is_actuator_power_minus_friction_at_every_instant() {
     for k in 1..energies.len() - 1 {
         let de_dt = (energies[k + 1] - energies[k - 1]) / (2.0 * dt);
         let p = rates[k].actuator - rates[k].dissipated;
-        worst = worst.max((de_dt - p).abs());
-        scale = scale.max(rates[k].actuator.abs() + rates[k].dissipated);
+        worst = worst.finite_max((de_dt - p).abs());
+        scale = scale.finite_max(rates[k].actuator.abs() + rates[k].dissipated);
         assert!(rates[k].dissipated > 0.0);
     }
     assert!(
