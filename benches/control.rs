@@ -22,7 +22,7 @@ fn bench(c: &mut Criterion) {
         .program
         .expect("checks clean");
     let plan = duet::plan::plan(&program, &robot).plan;
-    let run_setup = setup(&program, &plan, &robot, &Choices::default());
+    let run_setup = setup(&program, &plan, &Choices::default());
     let models = ArmSide::BOTH.map(|s| ArmModel::of(&robot, s));
     let mut coord = Coordinator::new(&plan, models, run_setup.coord.clone());
     // 5 s in: the crate is carried.

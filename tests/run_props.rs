@@ -81,7 +81,7 @@ proptest! {
             ],
             record: true,
         };
-        let run_setup = setup(&program, &planned.plan, &robot, &choices);
+        let run_setup = setup(&program, &planned.plan, &choices);
         let outcome = duet::run::run(&program, &robot, &planned.plan, &run_setup).expect("starts");
         let diverged = outcome.events.iter().any(|e| matches!(e.kind, EventKind::Diverged(_)));
         prop_assert!(outcome.status == Status::Failed || outcome.events.iter().all(|e| !e.kind.is_failure()));
@@ -108,4 +108,17 @@ fn scaling_keeps_the_scene_and_changes_the_steps() {
     let scaled = scale_numbers(text, &[0.5]);
     assert!(scaled.contains("mass 2 kg"));
     assert!(scaled.contains("by 4 cm in 0.75 s"), "{scaled}");
+}
+
+/// The property's body is reached: unscaled, every shipped task checks and
+/// plans clean, so the mutated ones near it mostly do too.
+#[test]
+fn the_unscaled_scripts_reach_the_run() {
+    let robot = Robot::dual_planar();
+    for path in shipped_scripts() {
+        let text = scale_numbers(&std::fs::read_to_string(&path).expect("read"), &[1.0]);
+        let program = check(&text, Context::default()).program.expect("checks clean");
+        let planned = duet::plan::plan(&program, &robot);
+        assert!(planned.issues.is_empty(), "{}: {:?}", path.display(), planned.issues);
+    }
 }

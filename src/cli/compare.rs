@@ -246,7 +246,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             record: false,
         };
         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            let setup = duet::run::config::setup(program, plan, &script.robot, &choices);
+            let setup = duet::run::config::setup(program, plan, &choices);
             duet::run::run(program, &script.robot, plan, &setup).map(|o| (o, setup))
         }));
         let row = match result {

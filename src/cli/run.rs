@@ -105,7 +105,7 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         actual,
         record: args.out.is_some(),
     };
-    let setup = duet::run::config::setup(program, plan, &script.robot, &choices);
+    let setup = duet::run::config::setup(program, plan, &choices);
     let progress = super::progress::Progress::start(
         None,
         format!("running {}", script.file.name),

@@ -9,7 +9,6 @@ use crate::plan::Plan;
 use crate::plant::Integrator;
 use crate::program::Program;
 use crate::program::settings::{CompensationChoice, ControllerChoice, IntegratorChoice, LawChoice};
-use crate::robot::Robot;
 
 /// What the command line adds to a script's settings.
 #[derive(Debug, Clone, Default)]
@@ -24,7 +23,7 @@ pub struct Choices {
 }
 
 /// The run of `plan` as `program`'s settings and `choices` ask.
-pub fn setup(program: &Program, plan: &Plan, _robot: &Robot, choices: &Choices) -> Setup {
+pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
     let s = &program.settings;
     let controller = choices.controller.unwrap_or(match program.controller {
         Some(ControllerChoice::Pd) => ControllerKind::Pd,
