@@ -117,8 +117,15 @@ fn the_unscaled_scripts_reach_the_run() {
     let robot = Robot::dual_planar();
     for path in shipped_scripts() {
         let text = scale_numbers(&std::fs::read_to_string(&path).expect("read"), &[1.0]);
-        let program = check(&text, Context::default()).program.expect("checks clean");
+        let program = check(&text, Context::default())
+            .program
+            .expect("checks clean");
         let planned = duet::plan::plan(&program, &robot);
-        assert!(planned.issues.is_empty(), "{}: {:?}", path.display(), planned.issues);
+        assert!(
+            planned.issues.is_empty(),
+            "{}: {:?}",
+            path.display(),
+            planned.issues
+        );
     }
 }
