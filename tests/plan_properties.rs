@@ -384,13 +384,14 @@ fn a_still_arm_feels_only_its_own_gravity_as_interaction() {
     for side in ArmSide::BOTH {
         let model = ArmModel::of(&robot, side);
         let t = &plan.samples.arms[side.index()];
+        let interaction = plan.unkept(&robot, side).interaction;
         let theta = Vector3::from(t.theta[0]);
         // e_j = −(gravity on θ_j)/M_jj when nothing moves.
         let g = model.bias(&theta, &Vector3::zeros()).gravity;
         let m = model.mass_matrix(&theta);
         for j in 0..3 {
             let expected = -g[j] / m[(j, j)];
-            assert!((t.interaction[500][j] - expected).abs() < 1e-9);
+            assert!((interaction[500][j] - expected).abs() < 1e-9);
             let delta = plan.delta[0][3 * side.index() + j];
             assert!((delta - (1.0 + plan.margin) * expected.abs()).abs() < 1e-9);
         }
@@ -401,11 +402,13 @@ fn a_still_arm_feels_only_its_own_gravity_as_interaction() {
 fn delta_is_the_margined_peak_of_each_phase() {
     let (_, plan) = plan_of("pin_in_hole");
     let s = &plan.samples;
+    let robot = Robot::dual_planar();
+    let interaction = ArmSide::BOTH.map(|side| plan.unkept(&robot, side).interaction);
     for (k, delta) in plan.delta.iter().enumerate() {
         for (slot, &d) in delta.iter().enumerate() {
             let peak = (0..s.time.len())
                 .filter(|&i| s.phase[i] as usize == k)
-                .map(|i| s.arms[slot / 3].interaction[i][slot % 3].abs())
+                .map(|i| interaction[slot / 3][i][slot % 3].abs())
                 .fold(0.0, |m, x| m.finite_max(x));
             assert!((d - (1.0 + plan.margin) * peak).abs() < 1e-12);
         }
@@ -423,18 +426,19 @@ fn tip_rates_and_object_poses_in_the_samples_are_the_plans() {
         let s = &plan.samples;
         let dt = s.dt;
         assert_eq!(s.objects.len(), program.objects.len());
-        for arm in &s.arms {
+        for (arm, side) in s.arms.iter().zip(ArmSide::BOTH) {
+            let rates = plan.unkept(&robot, side);
             for i in 1..s.time.len() - 1 {
                 if s.phase[i - 1] != s.phase[i + 1] {
                     continue;
                 }
                 for j in 0..3 {
                     let fd = (arm.tip[i + 1][j] - arm.tip[i - 1][j]) / (2.0 * dt);
-                    let v = arm.tip_velocity[i][j];
+                    let v = rates.tip_velocity[i][j];
                     assert!((fd - v).abs() < 1e-4 * (1.0 + v.abs()), "{name} at {i}");
                     let fd2 =
-                        (arm.tip_velocity[i + 1][j] - arm.tip_velocity[i - 1][j]) / (2.0 * dt);
-                    let a = arm.tip_acceleration[i][j];
+                        (rates.tip_velocity[i + 1][j] - rates.tip_velocity[i - 1][j]) / (2.0 * dt);
+                    let a = rates.tip_acceleration[i][j];
                     assert!(
                         (fd2 - a).abs() < 1e-2 * (1.0 + a.abs()),
                         "{name} at {i}: {fd2} {a}"

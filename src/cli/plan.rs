@@ -71,7 +71,14 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
         }
         Format::Json => {
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-            let _ = write_json(&mut out, &script.file, program, &planned.plan, &diagnostics);
+            let _ = write_json(
+                &mut out,
+                &script.file,
+                program,
+                &script.robot,
+                &planned.plan,
+                &diagnostics,
+            );
             let _ = writeln!(out);
             ExitStatus::of(&diagnostics)
         }
@@ -253,17 +260,17 @@ struct TrackJson<'a> {
 }
 
 impl<'a> TrackJson<'a> {
-    fn of(t: &'a duet::plan::ArmTrack) -> TrackJson<'a> {
+    fn of(t: &'a duet::plan::ArmTrack, u: &'a duet::plan::Unkept) -> TrackJson<'a> {
         TrackJson {
             tip: &t.tip,
-            tip_velocity: &t.tip_velocity,
-            tip_acceleration: &t.tip_acceleration,
+            tip_velocity: &u.tip_velocity,
+            tip_acceleration: &u.tip_acceleration,
             theta: &t.theta,
             omega: &t.omega,
             alpha: &t.alpha,
             torque: &t.torque,
             reference: &t.reference,
-            interaction: &t.interaction,
+            interaction: &u.interaction,
             contact_force: &t.contact,
         }
     }
@@ -273,6 +280,7 @@ fn write_json(
     out: &mut impl std::io::Write,
     file: &SourceFile,
     program: &duet::program::Program,
+    robot: &Robot,
     plan: &Plan,
     diagnostics: &[Finding],
 ) -> serde_json::Result<()> {
@@ -313,6 +321,7 @@ fn write_json(
         })
         .collect();
     let s = &plan.samples;
+    let unkept = ArmSide::BOTH.map(|side| plan.unkept(robot, side));
     let json = PlanJson {
         file: &file.name,
         feasible: report.errors == 0,
@@ -328,8 +337,8 @@ fn write_json(
             time: &s.time,
             phase: &s.phase,
             squeeze: &s.squeeze,
-            left: TrackJson::of(&s.arms[0]),
-            right: TrackJson::of(&s.arms[1]),
+            left: TrackJson::of(&s.arms[0], &unkept[0]),
+            right: TrackJson::of(&s.arms[1], &unkept[1]),
             objects: program
                 .objects
                 .iter()

@@ -53,7 +53,12 @@ pub struct LimitError {
 impl ArmModel {
     /// Joint 1 (the base), joint 2, joint 3 and the tip, in the world frame.
     pub fn joint_positions(&self, theta: &Vector3<f64>) -> [Vector2<f64>; 4] {
-        let t = Trig::new(theta);
+        self.joint_positions_trig(&Trig::new(theta))
+    }
+
+    /// [`ArmModel::joint_positions`] from precomputed sines and cosines.
+    #[inline]
+    pub fn joint_positions_trig(&self, t: &Trig) -> [Vector2<f64>; 4] {
         let mut points = [self.base; 4];
         for j in 0..3 {
             points[j + 1] = points[j] + self.length[j] * Vector2::new(t.s[j], -t.c[j]);

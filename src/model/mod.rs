@@ -151,22 +151,25 @@ impl Trig {
     }
 
     /// The sines and cosines at `theta` from those at a nearby `base`
-    /// (`self`): for each angle within 1/64 rad of its base, by the angle-sum
-    /// formula with the short series of sin δ and cos δ, which are exact to
-    /// double precision there; farther angles get a full [`sin_cos`]. RK4's
-    /// stages sit this close to the step's start, and this is a third of the
-    /// cost.
+    /// (`self`): for each angle within 1/256 rad of its base, by the
+    /// angle-sum formula with the short series of sin δ and cos δ; farther
+    /// angles get a full [`sin_cos`]. RK4's stages sit this close to the
+    /// step's start, and this is a third of the cost.
     #[inline]
     pub fn near(&self, base: &nalgebra::Vector3<f64>, theta: &nalgebra::Vector3<f64>) -> Trig {
+        // Within 1/256 the first terms left out, δ⁷/5040 and δ⁶/720, are
+        // below 3e-21 and 6e-18: under half an ulp of sin δ and of cos δ.
+        const SIXTH: f64 = 1.0 / 6.0;
+        const TWENTIETH: f64 = 1.0 / 20.0;
+        const TWELFTH: f64 = 1.0 / 12.0;
         let mut out = *self;
         for j in 0..3 {
             // Exact when the two are within a factor of two (Sterbenz).
             let d = theta[j] - base[j];
-            if d.abs() <= 1.0 / 64.0 {
+            if d.abs() <= 1.0 / 256.0 {
                 let d2 = d * d;
-                let sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
-                let cos_d =
-                    1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+                let sin_d = d * (1.0 - d2 * SIXTH * (1.0 - d2 * TWENTIETH));
+                let cos_d = 1.0 - 0.5 * d2 * (1.0 - d2 * TWELFTH);
                 out.s[j] = self.s[j] * cos_d + self.c[j] * sin_d;
                 out.c[j] = self.c[j] * cos_d - self.s[j] * sin_d;
             } else {
@@ -198,7 +201,7 @@ mod tests {
     fn shifted_sines_match_direct_ones() {
         let base = Vector3::new(0.3, -2.0, 5.0);
         let trig = Trig::new(&base);
-        for shift in [1e-9, 1e-4, -3e-3, 0.015, 0.2, -1.0] {
+        for shift in [1e-9, 1e-4, -3e-3, 1.0 / 256.0, -0.0039, 0.015, 0.2, -1.0] {
             let theta = base.add_scalar(shift);
             let near = trig.near(&base, &theta);
             let direct = Trig::new(&theta);

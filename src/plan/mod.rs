@@ -60,6 +60,40 @@ impl Plan {
     pub fn duration(&self) -> f64 {
         self.phases.last().map_or(0.0, |p| p.end)
     }
+
+    /// What the sampler works out for arm `arm` but does not keep, at every
+    /// sample: the tip's velocity and acceleration and each link's
+    /// interaction. The run needs none of it; `duet plan --format json`
+    /// prints it, equal to the values the checks used.
+    pub fn unkept(&self, robot: &Robot, arm: ArmSide) -> Unkept {
+        let a = arm.index();
+        let model = ArmModel::of(robot, arm);
+        let s = &self.samples;
+        let n = s.time.len();
+        let mut out = Unkept {
+            tip_velocity: Vec::with_capacity(n),
+            tip_acceleration: Vec::with_capacity(n),
+            interaction: Vec::with_capacity(n),
+        };
+        for k in 0..n {
+            let (v, acc) = sample::tip_rates(s, &self.phases, robot, a, k);
+            out.tip_velocity.push(v);
+            out.tip_acceleration.push(acc);
+            out.interaction.push(sample::interaction(s, &model, a, k));
+        }
+        out
+    }
+}
+
+/// See [`Plan::unkept`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Unkept {
+    /// (ẋ, ẏ, φ̇) of the tip.
+    pub tip_velocity: Vec<[f64; 3]>,
+    /// (ẍ, ÿ, φ̈) of the tip.
+    pub tip_acceleration: Vec<[f64; 3]>,
+    /// e_i of each link, rad/s² ([`sample::interaction_of`]).
+    pub interaction: Vec<[f64; 3]>,
 }
 
 /// The plan, and what in it cannot be done (empty when it is feasible).

@@ -35,12 +35,9 @@ struct Instant<'p> {
 /// One arm's samples.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ArmTrack {
-    /// Tip pose (x, y, φ).
+    /// Tip pose (x, y, φ). Its velocity and acceleration are not kept (the
+    /// run does not read them): [`tip_rates`] gives them again.
     pub tip: Vec<[f64; 3]>,
-    /// Tip velocity (ẋ, ẏ, φ̇).
-    pub tip_velocity: Vec<[f64; 3]>,
-    /// Tip acceleration (ẍ, ÿ, φ̈).
-    pub tip_acceleration: Vec<[f64; 3]>,
     pub theta: Vec<[f64; 3]>,
     pub omega: Vec<[f64; 3]>,
     pub alpha: Vec<[f64; 3]>,
@@ -48,8 +45,6 @@ pub struct ArmTrack {
     pub torque: Vec<[f64; 3]>,
     /// Reference input r_i of each link's reference model, rad.
     pub reference: Vec<[f64; 3]>,
-    /// Interaction e_i of each link, rad/s² (see `interaction`).
-    pub interaction: Vec<[f64; 3]>,
     /// Force the object exerts on the tip (x, y), N.
     pub contact: Vec<[f64; 2]>,
 }
@@ -184,6 +179,43 @@ pub struct Snapshot {
 /// The tips, the object and the squeeze `tau` seconds into `phase`.
 pub fn evaluate(phase: &Phase, tau: f64, robot: &Robot) -> Snapshot {
     evaluate_with(phase, &Profiles::of(phase), tau, robot)
+}
+
+/// The interaction e_j = θ̈_j − u_j/M̄_jj of each link of an arm with
+/// accelerations `alpha` under joint torques `torque`, rad/s². The actuators'
+/// share of the generalized forces is u = S·T: joint friction is part of the
+/// interaction, not of the link's input.
+pub fn interaction_of(model: &ArmModel, alpha: &Vector3<f64>, torque: &Vector3<f64>) -> [f64; 3] {
+    let u = ArmModel::torque_to_generalized(torque);
+    let mass = model.inertia_coefficients();
+    std::array::from_fn(|j| alpha[j] - u[j] / mass[(j, j)])
+}
+
+/// The interaction of arm `arm`'s links at sample `k` (see
+/// [`interaction_of`]), from the kept accelerations and torques.
+pub fn interaction(samples: &Samples, model: &ArmModel, arm: usize, k: usize) -> [f64; 3] {
+    let track = &samples.arms[arm];
+    interaction_of(
+        model,
+        &Vector3::from(track.alpha[k]),
+        &Vector3::from(track.torque[k]),
+    )
+}
+
+/// Arm `arm`'s planned tip velocity and acceleration at sample `k`, from the
+/// path of the phase the sample lies in: the values the sampler used.
+pub fn tip_rates(
+    samples: &Samples,
+    phases: &[Phase],
+    robot: &Robot,
+    arm: usize,
+    k: usize,
+) -> ([f64; 3], [f64; 3]) {
+    let Some(phase) = phases.get(samples.phase[k] as usize) else {
+        return ([f64::NAN; 3], [f64::NAN; 3]);
+    };
+    let tip = evaluate(phase, samples.time[k] - phase.start, robot).tips[arm];
+    (tip.vel.into(), tip.acc.into())
 }
 
 fn evaluate_with(phase: &Phase, profiles: &Profiles, tau: f64, robot: &Robot) -> Snapshot {
@@ -366,14 +398,11 @@ impl Sampler<'_> {
             let track = &mut out.arms[side.index()];
             for v in [
                 &mut track.tip,
-                &mut track.tip_velocity,
-                &mut track.tip_acceleration,
                 &mut track.theta,
                 &mut track.omega,
                 &mut track.alpha,
                 &mut track.torque,
                 &mut track.reference,
-                &mut track.interaction,
             ] {
                 v.reserve(n);
             }
@@ -491,12 +520,8 @@ impl Sampler<'_> {
             let torque = ArmModel::generalized_to_torque(&q) - model.friction_torque(&omega);
             // The actuators' share of the generalized forces: joint friction
             // is part of the interaction, not of the link's input.
-            let u = ArmModel::torque_to_generalized(&torque);
-            let mass = model.inertia_coefficients();
-            let mut interaction = [0.0; 3];
+            let interaction = interaction_of(model, &alpha, &torque);
             for j in 0..3 {
-                // e_j = θ̈_j − u_j / M̄_jj.
-                interaction[j] = alpha[j] - u[j] / mass[(j, j)];
                 let slot = 3 * i + j;
                 stats.peak_interaction[slot] =
                     stats.peak_interaction[slot].max(interaction[j].abs());
@@ -523,8 +548,6 @@ impl Sampler<'_> {
             };
             let track = &mut out.arms[i];
             track.tip.push(tip.pose.into());
-            track.tip_velocity.push(tip.vel.into());
-            track.tip_acceleration.push(tip.acc.into());
             track.theta.push(theta.into());
             track.omega.push(omega.into());
             track.alpha.push(alpha.into());
@@ -532,7 +555,6 @@ impl Sampler<'_> {
             track
                 .reference
                 .push(self.reference.input(&theta, &omega, &alpha).into());
-            track.interaction.push(interaction);
             track.contact.push([-f.x, -f.y]);
         }
     }

@@ -326,7 +326,7 @@ impl Scene {
     }
 
     /// The placement of the first bodies of `state`.
-    #[inline]
+    #[inline(always)]
     fn frames(&self, state: &State) -> [Frame; MAX_OBJECTS] {
         let mut frames = [Frame {
             centre: Vector2::zeros(),
@@ -428,8 +428,12 @@ impl Scene {
     /// What the two tip sensors read at `state`: the tip–object contacts
     /// alone, as [`Scene::rates`] records them, without the arms' dynamics
     /// and the other contacts (a readout costs a fraction of an evaluation).
-    pub fn tip_sensors(&self, state: &State, friction: &mut impl Friction) -> [TipSensor; 2] {
-        let trig = state.arm_trig();
+    pub fn tip_sensors(
+        &self,
+        state: &State,
+        trig: &[Trig; 2],
+        friction: &mut impl Friction,
+    ) -> [TipSensor; 2] {
         let tips = [0, 1].map(|a| {
             let model = &self.models[a];
             let tip = model.tip_position_trig(&trig[a]);

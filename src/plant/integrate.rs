@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 
 use super::contact::Anchors;
 use super::eval::{Extras, Held, Scene, State, Update};
+use crate::model::Trig;
 
 /// How [`crate::plant::Plant::step`] advances the state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -30,7 +31,8 @@ pub(crate) struct Scratch {
 
 impl Integrator {
     /// One step of `dt` from `state` with torques held constant, into
-    /// `scratch.next`. The first evaluation, at `state`, updates `anchors`
+    /// `scratch.next`; `trig` holds the sines and cosines of `state`'s arm
+    /// angles. The first evaluation, at `state`, updates `anchors`
     /// (the update that ends the previous step, see
     /// [`super::eval::Friction`]); the rest of the step holds them.
     #[inline]
@@ -39,6 +41,7 @@ impl Integrator {
         self,
         scene: &Scene,
         state: &State,
+        trig: &[Trig; 2],
         torques: &[Vector3<f64>; 2],
         anchors: &mut Anchors,
         dt: f64,
@@ -53,23 +56,21 @@ impl Integrator {
             Integrator::Rk4 => {
                 // next = state + dt/6·(k1 + 2·k2 + 2·k3 + k4), summed as the
                 // stages come so that only one rate is kept.
-                let trig = state.arm_trig();
                 let mut update = Update::new(anchors);
-                scene.rates::<false>(state, &trig, torques, &mut update, &mut extras, rate);
+                scene.rates::<false>(state, trig, torques, &mut update, &mut extras, rate);
                 update.finish();
                 next.accumulate(dt / 6.0, rate, n);
                 let mut held = Held(anchors);
                 for (h, weight) in [(0.5 * dt, dt / 3.0), (0.5 * dt, dt / 3.0), (dt, dt / 6.0)] {
                     stage.set_scaled(state, h, rate, n);
-                    let stage_trig = stage.arm_trig_near(state, &trig);
+                    let stage_trig = stage.arm_trig_near(state, trig);
                     scene.rates::<false>(stage, &stage_trig, torques, &mut held, &mut extras, rate);
                     next.accumulate(weight, rate, n);
                 }
             }
             Integrator::SemiImplicitEuler => {
                 let mut update = Update::new(anchors);
-                let trig = state.arm_trig();
-                scene.rates::<false>(state, &trig, torques, &mut update, &mut extras, rate);
+                scene.rates::<false>(state, trig, torques, &mut update, &mut extras, rate);
                 update.finish();
                 for (s, r) in next.arms.iter_mut().zip(&rate.arms) {
                     s.omega += dt * r.omega;

@@ -26,7 +26,7 @@ pub use readout::{Energy, Power, TipSensor};
 
 use nalgebra::{Vector2, Vector3};
 
-use crate::model::ArmModel;
+use crate::model::{ArmModel, Trig};
 use crate::robot::{ArmSide, ContactParams, Robot};
 use contact::Anchors;
 use eval::{BodyParams, Scene, State};
@@ -43,6 +43,9 @@ pub struct Plant {
     scene: Scene,
     names: Vec<String>,
     state: State,
+    /// Sines and cosines of both arms' angles in `state`, kept with it: the
+    /// sensors, the watchdog and the next step all need them.
+    trig: [Trig; 2],
     time: f64,
     torques: [Vector3<f64>; 2],
     saturated: [[bool; 3]; 2],
@@ -157,6 +160,7 @@ impl Plant {
         Ok(Plant {
             scene,
             names: objects.iter().map(|o| o.name.clone()).collect(),
+            trig: state.arm_trig(),
             state,
             time: 0.0,
             torques: [Vector3::zeros(); 2],
@@ -202,11 +206,17 @@ impl Plant {
         self.state.arms[side.index()]
     }
 
+    /// Sines and cosines of an arm's absolute angles now.
+    pub fn arm_trig(&self, side: ArmSide) -> Trig {
+        self.trig[side.index()]
+    }
+
     /// Puts an arm in a state. Not checked here: the next [`Plant::step`]
     /// reports a non-finite value by name. Every contact's friction anchor
     /// is dropped: the next step anchors each contact where it then is.
     pub fn set_arm(&mut self, side: ArmSide, state: ArmState) {
         self.state.arms[side.index()] = state;
+        self.trig = self.state.arm_trig();
         self.placed();
     }
 
@@ -320,6 +330,7 @@ impl Plant {
         self.integrator.advance(
             &self.scene,
             &self.state,
+            &self.trig,
             &self.torques,
             &mut self.anchors,
             dt,
@@ -328,6 +339,7 @@ impl Plant {
         let time = self.time + dt;
         self.check(&self.scratch.next, time)?;
         self.state = self.scratch.next;
+        self.trig = self.state.arm_trig();
         self.time = time;
         self.checked = true;
         Ok(())

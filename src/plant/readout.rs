@@ -68,7 +68,7 @@ impl Plant {
         let mut preview = Preview::new(&self.anchors);
         self.scene.rates::<true>(
             &self.state,
-            &self.state.arm_trig(),
+            &self.trig,
             &self.torques,
             &mut preview,
             &mut extras,
@@ -85,7 +85,7 @@ impl Plant {
     /// Both tip sensors, from the tip contacts alone.
     pub fn tip_sensors(&self) -> [TipSensor; 2] {
         self.scene
-            .tip_sensors(&self.state, &mut Preview::new(&self.anchors))
+            .tip_sensors(&self.state, &self.trig, &mut Preview::new(&self.anchors))
     }
 
     /// Absolute-angle accelerations of both arms now, with the commanded
@@ -94,7 +94,7 @@ impl Plant {
         let mut rate = State::default();
         self.scene.rates::<false>(
             &self.state,
-            &self.state.arm_trig(),
+            &self.trig,
             &self.torques,
             &mut Preview::new(&self.anchors),
             &mut Extras::default(),

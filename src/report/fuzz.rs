@@ -75,17 +75,18 @@ pub fn plan_one(data: &[u8]) {
     };
     finite("time", &mut s.time.iter().copied());
     finite("squeeze", &mut s.squeeze.iter().copied());
-    for arm in &s.arms {
+    for (arm, side) in s.arms.iter().zip(crate::robot::ArmSide::BOTH) {
+        let unkept = plan.unkept(&robot, side);
         for (what, track) in [
             ("tip", &arm.tip),
-            ("tip_velocity", &arm.tip_velocity),
-            ("tip_acceleration", &arm.tip_acceleration),
+            ("tip_velocity", &unkept.tip_velocity),
+            ("tip_acceleration", &unkept.tip_acceleration),
             ("theta", &arm.theta),
             ("omega", &arm.omega),
             ("alpha", &arm.alpha),
             ("torque", &arm.torque),
             ("reference", &arm.reference),
-            ("interaction", &arm.interaction),
+            ("interaction", &unkept.interaction),
         ] {
             finite(what, &mut track.iter().flatten().copied());
         }

@@ -156,7 +156,8 @@ pub fn run(
             plant.applied_torques(ArmSide::Left),
             plant.applied_torques(ArmSide::Right),
         ];
-        let joints = [0, 1].map(|a| models[a].joint_positions(&readings.arms[a].theta));
+        let joints = ArmSide::BOTH
+            .map(|side| models[side.index()].joint_positions_trig(&plant.arm_trig(side)));
         let mut joint_error = [0.0; 6];
         let mut tip_error = [0.0; 2];
         for a in 0..2 {

@@ -129,7 +129,7 @@ impl<'a> Watch<'a> {
         for side in ArmSide::BOTH {
             let a = side.index();
             let arm = plant.arm(side);
-            let model = self.models[a];
+            let limits = self.models[a].check_limits(&arm.theta);
             let joints = joints[a];
             tips[a] = joints[3];
             let planned = s.arms[a].tip[k];
@@ -146,7 +146,7 @@ impl<'a> Watch<'a> {
                     },
                 );
             }
-            if let Err(e) = model.check_limits(&arm.theta) {
+            if let Err(e) = limits {
                 let (joint, angle, min, max) = (e.joint, e.angle, e.min, e.max);
                 self.push(
                     index,
@@ -212,6 +212,34 @@ impl<'a> Watch<'a> {
     ) {
         let pad = self.robot.contact.pad_radius;
         let held = phase.object.map(|o| o.object);
+        // The box around the whole arm: most ticks it meets nothing, and then
+        // no link needs a look.
+        let (mut lo, mut hi) = (joints[0], joints[0]);
+        for p in &joints[1..] {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        let near_fixture =
+            |f: &FixtureBox| hi.x > f.min.x && lo.x < f.max.x && hi.y > f.min.y && lo.y < f.max.y;
+        let mut fixtures = [false; crate::plant::MAX_FIXTURES];
+        let mut any = false;
+        for (flag, (_, f)) in fixtures.iter_mut().zip(&self.fixtures) {
+            *flag = near_fixture(f);
+            any |= *flag;
+        }
+        let mut objects = [false; crate::plant::MAX_OBJECTS];
+        for (o, flag) in objects.iter_mut().enumerate().take(plant.object_count()) {
+            let (Some(body), Some(half)) = (plant.object(o), self.halves.get(o)) else {
+                continue;
+            };
+            let r = half.norm();
+            let c = body.position;
+            *flag = hi.x > c.x - r && lo.x < c.x + r && hi.y > c.y - r && lo.y < c.y + r;
+            any |= *flag;
+        }
+        if !any {
+            return;
+        }
         for link in 0..3 {
             let (a, mut b) = (joints[link], joints[link + 1]);
             if link == 2 {
@@ -222,14 +250,19 @@ impl<'a> Watch<'a> {
                     b -= d * (2.0 * pad / len);
                 }
             }
-            let mut hit: Option<(String, f64)> = None;
-            for (name, f) in &self.fixtures {
+            let mut hit: Option<(&str, f64)> = None;
+            for ((name, f), _) in self
+                .fixtures
+                .iter()
+                .zip(&fixtures)
+                .filter(|(_, near)| **near)
+            {
                 let depth = depth_in_box(a, b, f.min, f.max);
-                if depth > self.tolerances.collision && hit.as_ref().is_none_or(|h| depth > h.1) {
-                    hit = Some((name.clone(), depth));
+                if depth > self.tolerances.collision && hit.is_none_or(|h| depth > h.1) {
+                    hit = Some((name, depth));
                 }
             }
-            for o in 0..plant.object_count() {
+            for o in (0..plant.object_count()).filter(|&o| objects[o]) {
                 let (Some(body), Some(name)) = (plant.object(o), plant.object_name(o)) else {
                     continue;
                 };
@@ -250,15 +283,15 @@ impl<'a> Watch<'a> {
                     Vector2::new(c * d.x + s * d.y, -s * d.x + c * d.y)
                 };
                 let depth = depth_in_box(local(a), local(b), -half, half);
-                if depth > self.tolerances.collision && hit.as_ref().is_none_or(|h| depth > h.1) {
-                    hit = Some((name.to_string(), depth));
+                if depth > self.tolerances.collision && hit.is_none_or(|h| depth > h.1) {
+                    hit = Some((name, depth));
                 }
             }
             if let Some((obstacle, depth)) = hit {
                 let kind = EventKind::Collision {
                     side,
                     link: link + 1,
-                    obstacle,
+                    obstacle: obstacle.to_string(),
                     depth,
                 };
                 self.push(index, t, kind);
