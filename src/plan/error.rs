@@ -12,6 +12,28 @@ pub struct PlanIssue {
     pub error: PlanError,
 }
 
+/// A part of the robot or the held object, in a collision.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Body {
+    /// Link 1, 2 or 3 of an arm (link 3 less its pad).
+    Link(ArmSide, usize),
+    /// The fingertip pad at the tip of link 3.
+    Pad(ArmSide),
+    /// An object, by its index in the program.
+    Object(usize),
+}
+
+/// What a [`Body`] runs into.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Obstacle {
+    /// A fixture, by its index in the program.
+    Fixture(usize),
+    /// An object not held, by its index.
+    Object(usize),
+    /// A link of an arm (the other arm).
+    Link(ArmSide, usize),
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum PlanError {
     /// No joint angles put the tip there.
@@ -99,6 +121,24 @@ pub enum PlanError {
     /// An exponential path with m (or n) below 2 starts with a jump in
     /// velocity or an unbounded acceleration.
     AbruptStart { axis: &'static str, power: f64 },
+    /// A link, a pad or the held object passes into a fixture, an object
+    /// it does not hold, or the other arm.
+    Collision {
+        body: Body,
+        obstacle: Obstacle,
+        /// The names of the object body and of the obstacle (empty for
+        /// links and pads).
+        body_name: String,
+        obstacle_name: String,
+        /// How much higher the body would have to be at its deepest to pass
+        /// over the obstacle, m.
+        rise: f64,
+        /// When it starts, and when it is deepest, s.
+        start: f64,
+        time: f64,
+        /// How deep at its deepest, m.
+        depth: f64,
+    },
     /// The plan would need more samples than duet keeps.
     TooLong {
         duration: f64,
@@ -124,6 +164,7 @@ impl PlanError {
             PlanError::TooLong { .. } => "duet::plan::too_long",
             PlanError::TooShort { .. } => "duet::plan::too_short",
             PlanError::NotFinite { .. } => "duet::plan::finite",
+            PlanError::Collision { .. } => "duet::plan::collision",
         }
     }
 
@@ -144,6 +185,19 @@ impl PlanError {
                 (d, None, usize::from(axis == "y"))
             }
             PlanError::TooShort { what, .. } => (d, None, usize::from(what == "force ramp")),
+            PlanError::Collision { body, obstacle, .. } => {
+                // Every body and obstacle pair apart.
+                let (arm, b) = match body {
+                    Body::Link(arm, _) | Body::Pad(arm) => (Some(arm), 0),
+                    Body::Object(i) => (None, 1 + i),
+                };
+                let o = match obstacle {
+                    Obstacle::Fixture(i) => 3 * i,
+                    Obstacle::Object(i) => 3 * i + 1,
+                    Obstacle::Link(..) => 2,
+                };
+                (d, arm, b * 1_000_000 + o)
+            }
         }
     }
 
@@ -169,6 +223,7 @@ impl PlanError {
             PlanError::TooLong { samples, .. } => samples as f64,
             PlanError::TooShort { duration, .. } => -duration,
             PlanError::NotFinite { time, .. } => -time,
+            PlanError::Collision { depth, .. } => depth,
         }
     }
 }

@@ -12,13 +12,15 @@
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 pub mod bound;
+pub mod collide;
 pub mod error;
 pub mod path;
 pub mod phases;
 pub mod reference;
 pub mod sample;
+pub mod shape;
 
-pub use error::{PlanError, PlanIssue};
+pub use error::{Body, Obstacle, PlanError, PlanIssue};
 pub use phases::{Chain, Phase};
 pub use reference::ReferenceModel;
 pub use sample::{ArmTrack, PhaseStats, Samples};
@@ -158,6 +160,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         phases: &phases,
     };
     let (samples, stats) = sampler.run(dt, &mut findings);
+    collide::check(program, robot, &phases, &samples, &mut findings);
     let delta: Vec<[f64; 6]> = stats
         .iter()
         .map(|s| s.peak_interaction.map(|e| (1.0 + margin) * e))

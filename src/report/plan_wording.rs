@@ -28,7 +28,79 @@ pub fn describe(e: &PlanError) -> Wording {
         | PlanError::Unsettled { .. }
         | PlanError::TooLong { .. }
         | PlanError::AbruptStart { .. } => timing(e),
+        PlanError::Collision { .. } => collision(e),
     }
+}
+
+/// A link, a pad or the held object passing through something.
+fn collision(e: &PlanError) -> Wording {
+    use crate::plan::{Body, Obstacle};
+    let PlanError::Collision {
+        body,
+        obstacle,
+        ref body_name,
+        ref obstacle_name,
+        rise,
+        start,
+        time,
+        depth,
+    } = *e
+    else {
+        return w(e.code(), "", None);
+    };
+    let who = match body {
+        Body::Link(arm, link) => format!("link {link} of the {arm} arm"),
+        Body::Pad(arm) => format!("the {arm} arm's fingertip pad"),
+        Body::Object(_) => format!("`{body_name}`"),
+    };
+    let what = match obstacle {
+        Obstacle::Fixture(_) | Obstacle::Object(_) => format!("`{obstacle_name}`"),
+        Obstacle::Link(arm, link) => format!("link {link} of the {arm} arm"),
+    };
+    let when = if start <= 0.0 {
+        "in the start pose".to_string()
+    } else {
+        format!("from {}", at(start))
+    };
+    let during = if time > start {
+        format!(", deepest at {}", at(time))
+    } else {
+        String::new()
+    };
+    let rise = length(((rise + 0.01) * 100.0).ceil() / 100.0);
+    let (message, help) = match (body, obstacle) {
+        (Body::Link(arm, _) | Body::Pad(arm), Obstacle::Link(other, _)) => (
+            format!(
+                "{who} runs into {what} {when}{during}: they overlap by {}",
+                length(depth)
+            ),
+            format!(
+                "keep the arms apart: move the {other} arm out of the way first, or give the {arm} arm a target farther from it"
+            ),
+        ),
+        (Body::Object(_), _) => (
+            format!("{who} passes {} into {what} {when}{during}", length(depth)),
+            format!("carry `{body_name}` over {what}: lift it by at least {rise} before this step"),
+        ),
+        (Body::Link(arm, _) | Body::Pad(arm), _) if start <= 0.0 => (
+            format!("{who} passes {} into {what} {when}", length(depth)),
+            format!(
+                "move {what} out of the {arm} arm's start pose, or give the arm another `home` in the robot file"
+            ),
+        ),
+        (Body::Link(arm, _) | Body::Pad(arm), _) => (
+            format!("{who} passes {} into {what} {when}{during}", length(depth)),
+            format!(
+                "take the {arm} arm around {what}: add a waypoint before this step (an `approach {arm} to ...` at least {rise} higher), or move {what} out of its way"
+            ),
+        ),
+    };
+    let label = if start <= 0.0 {
+        "collision in the start pose".to_string()
+    } else {
+        format!("collision at {}", at(start))
+    };
+    w(message, label, Some(help))
 }
 
 /// What the arms cannot do: reach, singular poses, joint and torque limits,

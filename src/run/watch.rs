@@ -65,7 +65,7 @@ pub struct Watch<'a> {
     pub events: Vec<Event>,
 }
 
-/// How deep the deepest of a few points along a segment lies inside a box.
+/// How deep the deepest point of a segment lies inside a box (≤ 0: apart).
 fn depth_in_box(a: Vector2<f64>, b: Vector2<f64>, min: Vector2<f64>, max: Vector2<f64>) -> f64 {
     // Most segments are nowhere near most boxes.
     if a.x.max(b.x) <= min.x
@@ -75,16 +75,7 @@ fn depth_in_box(a: Vector2<f64>, b: Vector2<f64>, min: Vector2<f64>, max: Vector
     {
         return 0.0;
     }
-    let mut deepest: f64 = 0.0;
-    for k in 0..=8 {
-        let p = a + (b - a) * (k as f64 / 8.0);
-        let d = (p.x - min.x)
-            .min(max.x - p.x)
-            .min(p.y - min.y)
-            .min(max.y - p.y);
-        deepest = deepest.max(d);
-    }
-    deepest
+    -crate::plan::shape::segment_box(a, b, min, max)
 }
 
 impl<'a> Watch<'a> {
