@@ -26,6 +26,15 @@ fn plan_of(name: &str) -> (duet::program::Program, Plan) {
     (program, planned.plan)
 }
 
+/// The checked program of `tests/golden/NAME.task`.
+fn golden_program(name: &str) -> duet::program::Program {
+    let path = format!("{}/tests/golden/{name}.task", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(path).expect("read script");
+    check(&text, Context::default())
+        .program
+        .expect("the script checks")
+}
+
 /// The shipped scripts, by name.
 fn scripts() -> Vec<String> {
     let names: Vec<String> = common::shipped_scripts()
@@ -469,12 +478,7 @@ fn tip_rates_and_object_poses_in_the_samples_are_the_plans() {
 /// where it comes to rest, on the table.
 #[test]
 fn a_release_in_the_air_stays_in_the_friction_cone_and_ends_at_rest() {
-    let path = format!(
-        "{}/tests/golden/plan/pass/release_in_air.task",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let text = std::fs::read_to_string(path).expect("read script");
-    let program = check(&text, Context::default()).program.expect("checks");
+    let program = golden_program("plan/pass/release_in_air");
     let robot = Robot::dual_planar();
     let planned = duet::plan::plan(&program, &robot);
     assert!(planned.issues.is_empty(), "{:?}", planned.issues);
@@ -586,4 +590,46 @@ fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_gravity_erro
     }
     assert!(checked > 10_000, "{checked}");
     assert!(worst < 1e-9, "coupling off by {worst} N·m");
+}
+
+/// Carried out from under the lid, the crate leaves the lid to fall: from
+/// the step that takes its support on, the plan has the lid resting on the
+/// table (sunk by its weight), and before it on the crate.
+#[test]
+fn an_object_that_loses_its_support_is_planned_where_it_comes_to_rest() {
+    let program = golden_program("check/pass/support_removed_lid_falls");
+    let robot = Robot::dual_planar();
+    let plan = duet::plan::plan(&program, &robot).plan;
+    let s = &plan.samples;
+    let lid = program
+        .objects
+        .iter()
+        .position(|o| o.name == "lid")
+        .expect("lid");
+    let sink = 0.1 * robot.gravity / (2.0 * robot.contact.surface_stiffness);
+    let moving = plan
+        .phases
+        .iter()
+        .position(|p| p.name == "move")
+        .expect("move");
+    let mut seen = [0, 0];
+    for k in 0..s.time.len() {
+        let [x, y, angle] = s.objects[lid][k];
+        let expected_y = if s.phase[k] as usize >= moving {
+            seen[1] += 1;
+            -0.76 + 0.01 - sink
+        } else {
+            seen[0] += 1;
+            -0.64 + 0.01 - sink
+        };
+        assert!(
+            (x - 0.22).abs() < 1e-12 && angle.abs() < 1e-12,
+            "sample {k}"
+        );
+        assert!(
+            (y - expected_y).abs() < 1e-9,
+            "sample {k}: y {y}, expected {expected_y}"
+        );
+    }
+    assert!(seen[0] > 1000 && seen[1] > 1000, "{seen:?}");
 }

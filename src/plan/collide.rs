@@ -132,6 +132,8 @@ struct Scene {
     /// The object the pads and link 3 may touch: held, or being grasped or
     /// let go.
     touched: Option<usize>,
+    /// Objects dropping in this phase ([`Phase::falling`]): not obstacles.
+    falling: Vec<usize>,
 }
 
 /// Whether two bounding boxes (low and high corners) come within `gap`.
@@ -312,7 +314,7 @@ impl Check {
             }
         }
         for (o, object) in scene.objects.iter().enumerate() {
-            if near(around, object.bounds(), reach) {
+            if near(around, object.bounds(), reach) && !scene.falling.contains(&o) {
                 let (lo, hi) = (-object.half, object.half);
                 let seg = |p, q| shape::segment_box(object.local(p), object.local(q), lo, hi);
                 let pt = shape::point_box(object.local(tip), lo, hi);
@@ -342,7 +344,7 @@ impl Check {
             }
         }
         for (o, other) in scene.objects.iter().enumerate() {
-            if o != h && near(around, other.bounds(), LOOK) {
+            if o != h && near(around, other.bounds(), LOOK) && !scene.falling.contains(&o) {
                 out.push(Overlap {
                     what: What::Object(o),
                     part: Body::Object(h),
@@ -405,7 +407,10 @@ fn update_scene(
 ) {
     let p = s.phase[k] as usize;
     let phase = &phases[p];
+    // Poses jump where a phase hands an object a new rest: no sliding
+    // between the two.
     let next = (k + 1).min(s.time.len() - 1);
+    let next = if s.phase[next] == s.phase[k] { next } else { k };
     for (i, (o, track)) in program.objects.iter().zip(&s.objects).enumerate() {
         let (a, b) = (track[k], track[next]);
         let pose: [f64; 3] = std::array::from_fn(|j| a[j] + f * (b[j] - a[j]));
@@ -423,6 +428,7 @@ fn update_scene(
         .filter(|_| phase.chain == Chain::Closed)
         .map(|o| o.object);
     scene.touched = touched(phases, p);
+    scene.falling.clone_from(&phase.falling);
 }
 
 /// How far any point of the arms or of the objects can move from sample
@@ -475,6 +481,7 @@ pub(super) fn check(
         objects: vec![Turned::new(V::zeros(), V::zeros(), 0.0); n_objects],
         held: None,
         touched: None,
+        falling: Vec::new(),
     };
     let mut poses = vec![[f64::NAN; 3]; n_objects];
     let theta_at = |a: usize, k: usize| Vector3::from(s.arms[a].theta[k]);

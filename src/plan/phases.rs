@@ -135,6 +135,10 @@ pub struct Phase {
     /// at the end of the phase; it follows `object` in between), sunk into
     /// its support where it rests.
     pub scene: Vec<Pose>,
+    /// Objects that lose their support in this phase and drop while the
+    /// held one leaves from under them: in `scene` where they come to rest,
+    /// not yet there, so not obstacles during it.
+    pub falling: Vec<ObjectId>,
 }
 
 impl Phase {
@@ -225,8 +229,15 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                 force,
                 rests,
                 from,
+                fallen,
                 ..
-            } => layout.carry(op.kind.name(), *object, [*from, *to], *path, *force, *rests),
+            } => {
+                layout.fall(fallen);
+                layout.carry(op.kind.name(), *object, [*from, *to], *path, *force, *rests);
+                if let Some(last) = layout.out.last_mut() {
+                    last.falling = fallen.iter().map(|f| f.0).collect();
+                }
+            }
             OpKind::Release { rest, .. } => layout.release(*rest),
             OpKind::Wait => layout.wait(),
         }
@@ -285,6 +296,7 @@ impl Layout {
             squeeze: ForceProfile::constant(0.0),
             friction: 0.0,
             scene: self.poses.clone(),
+            falling: Vec::new(),
         }
     }
 
@@ -454,6 +466,21 @@ impl Layout {
         }
         let phase = self.closed(name, self.current.duration, &grasp, motion, force, friction);
         self.push(phase);
+    }
+
+    /// Objects whose support the coming carry takes away: from its start
+    /// the plan has them where they come to rest, as the checker's warning
+    /// says on that step (one that falls out of the scene stays where it
+    /// was; nothing can use it again).
+    fn fall(&mut self, fallen: &[(ObjectId, Option<Pose>)]) {
+        for &(k, rest) in fallen {
+            if let Some(rest) = rest {
+                let sunk = self.sunk(k, &rest);
+                if let Some(p) = self.poses.get_mut(k) {
+                    *p = sunk;
+                }
+            }
+        }
     }
 
     /// `pose` lowered by how deep `object` sinks into what it rests on.

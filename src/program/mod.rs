@@ -239,6 +239,9 @@ pub enum OpKind {
         /// Whether the object rests on something at the end (after a place,
         /// or an insert down to the floor of the hole).
         rests: bool,
+        /// The objects that rested on it and fall when it moves away, each
+        /// with the pose it comes to rest in (`None`: out of the scene).
+        fallen: Vec<(ObjectId, Option<Pose>)>,
     },
     /// The squeeze falls to zero and the tips open by the standoff.
     Release {

@@ -454,8 +454,10 @@ impl Lowering<'_, '_> {
             held.overlapping = true;
         }
         self.rects[id] = Some(moved);
+        let mut fallen = Vec::new();
         for k in riding {
             self.fall(k, span, Some(id));
+            fallen.push((k, self.rect(k).map(|r| r.pose)));
         }
         let rests = self
             .support(id, &moved)
@@ -475,6 +477,7 @@ impl Lowering<'_, '_> {
                 force,
                 fixture,
                 rests,
+                fallen,
             },
             span,
             primitive,
