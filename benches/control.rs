@@ -28,13 +28,13 @@ fn bench(c: &mut Criterion) {
     // 5 s in: the crate is carried.
     let k = 5000;
     let s = &plan.samples;
-    let readings = Readings {
-        arms: [0, 1].map(|a| ArmState {
+    let readings = Readings::new(
+        [0, 1].map(|a| ArmState {
             theta: s.arms[a].theta[k].into(),
             omega: s.arms[a].omega[k].into(),
         }),
-        tips: Default::default(),
-    };
+        Default::default(),
+    );
     c.bench_function("control tick (coordinator + 6 local controllers)", |b| {
         b.iter(|| coord.tick(black_box(k), black_box(&readings)))
     });

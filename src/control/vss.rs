@@ -58,11 +58,34 @@ pub struct Gains {
     pub compensate: bool,
 }
 
+/// A measured angle with its sine and cosine, read together: gravity and
+/// the tip force act on a link through them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Angle {
+    /// rad.
+    pub rad: f64,
+    pub sin: f64,
+    pub cos: f64,
+}
+
+impl Angle {
+    pub fn new(rad: f64) -> Angle {
+        let (sin, cos) = crate::model::sin_cos(rad);
+        Angle { rad, sin, cos }
+    }
+}
+
+impl Default for Angle {
+    fn default() -> Angle {
+        Angle::new(0.0)
+    }
+}
+
 /// What Level III hands link i at one tick.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LinkInput {
-    /// The link's own measured absolute angle (rad) and rate (rad/s).
-    pub theta: f64,
+    /// The link's own measured absolute angle and rate (rad/s).
+    pub theta: Angle,
     pub omega: f64,
     /// The reference input r_i now and at the next tick, rad.
     pub reference: f64,
@@ -144,13 +167,13 @@ impl LinkController {
         let c = &self.constants;
         let g = &self.gains;
         let z = self.state;
-        let e = z.position - input.theta;
+        let e = z.position - input.theta.rad;
         let e_dot = z.rate - input.omega;
         let sigma = e_dot + g.surface * e;
         let delta = c.inertia * input.bound;
         let (u, phi) = match g.law {
             Law::Equivalent => {
-                let (s, c_th) = crate::model::sin_cos(input.theta);
+                let (s, c_th) = (input.theta.sin, input.theta.cos);
                 let compensation = if g.compensate {
                     c.gravity_moment * s
                         - c.length * (input.tip_force.x * c_th + input.tip_force.y * s)
@@ -191,8 +214,8 @@ impl LinkController {
         let lambda = self.gains.surface;
         let (w, zeta) = (self.model.omega, self.model.zeta);
         let m = c.inertia;
-        let a21 = if input.theta.abs() > 1e-9 {
-            -c.gravity_moment * input.theta.sin() / (m * input.theta)
+        let a21 = if input.theta.rad.abs() > 1e-9 {
+            -c.gravity_moment * input.theta.sin / (m * input.theta.rad)
         } else {
             -c.gravity_moment / m
         };
@@ -200,7 +223,7 @@ impl LinkController {
         let ke = [-w * w, lambda - 2.0 * zeta * w];
         let kx = [-w * w - a21, -2.0 * zeta * w];
         let es = [e, e_dot];
-        let xs = [input.theta, input.omega];
+        let xs = [input.theta.rad, input.omega];
         let mut u = 0.0;
         for l in 0..2 {
             u += m * ke[l].abs() * sgn(es[l] * sigma) * es[l];
@@ -240,7 +263,7 @@ mod tests {
             // The reference: a slow swing; the disturbance: 60 % of the bound.
             let r = |t: f64| 0.3 * (2.0 * t).sin();
             let input = LinkInput {
-                theta: th,
+                theta: Angle::new(th),
                 omega: om,
                 reference: r(t),
                 reference_next: r(t + period),
@@ -321,7 +344,7 @@ mod tests {
             0.0,
         );
         let input = LinkInput {
-            theta,
+            theta: Angle::new(theta),
             reference: theta,
             reference_next: theta,
             feedforward: 0.25,

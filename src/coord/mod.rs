@@ -18,10 +18,10 @@ pub use sensor::{ForceSensor, Reading, Rng};
 use nalgebra::{Vector2, Vector3};
 
 use crate::control::{
-    ArmInput, Bandwidth, ComputedTorque, Discrete, Gains, JointPd, LinkConstants, LinkController,
-    LinkInput, LinkOutput,
+    Angle, ArmInput, Bandwidth, ComputedTorque, Discrete, Gains, JointPd, LinkConstants,
+    LinkController, LinkInput, LinkOutput,
 };
-use crate::model::ArmModel;
+use crate::model::{ArmModel, Trig};
 use crate::plan::phases::TipMotion;
 use crate::plan::{Chain, Plan};
 use crate::plant::{ArmState, TipSensor};
@@ -80,7 +80,20 @@ pub struct Config {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Readings {
     pub arms: [ArmState; 2],
+    /// Sines and cosines of `arms`' angles.
+    pub trig: [Trig; 2],
     pub tips: [TipSensor; 2],
+}
+
+impl Readings {
+    /// The readings of arms in `arms` with tip sensors `tips`.
+    pub fn new(arms: [ArmState; 2], tips: [TipSensor; 2]) -> Readings {
+        Readings {
+            trig: arms.map(|a| Trig::new(&a.theta)),
+            arms,
+            tips,
+        }
+    }
 }
 
 /// What happened at one tick.
@@ -220,8 +233,13 @@ impl<'p> Coordinator<'p> {
                     let ff = self.plan.coupling[a].get(k).copied().unwrap_or_default();
                     let mut u = Vector3::zeros();
                     for i in 0..3 {
+                        let trig = &readings.trig[a];
                         let input = LinkInput {
-                            theta: arm.theta[i],
+                            theta: Angle {
+                                rad: arm.theta[i],
+                                sin: trig.s[i],
+                                cos: trig.c[i],
+                            },
                             omega: arm.omega[i],
                             reference: track.reference[k][i] + offset[i],
                             reference_next: track.reference[next][i] + offset[i],

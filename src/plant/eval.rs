@@ -242,7 +242,16 @@ impl Friction for Preview<'_> {
     }
 }
 
+/// What an evaluation finds before the torques enter: each arm's dynamic
+/// terms and the loads on the tips and the bodies.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Forces {
+    arms: [crate::model::Terms; 2],
+    loads: Loads,
+}
+
 /// Forces and moments accumulated on the bodies during one evaluation.
+#[derive(Debug, Clone, Copy)]
 struct Loads {
     tip: [Vector2<f64>; 2],
     force: [Vector2<f64>; MAX_OBJECTS],
@@ -368,6 +377,20 @@ impl Scene {
         extras: &mut Extras,
         rate: &mut State,
     ) {
+        let forces = self.forces::<RECORD>(state, trig, friction, extras);
+        self.rates_under(state, &forces, torques, rate);
+    }
+
+    /// The first half of [`Scene::rates`]: the arms' dynamic terms and every
+    /// contact force at `state`, which the torques do not change.
+    #[inline]
+    pub fn forces<const RECORD: bool>(
+        &self,
+        state: &State,
+        trig: &[Trig; 2],
+        friction: &mut impl Friction,
+        extras: &mut Extras,
+    ) -> Forces {
         let n = self.n_bodies;
         let arms = [
             self.models[0].terms_trig(&trig[0], &state.arms[0].omega),
@@ -395,7 +418,20 @@ impl Scene {
                 sense(&mut extras.tips, c, &f);
             }
         });
+        Forces { arms, loads }
+    }
 
+    /// The second half of [`Scene::rates`]: the rates of `state` under
+    /// `forces` (found at `state`) and `torques`.
+    #[inline]
+    pub fn rates_under(
+        &self,
+        state: &State,
+        forces: &Forces,
+        torques: &[Vector3<f64>; 2],
+        rate: &mut State,
+    ) {
+        let Forces { arms, loads } = forces;
         for (a, terms) in arms.iter().enumerate() {
             let model = &self.models[a];
             let omega = &state.arms[a].omega;
@@ -413,7 +449,7 @@ impl Scene {
                 omega: crate::model::solve_spd3(&terms.mass, &(q - terms.bias.total())),
             };
         }
-        for i in 0..n {
+        for i in 0..self.n_bodies {
             let body = &self.bodies[i];
             let s = &state.bodies[i];
             rate.bodies[i] = BodyState {

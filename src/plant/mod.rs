@@ -29,7 +29,7 @@ use nalgebra::{Vector2, Vector3};
 use crate::model::{ArmModel, Trig};
 use crate::robot::{ArmSide, ContactParams, Robot};
 use contact::Anchors;
-use eval::{BodyParams, Scene, State};
+use eval::{BodyParams, Forces, Scene, State};
 use integrate::Scratch;
 
 /// Most objects a plant holds.
@@ -46,6 +46,9 @@ pub struct Plant {
     /// Sines and cosines of both arms' angles in `state`, kept with it: the
     /// sensors, the watchdog and the next step all need them.
     trig: [Trig; 2],
+    /// The forces [`Plant::sense`] found at `state`, for the next step's
+    /// first evaluation (which then skips the anchor update it did).
+    sensed: Option<Forces>,
     time: f64,
     torques: [Vector3<f64>; 2],
     saturated: [[bool; 3]; 2],
@@ -161,6 +164,7 @@ impl Plant {
             scene,
             names: objects.iter().map(|o| o.name.clone()).collect(),
             trig: state.arm_trig(),
+            sensed: None,
             state,
             time: 0.0,
             torques: [Vector3::zeros(); 2],
@@ -223,6 +227,7 @@ impl Plant {
     /// After a body was put somewhere: check the state and re-anchor.
     fn placed(&mut self) {
         self.checked = false;
+        self.sensed = None;
         self.anchors.clear();
     }
 
@@ -272,6 +277,7 @@ impl Plant {
         self.object_slot(object)?;
         check_friction(mu)?;
         self.scene.grip[side.index()][object] = mu;
+        self.sensed = None;
         Ok(())
     }
 
@@ -324,18 +330,18 @@ impl Plant {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(SimError::InvalidStep { dt });
         }
+        let sensed = self.sensed.take();
         if !self.checked {
             self.check(&self.state, self.time)?;
         }
-        self.integrator.advance(
-            &self.scene,
-            &self.state,
-            &self.trig,
-            &self.torques,
-            &mut self.anchors,
-            dt,
-            &mut self.scratch,
-        );
+        let start = integrate::Start {
+            state: &self.state,
+            trig: &self.trig,
+            anchors: &mut self.anchors,
+            sensed: sensed.as_ref(),
+        };
+        self.integrator
+            .advance(&self.scene, start, &self.torques, dt, &mut self.scratch);
         let time = self.time + dt;
         self.check(&self.scratch.next, time)?;
         self.state = self.scratch.next;

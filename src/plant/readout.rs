@@ -4,7 +4,7 @@
 use nalgebra::{Vector2, Vector3};
 
 use super::Plant;
-use super::eval::{Extras, Preview, State};
+use super::eval::{Extras, Preview, State, Update};
 use crate::model::ArmModel;
 use crate::robot::ArmSide;
 
@@ -80,6 +80,21 @@ impl Plant {
     /// What the tip force sensor of one arm reads now.
     pub fn tip_sensor(&self, side: ArmSide) -> TipSensor {
         self.tip_sensors()[side.index()]
+    }
+
+    /// Both tip sensors, as [`Plant::tip_sensors`], from an evaluation of
+    /// every contact that the next [`Plant::step`] starts from instead of
+    /// evaluating them again: the anchor update that ends the previous step
+    /// is done here. The same numbers as `tip_sensors`, and the same step.
+    pub fn sense(&mut self) -> [TipSensor; 2] {
+        let mut extras = Extras::default();
+        let mut update = Update::new(&mut self.anchors);
+        let forces = self
+            .scene
+            .forces::<true>(&self.state, &self.trig, &mut update, &mut extras);
+        update.finish();
+        self.sensed = Some(forces);
+        extras.tips
     }
 
     /// Both tip sensors, from the tip contacts alone.
@@ -162,20 +177,32 @@ impl Plant {
 mod tests {
     use super::*;
     use crate::model::{Elbow, TipPose};
-    use crate::plant::{ArmState, ObjectSpec};
+    use crate::plant::{ArmState, FixtureBox, ObjectSpec};
     use crate::robot::Robot;
 
-    #[test]
-    fn the_cheap_sensor_readout_equals_a_full_evaluation() {
+    /// The left arm with its pad `depth` deep into the left face of an
+    /// 8 × 12 cm block: the robot, the arm's model and angles, and the block's
+    /// centre.
+    fn pressing(depth: f64) -> (Robot, ArmModel, Vector3<f64>, Vector2<f64>) {
         let robot = Robot::dual_planar();
-        // A block whose left face the left pad presses 1 mm deep, moving.
         let model = ArmModel::of(&robot, ArmSide::Left);
         let pad = robot.contact.pad_radius;
         let tip = TipPose::new(0.2, -0.6, std::f64::consts::FRAC_PI_2);
         let theta = model
             .inverse_kinematics(&tip, Elbow::default_for(ArmSide::Left))
             .expect("reachable");
-        let centre = Vector2::new(0.2 + pad - 0.001 + 0.04, -0.6);
+        (
+            robot,
+            model,
+            theta,
+            Vector2::new(0.2 + pad - depth + 0.04, -0.6),
+        )
+    }
+
+    #[test]
+    fn the_cheap_sensor_readout_equals_a_full_evaluation() {
+        // A block whose left face the left pad presses 1 mm deep, moving.
+        let (robot, _, theta, centre) = pressing(0.001);
         let mut block = ObjectSpec::new("b", 0.08, 0.12, 0.5, centre, 0.05);
         block.state.velocity = Vector2::new(0.01, -0.02);
         let mut plant = Plant::new(&robot, &[block], &[]).expect("plant");
@@ -190,5 +217,49 @@ mod tests {
         assert!(cheap[0].in_contact() && cheap[0].normal > 1.0, "{cheap:?}");
         assert!(cheap[0].tangential != 0.0);
         assert_eq!(cheap, full);
+    }
+
+    /// `sense` reads what `tip_sensors` reads, and the steps that start from
+    /// its forces are the steps that evaluate them afresh, to the last bit,
+    /// through a grasp that slips (anchors dragged) and torques that change.
+    #[test]
+    fn a_step_after_sensing_is_the_step_without() {
+        let (robot, model, theta, centre) = pressing(0.002);
+        let block = ObjectSpec::new("b", 0.08, 0.12, 0.5, centre, 0.05);
+        // A floor under it and a wall behind it, so that the pad keeps
+        // pressing and its anchor is dragged.
+        let right = centre.x + 0.04;
+        let fixtures = [
+            FixtureBox::new(Vector2::new(0.0, -0.70), Vector2::new(0.4, -0.66)),
+            FixtureBox::new(
+                Vector2::new(right, -0.66),
+                Vector2::new(right + 0.05, -0.50),
+            ),
+        ];
+        let mut a = Plant::new(&robot, &[block], &fixtures).expect("plant");
+        let omega = Vector3::zeros();
+        a.set_arm(ArmSide::Left, ArmState { theta, omega });
+        let mut b = a.clone();
+        let mut touched = 0;
+        for k in 0..400 {
+            // Hold the arm up and push the pad into the block with 5 N,
+            // and up and down with up to 8 N: past the friction cone.
+            let arm = a.arm(ArmSide::Left);
+            let gravity = model.bias(&arm.theta, &Vector3::zeros()).gravity;
+            let j = model.jacobian(&arm.theta);
+            let push = Vector3::new(5.0, 8.0 * (k as f64 * 0.05).sin(), 0.0);
+            let torque = ArmModel::generalized_to_torque(&(gravity + j.transpose() * push));
+            let (sa, sb) = (a.sense(), b.tip_sensors());
+            assert_eq!(sa, sb, "step {k}");
+            touched += usize::from(sa[0].in_contact());
+            for p in [&mut a, &mut b] {
+                p.set_torques(ArmSide::Left, torque).expect("finite");
+                p.step(1e-3).expect("step");
+            }
+            assert_eq!(a.arm(ArmSide::Left), b.arm(ArmSide::Left), "step {k}");
+            assert_eq!(a.object(0), b.object(0), "step {k}");
+        }
+        assert!(a.slip_dissipation() > 0.0 && touched > 20, "{touched}");
+        assert_eq!(a.energy(), b.energy());
     }
 }

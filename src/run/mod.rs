@@ -143,7 +143,11 @@ pub fn run(
         }
         let readings = Readings {
             arms: [plant.arm(ArmSide::Left), plant.arm(ArmSide::Right)],
-            tips: plant.tip_sensors(),
+            trig: [
+                plant.arm_trig(ArmSide::Left),
+                plant.arm_trig(ArmSide::Right),
+            ],
+            tips: plant.sense(),
         };
         let tick = coord.tick(k, &readings);
         let mut failed = None;
