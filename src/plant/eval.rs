@@ -377,14 +377,16 @@ impl Scene {
         extras: &mut Extras,
         rate: &mut State,
     ) {
-        let forces = self.forces::<RECORD>(state, trig, friction, extras);
+        let forces = self.forces::<RECORD, RECORD>(state, trig, friction, extras);
         self.rates_under(state, &forces, torques, rate);
     }
 
     /// The first half of [`Scene::rates`]: the arms' dynamic terms and every
-    /// contact force at `state`, which the torques do not change.
+    /// contact force at `state`, which the torques do not change. With
+    /// `ENERGY` the elastic energy and the dissipation are added to
+    /// `extras`, with `SENSE` the tip sensors.
     #[inline]
-    pub fn forces<const RECORD: bool>(
+    pub fn forces<const ENERGY: bool, const SENSE: bool>(
         &self,
         state: &State,
         trig: &[Trig; 2],
@@ -413,8 +415,10 @@ impl Scene {
             });
             loads.apply(c.a, &frames, &c.point, &f.force);
             loads.apply(c.b, &frames, &c.point, &(-f.force));
-            if RECORD {
+            if ENERGY {
                 record(extras, &f);
+            }
+            if SENSE {
                 sense(&mut extras.tips, c, &f);
             }
         });

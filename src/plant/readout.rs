@@ -89,9 +89,9 @@ impl Plant {
     pub fn sense(&mut self) -> [TipSensor; 2] {
         let mut extras = Extras::default();
         let mut update = Update::new(&mut self.anchors);
-        let forces = self
-            .scene
-            .forces::<true>(&self.state, &self.trig, &mut update, &mut extras);
+        let forces =
+            self.scene
+                .forces::<false, true>(&self.state, &self.trig, &mut update, &mut extras);
         update.finish();
         self.sensed = Some(forces);
         extras.tips
