@@ -1,8 +1,10 @@
 //! One control tick of Levels III–IV (the coordinator, its sensors and grip
 //! loop, and all six local controllers) in the middle of a held carry; and a
 //! whole `pick_and_place` run (plant, controllers, watchdog, meter; no
-//! trace). Goals: a tick under 300 ns; the run at least 500× faster than
-//! real time (9 s simulated in under 18 ms).
+//! trace), alone and with the check and the plan before it (what `duet run`
+//! does but for starting the process and printing). Goals: a tick under
+//! 300 ns; the command at least 500× faster than real time (9 s simulated in
+//! under 18 ms).
 
 use std::hint::black_box;
 
@@ -42,6 +44,16 @@ fn bench(c: &mut Criterion) {
     group.sample_size(20);
     group.bench_function("pick_and_place (9 s simulated)", |b| {
         b.iter(|| duet::run::run(&program, &robot, &plan, &run_setup).expect("runs"))
+    });
+    group.bench_function("pick_and_place checked, planned and run", |b| {
+        b.iter(|| {
+            let program = check(black_box(&text), Context::default())
+                .program
+                .expect("checks clean");
+            let plan = duet::plan::plan(&program, &robot).plan;
+            let run_setup = setup(&program, &plan, &Choices::default());
+            duet::run::run(&program, &robot, &plan, &run_setup).expect("runs")
+        })
     });
     group.finish();
 }
