@@ -151,6 +151,13 @@ pub enum Error {
         suggestion: Option<&'static str>,
     },
     NumberNotFinite,
+    /// A run of `count` characters `ch` a reader cannot see; `space` when it
+    /// stands for a space (replace it) rather than for nothing (delete it).
+    Invisible {
+        ch: char,
+        count: usize,
+        space: bool,
+    },
     Unclosed,
 
     // ---- names
@@ -427,6 +434,7 @@ impl Error {
             Error::LetInTask => "duet::syntax::let_in_task",
             Error::UnknownKeyword { .. } => "duet::syntax::unknown_keyword",
             Error::NumberNotFinite => "duet::syntax::number",
+            Error::Invisible { .. } => "duet::syntax::invisible",
             Error::Unclosed => "duet::syntax::unclosed",
             Error::UnknownName { .. } => "duet::name::unknown",
             Error::DuplicateName { .. } => "duet::name::duplicate",

@@ -2,12 +2,13 @@
 //! writes them: what was expected, what stands there instead, and the form of
 //! the construct for the help line.
 
-use super::{Rule, is_step_keyword_rule};
+use super::{Rule, invisible, is_step_keyword_rule};
 use crate::lang::ast::allowed_clauses;
 use crate::lang::diag::{Diagnostic, Error, Found};
 use crate::lang::suggest;
 use crate::lang::units::Unit;
 use crate::span::Span;
+use pest::unicode::{XID_CONTINUE, XID_START};
 
 /// How a rule is named in "expected ..." (pest's `renamed_rules`). `None`
 /// hides rules a user would not think of at that point.
@@ -137,13 +138,11 @@ pub const ITEM_KEYWORDS: &[&str] = &[
     "task",
 ];
 
+/// Whether `word` is a name as the grammar reads one (keywords are too).
 pub(super) fn is_name(word: &str) -> bool {
     let mut chars = word.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && !is_keyword(word)
+    chars.next().is_some_and(|c| c == '_' || XID_START(c))
+        && chars.all(|c| XID_CONTINUE(c) || invisible::is_invisible(c))
 }
 
 /// The span of the first whole occurrence of `word` in `text` after its first word.
@@ -210,6 +209,9 @@ pub(super) fn syntax_error(
         }
     }
     let (found, found_span) = found_at(source, pos);
+    if let Some(d) = misread_value(source, pos, &found, found_span, &expected) {
+        return d;
+    }
     let word = match &found {
         Found::Token(t) if t.chars().all(|c| c.is_alphanumeric() || c == '_') => Some(t.clone()),
         _ => None,
@@ -222,9 +224,6 @@ pub(super) fn syntax_error(
                 suggestion: Unit::suggest(word),
             };
             return Diagnostic::new(error, found_span);
-        }
-        if is_keyword(word) && (expected.contains(&"a name") || expected.contains(&"a value")) {
-            return Diagnostic::new(Error::KeywordAsName { word: word.clone() }, found_span);
         }
         if STEP_KEYWORDS.contains(&word.as_str()) && rules.contains(&Rule::item_alone) {
             return Diagnostic::new(Error::StepOutsideTask { word: word.clone() }, found_span);
@@ -268,6 +267,51 @@ pub(super) fn syntax_error(
         },
         found_span,
     )
+}
+
+/// Errors whose cause stands at or just before `pos`: a character a reader
+/// cannot see, and `with force` with no value after it.
+fn misread_value(
+    source: &str,
+    pos: usize,
+    found: &Found,
+    found_span: Span,
+    expected: &[&'static str],
+) -> Option<Diagnostic> {
+    if let Found::Token(t) = found {
+        let mut chars = t.chars();
+        if let (Some(c), None) = (chars.next(), chars.next()) {
+            if invisible::is_invisible(c) {
+                return Some(invisible::diagnostic(c, 1, found_span));
+            }
+        }
+    }
+    let (at, word) = word_before(source, pos)?;
+    let span = Span::new(at, at + word.len());
+    let with = source[..at].trim_end_matches([' ', '\t']);
+    let after_with = with.ends_with("with")
+        && with.len() < at
+        && with[..with.len() - 4]
+            .chars()
+            .next_back()
+            .is_none_or(|c| c == ' ' || c == '\t');
+    if word == "force" && after_with && expected.contains(&"a value") {
+        let word = word.to_string();
+        return Some(Diagnostic::new(Error::KeywordAsName { word }, span));
+    }
+    None
+}
+
+/// The word that ends just before `pos` (blanks aside), with its offset.
+fn word_before(source: &str, pos: usize) -> Option<(usize, &str)> {
+    let before = source[..pos].trim_end_matches([' ', '\t']);
+    let start = before
+        .rfind(|c: char| !(c.is_alphanumeric() || c == '_' || c == '.'))
+        .map_or(0, |i| {
+            i + before[i..].chars().next().map_or(1, char::len_utf8)
+        });
+    let word = &before[start..];
+    (!word.is_empty()).then_some((start, word))
 }
 
 /// The form of the step or item that `text` starts with, for help lines.

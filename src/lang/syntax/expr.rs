@@ -3,7 +3,7 @@
 
 use pest::iterators::Pair;
 
-use super::{Builder, Rule, pair_is_reserved};
+use super::{Builder, Rule, invisible};
 use crate::lang::ast::*;
 use crate::lang::diag::{Diagnostic, Error};
 use crate::lang::limits;
@@ -67,25 +67,19 @@ impl Builder {
                     Some((b, m)) => (b, Some(m)),
                     None => (text, None),
                 };
+                let at = start + base.len() + 1;
                 let base = Ident {
-                    name: base.to_string(),
+                    name: invisible::clean(base),
                     span: Span::new(start, start + base.len()),
                 };
-                if pair_is_reserved(&base) {
-                    let word = base.name.clone();
-                    return Err(Diagnostic::new(Error::KeywordAsName { word }, base.span));
-                }
                 match member {
-                    Some(m) => {
-                        let at = start + base.name.len() + 1;
-                        ExprKind::Anchor {
-                            base,
-                            member: Ident {
-                                name: m.to_string(),
-                                span: Span::new(at, at + m.len()),
-                            },
-                        }
-                    }
+                    Some(m) => ExprKind::Anchor {
+                        base,
+                        member: Ident {
+                            name: invisible::clean(m),
+                            span: Span::new(at, at + m.len()),
+                        },
+                    },
                     None => ExprKind::Name(base),
                 }
             }
@@ -123,7 +117,7 @@ pub(super) fn split_quantity(text: &str) -> (&str, Option<(usize, &str)>) {
         }
     }
     let rest = &text[i..];
-    let unit = rest.trim_start_matches([' ', '\t']);
+    let unit = rest.trim_start_matches(|c: char| c == ' ' || c == '\t' || !c.is_ascii());
     if unit.is_empty() {
         (&text[..i], None)
     } else {

@@ -26,10 +26,11 @@ use crate::span::{Span, Spanned};
 
 mod errors;
 mod expr;
+mod invisible;
 
 use expr::unescape;
 
-use errors::{ITEM_KEYWORDS, find_word, form_of, is_keyword, is_name, syntax_error};
+use errors::{ITEM_KEYWORDS, find_word, form_of, is_name, syntax_error};
 
 /// The grammar, in a module of its own so that pest's `Rule` stays inside
 /// this folder.
@@ -79,9 +80,22 @@ pub fn parse(source: &str) -> Parsed {
             Script::default()
         }
     };
+    // Invisible characters are reported once each, by the scan; a syntax
+    // error at one of them says the same.
+    let mut diagnostics = invisible::scan(source);
+    let seen = diagnostics.len();
+    for d in builder.diagnostics {
+        let reported = matches!(*d.error, Error::Invisible { .. })
+            && diagnostics[..seen]
+                .iter()
+                .any(|s| s.span.start <= d.span.start && d.span.start < s.span.end);
+        if !reported {
+            diagnostics.push(d);
+        }
+    }
     Parsed {
         script,
-        diagnostics: builder.diagnostics,
+        diagnostics,
         fatal: false,
     }
 }
@@ -139,11 +153,6 @@ fn trimmed_len(text: &str) -> usize {
     }
 }
 
-/// Whether a name is a reserved word (task and block names may be any word).
-fn pair_is_reserved(id: &Ident) -> bool {
-    is_keyword(&id.name)
-}
-
 impl Builder {
     /// The span of a token-like pair (an atomic rule: nothing trails it).
     fn leaf_span(&self, pair: &Pair<'_, Rule>) -> Span {
@@ -155,7 +164,7 @@ impl Builder {
 impl Builder {
     fn ident(&self, pair: Pair<'_, Rule>) -> Ident {
         Ident {
-            name: pair.as_str().to_string(),
+            name: invisible::clean(pair.as_str()),
             span: self.leaf_span(&pair),
         }
     }
@@ -237,20 +246,10 @@ fn is_keyword_rule(rule: Rule) -> bool {
 }
 
 impl Builder {
-    /// A name; keywords are refused (and reported) but kept, so that the
-    /// rest of the item is still checked.
+    /// A name. Keywords may name things: every name stands where the
+    /// grammar expects one.
     fn name(&mut self, pair: Pair<'_, Rule>) -> Ident {
-        let reservable = pair.as_rule() == Rule::ident;
-        let id = self.ident(pair);
-        if reservable && pair_is_reserved(&id) {
-            self.diagnostics.push(Diagnostic::new(
-                Error::KeywordAsName {
-                    word: id.name.clone(),
-                },
-                id.span,
-            ));
-        }
-        id
+        self.ident(pair)
     }
 
     fn script(&mut self, pair: Pair<'_, Rule>) -> Script {
@@ -579,7 +578,7 @@ impl Builder {
                 let name = inner
                     .find(|p| matches!(p.as_rule(), Rule::ident | Rule::task_name))
                     .map(|p| Ident {
-                        name: p.as_str().to_string(),
+                        name: invisible::clean(p.as_str()),
                         span: self.leaf_span(&p).shifted(start),
                     });
                 (keyword, name)
@@ -590,7 +589,7 @@ impl Builder {
                 let first = words.next().unwrap_or("");
                 let name = match suggest::closest(first, ITEM_KEYWORDS.iter().copied()) {
                     Some(_) => words.next().filter(|w| is_name(w)).map(|w| Ident {
-                        name: w.to_string(),
+                        name: invisible::clean(w),
                         span: find_word(chunk, w).shifted(start),
                     }),
                     None => None,

@@ -3,10 +3,12 @@
 //! `diag.rs` so that the data can be tested and serialized without prose.
 
 mod scene;
+mod syntax;
 
-use super::diag::{Bound, Error, Found, NameKind, Role, Shape};
-use super::units::{Dim, UNIT_SYMBOLS};
+use super::diag::{Bound, Error, NameKind, Role, Shape};
+use super::units::Dim;
 use scene::{held_and_grip, placement};
+use syntax::syntax;
 
 pub struct Wording {
     pub message: String,
@@ -127,7 +129,7 @@ fn example(s: Shape) -> String {
     }
 }
 
-fn list(items: &[&str]) -> String {
+pub(super) fn list(items: &[&str]) -> String {
     match items {
         [] => String::new(),
         [one] => (*one).to_string(),
@@ -169,6 +171,7 @@ pub fn describe(error: &Error) -> Wording {
         | Error::LetInTask
         | Error::UnknownKeyword { .. }
         | Error::NumberNotFinite
+        | Error::Invisible { .. }
         | Error::Unclosed => syntax(error),
         Error::UnknownName { .. }
         | Error::DuplicateName { .. }
@@ -250,65 +253,6 @@ fn input(error: &Error) -> Wording {
             format!("parentheses are nested more than {limit} deep"),
             "this one is too deep",
             Some("name a part of the expression with `let` and use the name".into()),
-        ),
-        _ => unlisted(error),
-    }
-}
-
-/// What the parser found.
-fn syntax(error: &Error) -> Wording {
-    match error {
-        Error::Unexpected {
-            expected,
-            found,
-            form,
-        } => {
-            let mut w = unexpected(expected, found);
-            if w.help.is_none() {
-                w.help = Some(match form {
-                    Some(f) => format!("the form is `{f}`"),
-                    None => "docs/language.md describes every line of a script".into(),
-                });
-            }
-            w
-        }
-        Error::UnknownUnit { word, suggestion } => w(
-            format!("unknown unit `{word}`"),
-            "not a unit duet knows",
-            Some(match suggestion {
-                Some(u) => format!("write `{}`", u.symbol()),
-                None => format!("units are: {UNIT_SYMBOLS}"),
-            }),
-        ),
-        Error::KeywordAsName { word } => w(
-            format!("`{word}` is a keyword and cannot be used as a name"),
-            "keyword",
-            Some(format!("choose another name, e.g. `{word}_1`")),
-        ),
-        Error::LetInTask => w(
-            String::from("a `let` belongs before the tasks, not among the steps of one"),
-            "inside a task",
-            Some("move this line above the `task` line; the steps can use its name there".into()),
-        ),
-        Error::StepOutsideTask { word } => w(
-            format!("`{word}` is a step, and steps belong inside a task"),
-            "step outside a task",
-            Some("put the step inside `task NAME { ... }`".into()),
-        ),
-        Error::UnknownKeyword { word, suggestion } => w(
-            format!("unknown keyword `{word}`"),
-            "not a keyword",
-            suggestion.map(|s| format!("did you mean `{s}`?")),
-        ),
-        Error::NumberNotFinite => w(
-            "this number is too large",
-            "not a finite number",
-            Some("numbers must be below 1.8e308; check the exponent".into()),
-        ),
-        Error::Unclosed => w(
-            "this `{` is never closed",
-            "unclosed `{`",
-            Some("add a `}` on a line of its own after the last line of the block".into()),
         ),
         _ => unlisted(error),
     }
@@ -667,51 +611,8 @@ fn structure(error: &Error) -> Wording {
 
 /// An error that `describe` sent to the wrong section (cannot happen: the
 /// dispatch lists every variant once).
-fn unlisted(error: &Error) -> Wording {
+pub(super) fn unlisted(error: &Error) -> Wording {
     w(error.code(), "", None)
-}
-
-fn unexpected(expected: &[&'static str], found: &Found) -> Wording {
-    let found_text = match found {
-        Found::Token(t) if t == "\r" => "carriage return (not followed by a line feed)".into(),
-        Found::Token(t) => format!("`{t}`"),
-        Found::EndOfLine => "the end of the line".into(),
-        Found::EndOfFile => "the end of the file".into(),
-    };
-    let ends_line = expected.contains(&"the end of the line");
-    let others: Vec<&str> = expected
-        .iter()
-        .copied()
-        .filter(|e| *e != "the end of the line")
-        .collect();
-    if ends_line && !matches!(found, Found::EndOfLine | Found::EndOfFile) {
-        return w(
-            format!("unexpected {found_text}"),
-            "expected the end of the line here",
-            Some(if others.is_empty() {
-                "remove it, or start a new line".into()
-            } else {
-                format!("this line may go on only with {}", list(&others))
-            }),
-        );
-    }
-    let shown: Vec<&str> = if ends_line {
-        others.clone()
-    } else {
-        expected.to_vec()
-    };
-    w(
-        format!("expected {}, found {found_text}", list(&shown)),
-        format!("expected {}", list(&shown)),
-        if shown.contains(&"a value") {
-            Some(
-                "a value is a number with a unit (`2 s`, `8 cm`), a point `(x, y)`, or a name"
-                    .into(),
-            )
-        } else {
-            None
-        },
-    )
 }
 
 #[cfg(test)]
