@@ -170,6 +170,11 @@ impl Eval<'_> {
                         Value::Poison
                     }
                 },
+                None if super::suggest::is_number_word(&ident.name) => {
+                    let word = ident.name.clone();
+                    self.report(Error::NumberWord { word }, ident.span);
+                    Value::Poison
+                }
                 None => {
                     let suggestion = self.names.suggest(
                         &ident.name,

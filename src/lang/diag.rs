@@ -151,6 +151,14 @@ pub enum Error {
         suggestion: Option<&'static str>,
     },
     NumberNotFinite,
+    /// `NaN`, `inf` or `infinity` written where a number belongs.
+    NumberWord {
+        word: String,
+    },
+    /// A degree sign after a number: `30°`.
+    DegreeSign {
+        number: String,
+    },
     /// A run of `count` characters `ch` a reader cannot see; `space` when it
     /// stands for a space (replace it) rather than for nothing (delete it).
     Invisible {
@@ -433,7 +441,8 @@ impl Error {
             Error::StepOutsideTask { .. } => "duet::syntax::step_outside_task",
             Error::LetInTask => "duet::syntax::let_in_task",
             Error::UnknownKeyword { .. } => "duet::syntax::unknown_keyword",
-            Error::NumberNotFinite => "duet::syntax::number",
+            Error::NumberNotFinite | Error::NumberWord { .. } => "duet::syntax::number",
+            Error::DegreeSign { .. } => "duet::syntax::unit",
             Error::Invisible { .. } => "duet::syntax::invisible",
             Error::Unclosed => "duet::syntax::unclosed",
             Error::UnknownName { .. } => "duet::name::unknown",

@@ -23,6 +23,14 @@ pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
     best.map(|(_, c)| c)
 }
 
+/// Whether `word` is how another language writes a number that is not a
+/// finite decimal (`NaN`, `inf`, `Infinity`): never one in a script.
+pub fn is_number_word(word: &str) -> bool {
+    ["nan", "inf", "infinity"]
+        .iter()
+        .any(|w| word.eq_ignore_ascii_case(w))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -270,7 +270,8 @@ pub(super) fn syntax_error(
 }
 
 /// Errors whose cause stands at or just before `pos`: a character a reader
-/// cannot see, and `with force` with no value after it.
+/// cannot see, a degree sign after a number, `NaN` or `inf` before a unit,
+/// and `with force` with no value after it.
 fn misread_value(
     source: &str,
     pos: usize,
@@ -284,10 +285,22 @@ fn misread_value(
             if invisible::is_invisible(c) {
                 return Some(invisible::diagnostic(c, 1, found_span));
             }
+            if matches!(c, '°' | 'º' | '˚') && follows_number(source, pos) {
+                if let Some((at, number)) = word_before(source, pos) {
+                    let sign = if source[..at].ends_with('-') { "-" } else { "" };
+                    let number = format!("{sign}{number}");
+                    return Some(Diagnostic::new(Error::DegreeSign { number }, found_span));
+                }
+            }
         }
     }
     let (at, word) = word_before(source, pos)?;
     let span = Span::new(at, at + word.len());
+    let unit_follows = matches!(found, Found::Token(t) if Unit::from_symbol(t).is_some());
+    if unit_follows && suggest::is_number_word(word) {
+        let word = word.to_string();
+        return Some(Diagnostic::new(Error::NumberWord { word }, span));
+    }
     let with = source[..at].trim_end_matches([' ', '\t']);
     let after_with = with.ends_with("with")
         && with.len() < at

@@ -171,6 +171,8 @@ pub fn describe(error: &Error) -> Wording {
         | Error::LetInTask
         | Error::UnknownKeyword { .. }
         | Error::NumberNotFinite
+        | Error::NumberWord { .. }
+        | Error::DegreeSign { .. }
         | Error::Invisible { .. }
         | Error::Unclosed => syntax(error),
         Error::UnknownName { .. }

@@ -59,6 +59,18 @@ pub(super) fn syntax(error: &Error) -> Wording {
             "not a finite number",
             Some("numbers must be below 1.8e308; check the exponent".into()),
         ),
+        Error::NumberWord { word } => w(
+            format!("`{word}` is not a number: numbers must be finite decimals"),
+            "not a number",
+            Some(
+                "write the value as a decimal number, e.g. `0.5` or `1e-3`, before its unit".into(),
+            ),
+        ),
+        Error::DegreeSign { number } => w(
+            "`°` is not a unit duet reads",
+            "degree sign",
+            Some(format!("write `{number} deg`")),
+        ),
         Error::Invisible { ch, count, space } => {
             let name = char_name(*ch);
             w(
