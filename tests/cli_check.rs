@@ -147,3 +147,27 @@ fn robot_files_are_read_only_from_inside_the_root() {
     assert!(err.contains("nothing of it was read"), "{err}");
     assert!(!err.contains("root:"), "{err}");
 }
+
+/// The JSON report of a golden script.
+fn json_of(script: &str) -> serde_json::Value {
+    let (code, out, err) = duet(&["check", "--format", "json", script], None);
+    assert_eq!(code, 1, "{err}");
+    serde_json::from_str(&out).expect("valid JSON")
+}
+
+#[test]
+fn report_and_json_count_columns_in_characters_alike() {
+    let script = "tests/golden/check/fail/columns_non_ascii.task";
+    let v = json_of(script);
+    let d = &v["diagnostics"][0];
+    let (line, column) = (d["line"].as_u64(), d["column"].as_u64());
+    let (_, _, err) = duet(&["--color", "never", "check", script], None);
+    let header = format!(
+        "columns_non_ascii.task:{}:{}]",
+        line.unwrap_or(0),
+        column.unwrap_or(0)
+    );
+    assert!(err.contains(&header), "{header} in\n{err}");
+    // `  lift cräte by 5 kg`: the value is the 17th character, the 18th byte.
+    assert_eq!((line, column), (Some(15), Some(17)));
+}

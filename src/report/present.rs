@@ -4,7 +4,7 @@
 
 use std::fmt;
 
-use miette::{LabeledSpan, NamedSource, SourceCode};
+use miette::{LabeledSpan, MietteError, MietteSpanContents, NamedSource, SourceCode, SpanContents};
 use serde::Serialize;
 
 use super::finding::{Error, Finding};
@@ -56,6 +56,35 @@ impl SourceFile {
 
     pub fn line(&self, offset: usize) -> usize {
         self.lines.line(offset)
+    }
+}
+
+/// The text as miette reads it, except that the place a report names in
+/// its header (`[file:line:column]`, read with no lines of context) is
+/// located by [`SourceFile::line_col`]: miette counts a column in bytes,
+/// the JSON form and editors in characters.
+impl SourceCode for SourceFile {
+    fn read_span<'a>(
+        &'a self,
+        span: &miette::SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn SpanContents<'a> + 'a>, MietteError> {
+        let contents = self
+            .source
+            .read_span(span, context_lines_before, context_lines_after)?;
+        if context_lines_before > 0 {
+            return Ok(contents);
+        }
+        let (line, column) = self.line_col(contents.span().offset());
+        Ok(Box::new(MietteSpanContents::new_named(
+            self.name.clone(),
+            contents.data(),
+            *contents.span(),
+            line - 1,
+            column - 1,
+            contents.line_count(),
+        )))
     }
 }
 
@@ -119,8 +148,7 @@ impl miette::Diagnostic for Report<'_> {
     }
 
     fn source_code(&self) -> Option<&dyn SourceCode> {
-        self.has_source()
-            .then_some(&self.file.source as &dyn SourceCode)
+        self.has_source().then_some(self.file as &dyn SourceCode)
     }
 
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
