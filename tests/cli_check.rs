@@ -156,6 +156,31 @@ fn json_of(script: &str) -> serde_json::Value {
 }
 
 #[test]
+fn json_counts_the_robot_files_findings_and_has_no_line_0() {
+    // Two bad values in the robot file, and the script's `robot` line.
+    let v = json_of("tests/golden/check/fail/robot_bad.task");
+    let ds = v["diagnostics"].as_array().expect("diagnostics");
+    let errors = ds.iter().filter(|d| d["severity"] == "error").count();
+    assert_eq!(ds.len(), 3, "{v}");
+    assert_eq!(v["errors"], errors, "{v}");
+    assert_eq!(v["warnings"], ds.len() - errors, "{v}");
+    for d in ds {
+        assert!(d["line"].as_u64().is_some_and(|l| l >= 1), "{d}");
+        assert!(d["column"].as_u64().is_some_and(|c| c >= 1), "{d}");
+    }
+    // A robot file that cannot be read has no place in it: null, not 0.
+    let v = json_of("tests/golden/check/fail/robot_missing.task");
+    let ds = v["diagnostics"].as_array().expect("diagnostics");
+    assert_eq!(v["errors"], ds.len(), "{v}");
+    assert_eq!(ds[0]["code"], "duet::robot::io", "{v}");
+    for key in ["line", "column", "end_line", "end_column"] {
+        assert!(ds[0][key].is_null(), "{key}: {}", ds[0]);
+    }
+    assert_eq!(ds[1]["code"], "duet::robot::file", "{v}");
+    assert_eq!((&ds[1]["line"], &ds[1]["column"]), (&2.into(), &7.into()));
+}
+
+#[test]
 fn report_and_json_count_columns_in_characters_alike() {
     let script = "tests/golden/check/fail/columns_non_ascii.task";
     let v = json_of(script);

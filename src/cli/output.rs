@@ -33,7 +33,7 @@ pub fn emit_with(
     match format {
         Format::Json => {
             let mut json = report::to_json(file, diagnostics);
-            json.diagnostics.splice(0..0, extra.iter().cloned());
+            json.prepend(extra);
             let mut out = std::io::stdout().lock();
             let _ = serde_json::to_writer_pretty(&mut out, &json);
             let _ = writeln!(out);
@@ -68,9 +68,10 @@ pub fn emit_internal(ctx: &Context, format: Format, message: impl Into<String>) 
 }
 
 /// The findings of a robot file that could not be loaded, as JSON
-/// diagnostics located in that file.
+/// diagnostics located in that file (a file that cannot be read at no
+/// place in it: line and column `null`).
 pub fn robot_json(e: &RobotFileError) -> Vec<JsonDiagnostic> {
-    let one = |file: &str, message: String, line: usize, column: usize| JsonDiagnostic {
+    let one = |file: &str, message: String, at: Option<(usize, usize)>| JsonDiagnostic {
         file: file.to_string(),
         code: match e {
             RobotFileError::Io { .. } => "duet::robot::io",
@@ -80,16 +81,16 @@ pub fn robot_json(e: &RobotFileError) -> Vec<JsonDiagnostic> {
         severity: duet::lang::diag::Severity::Error,
         label: message.clone(),
         message,
-        help: Some("docs/robot.md lists every field of a robot file".into()),
-        line,
-        column,
-        end_line: line,
-        end_column: column,
+        help: miette::Diagnostic::help(e).map(|h| h.to_string()),
+        line: at.map(|(line, _)| line),
+        column: at.map(|(_, column)| column),
+        end_line: at.map(|(line, _)| line),
+        end_column: at.map(|(_, column)| column),
         related: Vec::new(),
     };
     match e {
         RobotFileError::Io { path, source } => {
-            vec![one(path, format!("cannot read: {source}"), 0, 0)]
+            vec![one(path, format!("cannot read: {source}"), None)]
         }
         RobotFileError::Syntax {
             name,
@@ -97,10 +98,10 @@ pub fn robot_json(e: &RobotFileError) -> Vec<JsonDiagnostic> {
             column,
             message,
             ..
-        } => vec![one(name, message.clone(), *line, *column)],
+        } => vec![one(name, message.clone(), Some((*line, *column)))],
         RobotFileError::Invalid { name, problems, .. } => problems
             .iter()
-            .map(|p| one(name, p.message.clone(), p.line, p.column))
+            .map(|p| one(name, p.message.clone(), Some((p.line, p.column))))
             .collect(),
     }
 }

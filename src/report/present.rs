@@ -203,12 +203,13 @@ pub struct JsonDiagnostic {
     pub message: String,
     pub label: String,
     pub help: Option<String>,
-    /// 1-based line of the start of the span.
-    pub line: usize,
+    /// 1-based line of the start of the span; `None` (`null`) for a finding
+    /// at no place in its file (a robot file that cannot be read).
+    pub line: Option<usize>,
     /// 1-based column (in characters) of the start of the span.
-    pub column: usize,
-    pub end_line: usize,
-    pub end_column: usize,
+    pub column: Option<usize>,
+    pub end_line: Option<usize>,
+    pub end_column: Option<usize>,
     pub related: Vec<JsonRelated>,
 }
 
@@ -224,6 +225,17 @@ pub struct JsonReport {
     pub diagnostics: Vec<JsonDiagnostic>,
     pub errors: usize,
     pub warnings: usize,
+}
+
+impl JsonReport {
+    /// Puts `first` (the robot file's own findings) before the script's,
+    /// and counts them too.
+    pub fn prepend(&mut self, first: &[JsonDiagnostic]) {
+        self.diagnostics.splice(0..0, first.iter().cloned());
+        let errors = |d: &&JsonDiagnostic| d.severity == Severity::Error;
+        self.errors = self.diagnostics.iter().filter(errors).count();
+        self.warnings = self.diagnostics.len() - self.errors;
+    }
 }
 
 pub fn to_json(file: &SourceFile, diagnostics: &[Finding]) -> JsonReport {
@@ -242,10 +254,10 @@ pub fn to_json(file: &SourceFile, diagnostics: &[Finding]) -> JsonReport {
                     message: wording.message,
                     label: wording.label,
                     help: wording.help,
-                    line,
-                    column,
-                    end_line,
-                    end_column,
+                    line: Some(line),
+                    column: Some(column),
+                    end_line: Some(end_line),
+                    end_column: Some(end_column),
                     related: d
                         .related
                         .iter()
