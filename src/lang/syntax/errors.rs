@@ -409,23 +409,11 @@ pub(super) fn found_at(source: &str, pos: usize) -> (Found, Span) {
     )
 }
 
-/// Whether the text just before `pos` (spaces aside) is the end of a number.
+/// Whether the text just before `pos` (spaces aside) is the end of a number,
+/// not the tail of a name such as `p2`.
 pub(super) fn follows_number(source: &str, pos: usize) -> bool {
-    let before = source[..pos].trim_end_matches([' ', '\t']);
-    let Some(last) = before.chars().next_back() else {
-        return false;
-    };
-    if !(last.is_ascii_digit() || last == '.') {
-        return false;
-    }
-    // The number must not be the tail of a name such as `p2`.
-    let word_start = before
-        .rfind(|c: char| !(c.is_alphanumeric() || c == '_' || c == '.'))
-        .map_or(0, |i| i + 1);
-    before[word_start..]
-        .chars()
-        .next()
-        .is_some_and(|c| c.is_ascii_digit() || c == '.')
+    let numeric = |c: char| c.is_ascii_digit() || c == '.';
+    word_before(source, pos).is_some_and(|(_, w)| w.starts_with(numeric) && w.ends_with(numeric))
 }
 
 /// The offset of the first `{` in `text` that has no matching `}`.
@@ -444,4 +432,19 @@ pub(super) fn unclosed_brace(text: &str) -> Option<usize> {
         }
     }
     open.first().copied()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_word_before_a_place_is_found_past_any_character() {
+        assert!(follows_number("\u{FEFF}5 ", 5));
+        assert!(follows_number("wait 1.5 ", 9));
+        assert!(!follows_number("wait p2 ", 8));
+        assert!(!follows_number("\u{A0}", 2));
+        assert_eq!(word_before("lift cräte by inf", 18), Some((15, "inf")));
+        assert_eq!(word_before("\u{200B}inf", 6), Some((3, "inf")));
+    }
 }
