@@ -269,9 +269,9 @@ pub(super) fn syntax_error(
     )
 }
 
-/// Errors whose cause stands at or just before `pos`: a character a reader
-/// cannot see, a degree sign after a number, `NaN` or `inf` before a unit,
-/// and `with force` with no value after it.
+/// Errors whose cause stands at or just before `pos`: a degree sign after a
+/// number, `NaN` or `inf` before a unit, and `with force` with no value
+/// after it.
 fn misread_value(
     source: &str,
     pos: usize,
@@ -282,9 +282,6 @@ fn misread_value(
     if let Found::Token(t) = found {
         let mut chars = t.chars();
         if let (Some(c), None) = (chars.next(), chars.next()) {
-            if invisible::is_invisible(c) {
-                return Some(invisible::diagnostic(c, 1, found_span));
-            }
             if matches!(c, '°' | 'º' | '˚') && follows_number(source, pos) {
                 if let Some((at, number)) = word_before(source, pos) {
                     let sign = if source[..at].ends_with('-') { "-" } else { "" };

@@ -3,7 +3,7 @@
 
 use pest::iterators::Pair;
 
-use super::{Builder, Rule, invisible};
+use super::{Builder, Rule};
 use crate::lang::ast::*;
 use crate::lang::diag::{Diagnostic, Error};
 use crate::lang::limits;
@@ -14,7 +14,7 @@ pub(super) fn unescape(text: &str) -> String {
     text.replace("\\\"", "\"").replace("\\\\", "\\")
 }
 
-impl Builder {
+impl Builder<'_> {
     pub(super) fn primary(&self, pair: Pair<'_, Rule>) -> Result<Expr, Diagnostic> {
         let span = self.span_of(&pair);
         let rule = pair.as_rule();
@@ -61,7 +61,7 @@ impl Builder {
                 }
             }
             Rule::name => {
-                let text = pair.as_str();
+                let text = &self.original[span.range()];
                 let start = span.start as usize;
                 let (base, member) = match text.split_once('.') {
                     Some((b, m)) => (b, Some(m)),
@@ -69,14 +69,14 @@ impl Builder {
                 };
                 let at = start + base.len() + 1;
                 let base = Ident {
-                    name: invisible::clean(base),
+                    name: self.name_at(Span::new(start, start + base.len())),
                     span: Span::new(start, start + base.len()),
                 };
                 match member {
                     Some(m) => ExprKind::Anchor {
                         base,
                         member: Ident {
-                            name: invisible::clean(m),
+                            name: self.name_at(Span::new(at, at + m.len())),
                             span: Span::new(at, at + m.len()),
                         },
                     },
@@ -117,7 +117,7 @@ pub(super) fn split_quantity(text: &str) -> (&str, Option<(usize, &str)>) {
         }
     }
     let rest = &text[i..];
-    let unit = rest.trim_start_matches(|c: char| c == ' ' || c == '\t' || !c.is_ascii());
+    let unit = rest.trim_start_matches([' ', '\t']);
     if unit.is_empty() {
         (&text[..i], None)
     } else {
@@ -125,7 +125,7 @@ pub(super) fn split_quantity(text: &str) -> (&str, Option<(usize, &str)>) {
     }
 }
 
-impl Builder {
+impl Builder<'_> {
     /// Orders the flat list `primary (op primary)*` of an `expr` pair by
     /// precedence: `*` and `/` before `+` and `-`, each left to right. Nesting
     /// depth is bounded by `limits::check_nesting`, which runs before pest.

@@ -1,13 +1,15 @@
 //! Characters a reader cannot see: a no-break or other odd space, a
 //! zero-width space or joiner, a direction mark, a byte-order mark past the
-//! start of the file, a control character. The grammar reads them as blanks,
-//! or inside a name as nothing, so that the line still parses; here each run
-//! of them outside comments is reported once, by its code point, and names
-//! are kept without them (`object cr\u{200B}ate` declares `crate`).
+//! start of the file, a control character. Each run of them outside
+//! comments is reported once, by its code point; the grammar then reads a
+//! copy of the text with each one masked (bytes for bytes, so every offset
+//! holds): a blank in its place, or `_` inside a word, so that the line
+//! still parses and `cr\u{200B}ate` is one word. Names are taken from the
+//! original text without them (`object cr\u{200B}ate` declares `crate`).
 
 use pest::unicode::{
     CONTROL, DEFAULT_IGNORABLE_CODE_POINT, FORMAT, LINE_SEPARATOR, PARAGRAPH_SEPARATOR,
-    SPACE_SEPARATOR,
+    SPACE_SEPARATOR, XID_CONTINUE,
 };
 
 use crate::lang::diag::{Diagnostic, Error};
@@ -60,25 +62,27 @@ pub(super) fn clean(text: &str) -> String {
     text.chars().filter(|c| !is_invisible(*c)).collect()
 }
 
-/// Every run of one invisible character outside comments, once. A
-/// byte-order mark at the very start is the file's encoding mark, not text.
-pub(super) fn scan(source: &str) -> Vec<Diagnostic> {
-    let plain =
-        |b: &u8| b.is_ascii() && (!b.is_ascii_control() || matches!(b, b'\t' | b'\n' | b'\r'));
-    if source.bytes().all(|b| plain(&b)) {
-        return Vec::new();
-    }
+/// A run of `count` copies of one invisible character, bytes `start..end`.
+struct Run {
+    ch: char,
+    start: usize,
+    end: usize,
+    count: usize,
+}
+
+/// Whether every character of `source` is one the grammar reads as it is.
+fn plain(source: &str) -> bool {
+    source
+        .bytes()
+        .all(|b| b.is_ascii() && (!b.is_ascii_control() || matches!(b, b'\t' | b'\n' | b'\r')))
+}
+
+/// Every run of one invisible character outside comments. A byte-order
+/// mark at the very start is the file's encoding mark, not text.
+fn runs(source: &str) -> Vec<Run> {
     let skip = if source.starts_with('\u{FEFF}') { 3 } else { 0 };
-    let mut found = Vec::new();
-    let mut run: Option<(char, usize, usize, usize)> = None; // (char, start, end, count)
-    let mut in_comment = false;
-    let mut in_string = false;
-    let mut escaped = false;
-    let mut close = |run: &mut Option<(char, usize, usize, usize)>| {
-        if let Some((ch, start, end, count)) = run.take() {
-            found.push(diagnostic(ch, count, Span::new(start, end)));
-        }
-    };
+    let mut found: Vec<Run> = Vec::new();
+    let (mut in_comment, mut in_string, mut escaped) = (false, false, false);
     for (i, c) in source[skip..].char_indices() {
         let at = i + skip;
         match c {
@@ -90,28 +94,69 @@ pub(super) fn scan(source: &str) -> Vec<Diagnostic> {
             '#' if !in_string => in_comment = true,
             _ => {}
         }
-        if in_comment {
-            close(&mut run);
-            continue;
-        }
-        if !is_invisible(c) {
-            close(&mut run);
+        if in_comment || !is_invisible(c) {
             continue;
         }
         let end = at + c.len_utf8();
-        match &mut run {
-            Some((ch, _, e, count)) if *ch == c && *e == at => {
-                *e = end;
-                *count += 1;
+        match found.last_mut() {
+            Some(run) if run.ch == c && run.end == at => {
+                run.end = end;
+                run.count += 1;
             }
-            _ => {
-                close(&mut run);
-                run = Some((c, at, end, 1));
-            }
+            _ => found.push(Run {
+                ch: c,
+                start: at,
+                end,
+                count: 1,
+            }),
         }
     }
-    close(&mut run);
     found
+}
+
+/// The diagnostics of every run of invisible characters outside comments.
+pub(super) fn scan(source: &str) -> Vec<Diagnostic> {
+    if plain(source) {
+        return Vec::new();
+    }
+    runs(source)
+        .iter()
+        .map(|r| diagnostic(r.ch, r.count, Span::new(r.start, r.end)))
+        .collect()
+}
+
+/// The text the grammar reads, when it is not `source` itself: each
+/// invisible character outside comments replaced, byte for byte, by `_`
+/// between two characters of a word and by blanks elsewhere (a space-like
+/// one always by blanks).
+pub(super) fn mask(source: &str) -> Option<String> {
+    if plain(source) {
+        return None;
+    }
+    let runs = runs(source);
+    if runs.is_empty() {
+        return None;
+    }
+    let mut bytes = source.as_bytes().to_vec();
+    // Neighbouring runs of different characters make one stretch.
+    let mut i = 0;
+    while i < runs.len() {
+        let start = runs[i].start;
+        let mut j = i;
+        while j + 1 < runs.len() && runs[j + 1].start == runs[j].end {
+            j += 1;
+        }
+        let end = runs[j].end;
+        let word = |c: Option<char>| c.is_some_and(|c| c == '_' || XID_CONTINUE(c));
+        let inside_word = word(source[..start].chars().next_back())
+            && word(source[end..].chars().next())
+            && !runs[i..=j].iter().any(|r| is_space(r.ch));
+        let fill = if inside_word { b'_' } else { b' ' };
+        bytes[start..end].fill(fill);
+        i = j + 1;
+    }
+    // Whole characters were replaced by ASCII: the bytes are UTF-8.
+    String::from_utf8(bytes).ok()
 }
 
 #[cfg(test)]
@@ -143,6 +188,16 @@ mod tests {
         );
         assert!(scan("task t {\n  wait 1 s\r\n}\t# ä\n").is_empty());
         assert_eq!(scan("let a = 1\u{C}").len(), 1);
+    }
+
+    #[test]
+    fn the_masked_text_keeps_every_offset() {
+        let text = "object cr\u{200B}ate {\n  mass\u{A0}1 kg # \u{200B}\n}\u{FEFF}";
+        let masked = mask(text).unwrap();
+        assert_eq!(masked.len(), text.len());
+        assert_eq!(masked, "object cr___ate {\n  mass  1 kg # \u{200B}\n}   ");
+        assert!(mask("task t {}\n").is_none());
+        assert!(mask("# \u{200B} only in a comment\n").is_none());
     }
 
     #[test]

@@ -62,11 +62,17 @@ pub fn parse(source: &str) -> Parsed {
             fatal: true,
         };
     }
+    // Characters a reader cannot see are reported here, once each, and the
+    // grammar reads a copy with them masked (the same offsets).
+    let mut diagnostics = invisible::scan(source);
+    let masked = invisible::mask(source);
+    let text = masked.as_deref().unwrap_or(source);
     let mut builder = Builder {
         diagnostics: Vec::new(),
         base: 0,
+        original: source,
     };
-    let script = match TaskParser::parse(Rule::script, source) {
+    let script = match TaskParser::parse(Rule::script, text) {
         Ok(mut pairs) => match pairs.next() {
             Some(script) => builder.script(script),
             None => Script::default(),
@@ -76,23 +82,16 @@ pub fn parse(source: &str) -> Parsed {
         Err(e) => {
             builder
                 .diagnostics
-                .push(syntax_error(&e, source, 0, source.len()));
+                .push(syntax_error(&e, text, 0, text.len()));
             Script::default()
         }
     };
-    // Invisible characters are reported once each, by the scan; a syntax
-    // error at one of them says the same.
-    let mut diagnostics = invisible::scan(source);
-    let seen = diagnostics.len();
-    for d in builder.diagnostics {
-        let reported = matches!(*d.error, Error::Invisible { .. })
-            && diagnostics[..seen]
-                .iter()
-                .any(|s| s.span.start <= d.span.start && d.span.start < s.span.end);
-        if !reported {
-            diagnostics.push(d);
+    if masked.is_some() {
+        for d in &mut builder.diagnostics {
+            unmask(d, source);
         }
     }
+    diagnostics.append(&mut builder.diagnostics);
     Parsed {
         script,
         diagnostics,
@@ -100,18 +99,39 @@ pub fn parse(source: &str) -> Parsed {
     }
 }
 
-struct Builder {
+/// A word or token of a syntax error as the user wrote it (the error was
+/// found in the masked text), without the characters no one can see.
+fn unmask(d: &mut Diagnostic, source: &str) {
+    let written = invisible::clean(&source[d.span.range()]);
+    match &mut *d.error {
+        Error::Unexpected {
+            found: Found::Token(t),
+            ..
+        }
+        | Error::UnknownKeyword { word: t, .. }
+        | Error::UnknownUnit { word: t, .. }
+        | Error::StepOutsideTask { word: t }
+        | Error::KeywordAsName { word: t }
+        | Error::NumberWord { word: t } => *t = written,
+        _ => {}
+    }
+}
+
+struct Builder<'s> {
     diagnostics: Vec<Diagnostic>,
     /// Where in the file the text being built starts: a task body is parsed
     /// on its own (see `Builder::steps`), so pest's positions in it are
     /// shifted by this.
     base: usize,
+    /// The file as written, where names are read: pest reads a copy with
+    /// invisible characters masked, at the same offsets.
+    original: &'s str,
 }
 
 /// Task bodies at least this long (bytes) are read in two pieces at once.
 const PARALLEL_BODY: usize = 64 * 1024;
 
-impl Builder {
+impl Builder<'_> {
     /// The span of a pair without the whitespace and comments pest leaves at
     /// the end of a rule that ends in an optional or repeated part.
     fn span_of(&self, pair: &Pair<'_, Rule>) -> Span {
@@ -153,7 +173,7 @@ fn trimmed_len(text: &str) -> usize {
     }
 }
 
-impl Builder {
+impl Builder<'_> {
     /// The span of a token-like pair (an atomic rule: nothing trails it).
     fn leaf_span(&self, pair: &Pair<'_, Rule>) -> Span {
         let s = pair.as_span();
@@ -161,12 +181,18 @@ impl Builder {
     }
 }
 
-impl Builder {
+impl Builder<'_> {
     fn ident(&self, pair: Pair<'_, Rule>) -> Ident {
+        let span = self.leaf_span(&pair);
         Ident {
-            name: invisible::clean(pair.as_str()),
-            span: self.leaf_span(&pair),
+            name: self.name_at(span),
+            span,
         }
+    }
+
+    /// The name written at `span` of the file, without invisible characters.
+    fn name_at(&self, span: Span) -> String {
+        invisible::clean(&self.original[span.range()])
     }
 }
 
@@ -245,7 +271,7 @@ fn is_keyword_rule(rule: Rule) -> bool {
         )
 }
 
-impl Builder {
+impl Builder<'_> {
     /// A name. Keywords may name things: every name stands where the
     /// grammar expects one.
     fn name(&mut self, pair: Pair<'_, Rule>) -> Ident {
@@ -283,7 +309,9 @@ impl Builder {
             Rule::robot_item => {
                 let string = next_node(&mut inner)?;
                 let path_span = self.leaf_span(&string);
-                let text = string.into_inner().next().map(|p| p.as_str()).unwrap_or("");
+                // Between the quotes, as written.
+                let inner = path_span.start as usize + 1..path_span.end as usize - 1;
+                let text = self.original.get(inner).unwrap_or("");
                 Item::Robot(RobotDecl {
                     path: Spanned::new(unescape(text), path_span),
                     span,
@@ -577,9 +605,12 @@ impl Builder {
                 let keyword = inner.next().map(|k| k.as_str().to_string());
                 let name = inner
                     .find(|p| matches!(p.as_rule(), Rule::ident | Rule::task_name))
-                    .map(|p| Ident {
-                        name: invisible::clean(p.as_str()),
-                        span: self.leaf_span(&p).shifted(start),
+                    .map(|p| {
+                        let span = self.leaf_span(&p).shifted(start);
+                        Ident {
+                            name: self.name_at(span),
+                            span,
+                        }
                     });
                 (keyword, name)
             }
@@ -588,9 +619,12 @@ impl Builder {
                 let mut words = chunk.split_whitespace();
                 let first = words.next().unwrap_or("");
                 let name = match suggest::closest(first, ITEM_KEYWORDS.iter().copied()) {
-                    Some(_) => words.next().filter(|w| is_name(w)).map(|w| Ident {
-                        name: invisible::clean(w),
-                        span: find_word(chunk, w).shifted(start),
+                    Some(_) => words.next().filter(|w| is_name(w)).map(|w| {
+                        let span = find_word(chunk, w).shifted(start);
+                        Ident {
+                            name: self.name_at(span),
+                            span,
+                        }
                     }),
                     None => None,
                 };
@@ -621,6 +655,7 @@ impl Builder {
             let mut builder = Builder {
                 diagnostics: Vec::new(),
                 base: 0,
+                original: self.original,
             };
             let steps = builder.steps(second, start + split);
             (steps, builder.diagnostics)
@@ -707,7 +742,7 @@ impl Builder {
     }
 }
 
-impl Builder {
+impl Builder<'_> {
     /// The keyword and name of an item that parsed but could not be built.
     fn broken_from(&self, pair: &Pair<'_, Rule>) -> BrokenItem {
         let mut inner = pair.clone().into_inner();
@@ -734,7 +769,7 @@ fn is_clause(rule: Rule) -> bool {
     )
 }
 
-impl Builder {
+impl Builder<'_> {
     fn arms(&self, pair: Pair<'_, Rule>) -> Spanned<Arms> {
         let arms = match pair.as_str() {
             "left" => Arms::Left,
