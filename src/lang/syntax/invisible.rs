@@ -12,7 +12,7 @@ use pest::unicode::{
     SPACE_SEPARATOR, XID_CONTINUE,
 };
 
-use crate::lang::diag::{Diagnostic, Error};
+use crate::lang::diag::{Diagnostic, Error, Found};
 use crate::span::Span;
 
 /// Whether `c` is a character a reader cannot see. Blanks, tabs and line
@@ -157,6 +157,24 @@ pub(super) fn mask(source: &str) -> Option<String> {
     }
     // Whole characters were replaced by ASCII: the bytes are UTF-8.
     String::from_utf8(bytes).ok()
+}
+
+/// A word or token of a syntax error as the user wrote it (the error was
+/// found in the masked text), without the characters no one can see.
+pub(super) fn unmask(d: &mut Diagnostic, source: &str) {
+    let written = clean(&source[d.span.range()]);
+    match &mut *d.error {
+        Error::Unexpected {
+            found: Found::Token(t),
+            ..
+        }
+        | Error::UnknownKeyword { word: t, .. }
+        | Error::UnknownUnit { word: t, .. }
+        | Error::StepOutsideTask { word: t }
+        | Error::KeywordAsName { word: t }
+        | Error::NumberWord { word: t } => *t = written,
+        _ => {}
+    }
 }
 
 #[cfg(test)]

@@ -27,8 +27,10 @@ use crate::span::{Span, Spanned};
 mod errors;
 mod expr;
 mod invisible;
+mod rules;
 
 use expr::unescape;
+use rules::{is_clause, is_step_keyword_rule, is_token};
 
 use errors::{ITEM_KEYWORDS, find_word, form_of, is_name, syntax_error};
 
@@ -88,7 +90,7 @@ pub fn parse(source: &str) -> Parsed {
     };
     if masked.is_some() {
         for d in &mut builder.diagnostics {
-            unmask(d, source);
+            invisible::unmask(d, source);
         }
     }
     diagnostics.append(&mut builder.diagnostics);
@@ -96,24 +98,6 @@ pub fn parse(source: &str) -> Parsed {
         script,
         diagnostics,
         fatal: false,
-    }
-}
-
-/// A word or token of a syntax error as the user wrote it (the error was
-/// found in the masked text), without the characters no one can see.
-fn unmask(d: &mut Diagnostic, source: &str) {
-    let written = invisible::clean(&source[d.span.range()]);
-    match &mut *d.error {
-        Error::Unexpected {
-            found: Found::Token(t),
-            ..
-        }
-        | Error::UnknownKeyword { word: t, .. }
-        | Error::UnknownUnit { word: t, .. }
-        | Error::StepOutsideTask { word: t }
-        | Error::KeywordAsName { word: t }
-        | Error::NumberWord { word: t } => *t = written,
-        _ => {}
     }
 }
 
@@ -199,76 +183,6 @@ impl Builder<'_> {
 /// The next child that is not punctuation or a keyword.
 fn next_node<'i>(pairs: &mut Pairs<'i, Rule>) -> Option<Pair<'i, Rule>> {
     pairs.find(|p| !is_token(p.as_rule()))
-}
-
-fn is_token(rule: Rule) -> bool {
-    matches!(
-        rule,
-        Rule::lbrace
-            | Rule::rbrace
-            | Rule::lparen
-            | Rule::rparen
-            | Rule::comma
-            | Rule::equals
-            | Rule::arrow
-            | Rule::EOI
-    ) || is_keyword_rule(rule)
-}
-
-fn is_step_keyword_rule(rule: Rule) -> bool {
-    matches!(
-        rule,
-        Rule::kw_approach
-            | Rule::kw_grasp
-            | Rule::kw_lift
-            | Rule::kw_move
-            | Rule::kw_rotate
-            | Rule::kw_place
-            | Rule::kw_insert
-            | Rule::kw_release
-            | Rule::kw_retreat
-            | Rule::kw_wait
-            | Rule::kw_pick_and_place
-            | Rule::kw_pin_in_hole
-            | Rule::kw_rotate_translate
-    )
-}
-
-fn is_keyword_rule(rule: Rule) -> bool {
-    is_step_keyword_rule(rule)
-        || matches!(
-            rule,
-            Rule::kw_let
-                | Rule::kw_robot
-                | Rule::kw_object
-                | Rule::kw_fixture
-                | Rule::kw_controller
-                | Rule::kw_sensor
-                | Rule::kw_sim
-                | Rule::kw_task
-                | Rule::kw_to
-                | Rule::kw_in
-                | Rule::kw_into
-                | Rule::kw_with
-                | Rule::kw_by
-                | Rule::kw_on
-                | Rule::kw_depth
-                | Rule::kw_friction
-                | Rule::kw_path
-                | Rule::kw_force
-                | Rule::kw_ramp
-                | Rule::kw_over
-                | Rule::kw_x
-                | Rule::kw_from
-                | Rule::kw_at
-                | Rule::kw_size
-                | Rule::kw_mass
-                | Rule::kw_box
-                | Rule::kw_hole
-                | Rule::kw_width
-                | Rule::kw_quintic
-                | Rule::kw_exponential
-        )
 }
 
 impl Builder<'_> {
@@ -756,17 +670,6 @@ impl Builder<'_> {
             span: self.span_of(pair),
         }
     }
-}
-
-fn is_clause(rule: Rule) -> bool {
-    matches!(
-        rule,
-        Rule::in_clause
-            | Rule::rotate_clause
-            | Rule::path_clause
-            | Rule::force_clause
-            | Rule::friction_clause
-    )
 }
 
 impl Builder<'_> {
