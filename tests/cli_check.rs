@@ -147,3 +147,52 @@ fn robot_files_are_read_only_from_inside_the_root() {
     assert!(err.contains("nothing of it was read"), "{err}");
     assert!(!err.contains("root:"), "{err}");
 }
+
+/// The JSON report of a golden script.
+fn json_of(script: &str) -> serde_json::Value {
+    let (code, out, err) = duet(&["check", "--format", "json", script], None);
+    assert_eq!(code, 1, "{err}");
+    serde_json::from_str(&out).expect("valid JSON")
+}
+
+#[test]
+fn json_counts_the_robot_files_findings_and_has_no_line_0() {
+    // Two bad values in the robot file, and the script's `robot` line.
+    let v = json_of("tests/golden/check/fail/robot_bad.task");
+    let ds = v["diagnostics"].as_array().expect("diagnostics");
+    let errors = ds.iter().filter(|d| d["severity"] == "error").count();
+    assert_eq!(ds.len(), 3, "{v}");
+    assert_eq!(v["errors"], errors, "{v}");
+    assert_eq!(v["warnings"], ds.len() - errors, "{v}");
+    for d in ds {
+        assert!(d["line"].as_u64().is_some_and(|l| l >= 1), "{d}");
+        assert!(d["column"].as_u64().is_some_and(|c| c >= 1), "{d}");
+    }
+    // A robot file that cannot be read has no place in it: null, not 0.
+    let v = json_of("tests/golden/check/fail/robot_missing.task");
+    let ds = v["diagnostics"].as_array().expect("diagnostics");
+    assert_eq!(v["errors"], ds.len(), "{v}");
+    assert_eq!(ds[0]["code"], "duet::robot::io", "{v}");
+    for key in ["line", "column", "end_line", "end_column"] {
+        assert!(ds[0][key].is_null(), "{key}: {}", ds[0]);
+    }
+    assert_eq!(ds[1]["code"], "duet::robot::file", "{v}");
+    assert_eq!((&ds[1]["line"], &ds[1]["column"]), (&2.into(), &7.into()));
+}
+
+#[test]
+fn report_and_json_count_columns_in_characters_alike() {
+    let script = "tests/golden/check/fail/columns_non_ascii.task";
+    let v = json_of(script);
+    let d = &v["diagnostics"][0];
+    let (line, column) = (d["line"].as_u64(), d["column"].as_u64());
+    let (_, _, err) = duet(&["--color", "never", "check", script], None);
+    let header = format!(
+        "columns_non_ascii.task:{}:{}]",
+        line.unwrap_or(0),
+        column.unwrap_or(0)
+    );
+    assert!(err.contains(&header), "{header} in\n{err}");
+    // `  lift cräte by 5 kg`: the value is the 17th character, the 18th byte.
+    assert_eq!((line, column), (Some(15), Some(17)));
+}

@@ -4,7 +4,7 @@
 
 use std::fmt;
 
-use miette::{LabeledSpan, NamedSource, SourceCode};
+use miette::{LabeledSpan, MietteError, MietteSpanContents, NamedSource, SourceCode, SpanContents};
 use serde::Serialize;
 
 use super::finding::{Error, Finding};
@@ -56,6 +56,35 @@ impl SourceFile {
 
     pub fn line(&self, offset: usize) -> usize {
         self.lines.line(offset)
+    }
+}
+
+/// The text as miette reads it, except that the place a report names in
+/// its header (`[file:line:column]`, read with no lines of context) is
+/// located by [`SourceFile::line_col`]: miette counts a column in bytes,
+/// the JSON form and editors in characters.
+impl SourceCode for SourceFile {
+    fn read_span<'a>(
+        &'a self,
+        span: &miette::SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn SpanContents<'a> + 'a>, MietteError> {
+        let contents = self
+            .source
+            .read_span(span, context_lines_before, context_lines_after)?;
+        if context_lines_before > 0 {
+            return Ok(contents);
+        }
+        let (line, column) = self.line_col(contents.span().offset());
+        Ok(Box::new(MietteSpanContents::new_named(
+            self.name.clone(),
+            contents.data(),
+            *contents.span(),
+            line - 1,
+            column - 1,
+            contents.line_count(),
+        )))
     }
 }
 
@@ -119,8 +148,7 @@ impl miette::Diagnostic for Report<'_> {
     }
 
     fn source_code(&self) -> Option<&dyn SourceCode> {
-        self.has_source()
-            .then_some(&self.file.source as &dyn SourceCode)
+        self.has_source().then_some(self.file as &dyn SourceCode)
     }
 
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
@@ -175,12 +203,13 @@ pub struct JsonDiagnostic {
     pub message: String,
     pub label: String,
     pub help: Option<String>,
-    /// 1-based line of the start of the span.
-    pub line: usize,
+    /// 1-based line of the start of the span; `None` (`null`) for a finding
+    /// at no place in its file (a robot file that cannot be read).
+    pub line: Option<usize>,
     /// 1-based column (in characters) of the start of the span.
-    pub column: usize,
-    pub end_line: usize,
-    pub end_column: usize,
+    pub column: Option<usize>,
+    pub end_line: Option<usize>,
+    pub end_column: Option<usize>,
     pub related: Vec<JsonRelated>,
 }
 
@@ -196,6 +225,17 @@ pub struct JsonReport {
     pub diagnostics: Vec<JsonDiagnostic>,
     pub errors: usize,
     pub warnings: usize,
+}
+
+impl JsonReport {
+    /// Puts `first` (the robot file's own findings) before the script's,
+    /// and counts them too.
+    pub fn prepend(&mut self, first: &[JsonDiagnostic]) {
+        self.diagnostics.splice(0..0, first.iter().cloned());
+        let errors = |d: &&JsonDiagnostic| d.severity == Severity::Error;
+        self.errors = self.diagnostics.iter().filter(errors).count();
+        self.warnings = self.diagnostics.len() - self.errors;
+    }
 }
 
 pub fn to_json(file: &SourceFile, diagnostics: &[Finding]) -> JsonReport {
@@ -214,10 +254,10 @@ pub fn to_json(file: &SourceFile, diagnostics: &[Finding]) -> JsonReport {
                     message: wording.message,
                     label: wording.label,
                     help: wording.help,
-                    line,
-                    column,
-                    end_line,
-                    end_column,
+                    line: Some(line),
+                    column: Some(column),
+                    end_line: Some(end_line),
+                    end_column: Some(end_column),
                     related: d
                         .related
                         .iter()

@@ -3,7 +3,7 @@
 
 use pest::iterators::Pair;
 
-use super::{Builder, Rule, pair_is_reserved};
+use super::{Builder, Rule};
 use crate::lang::ast::*;
 use crate::lang::diag::{Diagnostic, Error};
 use crate::lang::limits;
@@ -14,7 +14,7 @@ pub(super) fn unescape(text: &str) -> String {
     text.replace("\\\"", "\"").replace("\\\\", "\\")
 }
 
-impl Builder {
+impl Builder<'_> {
     pub(super) fn primary(&self, pair: Pair<'_, Rule>) -> Result<Expr, Diagnostic> {
         let span = self.span_of(&pair);
         let rule = pair.as_rule();
@@ -61,31 +61,25 @@ impl Builder {
                 }
             }
             Rule::name => {
-                let text = pair.as_str();
+                let text = &self.original[span.range()];
                 let start = span.start as usize;
                 let (base, member) = match text.split_once('.') {
                     Some((b, m)) => (b, Some(m)),
                     None => (text, None),
                 };
+                let at = start + base.len() + 1;
                 let base = Ident {
-                    name: base.to_string(),
+                    name: self.name_at(Span::new(start, start + base.len())),
                     span: Span::new(start, start + base.len()),
                 };
-                if pair_is_reserved(&base) {
-                    let word = base.name.clone();
-                    return Err(Diagnostic::new(Error::KeywordAsName { word }, base.span));
-                }
                 match member {
-                    Some(m) => {
-                        let at = start + base.name.len() + 1;
-                        ExprKind::Anchor {
-                            base,
-                            member: Ident {
-                                name: m.to_string(),
-                                span: Span::new(at, at + m.len()),
-                            },
-                        }
-                    }
+                    Some(m) => ExprKind::Anchor {
+                        base,
+                        member: Ident {
+                            name: self.name_at(Span::new(at, at + m.len())),
+                            span: Span::new(at, at + m.len()),
+                        },
+                    },
                     None => ExprKind::Name(base),
                 }
             }
@@ -131,7 +125,7 @@ pub(super) fn split_quantity(text: &str) -> (&str, Option<(usize, &str)>) {
     }
 }
 
-impl Builder {
+impl Builder<'_> {
     /// Orders the flat list `primary (op primary)*` of an `expr` pair by
     /// precedence: `*` and `/` before `+` and `-`, each left to right. Nesting
     /// depth is bounded by `limits::check_nesting`, which runs before pest.

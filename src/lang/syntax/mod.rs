@@ -26,10 +26,13 @@ use crate::span::{Span, Spanned};
 
 mod errors;
 mod expr;
+mod invisible;
+mod rules;
 
 use expr::unescape;
+use rules::{is_clause, is_step_keyword_rule, is_token};
 
-use errors::{ITEM_KEYWORDS, find_word, form_of, is_keyword, is_name, syntax_error};
+use errors::{ITEM_KEYWORDS, find_word, form_of, is_name, syntax_error};
 
 /// The grammar, in a module of its own so that pest's `Rule` stays inside
 /// this folder.
@@ -61,11 +64,17 @@ pub fn parse(source: &str) -> Parsed {
             fatal: true,
         };
     }
+    // Characters a reader cannot see are reported here, once each, and the
+    // grammar reads a copy with them masked (the same offsets).
+    let mut diagnostics = invisible::scan(source);
+    let masked = invisible::mask(source);
+    let text = masked.as_deref().unwrap_or(source);
     let mut builder = Builder {
         diagnostics: Vec::new(),
         base: 0,
+        original: source,
     };
-    let script = match TaskParser::parse(Rule::script, source) {
+    let script = match TaskParser::parse(Rule::script, text) {
         Ok(mut pairs) => match pairs.next() {
             Some(script) => builder.script(script),
             None => Script::default(),
@@ -75,29 +84,38 @@ pub fn parse(source: &str) -> Parsed {
         Err(e) => {
             builder
                 .diagnostics
-                .push(syntax_error(&e, source, 0, source.len()));
+                .push(syntax_error(&e, text, 0, text.len()));
             Script::default()
         }
     };
+    if masked.is_some() {
+        for d in &mut builder.diagnostics {
+            invisible::unmask(d, source);
+        }
+    }
+    diagnostics.append(&mut builder.diagnostics);
     Parsed {
         script,
-        diagnostics: builder.diagnostics,
+        diagnostics,
         fatal: false,
     }
 }
 
-struct Builder {
+struct Builder<'s> {
     diagnostics: Vec<Diagnostic>,
     /// Where in the file the text being built starts: a task body is parsed
     /// on its own (see `Builder::steps`), so pest's positions in it are
     /// shifted by this.
     base: usize,
+    /// The file as written, where names are read: pest reads a copy with
+    /// invisible characters masked, at the same offsets.
+    original: &'s str,
 }
 
 /// Task bodies at least this long (bytes) are read in two pieces at once.
 const PARALLEL_BODY: usize = 64 * 1024;
 
-impl Builder {
+impl Builder<'_> {
     /// The span of a pair without the whitespace and comments pest leaves at
     /// the end of a rule that ends in an optional or repeated part.
     fn span_of(&self, pair: &Pair<'_, Rule>) -> Span {
@@ -139,12 +157,7 @@ fn trimmed_len(text: &str) -> usize {
     }
 }
 
-/// Whether a name is a reserved word (task and block names may be any word).
-fn pair_is_reserved(id: &Ident) -> bool {
-    is_keyword(&id.name)
-}
-
-impl Builder {
+impl Builder<'_> {
     /// The span of a token-like pair (an atomic rule: nothing trails it).
     fn leaf_span(&self, pair: &Pair<'_, Rule>) -> Span {
         let s = pair.as_span();
@@ -152,12 +165,18 @@ impl Builder {
     }
 }
 
-impl Builder {
+impl Builder<'_> {
     fn ident(&self, pair: Pair<'_, Rule>) -> Ident {
+        let span = self.leaf_span(&pair);
         Ident {
-            name: pair.as_str().to_string(),
-            span: self.leaf_span(&pair),
+            name: self.name_at(span),
+            span,
         }
+    }
+
+    /// The name written at `span` of the file, without invisible characters.
+    fn name_at(&self, span: Span) -> String {
+        invisible::clean(&self.original[span.range()])
     }
 }
 
@@ -166,91 +185,11 @@ fn next_node<'i>(pairs: &mut Pairs<'i, Rule>) -> Option<Pair<'i, Rule>> {
     pairs.find(|p| !is_token(p.as_rule()))
 }
 
-fn is_token(rule: Rule) -> bool {
-    matches!(
-        rule,
-        Rule::lbrace
-            | Rule::rbrace
-            | Rule::lparen
-            | Rule::rparen
-            | Rule::comma
-            | Rule::equals
-            | Rule::arrow
-            | Rule::EOI
-    ) || is_keyword_rule(rule)
-}
-
-fn is_step_keyword_rule(rule: Rule) -> bool {
-    matches!(
-        rule,
-        Rule::kw_approach
-            | Rule::kw_grasp
-            | Rule::kw_lift
-            | Rule::kw_move
-            | Rule::kw_rotate
-            | Rule::kw_place
-            | Rule::kw_insert
-            | Rule::kw_release
-            | Rule::kw_retreat
-            | Rule::kw_wait
-            | Rule::kw_pick_and_place
-            | Rule::kw_pin_in_hole
-            | Rule::kw_rotate_translate
-    )
-}
-
-fn is_keyword_rule(rule: Rule) -> bool {
-    is_step_keyword_rule(rule)
-        || matches!(
-            rule,
-            Rule::kw_let
-                | Rule::kw_robot
-                | Rule::kw_object
-                | Rule::kw_fixture
-                | Rule::kw_controller
-                | Rule::kw_sensor
-                | Rule::kw_sim
-                | Rule::kw_task
-                | Rule::kw_to
-                | Rule::kw_in
-                | Rule::kw_into
-                | Rule::kw_with
-                | Rule::kw_by
-                | Rule::kw_on
-                | Rule::kw_depth
-                | Rule::kw_friction
-                | Rule::kw_path
-                | Rule::kw_force
-                | Rule::kw_ramp
-                | Rule::kw_over
-                | Rule::kw_x
-                | Rule::kw_from
-                | Rule::kw_at
-                | Rule::kw_size
-                | Rule::kw_mass
-                | Rule::kw_box
-                | Rule::kw_hole
-                | Rule::kw_width
-                | Rule::kw_quintic
-                | Rule::kw_exponential
-        )
-}
-
-impl Builder {
-    /// A name; keywords are refused (and reported) but kept, so that the
-    /// rest of the item is still checked.
+impl Builder<'_> {
+    /// A name. Keywords may name things: every name stands where the
+    /// grammar expects one.
     fn name(&mut self, pair: Pair<'_, Rule>) -> Ident {
-        let reservable = pair.as_rule() == Rule::ident;
-        let id = self.ident(pair);
-        if reservable && pair_is_reserved(&id) {
-            self.diagnostics.push(Diagnostic::new(
-                Error::KeywordAsName {
-                    word: id.name.clone(),
-                },
-                id.span,
-            ));
-        }
-        id
+        self.ident(pair)
     }
 
     fn script(&mut self, pair: Pair<'_, Rule>) -> Script {
@@ -284,7 +223,9 @@ impl Builder {
             Rule::robot_item => {
                 let string = next_node(&mut inner)?;
                 let path_span = self.leaf_span(&string);
-                let text = string.into_inner().next().map(|p| p.as_str()).unwrap_or("");
+                // Between the quotes, as written.
+                let inner = path_span.start as usize + 1..path_span.end as usize - 1;
+                let text = self.original.get(inner).unwrap_or("");
                 Item::Robot(RobotDecl {
                     path: Spanned::new(unescape(text), path_span),
                     span,
@@ -578,9 +519,12 @@ impl Builder {
                 let keyword = inner.next().map(|k| k.as_str().to_string());
                 let name = inner
                     .find(|p| matches!(p.as_rule(), Rule::ident | Rule::task_name))
-                    .map(|p| Ident {
-                        name: p.as_str().to_string(),
-                        span: self.leaf_span(&p).shifted(start),
+                    .map(|p| {
+                        let span = self.leaf_span(&p).shifted(start);
+                        Ident {
+                            name: self.name_at(span),
+                            span,
+                        }
                     });
                 (keyword, name)
             }
@@ -589,9 +533,12 @@ impl Builder {
                 let mut words = chunk.split_whitespace();
                 let first = words.next().unwrap_or("");
                 let name = match suggest::closest(first, ITEM_KEYWORDS.iter().copied()) {
-                    Some(_) => words.next().filter(|w| is_name(w)).map(|w| Ident {
-                        name: w.to_string(),
-                        span: find_word(chunk, w).shifted(start),
+                    Some(_) => words.next().filter(|w| is_name(w)).map(|w| {
+                        let span = find_word(chunk, w).shifted(start);
+                        Ident {
+                            name: self.name_at(span),
+                            span,
+                        }
                     }),
                     None => None,
                 };
@@ -622,6 +569,7 @@ impl Builder {
             let mut builder = Builder {
                 diagnostics: Vec::new(),
                 base: 0,
+                original: self.original,
             };
             let steps = builder.steps(second, start + split);
             (steps, builder.diagnostics)
@@ -708,7 +656,7 @@ impl Builder {
     }
 }
 
-impl Builder {
+impl Builder<'_> {
     /// The keyword and name of an item that parsed but could not be built.
     fn broken_from(&self, pair: &Pair<'_, Rule>) -> BrokenItem {
         let mut inner = pair.clone().into_inner();
@@ -724,18 +672,7 @@ impl Builder {
     }
 }
 
-fn is_clause(rule: Rule) -> bool {
-    matches!(
-        rule,
-        Rule::in_clause
-            | Rule::rotate_clause
-            | Rule::path_clause
-            | Rule::force_clause
-            | Rule::friction_clause
-    )
-}
-
-impl Builder {
+impl Builder<'_> {
     fn arms(&self, pair: Pair<'_, Rule>) -> Spanned<Arms> {
         let arms = match pair.as_str() {
             "left" => Arms::Left,
