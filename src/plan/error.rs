@@ -99,6 +99,37 @@ pub enum PlanError {
     /// An exponential path with m (or n) below 2 starts with a jump in
     /// velocity or an unbounded acceleration.
     AbruptStart { axis: &'static str, power: f64 },
+    /// A squeeze harder than the arms can hold: the torques (or the pads
+    /// pressed into the faces) go beyond what the arms can do on every step
+    /// that keeps it. Reported on the step that sets it, in place of those
+    /// findings.
+    SqueezeTooHard {
+        /// The squeeze the step sets, N.
+        force: f64,
+        /// The largest squeeze the arms can hold (two significant digits,
+        /// rounded down), N.
+        fits: f64,
+        /// The worst finding it causes, if it is a torque limit.
+        because: Option<Box<PlanError>>,
+        set_by: SqueezeSetBy,
+    },
+    /// The friction is so low that the squeeze that carries the weight is
+    /// more than the arms can hold.
+    FrictionTooLow {
+        friction: f64,
+        /// The squeeze that holds the weight at rest, m·g/(2μ), N.
+        hold: f64,
+        /// The largest squeeze the arms can hold, N.
+        fits: f64,
+        /// A friction with which the squeeze that fits carries the weight
+        /// twice over, if there is one (at most 1) that holds the object
+        /// through its motions.
+        friction_needed: Option<f64>,
+        /// The heaviest object that squeeze carries twice over with friction
+        /// 1, kg.
+        mass_fits: f64,
+        set_by: SqueezeSetBy,
+    },
     /// The plan would need more samples than duet keeps.
     TooLong {
         duration: f64,
@@ -108,7 +139,34 @@ pub enum PlanError {
     },
 }
 
+/// Which clause sets a squeeze, for the help that changes it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SqueezeSetBy {
+    /// A `grasp` step (`with F`).
+    Grasp,
+    /// The grasp of a primitive (`with force F`).
+    Primitive,
+    /// `with force F` of a step.
+    Force,
+    /// `with force ramp F1 -> F2 over T`.
+    Ramp,
+}
+
 impl PlanError {
+    /// When it happens, s, for findings at one instant.
+    pub fn time(&self) -> Option<f64> {
+        match *self {
+            PlanError::Unreachable { time, .. }
+            | PlanError::NearSingular { time, .. }
+            | PlanError::JointLimit { time, .. }
+            | PlanError::TorqueLimit { time, .. }
+            | PlanError::TipTooFast { time, .. }
+            | PlanError::GripSlips { time, .. }
+            | PlanError::NotFinite { time, .. } => Some(time),
+            _ => None,
+        }
+    }
+
     /// The stable code, e.g. `duet::plan::reach`.
     pub fn code(&self) -> &'static str {
         match self {
@@ -121,6 +179,8 @@ impl PlanError {
             PlanError::FacesNotOpposed { .. } => "duet::plan::faces",
             PlanError::Unsettled { .. } => "duet::plan::unsettled",
             PlanError::AbruptStart { .. } => "duet::plan::abrupt",
+            PlanError::SqueezeTooHard { .. } => "duet::plan::squeeze",
+            PlanError::FrictionTooLow { .. } => "duet::plan::friction",
             PlanError::TooLong { .. } => "duet::plan::too_long",
             PlanError::TooShort { .. } => "duet::plan::too_short",
             PlanError::NotFinite { .. } => "duet::plan::finite",
@@ -139,7 +199,10 @@ impl PlanError {
             | PlanError::NotFinite { arm, .. } => (d, Some(arm), 0),
             PlanError::JointLimit { arm, joint, .. }
             | PlanError::TorqueLimit { arm, joint, .. } => (d, Some(arm), joint),
-            PlanError::FacesNotOpposed { .. } | PlanError::TooLong { .. } => (d, None, 0),
+            PlanError::FacesNotOpposed { .. }
+            | PlanError::TooLong { .. }
+            | PlanError::SqueezeTooHard { .. }
+            | PlanError::FrictionTooLow { .. } => (d, None, 0),
             PlanError::Unsettled { axis, .. } | PlanError::AbruptStart { axis, .. } => {
                 (d, None, usize::from(axis == "y"))
             }
@@ -167,6 +230,8 @@ impl PlanError {
             PlanError::Unsettled { reached, .. } => -reached,
             PlanError::AbruptStart { power, .. } => -power,
             PlanError::TooLong { samples, .. } => samples as f64,
+            PlanError::SqueezeTooHard { force, .. } => force,
+            PlanError::FrictionTooLow { hold, .. } => hold,
             PlanError::TooShort { duration, .. } => -duration,
             PlanError::NotFinite { time, .. } => -time,
         }

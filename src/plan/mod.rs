@@ -17,8 +17,9 @@ pub mod path;
 pub mod phases;
 pub mod reference;
 pub mod sample;
+mod squeeze;
 
-pub use error::{PlanError, PlanIssue};
+pub use error::{PlanError, PlanIssue, SqueezeSetBy};
 pub use phases::{Chain, Phase};
 pub use reference::ReferenceModel;
 pub use sample::{ArmTrack, PhaseStats, Samples};
@@ -140,7 +141,8 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         .iter()
         .map(|d| std::array::from_fn(|k| d[k] * inertia[k] * (1.0 + lambda * lambda).sqrt()))
         .collect();
-    let mut issues = root_causes(findings.issues);
+    let issues = root_causes(findings.issues);
+    let mut issues = squeeze::squeeze_causes(program, robot, reference, &phases, dt, issues);
     // By operation, then arm and joint: the same every run.
     issues.sort_by_key(|i| {
         let (_, arm, joint) = i.error.key();
@@ -164,8 +166,9 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
 
 /// Drops findings that follow from another one of the same operation and
 /// arm: beyond its reach, or near it, or in a step too short to follow, an
-/// arm's torques and speeds blow up; a grip on faces that do not face each
-/// other cannot be judged.
+/// arm's torques and speeds blow up, and where its numbers are not finite
+/// they mean nothing; a grip on faces that do not face each other cannot be
+/// judged.
 fn root_causes(issues: Vec<PlanIssue>) -> Vec<PlanIssue> {
     let has = |op: usize, arm: Option<ArmSide>, f: fn(&PlanError) -> bool| {
         issues
@@ -181,14 +184,15 @@ fn root_causes(issues: Vec<PlanIssue>) -> Vec<PlanIssue> {
             let arm = i.error.key().1;
             let unreachable = has(i.op, arm, |e| matches!(e, PlanError::Unreachable { .. }));
             let singular = has(i.op, arm, |e| matches!(e, PlanError::NearSingular { .. }));
+            let overflow = has(i.op, arm, |e| matches!(e, PlanError::NotFinite { .. }));
             // A step too short to follow makes speeds and forces blow up.
             let short = has(i.op, None, |e| matches!(e, PlanError::TooShort { .. }));
             match i.error {
                 PlanError::NearSingular { .. } => !unreachable && !short,
                 PlanError::TorqueLimit { .. }
                 | PlanError::TipTooFast { .. }
-                | PlanError::JointLimit { .. } => !unreachable && !singular && !short,
-                PlanError::GripSlips { .. } => !faces && !short,
+                | PlanError::JointLimit { .. } => !unreachable && !singular && !short && !overflow,
+                PlanError::GripSlips { .. } => !faces && !short && !overflow,
                 _ => true,
             }
         })

@@ -3,7 +3,7 @@
 
 use crate::lang::units::Dim;
 use crate::lang::wording::{Wording, quantity, round, w};
-use crate::plan::PlanError;
+use crate::plan::{PlanError, SqueezeSetBy};
 
 fn at(time: f64) -> String {
     format!("t = {} s", round(time, 2))
@@ -13,6 +13,20 @@ fn length(v: f64) -> String {
     quantity(v, Dim::LENGTH)
 }
 
+fn force(v: f64) -> String {
+    quantity(v, Dim::FORCE)
+}
+
+/// A number of two significant digits, as the plan rounded it (0.052, 95).
+fn two_digits(v: f64) -> String {
+    let digits = if v > 0.0 && v.is_finite() {
+        (1 - v.log10().floor() as i64).clamp(0, 12) as usize
+    } else {
+        0
+    };
+    round(v, digits)
+}
+
 /// The words of a finding of the plan.
 pub fn describe(e: &PlanError) -> Wording {
     match e {
@@ -20,19 +34,101 @@ pub fn describe(e: &PlanError) -> Wording {
         | PlanError::NearSingular { .. }
         | PlanError::JointLimit { .. }
         | PlanError::TorqueLimit { .. }
-        | PlanError::TipTooFast { .. }
-        | PlanError::GripSlips { .. } => arms(e),
+        | PlanError::TipTooFast { .. } => arms(e),
+        PlanError::GripSlips { .. } => grip(e),
         PlanError::TooShort { .. }
         | PlanError::NotFinite { .. }
         | PlanError::FacesNotOpposed { .. }
         | PlanError::Unsettled { .. }
         | PlanError::TooLong { .. }
         | PlanError::AbruptStart { .. } => timing(e),
+        PlanError::SqueezeTooHard { .. } | PlanError::FrictionTooLow { .. } => squeeze(e),
+    }
+}
+
+/// A squeeze the arms cannot hold, on the step that sets it.
+fn squeeze(e: &PlanError) -> Wording {
+    match e {
+        PlanError::SqueezeTooHard {
+            force: f,
+            fits,
+            because,
+            set_by,
+        } => {
+            let why = match because.as_deref() {
+                Some(PlanError::TorqueLimit {
+                    arm,
+                    joint,
+                    torque,
+                    limit,
+                    ..
+                }) => format!(
+                    "joint {joint} of the {arm} arm would need {} N·m, more than its limit of {} N·m",
+                    round(torque.abs(), 1),
+                    round(*limit, 1)
+                ),
+                _ => "the pads pressed that far into the faces take the tips where the arms cannot follow".into(),
+            };
+            let fits = two_digits(*fits);
+            let help = match set_by {
+                SqueezeSetBy::Grasp => format!("grasp with at most {fits} N (`with {fits} N`)"),
+                SqueezeSetBy::Force | SqueezeSetBy::Primitive => {
+                    format!("squeeze with at most {fits} N (`with force {fits} N`)")
+                }
+                SqueezeSetBy::Ramp => format!("keep both ends of the ramp at most {fits} N"),
+            };
+            w(
+                format!(
+                    "a squeeze of {} is more than the arms can hold: {why}",
+                    force(*f)
+                ),
+                format!("squeezes {}", force(*f)),
+                Some(help),
+            )
+        }
+        PlanError::FrictionTooLow {
+            friction,
+            hold,
+            fits,
+            friction_needed,
+            mass_fits,
+            set_by,
+        } => {
+            let fits = two_digits(*fits);
+            let help = match (friction_needed, set_by) {
+                (Some(mu), SqueezeSetBy::Grasp) => format!(
+                    "raise the friction and squeeze at most {fits} N: `with {fits} N friction {}` carries the object twice over",
+                    two_digits(*mu)
+                ),
+                (Some(mu), SqueezeSetBy::Primitive) => format!(
+                    "raise the friction and squeeze at most {fits} N: `with force {fits} N friction {}` carries the object twice over",
+                    two_digits(*mu)
+                ),
+                (Some(mu), _) => format!(
+                    "raise the friction of the grasp to {} and squeeze at most {fits} N here",
+                    two_digits(*mu)
+                ),
+                (None, _) => format!(
+                    "no squeeze the arms can hold carries this object: make it at most {} heavy",
+                    quantity(*mass_fits, Dim::MASS)
+                ),
+            };
+            w(
+                format!(
+                    "with friction {} the grip must squeeze at least {} to carry the object, more than the {fits} N the arms can hold",
+                    round(*friction, 4),
+                    force(*hold)
+                ),
+                format!("friction {}", round(*friction, 4)),
+                Some(help),
+            )
+        }
+        _ => w(e.code(), "", None),
     }
 }
 
 /// What the arms cannot do: reach, singular poses, joint and torque limits,
-/// tip speed, grip.
+/// tip speed.
 fn arms(e: &PlanError) -> Wording {
     match *e {
         PlanError::Unreachable {
@@ -43,7 +139,9 @@ fn arms(e: &PlanError) -> Wording {
             reach_max,
             carrying,
         } => {
-            let why = if distance > reach_max {
+            let why = if !distance.is_finite() {
+                "farther from its base than any number duet computes".to_string()
+            } else if distance > reach_max {
                 format!(
                     "{} from its base, beyond its reach of {}",
                     length(distance),
@@ -130,35 +228,56 @@ fn arms(e: &PlanError) -> Wording {
             format!("too fast at {}", at(time)),
             Some("give the step more time with `in`".into()),
         ),
-        PlanError::GripSlips {
-            arm,
-            time,
-            force,
-            friction,
-            needed,
-            phase,
-        } => {
-            let at_least = (needed * 1.1).ceil();
-            // While the object only hangs in the grip (the squeeze phase of
-            // a grasp, a wait) only a harder grasp helps.
-            let help = if matches!(phase, "squeeze" | "wait") {
-                format!("grasp with at least {at_least} N (`grasp ... with {at_least} N`)")
-            } else {
-                format!("squeeze harder (`with force {at_least} N`), or give the step more time")
-            };
-            w(
-                format!(
-                    "the grip slips: to hold the object through this motion the {arm} tip needs a squeeze of {} N (friction {}), but the plan squeezes {} N",
-                    round(needed, 2),
-                    round(friction, 3),
-                    round(force, 2)
-                ),
-                format!("slips at {}", at(time)),
-                Some(help),
-            )
-        }
         _ => w(e.code(), "", None),
     }
+}
+
+/// A grip that slips in the planned motion.
+fn grip(e: &PlanError) -> Wording {
+    let PlanError::GripSlips {
+        arm,
+        time,
+        force,
+        friction,
+        needed,
+        phase,
+    } = *e
+    else {
+        return w(e.code(), "", None);
+    };
+    let label = format!("slips at {}", at(time));
+    if !needed.is_finite() {
+        // No number past what duet computes: say that no squeeze holds.
+        return w(
+            format!(
+                "the grip slips: no squeeze of the {arm} tip holds the object through this motion (friction {}, squeeze {} N)",
+                round(friction, 3),
+                round(force, 2)
+            ),
+            label,
+            Some(format!(
+                "give the {phase} more time, so that it moves the object more gently"
+            )),
+        );
+    }
+    let at_least = (needed * 1.1).ceil();
+    // While the object only hangs in the grip (the squeeze phase of a grasp,
+    // a wait) only a harder grasp helps.
+    let help = if matches!(phase, "squeeze" | "wait") {
+        format!("grasp with at least {at_least} N (`grasp ... with {at_least} N`)")
+    } else {
+        format!("squeeze harder (`with force {at_least} N`), or give the step more time")
+    };
+    w(
+        format!(
+            "the grip slips: to hold the object through this motion the {arm} tip needs a squeeze of {} N (friction {}), but the plan squeezes {} N",
+            round(needed, 2),
+            round(friction, 3),
+            round(force, 2)
+        ),
+        label,
+        Some(help),
+    )
 }
 
 /// What the timing, the paths or the numbers do not allow.
