@@ -142,6 +142,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         .map(|d| std::array::from_fn(|k| d[k] * inertia[k] * (1.0 + lambda * lambda).sqrt()))
         .collect();
     let issues = root_causes(findings.issues);
+    let issues = once_at_boundaries(issues, &phases, dt);
     let mut issues = squeeze::squeeze_causes(program, robot, reference, &phases, dt, issues);
     // By operation, then arm and joint: the same every run.
     issues.sort_by_key(|i| {
@@ -197,6 +198,41 @@ fn root_causes(issues: Vec<PlanIssue>) -> Vec<PlanIssue> {
             }
         })
         .cloned()
+        .collect()
+}
+
+/// A pose out of reach, near singular or past a joint limit where one step
+/// ends and the next begins is the doing of the step that moves there: the
+/// next one only starts from it. A finding of the next step at its very
+/// first instant is dropped when the step before has one of the same kind
+/// and arm.
+fn once_at_boundaries(issues: Vec<PlanIssue>, phases: &[Phase], dt: f64) -> Vec<PlanIssue> {
+    // How far apart the checks look (sample::Sampler::run_sides).
+    let span = dt.min(phases.last().map_or(dt, |p| p.end));
+    let spacing = span / (span / sample::CHECK_PERIOD).ceil().max(1.0);
+    let starts_there = |i: &PlanIssue| {
+        let pose = matches!(
+            i.error,
+            PlanError::Unreachable { .. }
+                | PlanError::NearSingular { .. }
+                | PlanError::JointLimit { .. }
+        );
+        let (Some(t), Some(k)) = (i.error.time(), phases.iter().position(|p| p.op == i.op)) else {
+            return false;
+        };
+        let Some(before) = k.checked_sub(1).map(|b| phases[b].op) else {
+            return false;
+        };
+        pose && t - phases[k].start <= spacing * (1.0 + 1e-6)
+            && issues
+                .iter()
+                .any(|j| j.op == before && j.error.key() == i.error.key())
+    };
+    let keep: Vec<bool> = issues.iter().map(|i| !starts_there(i)).collect();
+    issues
+        .into_iter()
+        .zip(keep)
+        .filter_map(|(i, k)| k.then_some(i))
         .collect()
 }
 
