@@ -285,7 +285,10 @@ impl Lowering<'_, '_> {
         let (force, force_span) = match (head_force, tail.force) {
             (Some(f), _) => f,
             (None, Some((Force::Constant(f), s))) => (f, s),
-            (None, Some((Force::Ramp { .. }, s))) => {
+            (None, Some((Force::Ramp { to, .. }, s))) => {
+                // A grasp squeezes up to one force over its second half: the
+                // ramp is the mistake. The grasp still happens, to the force
+                // the ramp ends at, so that the steps after it hold the object.
                 self.diagnostics.push(Diagnostic::new(
                     Error::ClauseNotAllowed {
                         clause: "with force ramp",
@@ -293,7 +296,7 @@ impl Lowering<'_, '_> {
                     },
                     s,
                 ));
-                return;
+                (to, s)
             }
             (None, None) => (
                 (GRIP_SAFETY * weight / (2.0 * friction)).max(MIN_GRIP),
