@@ -318,12 +318,18 @@ pub enum Error {
     NotApproached {
         object: String,
     },
+    /// The grip does not carry the weight: 2·μ·F < m·g, or one of them is
+    /// beyond any number duet computes.
     WeakGrip {
         object: String,
         force: f64,
         friction: f64,
+        mass: f64,
         weight: f64,
+        /// The squeeze that would, m·g/(2μ) (may be infinite).
         needed: f64,
+        /// The friction grasps have by default (the robot's).
+        default_friction: f64,
     },
     Overlap {
         object: String,

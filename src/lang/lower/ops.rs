@@ -241,14 +241,18 @@ impl Lowering<'_, '_> {
     fn check_grip(&mut self, id: ObjectId, force: f64, friction: f64, span: Span) {
         let Some(mass) = self.mass(id) else { return };
         let weight = mass * self.ctx.gravity;
-        if 2.0 * friction * force < weight {
+        // A weight or a grip beyond any finite number carries nothing.
+        let finite = weight.is_finite() && force.is_finite();
+        if !finite || 2.0 * friction * force < weight {
             self.diagnostics.push(Diagnostic::new(
                 Error::WeakGrip {
                     object: self.object_name(id),
                     force,
                     friction,
+                    mass,
                     weight,
                     needed: weight / (2.0 * friction),
+                    default_friction: self.ctx.friction,
                 },
                 span,
             ));

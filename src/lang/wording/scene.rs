@@ -44,28 +44,85 @@ pub(super) fn held_and_grip(error: &Error) -> Wording {
                 "add `approach both to {object}` before, or use `pick_and_place`"
             )),
         ),
-        Error::WeakGrip {
-            object,
-            force,
-            friction,
-            weight,
-            needed,
-        } => w(
-            format!(
-                "the grip cannot carry `{object}`: 2·μ·F = 2 × {} × {} = {} is less than its weight {}",
-                round(*friction, 3),
-                self::force(*force),
-                self::force(2.0 * friction * force),
-                self::force(*weight)
-            ),
-            "grip too weak",
-            Some(format!(
-                "squeeze with at least {} (or raise the friction)",
-                self::force(*needed)
-            )),
-        ),
+        Error::WeakGrip { .. } => weak_grip(error),
         _ => unlisted(error),
     }
+}
+
+/// A grip that does not carry the weight. No number beyond what duet
+/// computes is printed: a weight or a squeeze that overflows is said to.
+fn weak_grip(error: &Error) -> Wording {
+    let Error::WeakGrip {
+        ref object,
+        force,
+        friction,
+        mass,
+        weight,
+        needed,
+        default_friction,
+    } = *error
+    else {
+        return unlisted(error);
+    };
+    let mu = round(friction, 4);
+    if !weight.is_finite() {
+        return w(
+            format!(
+                "`{object}` is too heavy to carry: its weight, {} × g, is beyond any force duet computes",
+                quantity(mass, Dim::MASS)
+            ),
+            "weight beyond any force",
+            Some(format!(
+                "give `{object}` a mass two arms can carry, such as `mass 0.5 kg`"
+            )),
+        );
+    }
+    if !force.is_finite() {
+        // The default grip, twice what the weight needs, overflows.
+        let raise = if default_friction > friction {
+            default_friction
+        } else {
+            1.0
+        };
+        return w(
+            format!(
+                "with friction {mu} no squeeze carries `{object}`: the grip its weight of {} needs is beyond any force duet computes",
+                self::force(weight)
+            ),
+            "friction too low",
+            Some(format!(
+                "raise the friction (`friction {}`)",
+                round(raise, 4)
+            )),
+        );
+    }
+    let help = if needed.is_finite() {
+        format!(
+            "squeeze with at least {} (or raise the friction)",
+            self::force(needed)
+        )
+    } else {
+        // The friction, not the squeeze, is what is missing.
+        let mu_needed = (weight / (2.0 * force) * 1e4).ceil() / 1e4;
+        if mu_needed <= 1.0 {
+            format!("raise the friction to at least {}", round(mu_needed, 4))
+        } else {
+            format!(
+                "raise the friction to 1 and squeeze with at least {}",
+                self::force(weight / 2.0)
+            )
+        }
+    };
+    w(
+        format!(
+            "the grip cannot carry `{object}`: 2·μ·F = 2 × {mu} × {} = {} is less than its weight {}",
+            self::force(force),
+            self::force(2.0 * friction * force),
+            self::force(weight)
+        ),
+        "grip too weak",
+        Some(help),
+    )
 }
 
 /// Where objects are put, set down and inserted.
