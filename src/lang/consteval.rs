@@ -9,7 +9,7 @@ use super::ast::{BinOp, Expr, ExprKind, Ident};
 use super::diag::{Bound, Diagnostic, Error, NameKind, Role, Shape};
 use super::geometry::{self, HOLE_POINTS, RECT_POINTS, Rect};
 use super::suggest;
-use super::units::Dim;
+use super::units::{Dim, Unit};
 use crate::program::{FixtureId, FixtureShape, ObjectId, Vec2};
 use crate::span::Span;
 
@@ -152,8 +152,9 @@ impl Eval<'_> {
                 // Every point of a script lies in the scene.
                 let r = super::limits::SCENE_EXTENT;
                 let inside = Bound::Between(-r, r);
-                let x = self.bounded(xe, Dim::LENGTH, inside, "the x of a point");
-                let y = self.bounded(ye, Dim::LENGTH, inside, "the y of a point");
+                // A point is written in metres: `(0.3, -0.6)` wants `0.3 m`.
+                let x = self.bounded_in(xe, Dim::LENGTH, inside, "m", "the x of a point");
+                let y = self.bounded_in(ye, Dim::LENGTH, inside, "m", "the y of a point");
                 match (x, y) {
                     (Some(x), Some(y)) => Value::Point(Vec2::new(x, y)),
                     _ => Value::Poison,
@@ -317,21 +318,39 @@ impl Eval<'_> {
 
     /// A quantity of dimension `dim`, in SI; reports a mismatch otherwise.
     pub fn quantity(&mut self, e: &Expr, dim: Dim, context: &'static str) -> Option<f64> {
+        self.quantity_in(e, dim, None, dim.suggested_unit(), context)
+    }
+
+    /// A quantity of dimension `dim`, in SI, that the caller checks against
+    /// `bound`: a mismatch's help proposes the number as written, in `unit`,
+    /// only where that keeps the bound.
+    fn quantity_in(
+        &mut self,
+        e: &Expr,
+        dim: Dim,
+        bound: Option<Bound>,
+        unit: &'static str,
+        context: &'static str,
+    ) -> Option<f64> {
         match self.value(e) {
             Value::Scalar(v, d) if d == dim => Some(v),
             Value::Poison => None,
             other => {
                 let found = other.shape().unwrap_or(Shape::Word);
-                let plain = match other {
-                    Value::Scalar(v, d) if d == Dim::PLAIN => Some(v),
+                let to_si = Unit::from_symbol(unit).map_or(1.0, Unit::to_si);
+                let written = match (&e.kind, found) {
+                    (ExprKind::Number { value, .. }, Shape::Quantity(_)) => Some(*value),
                     _ => None,
-                };
+                }
+                .filter(|v| bound.is_none_or(|b| b.admits(v * to_si)));
                 self.report(
                     Error::Mismatch {
                         context,
                         expected: Shape::Quantity(dim),
                         found,
-                        plain,
+                        written,
+                        unit,
+                        bound,
                     },
                     e.span,
                 );
@@ -348,7 +367,19 @@ impl Eval<'_> {
         bound: Bound,
         context: &'static str,
     ) -> Option<f64> {
-        let v = self.quantity(e, dim, context)?;
+        self.bounded_in(e, dim, bound, dim.suggested_unit(), context)
+    }
+
+    /// Like [`Eval::bounded`], with the unit a mismatch's help writes.
+    fn bounded_in(
+        &mut self,
+        e: &Expr,
+        dim: Dim,
+        bound: Bound,
+        unit: &'static str,
+        context: &'static str,
+    ) -> Option<f64> {
+        let v = self.quantity_in(e, dim, Some(bound), unit, context)?;
         check_bound(v, dim, bound, context, e.span, self.diagnostics)
     }
 
@@ -363,7 +394,9 @@ impl Eval<'_> {
                         context,
                         expected: Shape::Point,
                         found,
-                        plain: None,
+                        written: None,
+                        unit: "",
+                        bound: None,
                     },
                     e.span,
                 );
@@ -382,13 +415,7 @@ pub fn check_bound(
     span: Span,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Option<f64> {
-    let ok = match bound {
-        Bound::Positive => v > 0.0,
-        Bound::NonNegative => v >= 0.0,
-        Bound::Fraction => v > 0.0 && v <= 1.0,
-        Bound::Between(a, b) => v >= a && v <= b,
-    };
-    if ok {
+    if bound.admits(v) {
         Some(v)
     } else {
         diagnostics.push(Diagnostic::new(

@@ -110,6 +110,18 @@ pub enum Bound {
     Between(f64, f64),
 }
 
+impl Bound {
+    /// Whether `v` keeps the bound.
+    pub fn admits(self, v: f64) -> bool {
+        match self {
+            Bound::Positive => v > 0.0,
+            Bound::NonNegative => v >= 0.0,
+            Bound::Fraction => v > 0.0 && v <= 1.0,
+            Bound::Between(a, b) => v >= a && v <= b,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
     // ---- input
@@ -221,9 +233,15 @@ pub enum Error {
         context: &'static str,
         expected: Shape,
         found: Shape,
-        /// The number written, when a plain number stands where a quantity
-        /// belongs (the help then adds the unit to it).
-        plain: Option<f64>,
+        /// The number written, when the value is one number (with the unit
+        /// it has, or none) that is in range with the unit the help gives it:
+        /// the help proposes it (`5 kg` for a length: `5 cm`).
+        written: Option<f64>,
+        /// The unit the help writes it with.
+        unit: &'static str,
+        /// The range the value must lie in, for the example the help gives
+        /// otherwise.
+        bound: Option<Bound>,
     },
     Operands {
         op: &'static str,

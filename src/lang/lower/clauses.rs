@@ -76,7 +76,7 @@ impl Lowering<'_, '_> {
         match &c.kind {
             ClauseKind::In(e) => {
                 tail.duration = self
-                    .eval(|v| v.bounded(e, Dim::TIME, Bound::Positive, "a duration"))
+                    .eval(|v| v.bounded(e, Dim::TIME, Bound::Positive, "the time a step takes"))
                     .map(|d| (d, e.span));
             }
             ClauseKind::Rotate(e) => {

@@ -427,7 +427,9 @@ impl Lowering<'_, '_> {
                         context: "the target of an approach",
                         expected: super::diag::Shape::Point,
                         found,
-                        plain: None,
+                        written: None,
+                        unit: "",
+                        bound: None,
                     },
                     target_span,
                 ));

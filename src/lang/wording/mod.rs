@@ -108,22 +108,46 @@ fn shape(s: Shape) -> String {
     }
 }
 
+/// The example a help line gives for each dimension, with its value in SI.
+const EXAMPLES: &[(Dim, &str, f64)] = &[
+    (Dim::LENGTH, "`8 cm`", 0.08),
+    (Dim::MASS, "`0.5 kg`", 0.5),
+    (Dim::TIME, "`2 s`", 2.0),
+    (Dim::ANGLE, "`30 deg`", std::f64::consts::FRAC_PI_6),
+    (Dim::FORCE, "`12 N`", 12.0),
+    (Dim::FREQUENCY, "`1 kHz`", 1000.0),
+    (Dim::STIFFNESS, "`2000 N/m`", 2000.0),
+    (Dim::SPEED, "`0.25 m/s`", 0.25),
+    (Dim::PLAIN, "`0.5`", 0.5),
+];
+
 fn example(s: Shape) -> String {
     match s {
-        Shape::Quantity(d) if d == Dim::LENGTH => "`8 cm`".into(),
-        Shape::Quantity(d) if d == Dim::MASS => "`0.5 kg`".into(),
-        Shape::Quantity(d) if d == Dim::TIME => "`2 s`".into(),
-        Shape::Quantity(d) if d == Dim::ANGLE => "`30 deg`".into(),
-        Shape::Quantity(d) if d == Dim::FORCE => "`12 N`".into(),
-        Shape::Quantity(d) if d == Dim::FREQUENCY => "`1 kHz`".into(),
-        Shape::Quantity(d) if d == Dim::STIFFNESS => "`2000 N/m`".into(),
-        Shape::Quantity(d) if d == Dim::SPEED => "`0.25 m/s`".into(),
-        Shape::Quantity(d) if d == Dim::PLAIN => "`0.5`".into(),
-        Shape::Quantity(d) => format!("a value in {}", d.example_units()),
+        Shape::Quantity(d) => EXAMPLES.iter().find(|e| e.0 == d).map_or_else(
+            || format!("a value in {}", d.example_units()),
+            |e| e.1.into(),
+        ),
         Shape::Point => "`(0.3 m, -0.6 m)` or `crate.top`".into(),
         Shape::Object => "the name of an object".into(),
         Shape::Fixture => "the name of a fixture".into(),
         Shape::Word => "one of the words listed for this setting".into(),
+    }
+}
+
+/// The example of [`example`], or the middle of `bound` where the example
+/// is out of it (an exponent between 1 and 10 is not `0.5`).
+fn example_within(s: Shape, bound: Option<Bound>) -> String {
+    let Shape::Quantity(d) = s else {
+        return example(s);
+    };
+    let outside = EXAMPLES
+        .iter()
+        .find(|e| e.0 == d)
+        .zip(bound)
+        .is_some_and(|(e, b)| !b.admits(e.2));
+    match bound {
+        Some(Bound::Between(lo, hi)) if outside => format!("`{}`", quantity((lo + hi) / 2.0, d)),
+        _ => example(s),
     }
 }
 
@@ -463,16 +487,24 @@ fn units_and_values(error: &Error) -> Wording {
             context,
             expected,
             found,
-            plain,
+            written,
+            unit,
+            bound,
         } => {
-            let help = match (expected, found, plain) {
-                (Shape::Quantity(d), _, Some(v)) if *d != Dim::PLAIN => {
-                    format!("add a unit: `{v} {}`", d.suggested_unit())
+            let help = match (expected, found, written) {
+                // The user's own number, with the unit it needs.
+                (Shape::Quantity(d), Shape::Quantity(f), Some(v)) => {
+                    let v = round(*v, 6);
+                    match (*d == Dim::PLAIN, *f == Dim::PLAIN) {
+                        (false, true) => format!("add a unit: `{v} {unit}`"),
+                        (false, false) => format!("write `{v} {unit}`"),
+                        (true, _) => format!("write the number alone: `{v}`"),
+                    }
                 }
                 (Shape::Point, Shape::Quantity(f), _) if *f == Dim::LENGTH => {
                     "a point is two lengths `(x, y)`: did you forget the comma?".into()
                 }
-                _ => format!("write {}", example(*expected)),
+                _ => format!("write {}", example_within(*expected, *bound)),
             };
             w(
                 format!(
