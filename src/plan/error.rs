@@ -136,6 +136,8 @@ pub enum PlanError {
         dt: f64,
         samples: usize,
         limit: usize,
+        /// The longest plan duet checks, s.
+        max_duration: f64,
     },
 }
 

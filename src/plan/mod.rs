@@ -32,6 +32,10 @@ use path::{Profile, SETTLE};
 /// Most control periods a plan spans: ten minutes at 1 kHz (600,001
 /// samples with both ends), about 240 MB.
 pub const MAX_SAMPLES: usize = 600_000;
+/// Longest a plan may last, s: ten minutes, whatever the control rate (the
+/// checks look every [`sample::CHECK_PERIOD`], so as many checks as the
+/// samples of [`MAX_SAMPLES`] at 1 kHz).
+pub const MAX_DURATION: f64 = 600.0;
 
 /// A plan: its phases with their figures, and its samples.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,9 +90,11 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
     // 600,000 periods, and within the limit.
     let periods = (duration / dt).round();
     let samples = periods + 1.0;
-    if periods.is_nan() || periods > MAX_SAMPLES as f64 {
+    // Ten minutes is within the limit, give or take a rounding.
+    let too_long = duration.is_nan() || duration > MAX_DURATION * (1.0 + 1e-12);
+    if periods.is_nan() || periods > MAX_SAMPLES as f64 || too_long {
         // Report it at the step where the plan passes the limit.
-        let limit_time = MAX_SAMPLES as f64 * dt;
+        let limit_time = (MAX_SAMPLES as f64 * dt).min(MAX_DURATION);
         let op = phases
             .iter()
             .find(|p| p.end > limit_time)
@@ -98,6 +104,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
             dt,
             samples: samples.min(usize::MAX as f64) as usize,
             limit: MAX_SAMPLES + 1,
+            max_duration: MAX_DURATION,
         };
         return Planned {
             plan: Plan {

@@ -350,7 +350,9 @@ impl Sampler<'_> {
         // of them the checks also look at `sub` evenly spaced instants, so
         // a coarse control rate does not hide what happens between samples.
         let n = (end / dt).ceil() as usize + 1;
-        let sub = (dt / CHECK_PERIOD).ceil().max(1.0) as usize;
+        // (No more of them than the plan's own length needs: a period of
+        // 1e300 s is not checked 1e303 times.)
+        let sub = (dt.min(end) / CHECK_PERIOD).ceil().max(1.0) as usize;
         let mut out = Samples {
             dt,
             ..Samples::default()

@@ -294,10 +294,15 @@ fn timing(e: &PlanError) -> Wording {
                 quantity(period, Dim::TIME)
             ),
             format!("{what} too short"),
-            Some(format!(
-                "give it at least {}, or raise the control rate in `sim`",
-                quantity(period, Dim::TIME)
-            )),
+            Some(if period > crate::plan::MAX_DURATION {
+                // No step of a plan duet checks lasts a period that long.
+                "raise the control rate in `sim`".to_string()
+            } else {
+                format!(
+                    "give it at least {}, or raise the control rate in `sim`",
+                    quantity(period, Dim::TIME)
+                )
+            }),
         ),
         PlanError::NotFinite {
             arm,
@@ -337,9 +342,25 @@ fn timing(e: &PlanError) -> Wording {
         ),
         PlanError::TooLong {
             duration,
+            samples,
+            limit,
+            max_duration,
+            ..
+        } if samples <= limit && duration.is_finite() => w(
+            format!(
+                "the plan lasts {}, more than the {} duet checks",
+                quantity(duration, Dim::TIME),
+                quantity(max_duration, Dim::TIME)
+            ),
+            "the plan passes the limit here",
+            Some("split the work into shorter scripts".into()),
+        ),
+        PlanError::TooLong {
+            duration,
             dt,
             samples,
             limit,
+            ..
         } => w(
             if duration.is_finite() {
                 format!(
