@@ -19,8 +19,9 @@ pub mod phases;
 pub mod reference;
 pub mod sample;
 pub mod shape;
+mod squeeze;
 
-pub use error::{Body, Obstacle, PlanError, PlanIssue};
+pub use error::{Body, Obstacle, PlanError, PlanIssue, SqueezeSetBy};
 pub use phases::{Chain, Phase};
 pub use reference::ReferenceModel;
 pub use sample::{ArmTrack, PhaseStats, Samples};
@@ -33,6 +34,10 @@ use path::{Profile, SETTLE};
 /// Most control periods a plan spans: ten minutes at 1 kHz (600,001
 /// samples with both ends), about 240 MB.
 pub const MAX_SAMPLES: usize = 600_000;
+/// Longest a plan may last, s: ten minutes, whatever the control rate (the
+/// checks look every [`sample::CHECK_PERIOD`], so as many checks as the
+/// samples of [`MAX_SAMPLES`] at 1 kHz).
+pub const MAX_DURATION: f64 = 600.0;
 
 /// A plan: its phases with their figures, and its samples.
 #[derive(Debug, Clone, PartialEq)]
@@ -121,9 +126,11 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
     // 600,000 periods, and within the limit.
     let periods = (duration / dt).round();
     let samples = periods + 1.0;
-    if periods.is_nan() || periods > MAX_SAMPLES as f64 {
+    // Ten minutes is within the limit, give or take a rounding.
+    let too_long = duration.is_nan() || duration > MAX_DURATION * (1.0 + 1e-12);
+    if periods.is_nan() || periods > MAX_SAMPLES as f64 || too_long {
         // Report it at the step where the plan passes the limit.
-        let limit_time = MAX_SAMPLES as f64 * dt;
+        let limit_time = (MAX_SAMPLES as f64 * dt).min(MAX_DURATION);
         let op = phases
             .iter()
             .find(|p| p.end > limit_time)
@@ -133,6 +140,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
             dt,
             samples: samples.min(usize::MAX as f64) as usize,
             limit: MAX_SAMPLES + 1,
+            max_duration: MAX_DURATION,
         };
         return Planned {
             plan: Plan {
@@ -177,7 +185,9 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         .iter()
         .map(|d| std::array::from_fn(|k| d[k] * inertia[k] * (1.0 + lambda * lambda).sqrt()))
         .collect();
-    let mut issues = root_causes(findings.issues);
+    let issues = root_causes(findings.issues);
+    let issues = once_at_boundaries(issues, &phases, dt);
+    let mut issues = squeeze::squeeze_causes(program, robot, reference, &phases, dt, issues);
     // By operation, then arm and joint: the same every run.
     issues.sort_by_key(|i| {
         let (_, arm, joint) = i.error.key();
@@ -201,8 +211,9 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
 
 /// Drops findings that follow from another one of the same operation and
 /// arm: beyond its reach, or near it, or in a step too short to follow, an
-/// arm's torques and speeds blow up; a grip on faces that do not face each
-/// other cannot be judged.
+/// arm's torques and speeds blow up, and where its numbers are not finite
+/// they mean nothing; a grip on faces that do not face each other cannot be
+/// judged.
 fn root_causes(issues: Vec<PlanIssue>) -> Vec<PlanIssue> {
     let has = |op: usize, arm: Option<ArmSide>, f: fn(&PlanError) -> bool| {
         issues
@@ -218,18 +229,54 @@ fn root_causes(issues: Vec<PlanIssue>) -> Vec<PlanIssue> {
             let arm = i.error.key().1;
             let unreachable = has(i.op, arm, |e| matches!(e, PlanError::Unreachable { .. }));
             let singular = has(i.op, arm, |e| matches!(e, PlanError::NearSingular { .. }));
+            let overflow = has(i.op, arm, |e| matches!(e, PlanError::NotFinite { .. }));
             // A step too short to follow makes speeds and forces blow up.
             let short = has(i.op, None, |e| matches!(e, PlanError::TooShort { .. }));
             match i.error {
                 PlanError::NearSingular { .. } => !unreachable && !short,
                 PlanError::TorqueLimit { .. }
                 | PlanError::TipTooFast { .. }
-                | PlanError::JointLimit { .. } => !unreachable && !singular && !short,
-                PlanError::GripSlips { .. } => !faces && !short,
+                | PlanError::JointLimit { .. } => !unreachable && !singular && !short && !overflow,
+                PlanError::GripSlips { .. } => !faces && !short && !overflow,
                 _ => true,
             }
         })
         .cloned()
+        .collect()
+}
+
+/// A pose out of reach, near singular or past a joint limit where one step
+/// ends and the next begins is the doing of the step that moves there: the
+/// next one only starts from it. A finding of the next step at its very
+/// first instant is dropped when the step before has one of the same kind
+/// and arm.
+fn once_at_boundaries(issues: Vec<PlanIssue>, phases: &[Phase], dt: f64) -> Vec<PlanIssue> {
+    // How far apart the checks look (sample::Sampler::run_sides).
+    let span = dt.min(phases.last().map_or(dt, |p| p.end));
+    let spacing = span / (span / sample::CHECK_PERIOD).ceil().max(1.0);
+    let starts_there = |i: &PlanIssue| {
+        let pose = matches!(
+            i.error,
+            PlanError::Unreachable { .. }
+                | PlanError::NearSingular { .. }
+                | PlanError::JointLimit { .. }
+        );
+        let (Some(t), Some(k)) = (i.error.time(), phases.iter().position(|p| p.op == i.op)) else {
+            return false;
+        };
+        let Some(before) = k.checked_sub(1).map(|b| phases[b].op) else {
+            return false;
+        };
+        pose && t - phases[k].start <= spacing * (1.0 + 1e-6)
+            && issues
+                .iter()
+                .any(|j| j.op == before && j.error.key() == i.error.key())
+    };
+    let keep: Vec<bool> = issues.iter().map(|i| !starts_there(i)).collect();
+    issues
+        .into_iter()
+        .zip(keep)
+        .filter_map(|(i, k)| k.then_some(i))
         .collect()
 }
 

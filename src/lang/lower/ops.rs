@@ -241,14 +241,18 @@ impl Lowering<'_, '_> {
     fn check_grip(&mut self, id: ObjectId, force: f64, friction: f64, span: Span) {
         let Some(mass) = self.mass(id) else { return };
         let weight = mass * self.ctx.gravity;
-        if 2.0 * friction * force < weight {
+        // A weight or a grip beyond any finite number carries nothing.
+        let finite = weight.is_finite() && force.is_finite();
+        if !finite || 2.0 * friction * force < weight {
             self.diagnostics.push(Diagnostic::new(
                 Error::WeakGrip {
                     object: self.object_name(id),
                     force,
                     friction,
+                    mass,
                     weight,
                     needed: weight / (2.0 * friction),
+                    default_friction: self.ctx.friction,
                 },
                 span,
             ));
@@ -285,7 +289,10 @@ impl Lowering<'_, '_> {
         let (force, force_span) = match (head_force, tail.force) {
             (Some(f), _) => f,
             (None, Some((Force::Constant(f), s))) => (f, s),
-            (None, Some((Force::Ramp { .. }, s))) => {
+            (None, Some((Force::Ramp { to, .. }, s))) => {
+                // A grasp squeezes up to one force over its second half: the
+                // ramp is the mistake. The grasp still happens, to the force
+                // the ramp ends at, so that the steps after it hold the object.
                 self.diagnostics.push(Diagnostic::new(
                     Error::ClauseNotAllowed {
                         clause: "with force ramp",
@@ -293,7 +300,7 @@ impl Lowering<'_, '_> {
                     },
                     s,
                 ));
-                return;
+                (to, s)
             }
             (None, None) => (
                 (GRIP_SAFETY * weight / (2.0 * friction)).max(MIN_GRIP),
