@@ -9,7 +9,7 @@ use nalgebra::{Vector2, Vector3};
 use super::body::{BodyState, FixtureBox};
 use super::contact::{self, Anchors, ContactForce, Frame, Law};
 use super::{MAX_FIXTURES, MAX_OBJECTS, TipSensor};
-use crate::model::{ArmModel, Trig, sin_cos};
+use crate::model::{ArmModel, Terms, Trig, sin_cos};
 use crate::robot::ContactParams;
 
 /// Angles and angular velocities of one arm (absolute angles, see
@@ -246,7 +246,7 @@ impl Friction for Preview<'_> {
 /// terms and the loads on the tips and the bodies.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Forces {
-    arms: [crate::model::Terms; 2],
+    arms: [Terms; 2],
     loads: Loads,
 }
 
@@ -377,15 +377,16 @@ impl Scene {
         extras: &mut Extras,
         rate: &mut State,
     ) {
-        let forces = self.forces::<RECORD, RECORD>(state, trig, friction, extras);
-        self.rates_under(state, &forces, torques, rate);
+        self.with_forces::<RECORD, RECORD, ()>(state, trig, friction, extras, |arms, loads| {
+            self.rates_under(state, arms, loads, torques, rate)
+        });
     }
 
     /// The first half of [`Scene::rates`]: the arms' dynamic terms and every
     /// contact force at `state`, which the torques do not change. With
     /// `ENERGY` the elastic energy and the dissipation are added to
     /// `extras`, with `SENSE` the tip sensors.
-    #[inline]
+    #[inline(always)]
     pub fn forces<const ENERGY: bool, const SENSE: bool>(
         &self,
         state: &State,
@@ -393,6 +394,25 @@ impl Scene {
         friction: &mut impl Friction,
         extras: &mut Extras,
     ) -> Forces {
+        self.with_forces::<ENERGY, SENSE, Forces>(state, trig, friction, extras, |arms, loads| {
+            Forces {
+                arms: *arms,
+                loads: *loads,
+            }
+        })
+    }
+
+    /// [`Scene::forces`], handed to `then` where they were found: the
+    /// integrator's stages use them in place, with nothing copied.
+    #[inline(always)]
+    fn with_forces<const ENERGY: bool, const SENSE: bool, R>(
+        &self,
+        state: &State,
+        trig: &[Trig; 2],
+        friction: &mut impl Friction,
+        extras: &mut Extras,
+        then: impl FnOnce(&[Terms; 2], &Loads) -> R,
+    ) -> R {
         let n = self.n_bodies;
         let arms = [
             self.models[0].terms_trig(&trig[0], &state.arms[0].omega),
@@ -422,20 +442,33 @@ impl Scene {
                 sense(&mut extras.tips, c, &f);
             }
         });
-        Forces { arms, loads }
+        then(&arms, &loads)
     }
 
-    /// The second half of [`Scene::rates`]: the rates of `state` under
-    /// `forces` (found at `state`) and `torques`.
+    /// The rates of `state` under `torques` from [`Scene::forces`] found
+    /// there.
     #[inline]
-    pub fn rates_under(
+    pub fn rates_from(
         &self,
         state: &State,
         forces: &Forces,
         torques: &[Vector3<f64>; 2],
         rate: &mut State,
     ) {
-        let Forces { arms, loads } = forces;
+        self.rates_under(state, &forces.arms, &forces.loads, torques, rate);
+    }
+
+    /// The second half of [`Scene::rates`]: the rates of `state` under the
+    /// terms and loads found at `state` and `torques`.
+    #[inline(always)]
+    fn rates_under(
+        &self,
+        state: &State,
+        arms: &[Terms; 2],
+        loads: &Loads,
+        torques: &[Vector3<f64>; 2],
+        rate: &mut State,
+    ) {
         for (a, terms) in arms.iter().enumerate() {
             let model = &self.models[a];
             let omega = &state.arms[a].omega;

@@ -98,7 +98,7 @@ impl Integrator {
 fn first_rate(scene: &Scene, start: &mut Start<'_>, torques: &[Vector3<f64>; 2], rate: &mut State) {
     let (state, trig) = (start.state, start.trig);
     match start.sensed {
-        Some(forces) => scene.rates_under(state, forces, torques, rate),
+        Some(forces) => scene.rates_from(state, forces, torques, rate),
         None => {
             let mut update = Update::new(start.anchors);
             let mut extras = Extras::default();

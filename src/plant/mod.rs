@@ -330,7 +330,6 @@ impl Plant {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(SimError::InvalidStep { dt });
         }
-        let sensed = self.sensed.take();
         if !self.checked {
             self.check(&self.state, self.time)?;
         }
@@ -338,10 +337,12 @@ impl Plant {
             state: &self.state,
             trig: &self.trig,
             anchors: &mut self.anchors,
-            sensed: sensed.as_ref(),
+            sensed: self.sensed.as_ref(),
         };
         self.integrator
             .advance(&self.scene, start, &self.torques, dt, &mut self.scratch);
+        // Read where it was found, not moved: the forces are large.
+        self.sensed = None;
         let time = self.time + dt;
         self.check(&self.scratch.next, time)?;
         self.state = self.scratch.next;
