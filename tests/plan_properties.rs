@@ -558,7 +558,7 @@ fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_gravity_erro
                 m.gravity(),
             );
             let track = &plan.samples.arms[a];
-            assert_eq!(plan.coupling[a].len(), plan.samples.time.len());
+            assert_eq!(track.coupling.len(), plan.samples.time.len());
             for k in 0..plan.samples.time.len() {
                 // Q_i = M_ii θ̈_i + g γ_i sin θ_i − L_i (F·(cos, sin)) + c_i.
                 let q = ArmModel::torque_to_generalized(&Vector3::from(track.torque[k]));
@@ -566,7 +566,7 @@ fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_gravity_erro
                     track.theta[k],
                     track.alpha[k],
                     track.contact[k],
-                    plan.coupling[a][k],
+                    track.coupling[k],
                 );
                 for i in 0..3 {
                     let rebuilt = mii[(i, i)] * al[i] + g * gm[i] * th[i].sin()

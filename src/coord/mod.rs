@@ -230,7 +230,7 @@ impl<'p> Coordinator<'p> {
                         ForceSource::Measured => sensed[a].force,
                         ForceSource::Planned => planned_force,
                     };
-                    let ff = self.plan.coupling[a].get(k).copied().unwrap_or_default();
+                    let ff = track.coupling.get(k).copied().unwrap_or_default();
                     let mut u = Vector3::zeros();
                     for i in 0..3 {
                         let trig = &readings.trig[a];

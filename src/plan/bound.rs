@@ -11,87 +11,46 @@
 //! where g·γ_i is the largest gravity moment link i can carry (at 90°) and
 //! c_i the planned coupling input. docs/planning.md gives the derivation.
 
-use nalgebra::Vector3;
+use super::sample::PhaseStats;
+use crate::model::{ArmModel, Trig};
 
-use super::Plan;
-use crate::model::ArmModel;
-
-/// The planned coupling input of one arm's links at sample `k`: the planned
-/// generalized force less each link's own inertia, gravity and tip-force
-/// share, N·m.
-pub fn coupling(plan: &Plan, model: &ArmModel, arm: usize, k: usize) -> Vector3<f64> {
-    let track = &plan.samples.arms[arm];
-    let q = ArmModel::torque_to_generalized(&Vector3::from(track.torque[k]));
-    let (theta, alpha, f) = (track.theta[k], track.alpha[k], track.contact[k]);
+/// The planned coupling input of one arm's links at one sample: the planned
+/// actuator share `u` of the generalized forces less each link's own
+/// inertia M_ii·θ̈_i, gravity g·γ_i·sin θ_i and tip-force share
+/// −L_i·(F_x cos θ_i + F_y sin θ_i), N·m; `f` is the force on the tip.
+pub fn coupling(
+    model: &ArmModel,
+    trig: &Trig,
+    alpha: &[f64; 3],
+    u: &[f64; 3],
+    f: &[f64; 2],
+) -> [f64; 3] {
     let mii = model.inertia_coefficients();
     let (g, gm, len) = (model.gravity(), model.gravity_moments(), model.lengths());
-    Vector3::from_fn(|i, _| {
-        let (s, c) = crate::model::sin_cos(theta[i]);
-        q[i] - mii[(i, i)] * alpha[i] - g * gm[i] * s + len[i] * (f[0] * c + f[1] * s)
+    std::array::from_fn(|i| {
+        let (s, c) = (trig.s[i], trig.c[i]);
+        u[i] - mii[(i, i)] * alpha[i] - g * gm[i] * s + len[i] * (f[0] * c + f[1] * s)
     })
 }
 
-/// The planned coupling input of every link at every sample, and Δ_iu per
-/// phase and link (left 1–3, right 1–3, rad/s²).
-pub fn unmeasured(
-    plan: &Plan,
-    models: &[ArmModel; 2],
-    margin: f64,
-) -> ([Vec<[f64; 3]>; 2], Vec<[f64; 6]>) {
-    // The arms are independent here: one thread each.
-    let [(left, peak_left), (right, peak_right)] = std::thread::scope(|scope| {
-        let work = |a: usize| arm_coupling(plan, &models[a], a);
-        let right = scope.spawn(move || work(1));
-        let left = work(0);
-        [
-            left,
-            right
-                .join()
-                .unwrap_or_else(|e| std::panic::resume_unwind(e)),
-        ]
-    });
-    let peak: Vec<[f64; 6]> = peak_left
-        .iter()
-        .zip(&peak_right)
-        .map(|(l, r)| [l[0], l[1], l[2], r[0], r[1], r[2]])
-        .collect();
-    let table = [left, right];
-    let bounds = peak
+/// M_ii·|θ̈_i| + |c_i| of each link: what Δ_iu bounds a share of.
+pub fn load(model: &ArmModel, alpha: &[f64; 3], coupling: &[f64; 3]) -> [f64; 3] {
+    let mii = model.inertia_coefficients();
+    std::array::from_fn(|i| mii[(i, i)] * alpha[i].abs() + coupling[i].abs())
+}
+
+/// Δ_iu per phase and link (left 1–3, right 1–3, rad/s²), from each phase's
+/// largest load ([`PhaseStats::peak_load`], NaN if any is).
+pub fn unmeasured(stats: &[PhaseStats], models: &[ArmModel; 2], margin: f64) -> Vec<[f64; 6]> {
+    stats
         .iter()
         .map(|p| {
             std::array::from_fn(|k| {
                 let model = &models[k / 3];
                 let i = k % 3;
                 let gravity = model.gravity() * model.gravity_moments()[i];
-                margin * (gravity + p[k]) / model.inertia_coefficients()[(i, i)]
+                margin * (gravity + p.peak_load[k]) / model.inertia_coefficients()[(i, i)]
             })
         })
-        .collect();
-    (table, bounds)
-}
-
-/// One arm's coupling input at every sample, and per phase the largest
-/// M_ii·|θ̈_i| + |c_i| of each link (NaN if any is).
-fn arm_coupling(plan: &Plan, model: &ArmModel, a: usize) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
-    let s = &plan.samples;
-    let mut table = Vec::with_capacity(s.time.len());
-    let mut peak = vec![[0.0f64; 3]; plan.phases.len()];
-    let mii = model.inertia_coefficients();
-    for k in 0..s.time.len() {
-        let c = coupling(plan, model, a, k);
-        table.push([c[0], c[1], c[2]]);
-        let Some(p) = peak.get_mut(s.phase[k] as usize) else {
-            continue;
-        };
-        for i in 0..3 {
-            let load = mii[(i, i)] * s.arms[a].alpha[k][i].abs() + c[i].abs();
-            // NaN must survive the max, once in and after.
-            p[i] = if load.is_nan() || p[i].is_nan() {
-                f64::NAN
-            } else {
-                p[i].max(load)
-            };
-        }
-    }
-    (table, peak)
+        .collect()
 }

@@ -56,9 +56,6 @@ pub struct Plan {
     /// Δ_iu per phase and link, rad/s²: the bound of what interaction
     /// compensation leaves out ([`bound`]).
     pub unmeasured: Vec<[f64; 6]>,
-    /// The planned coupling input of each arm's links at every sample, N·m
-    /// ([`bound::coupling`]): reference information for the local controllers.
-    pub coupling: [Vec<[f64; 3]>; 2],
     pub reference: ReferenceModel,
     pub samples: Samples,
 }
@@ -148,7 +145,6 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
                 delta: vec![[0.0; 6]; phases.len()],
                 switching_gain: vec![[0.0; 6]; phases.len()],
                 unmeasured: vec![[0.0; 6]; phases.len()],
-                coupling: [Vec::new(), Vec::new()],
                 phases,
                 margin,
                 reference,
@@ -195,7 +191,6 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
     });
     let mut plan = Plan {
         unmeasured: vec![[0.0; 6]; phases.len()],
-        coupling: [Vec::new(), Vec::new()],
         phases,
         stats,
         delta,
@@ -205,7 +200,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         samples,
     };
     let models = ArmSide::BOTH.map(|s| ArmModel::of(robot, s));
-    (plan.coupling, plan.unmeasured) = bound::unmeasured(&plan, &models, margin);
+    plan.unmeasured = bound::unmeasured(&plan.stats, &models, margin);
     Planned { plan, issues }
 }
 

@@ -47,6 +47,10 @@ pub struct ArmTrack {
     pub reference: Vec<[f64; 3]>,
     /// Force the object exerts on the tip (x, y), N.
     pub contact: Vec<[f64; 2]>,
+    /// The planned coupling input of each link, N·m
+    /// ([`super::bound::coupling`]): reference information for the local
+    /// controllers.
+    pub coupling: Vec<[f64; 3]>,
 }
 
 /// The plan sampled at the control rate.
@@ -75,6 +79,9 @@ pub struct PhaseStats {
     pub peak_speed: [f64; 2],
     /// Largest |e_i| per link (left 1–3, right 1–3), rad/s².
     pub peak_interaction: [f64; 6],
+    /// Largest M_ii·|θ̈_i| + |c_i| per link over the kept samples (NaN once
+    /// any is), N·m ([`super::bound::load`]).
+    pub peak_load: [f64; 6],
 }
 
 /// A tip's pose (x, y, φ) with its first two time derivatives.
@@ -334,7 +341,6 @@ pub(super) struct Sampler<'a> {
 }
 
 impl Sampler<'_> {
-    /// Samples every `dt` from 0 to the end of the last phase.
     /// Samples every `dt` from 0 to the end of the last phase. The two arms
     /// are independent once the object's path is known, so the right arm is
     /// sampled on a second thread while this one samples the left.
@@ -357,6 +363,7 @@ impl Sampler<'_> {
                         s.peak_torque[1] = r.peak_torque[1];
                         s.peak_speed[1] = r.peak_speed[1];
                         s.peak_interaction[3..].copy_from_slice(&r.peak_interaction[3..]);
+                        s.peak_load[3..].copy_from_slice(&r.peak_load[3..]);
                     }
                     for issue in r_f.issues {
                         f.add(issue.op, issue.error);
@@ -405,6 +412,7 @@ impl Sampler<'_> {
                 &mut track.alpha,
                 &mut track.torque,
                 &mut track.reference,
+                &mut track.coupling,
             ] {
                 v.reserve(n);
             }
@@ -558,6 +566,22 @@ impl Sampler<'_> {
                 .reference
                 .push(self.reference.input(&theta, &omega, &alpha).into());
             track.contact.push([-f.x, -f.y]);
+            let u = ArmModel::torque_to_generalized(&torque);
+            let (alpha, f) = (alpha.into(), [-f.x, -f.y]);
+            let c = super::bound::coupling(model, &trig, &alpha, &u.into(), &f);
+            track.coupling.push(c);
+            for (j, load) in super::bound::load(model, &alpha, &c)
+                .into_iter()
+                .enumerate()
+            {
+                let p = &mut stats.peak_load[3 * i + j];
+                // NaN must survive the max, once in and after.
+                *p = if load.is_nan() || p.is_nan() {
+                    f64::NAN
+                } else {
+                    p.max(load)
+                };
+            }
         }
     }
 

@@ -101,7 +101,7 @@ pub fn plan_one(data: &[u8]) {
         &mut plan.switching_gain.iter().flatten().copied(),
     );
     finite("unmeasured", &mut plan.unmeasured.iter().flatten().copied());
-    for c in &plan.coupling {
+    for c in plan.samples.arms.iter().map(|a| &a.coupling) {
         finite("coupling", &mut c.iter().flatten().copied());
     }
 }
