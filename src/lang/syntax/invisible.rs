@@ -162,7 +162,19 @@ pub(super) fn mask(source: &str) -> Option<String> {
 /// A word or token of a syntax error as the user wrote it (the error was
 /// found in the masked text), without the characters no one can see.
 pub(super) fn unmask(d: &mut Diagnostic, source: &str) {
-    let written = clean(&source[d.span.range()]);
+    // In the masked text an invisible character is as many spaces as it has
+    // bytes, so a span found there may end inside it here: widen it to whole
+    // characters.
+    let mut start = (d.span.start as usize).min(source.len());
+    let mut end = (d.span.end as usize).clamp(start, source.len());
+    while !source.is_char_boundary(start) {
+        start -= 1;
+    }
+    while !source.is_char_boundary(end) {
+        end += 1;
+    }
+    d.span = Span::new(start, end);
+    let written = clean(&source[start..end]);
     match &mut *d.error {
         Error::Unexpected {
             found: Found::Token(t),
