@@ -290,3 +290,52 @@ fn the_script_can_say_what_the_plant_really_is_and_which_controller_runs() {
     assert_eq!(run(&[&pd]).1["controller"], "pd");
     assert_eq!(run(&[&pd, "--controller", "vss"]).1["controller"], "vss");
 }
+
+/// A post the plan did not know of stands where the left arm's second link
+/// passes: run on the real scene, the plan's links run into it, and the run
+/// fails with a collision at the approach, naming the link and the post.
+#[test]
+fn a_link_that_runs_into_a_fixture_the_plan_did_not_know_is_a_collision() {
+    use duet::lang::{Context, check};
+    use duet::robot::{ArmSide, Robot};
+    use duet::run::event::EventKind;
+    let scene = |post: &str| {
+        format!(
+            "fixture table {{\n  box from (0.05 m, -0.90 m) to (0.55 m, -0.76 m)\n}}\n{post}\
+             object crate {{\n  size 8 cm x 12 cm\n  mass 0.5 kg\n  at (0.22 m, -0.70 m)\n}}\n\
+             task t {{\n  approach both to crate in 2 s\n  grasp crate with 12 N friction 0.6 in 0.5 s\n}}\n"
+        )
+    };
+    let robot = Robot::dual_planar();
+    let believed = check(&scene(""), Context::default())
+        .program
+        .expect("checks");
+    let real = check(
+        &scene("fixture post {\n  box from (-0.20 m, -0.62 m) to (-0.17 m, -0.48 m)\n}\n"),
+        Context::default(),
+    )
+    .program
+    .expect("checks");
+    let planned = duet::plan::plan(&believed, &robot);
+    assert!(planned.issues.is_empty(), "{:?}", planned.issues);
+    let setup = duet::run::config::setup(&real, &planned.plan, &Default::default());
+    let outcome = duet::run::run(&real, &robot, &planned.plan, &setup).expect("runs");
+    let hit = outcome
+        .events
+        .iter()
+        .find_map(|e| match &e.kind {
+            EventKind::Collision {
+                side,
+                link,
+                obstacle,
+                depth,
+            } => Some((e.phase, e.time, *side, *link, obstacle.clone(), *depth)),
+            _ => None,
+        })
+        .expect("a collision");
+    let (phase, time, side, link, obstacle, depth) = hit;
+    assert_eq!((side, link, obstacle.as_str()), (ArmSide::Left, 2, "post"));
+    assert_eq!(planned.plan.phases[phase].name, "approach");
+    assert!(time > 0.5 && time < 1.5 && depth > 0.002, "{time} {depth}");
+    assert_eq!(outcome.status, duet::run::Status::Failed);
+}

@@ -62,21 +62,30 @@ pub struct Watch<'a> {
     hold: Option<Relative>,
     off_contact: [f64; 2],
     saturated_for: [[f64; 3]; 2],
+    /// Per arm, how far its links may still move before the collision
+    /// check needs another look, m.
+    clear_for: [f64; 2],
     pub events: Vec<Event>,
 }
 
-/// How deep the deepest point of a segment lies inside a box (≤ 0: apart).
-fn depth_in_box(a: Vector2<f64>, b: Vector2<f64>, min: Vector2<f64>, max: Vector2<f64>) -> f64 {
-    // Most segments are nowhere near most boxes.
-    if a.x.max(b.x) <= min.x
-        || a.x.min(b.x) >= max.x
-        || a.y.max(b.y) <= min.y
-        || a.y.min(b.y) >= max.y
-    {
-        return 0.0;
+/// How far a segment is from a box (negative inside, by its deepest point),
+/// or less: far from it, the gap between the two's bounding boxes, which is
+/// all the check needs there and costs nothing.
+fn gap_to_box(a: Vector2<f64>, b: Vector2<f64>, min: Vector2<f64>, max: Vector2<f64>) -> f64 {
+    let gap = (min.x - a.x.max(b.x))
+        .max(a.x.min(b.x) - max.x)
+        .max(min.y - a.y.max(b.y))
+        .max(a.y.min(b.y) - max.y);
+    if gap > 0.0 {
+        gap
+    } else {
+        crate::plan::shape::segment_box(a, b, min, max)
     }
-    -crate::plan::shape::segment_box(a, b, min, max)
 }
+
+/// How far the watchdog looks around each link for the clearance that lets
+/// it skip ticks, m.
+const LOOK: f64 = 0.05;
 
 impl<'a> Watch<'a> {
     pub fn new(
@@ -96,6 +105,7 @@ impl<'a> Watch<'a> {
             hold: None,
             off_contact: [0.0; 2],
             saturated_for: [[0.0; 3]; 2],
+            clear_for: [0.0; 2],
             events: Vec::new(),
         }
     }
@@ -201,59 +211,51 @@ impl<'a> Watch<'a> {
         plant: &Plant,
         phase: &Phase,
     ) {
-        let pad = self.robot.contact.pad_radius;
-        let held = phase.object.map(|o| o.object);
-        // The box around the whole arm: most ticks it meets nothing, and then
-        // no link needs a look.
-        let (mut lo, mut hi) = (joints[0], joints[0]);
-        for p in &joints[1..] {
-            lo = lo.inf(p);
-            hi = hi.sup(p);
+        // Conservative advancement: no point of the arm moves more than
+        // Σ L_i·|θ̇_i| per second, nor a point of an object more than |v| +
+        // r·|ω| (half again for what the velocities may gain within a tick);
+        // while all that cannot close the clearance of the last look, no
+        // link can be in anything.
+        let a = side.index();
+        let omega = plant.arm(side).omega;
+        let lengths = self.models[a].lengths();
+        let mut speed: f64 = (0..3).map(|i| lengths[i] * omega[i].abs()).sum();
+        for (o, half) in self.halves.iter().enumerate() {
+            if let Some(body) = plant.object(o) {
+                speed += body.velocity.norm() + half.norm() * body.omega.abs();
+            }
         }
-        let near_fixture =
-            |f: &FixtureBox| hi.x > f.min.x && lo.x < f.max.x && hi.y > f.min.y && lo.y < f.max.y;
-        let mut fixtures = [false; crate::plant::MAX_FIXTURES];
-        let mut any = false;
-        for (flag, (_, f)) in fixtures.iter_mut().zip(&self.fixtures) {
-            *flag = near_fixture(f);
-            any |= *flag;
-        }
-        let mut objects = [false; crate::plant::MAX_OBJECTS];
-        for (o, flag) in objects.iter_mut().enumerate().take(plant.object_count()) {
-            let (Some(body), Some(half)) = (plant.object(o), self.halves.get(o)) else {
-                continue;
-            };
-            let r = half.norm();
-            let c = body.position;
-            *flag = hi.x > c.x - r && lo.x < c.x + r && hi.y > c.y - r && lo.y < c.y + r;
-            any |= *flag;
-        }
-        if !any {
+        let moved = 1.5 * speed * self.plan.samples.dt;
+        if self.clear_for[a] > moved {
+            self.clear_for[a] -= moved;
             return;
         }
+        let pad = self.robot.contact.pad_radius;
+        let held = phase.object.map(|o| o.object);
+        let mut clearance = LOOK;
         for link in 0..3 {
-            let (a, mut b) = (joints[link], joints[link + 1]);
+            let (p, mut q) = (joints[link], joints[link + 1]);
             if link == 2 {
                 // The pad at the tip touches things on purpose.
-                let d = b - a;
+                let d = q - p;
                 let len = d.norm();
                 if len > 2.0 * pad {
-                    b -= d * (2.0 * pad / len);
+                    q -= d * (2.0 * pad / len);
                 }
             }
-            let mut hit: Option<(&str, f64)> = None;
-            for ((name, f), _) in self
-                .fixtures
-                .iter()
-                .zip(&fixtures)
-                .filter(|(_, near)| **near)
-            {
-                let depth = depth_in_box(a, b, f.min, f.max);
-                if depth > self.tolerances.collision && hit.is_none_or(|h| depth > h.1) {
-                    hit = Some((name, depth));
+            let tolerance = self.tolerances.collision;
+            let mut hit: Option<(String, f64)> = None;
+            let mut seen = |name: &str, gap: f64| {
+                clearance = clearance.min(gap);
+                let depth = -gap;
+                if depth > tolerance && hit.as_ref().is_none_or(|h| depth > h.1) {
+                    hit = Some((name.to_string(), depth));
                 }
+            };
+            for (name, f) in &self.fixtures {
+                seen(name, gap_to_box(p, q, f.min, f.max));
             }
-            for o in (0..plant.object_count()).filter(|&o| objects[o]) {
+            for o in 0..plant.object_count() {
                 let (Some(body), Some(name)) = (plant.object(o), plant.object_name(o)) else {
                     continue;
                 };
@@ -261,33 +263,25 @@ impl<'a> Watch<'a> {
                     continue;
                 }
                 let half = self.halves.get(o).copied().unwrap_or_default();
-                // Far from the object's circumscribed circle: no contact.
-                let d = b - a;
-                let along =
-                    ((body.position - a).dot(&d) / d.norm_squared().max(1e-12)).clamp(0.0, 1.0);
-                if (a + d * along - body.position).norm_squared() >= half.norm_squared() {
-                    continue;
-                }
                 let (s, c) = crate::model::sin_cos(body.angle);
-                let local = |p: Vector2<f64>| {
-                    let d = p - body.position;
+                let local = |v: Vector2<f64>| {
+                    let d = v - body.position;
                     Vector2::new(c * d.x + s * d.y, -s * d.x + c * d.y)
                 };
-                let depth = depth_in_box(local(a), local(b), -half, half);
-                if depth > self.tolerances.collision && hit.is_none_or(|h| depth > h.1) {
-                    hit = Some((name, depth));
-                }
+                seen(name, gap_to_box(local(p), local(q), -half, half));
             }
             if let Some((obstacle, depth)) = hit {
                 let kind = EventKind::Collision {
                     side,
                     link: link + 1,
-                    obstacle: obstacle.to_string(),
+                    obstacle,
                     depth,
                 };
                 self.push(index, t, kind);
             }
         }
+        // Skipped ticks could not reach past the tolerance.
+        self.clear_for[a] = clearance + self.tolerances.collision - moved;
     }
 
     #[allow(clippy::too_many_arguments)]
