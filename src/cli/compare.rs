@@ -172,14 +172,9 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         Err(status) => return status,
     };
     let mut findings = script.findings();
-    let Some(program) = &script.checked.program else {
-        return output::emit_with(
-            ctx,
-            args.format,
-            &script.file,
-            &findings,
-            &script.robot_json,
-        );
+    let program = match script.program_or_report(ctx, args.format, &findings) {
+        Ok(p) => p,
+        Err(status) => return status,
     };
     let axes = match axes(&args.set, program) {
         Ok(a) => a,

@@ -35,14 +35,9 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
         Err(status) => return status,
     };
     let mut diagnostics = script.findings();
-    let Some(program) = &script.checked.program else {
-        return output::emit_with(
-            ctx,
-            args.format,
-            &script.file,
-            &diagnostics,
-            &script.robot_json,
-        );
+    let program = match script.program_or_report(ctx, args.format, &diagnostics) {
+        Ok(p) => p,
+        Err(status) => return status,
     };
     let planned = duet::plan::plan(program, &script.robot);
     diagnostics.extend(report::finding::of_plan(program, &planned.issues));

@@ -75,14 +75,9 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         Err(status) => return status,
     };
     let mut findings = script.findings();
-    let Some(program) = &script.checked.program else {
-        return output::emit_with(
-            ctx,
-            args.format,
-            &script.file,
-            &findings,
-            &script.robot_json,
-        );
+    let program = match script.program_or_report(ctx, args.format, &findings) {
+        Ok(p) => p,
+        Err(status) => return status,
     };
     let actual = match set::parse_all(&args.set, program) {
         Ok(a) => a,

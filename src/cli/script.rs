@@ -27,6 +27,20 @@ impl Script {
     pub fn findings(&self) -> Vec<Finding> {
         duet::report::finding::of_lang(&self.checked.diagnostics)
     }
+
+    /// The checked program to plan or run, or — when the script has none —
+    /// the status of having reported `findings` as `duet check` would.
+    pub fn program_or_report(
+        &self,
+        ctx: &Context,
+        format: Format,
+        findings: &[Finding],
+    ) -> Result<&duet::program::Program, ExitStatus> {
+        self.checked
+            .program
+            .as_ref()
+            .ok_or_else(|| output::emit_with(ctx, format, &self.file, findings, &self.robot_json))
+    }
 }
 
 /// Reads `path` and checks it, reading robot files only from the script's

@@ -186,6 +186,24 @@ struct Mark {
     message: String,
 }
 
+/// The end of a page: the script listing with its marks, the replay's
+/// script, and the figures to write beside it.
+fn finish_page(
+    mut out: String,
+    file: &SourceFile,
+    marks: &[Mark],
+    figures: Vec<(&'static str, &'static str, String)>,
+) -> Rendered {
+    script_listing(&mut out, file, marks);
+    out.push_str("</main>");
+    replay::script(&mut out);
+    out.push_str("</body></html>\n");
+    Rendered {
+        html: out,
+        figures: figures.into_iter().map(|(n, _, svg)| (n, svg)).collect(),
+    }
+}
+
 fn script_listing(out: &mut String, file: &SourceFile, marks: &[Mark]) {
     out.push_str("<section id=\"script\"><h2>The script</h2><div class=\"listing\">");
     for (i, text) in file.text.lines().enumerate() {
@@ -462,14 +480,7 @@ pub fn run_page(page: &RunPage) -> Rendered {
             message: format!("{} at {:.3} s: {}", e.code, e.time_s, e.message),
         })
         .collect();
-    script_listing(&mut out, page.file, &marks);
-    out.push_str("</main>");
-    replay::script(&mut out);
-    out.push_str("</body></html>\n");
-    Rendered {
-        html: out,
-        figures: figures.into_iter().map(|(n, _, svg)| (n, svg)).collect(),
-    }
+    finish_page(out, page.file, &marks, figures)
 }
 
 /// The page of a dry run.
@@ -544,14 +555,7 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
             ),
         })
         .collect();
-    script_listing(&mut out, page.file, &marks);
-    out.push_str("</main>");
-    replay::script(&mut out);
-    out.push_str("</body></html>\n");
-    Rendered {
-        html: out,
-        figures: figures.into_iter().map(|(n, _, svg)| (n, svg)).collect(),
-    }
+    finish_page(out, page.file, &marks, figures)
 }
 
 #[cfg(test)]
