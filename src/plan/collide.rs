@@ -20,7 +20,7 @@ use super::sample::{Findings, Samples};
 use super::shape::{self, Turned};
 use crate::model::{ArmModel, Trig};
 use crate::plant::FixtureBox;
-use crate::program::{FixtureShape, Program};
+use crate::program::Program;
 use crate::robot::{ArmSide, Robot};
 
 /// Half the width of a link: the radius of its capsule, m.
@@ -48,21 +48,15 @@ struct Block {
 fn blocks(program: &Program) -> Vec<Block> {
     let mut out = Vec::new();
     for (fixture, f) in program.fixtures.iter().enumerate() {
-        let boxes = match f.shape {
-            FixtureShape::Box { min, max } => {
-                vec![FixtureBox::new(V::new(min.x, min.y), V::new(max.x, max.y))]
-            }
-            FixtureShape::Hole {
-                top_center,
-                width,
-                depth,
-            } => FixtureBox::hole(V::new(top_center.x, top_center.y), width, depth).to_vec(),
-        };
-        out.extend(boxes.into_iter().map(|b| Block {
-            fixture,
-            min: b.min,
-            max: b.max,
-        }));
+        out.extend(
+            FixtureBox::of_shape(&f.shape, None)
+                .into_iter()
+                .map(|b| Block {
+                    fixture,
+                    min: b.min,
+                    max: b.max,
+                }),
+        );
     }
     out
 }

@@ -3,6 +3,8 @@
 
 use nalgebra::Vector2;
 
+use crate::program::FixtureShape;
+
 /// Rim width of each side block of a hole, m.
 pub const HOLE_RIM_WIDTH: f64 = 0.05;
 /// Thickness of the floor block under a hole's opening, m.
@@ -113,6 +115,30 @@ impl FixtureBox {
                 Vector2::new(right_x, floor_top),
             ),
         ]
+    }
+
+    /// The boxes of a script's fixture: a box is one, a hole its three
+    /// ([`FixtureBox::hole`]), `width` wide if given (what the plant really
+    /// has), else as the script says.
+    pub fn of_shape(shape: &FixtureShape, width: Option<f64>) -> Vec<FixtureBox> {
+        match *shape {
+            FixtureShape::Box { min, max } => {
+                vec![FixtureBox::new(
+                    Vector2::new(min.x, min.y),
+                    Vector2::new(max.x, max.y),
+                )]
+            }
+            FixtureShape::Hole {
+                top_center,
+                width: written,
+                depth,
+            } => FixtureBox::hole(
+                Vector2::new(top_center.x, top_center.y),
+                width.unwrap_or(written),
+                depth,
+            )
+            .to_vec(),
+        }
     }
 
     /// The four corners, counterclockwise from `min`.

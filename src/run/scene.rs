@@ -5,7 +5,7 @@
 use nalgebra::Vector2;
 
 use crate::plant::{FixtureBox, ObjectSpec, Plant, PlantError};
-use crate::program::{FixtureShape, Program};
+use crate::program::Program;
 use crate::robot::{ArmSide, Robot};
 
 pub use crate::program::actual::Actual;
@@ -47,44 +47,22 @@ pub fn actual_friction(actual: &[Actual], object: usize) -> Option<f64> {
 /// The fixture boxes of a program as the plant really has them, holes as
 /// their three boxes.
 pub fn fixture_boxes(program: &Program, actual: &[Actual]) -> Vec<FixtureBox> {
-    let mut boxes = Vec::new();
-    for (i, f) in program.fixtures.iter().enumerate() {
-        let real_width = actual.iter().rev().find_map(|a| match *a {
-            Actual::HoleWidth { fixture, value } if fixture == i => Some(value),
-            _ => None,
-        });
-        match f.shape {
-            FixtureShape::Box { min, max } => {
-                boxes.push(FixtureBox::new(
-                    Vector2::new(min.x, min.y),
-                    Vector2::new(max.x, max.y),
-                ));
-            }
-            FixtureShape::Hole {
-                top_center,
-                width,
-                depth,
-            } => boxes.extend(FixtureBox::hole(
-                Vector2::new(top_center.x, top_center.y),
-                real_width.unwrap_or(width),
-                depth,
-            )),
-        }
-    }
-    boxes
+    named_fixture_boxes(program, actual)
+        .into_iter()
+        .map(|(_, b)| b)
+        .collect()
 }
 
 /// [`fixture_boxes`], each with the name of its fixture (a hole's three
 /// boxes all carry the hole's).
 pub fn named_fixture_boxes(program: &Program, actual: &[Actual]) -> Vec<(String, FixtureBox)> {
-    let mut boxes = fixture_boxes(program, actual).into_iter();
     let mut named = Vec::new();
-    for f in &program.fixtures {
-        let count = match f.shape {
-            FixtureShape::Hole { .. } => 3,
-            FixtureShape::Box { .. } => 1,
-        };
-        for b in boxes.by_ref().take(count) {
+    for (i, f) in program.fixtures.iter().enumerate() {
+        let real_width = actual.iter().rev().find_map(|a| match *a {
+            Actual::HoleWidth { fixture, value } if fixture == i => Some(value),
+            _ => None,
+        });
+        for b in FixtureBox::of_shape(&f.shape, real_width) {
             named.push((f.name.clone(), b));
         }
     }
