@@ -10,7 +10,7 @@ use duet::lang::{Context, check};
 use duet::model::ArmModel;
 use duet::plan::sample::evaluate;
 use duet::plan::{
-    Chain, Plan,
+    Chain, PhaseKind, Plan,
     phases::{TipMotion, support_force},
 };
 use duet::robot::{ArmSide, Robot};
@@ -294,7 +294,7 @@ fn load_passes_between_support_and_tips_without_a_torque_step() {
                         assert!(
                             step < 0.15,
                             "{name}: phase {k} ({}) torque step {step} N·m at t = {}",
-                            phase.name,
+                            phase.kind,
                             s.time[i + 1]
                         );
                     }
@@ -487,7 +487,7 @@ fn a_release_in_the_air_stays_in_the_friction_cone_and_ends_at_rest() {
     let k = plan
         .phases
         .iter()
-        .position(|p| p.name == "unsqueeze")
+        .position(|p| p.kind == PhaseKind::Unsqueeze)
         .expect("unsqueeze");
     let phase = &plan.phases[k];
     let mut checked = 0;
@@ -610,7 +610,7 @@ fn an_object_that_loses_its_support_is_planned_where_it_comes_to_rest() {
     let moving = plan
         .phases
         .iter()
-        .position(|p| p.name == "move")
+        .position(|p| p.kind == PhaseKind::Move)
         .expect("move");
     let mut seen = [0, 0];
     for k in 0..s.time.len() {

@@ -335,7 +335,10 @@ fn a_link_that_runs_into_a_fixture_the_plan_did_not_know_is_a_collision() {
         .expect("a collision");
     let (phase, time, side, link, obstacle, depth) = hit;
     assert_eq!((side, link, obstacle.as_str()), (ArmSide::Left, 2, "post"));
-    assert_eq!(planned.plan.phases[phase].name, "approach");
+    assert_eq!(
+        planned.plan.phases[phase].kind,
+        duet::plan::PhaseKind::Approach
+    );
     assert!(time > 0.5 && time < 1.5 && depth > 0.002, "{time} {depth}");
     assert_eq!(outcome.status, duet::run::Status::Failed);
 }

@@ -158,7 +158,7 @@ pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
             out,
             "{:>3}  {:<10} {:>4}  {:>7.3} {:>7.3}  {:<5}  {:<6} {:>7.2}  {:<16}  {:<16}  {:<30}  {:<30}  {}",
             i + 1,
-            phase.name,
+            phase.kind.name(),
             file.line(phase.span.start as usize),
             phase.start,
             phase.end,
@@ -288,7 +288,7 @@ fn write_json(
             let stats = &plan.stats[i];
             PhaseJson {
                 index: i,
-                name: p.name,
+                name: p.kind.name(),
                 line: file.line(p.span.start as usize),
                 start: p.start,
                 end: p.end,

@@ -23,7 +23,7 @@ use crate::control::{
 };
 use crate::model::{ArmModel, Trig};
 use crate::plan::phases::TipMotion;
-use crate::plan::{Chain, Plan};
+use crate::plan::{Chain, PhaseKind, Plan};
 use crate::plant::{ArmState, TipSensor};
 use crate::robot::ArmSide;
 
@@ -192,19 +192,37 @@ impl<'p> Coordinator<'p> {
         };
         let squeeze = (on_held(&sensed[0]) + on_held(&sensed[1])) / 2.0;
         // The grip loop's shift, and the direction of each tip's push.
-        let shift = match (phase.chain, phase.tips) {
-            (Chain::Closed, [TipMotion::Held(gl), TipMotion::Held(gr)]) => {
-                for (a, g) in [gl, gr].iter().enumerate() {
-                    let angle = s.arms[a].tip[k][2] - g.phi_offset;
-                    self.normals[a] = -rotate(g.local_normal, angle);
+        let held = match (phase.chain, phase.tips) {
+            (Chain::Closed, [TipMotion::Held(gl), TipMotion::Held(gr)]) => Some([gl, gr]),
+            _ => None,
+        };
+        let shift = match phase.kind {
+            // The opening fades out what the hold left.
+            PhaseKind::Open => self.grip.open(t, phase.start, phase.duration()),
+            PhaseKind::Approach
+            | PhaseKind::Close
+            | PhaseKind::Squeeze
+            | PhaseKind::Lift
+            | PhaseKind::Move
+            | PhaseKind::Rotate
+            | PhaseKind::Place
+            | PhaseKind::Align
+            | PhaseKind::Insert
+            | PhaseKind::Unsqueeze
+            | PhaseKind::Retreat
+            | PhaseKind::Wait => match held {
+                Some(grasps) => {
+                    for (a, g) in grasps.iter().enumerate() {
+                        let angle = s.arms[a].tip[k][2] - g.phi_offset;
+                        self.normals[a] = -rotate(g.local_normal, angle);
+                    }
+                    self.grip.hold(s.squeeze[k], squeeze, s.dt)
                 }
-                self.grip.hold(s.squeeze[k], squeeze, s.dt)
-            }
-            _ if phase.name == "open" => self.grip.open(t, phase.start, phase.duration()),
-            _ => {
-                self.grip.idle();
-                0.0
-            }
+                None => {
+                    self.grip.idle();
+                    0.0
+                }
+            },
         };
         let mut tick = Tick {
             sensed,

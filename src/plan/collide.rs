@@ -15,7 +15,7 @@ use nalgebra::{Vector2, Vector3};
 
 use super::Chain;
 use super::error::{Body, Obstacle, PlanError};
-use super::phases::Phase;
+use super::phases::{Phase, PhaseKind};
 use super::sample::{Findings, Samples};
 use super::shape::{self, Turned};
 use crate::model::{ArmModel, Trig};
@@ -381,10 +381,20 @@ fn arms(joints: &[[V; 4]; 2], out: &mut Vec<Overlap>) {
 /// `close` is about to grasp or an `open` has let go.
 fn touched(phases: &[Phase], p: usize) -> Option<usize> {
     let of = |i: usize| phases.get(i).and_then(|q| q.object).map(|o| o.object);
-    match phases[p].name {
-        "close" => of(p + 1),
-        "open" => p.checked_sub(1).and_then(of),
-        _ => of(p),
+    match phases[p].kind {
+        PhaseKind::Close => of(p + 1),
+        PhaseKind::Open => p.checked_sub(1).and_then(of),
+        PhaseKind::Approach
+        | PhaseKind::Squeeze
+        | PhaseKind::Lift
+        | PhaseKind::Move
+        | PhaseKind::Rotate
+        | PhaseKind::Place
+        | PhaseKind::Align
+        | PhaseKind::Insert
+        | PhaseKind::Unsqueeze
+        | PhaseKind::Retreat
+        | PhaseKind::Wait => of(p),
     }
 }
 

@@ -87,8 +87,8 @@ pub enum PlanError {
         friction: f64,
         /// Squeeze that would hold, N.
         needed: f64,
-        /// The phase it slips in (`lift`, `wait`, ...).
-        phase: &'static str,
+        /// The phase it slips in.
+        phase: crate::plan::PhaseKind,
     },
     /// A phase or a force ramp shorter than one control period: nothing
     /// could follow it.

@@ -22,7 +22,7 @@ pub mod shape;
 mod squeeze;
 
 pub use error::{Body, Obstacle, PlanError, PlanIssue, SqueezeSetBy};
-pub use phases::{Chain, Phase};
+pub use phases::{Chain, Phase, PhaseKind};
 pub use reference::ReferenceModel;
 pub use sample::{ArmTrack, PhaseStats, Samples};
 

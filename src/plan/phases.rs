@@ -13,7 +13,8 @@ use nalgebra::Vector2;
 use crate::model::TipPose;
 use crate::program::STANDOFF;
 use crate::program::{
-    ArmSide, FaceRef, ForceProfile, ObjectId, OpKind, PathKind, Pose, Primitive, Program, TipGoal,
+    ArmSide, CarryKind, FaceRef, ForceProfile, ObjectId, OpKind, PathKind, Pose, Primitive,
+    Program, TipGoal,
 };
 use crate::robot::Robot;
 use crate::span::Span;
@@ -107,10 +108,79 @@ pub fn sink(mass: f64, robot: &Robot) -> f64 {
     }
 }
 
+/// What a phase does. Every level that treats phases differently matches
+/// on it, so a new kind has to be placed in each of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PhaseKind {
+    /// Each named tip moves on its own towards the object (or a point).
+    Approach,
+    /// A grasp's first half: the tips move onto their faces.
+    Close,
+    /// A grasp's second half: the grip force rises.
+    Squeeze,
+    Lift,
+    Move,
+    Rotate,
+    Place,
+    Align,
+    Insert,
+    /// A release's first half: the grip force falls to zero.
+    Unsqueeze,
+    /// A release's second half: the tips back off their faces.
+    Open,
+    /// Each named tip moves away.
+    Retreat,
+    Wait,
+}
+
+impl PhaseKind {
+    /// The name in tables, traces and JSON: `approach`, `close`, ...
+    pub fn name(self) -> &'static str {
+        match self {
+            PhaseKind::Approach => "approach",
+            PhaseKind::Close => "close",
+            PhaseKind::Squeeze => "squeeze",
+            PhaseKind::Lift => "lift",
+            PhaseKind::Move => "move",
+            PhaseKind::Rotate => "rotate",
+            PhaseKind::Place => "place",
+            PhaseKind::Align => "align",
+            PhaseKind::Insert => "insert",
+            PhaseKind::Unsqueeze => "unsqueeze",
+            PhaseKind::Open => "open",
+            PhaseKind::Retreat => "retreat",
+            PhaseKind::Wait => "wait",
+        }
+    }
+
+    /// The phase of a carrying operation.
+    pub fn carry(kind: CarryKind) -> PhaseKind {
+        match kind {
+            CarryKind::Lift => PhaseKind::Lift,
+            CarryKind::Move => PhaseKind::Move,
+            CarryKind::Rotate => PhaseKind::Rotate,
+            CarryKind::Place => PhaseKind::Place,
+            CarryKind::Align => PhaseKind::Align,
+            CarryKind::Insert => PhaseKind::Insert,
+        }
+    }
+}
+
+impl std::fmt::Display for PhaseKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+impl serde::Serialize for PhaseKind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Phase {
-    /// `approach`, `close`, `squeeze`, `lift`, `move`, ..., `open`, `retreat`, `wait`.
-    pub name: &'static str,
+    pub kind: PhaseKind,
     /// The operation it comes from (counted across tasks) and that
     /// operation's step.
     pub op: usize,
@@ -212,8 +282,11 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
             duration: op.duration,
         };
         match &op.kind {
-            OpKind::Approach { tips: goals, path } | OpKind::Retreat { tips: goals, path } => {
-                layout.free_motion(op.kind.name(), goals, *path);
+            OpKind::Approach { tips: goals, path } => {
+                layout.free_motion(PhaseKind::Approach, goals, *path);
+            }
+            OpKind::Retreat { tips: goals, path } => {
+                layout.free_motion(PhaseKind::Retreat, goals, *path);
             }
             OpKind::Grasp {
                 object,
@@ -223,6 +296,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                 friction,
             } => layout.grasp(*object, pose, contacts, *force, *friction),
             OpKind::Carry {
+                kind,
                 object,
                 to,
                 path,
@@ -233,7 +307,8 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
                 ..
             } => {
                 layout.fall(fallen);
-                layout.carry(op.kind.name(), *object, [*from, *to], *path, *force, *rests);
+                let kind = PhaseKind::carry(*kind);
+                layout.carry(kind, *object, [*from, *to], *path, *force, *rests);
                 if let Some(last) = layout.out.last_mut() {
                     last.falling = fallen.iter().map(|f| f.0).collect();
                 }
@@ -274,15 +349,9 @@ struct Layout {
 impl Layout {
     /// A phase of the current operation with the tips moving on their own
     /// and no object carried.
-    fn open(
-        &self,
-        name: &'static str,
-        duration: f64,
-        arms: [bool; 2],
-        tips: [TipMotion; 2],
-    ) -> Phase {
+    fn open(&self, kind: PhaseKind, duration: f64, arms: [bool; 2], tips: [TipMotion; 2]) -> Phase {
         Phase {
-            name,
+            kind,
             op: self.current.index,
             span: self.current.span,
             primitive: self.current.primitive,
@@ -303,7 +372,7 @@ impl Layout {
     /// A phase of the current operation with both tips holding `object`.
     fn closed(
         &self,
-        name: &'static str,
+        kind: PhaseKind,
         duration: f64,
         grasp: &[Grasp; 2],
         object: ObjectMotion,
@@ -315,7 +384,7 @@ impl Layout {
             object: Some(object),
             squeeze,
             friction,
-            ..self.open(name, duration, [true; 2], grasp.map(TipMotion::Held))
+            ..self.open(kind, duration, [true; 2], grasp.map(TipMotion::Held))
         }
     }
 
@@ -337,7 +406,7 @@ impl Layout {
     }
 
     /// An approach or a retreat: each named tip moves on its own.
-    fn free_motion(&mut self, name: &'static str, goals: &[Option<TipGoal>; 2], path: PathKind) {
+    fn free_motion(&mut self, kind: PhaseKind, goals: &[Option<TipGoal>; 2], path: PathKind) {
         let mut motion = self.standing();
         let mut arms = [false; 2];
         for side in ArmSide::BOTH {
@@ -363,7 +432,7 @@ impl Layout {
             self.tips[i] = to;
             arms[i] = true;
         }
-        let phase = self.open(name, self.current.duration, arms, motion);
+        let phase = self.open(kind, self.current.duration, arms, motion);
         self.push(phase);
     }
 
@@ -408,7 +477,7 @@ impl Layout {
             };
         }
         let half = self.current.duration / 2.0;
-        let close = self.open("close", half, [true; 2], motion);
+        let close = self.open(PhaseKind::Close, half, [true; 2], motion);
         self.push(close);
         let still = ObjectMotion::still(object, *pose, true);
         let squeeze = ForceProfile {
@@ -416,7 +485,7 @@ impl Layout {
             end: force,
             ramp: half,
         };
-        let squeeze = self.closed("squeeze", half, &grasp, still, squeeze, friction);
+        let squeeze = self.closed(PhaseKind::Squeeze, half, &grasp, still, squeeze, friction);
         self.push(squeeze);
         self.held = Some(Held {
             object,
@@ -433,7 +502,7 @@ impl Layout {
     /// following at their grasps.
     fn carry(
         &mut self,
-        name: &'static str,
+        kind: PhaseKind,
         object: ObjectId,
         [from, to]: [Pose; 2],
         path: PathKind,
@@ -464,7 +533,7 @@ impl Layout {
         for side in ArmSide::BOTH {
             self.tips[side.index()] = held_tip(&to, &grasp[side.index()], self.pad);
         }
-        let phase = self.closed(name, self.current.duration, &grasp, motion, force, friction);
+        let phase = self.closed(kind, self.current.duration, &grasp, motion, force, friction);
         self.push(phase);
     }
 
@@ -507,7 +576,14 @@ impl Layout {
             end: 0.0,
             ramp: half,
         };
-        let phase = self.closed("unsqueeze", half, &h.grasp, still, unsqueeze, h.friction);
+        let phase = self.closed(
+            PhaseKind::Unsqueeze,
+            half,
+            &h.grasp,
+            still,
+            unsqueeze,
+            h.friction,
+        );
         self.push(phase);
         let mut motion = [TipMotion::Held(dummy_grasp()); 2];
         for side in ArmSide::BOTH {
@@ -529,7 +605,7 @@ impl Layout {
         if let (Some(p), Some(pose)) = (self.poses.get_mut(h.object), after) {
             *p = pose;
         }
-        let open = self.open("open", half, [true; 2], motion);
+        let open = self.open(PhaseKind::Open, half, [true; 2], motion);
         self.push(open);
     }
 
@@ -540,9 +616,16 @@ impl Layout {
             Some(h) => {
                 let still = ObjectMotion::still(h.object, h.pose, h.supported);
                 let squeeze = ForceProfile::constant(h.force);
-                self.closed("wait", duration, &h.grasp, still, squeeze, h.friction)
+                self.closed(
+                    PhaseKind::Wait,
+                    duration,
+                    &h.grasp,
+                    still,
+                    squeeze,
+                    h.friction,
+                )
             }
-            None => self.open("wait", duration, [false; 2], self.standing()),
+            None => self.open(PhaseKind::Wait, duration, [false; 2], self.standing()),
         };
         self.push(phase);
     }

@@ -9,7 +9,7 @@ use std::collections::HashSet;
 use std::ops::Range;
 
 use super::error::{PlanError, PlanIssue, SqueezeSetBy};
-use super::phases::{Chain, Phase};
+use super::phases::{Chain, Phase, PhaseKind};
 use super::reference::ReferenceModel;
 use super::sample::{Findings, Sampler};
 use crate::model::ArmModel;
@@ -41,18 +41,48 @@ fn sources(phases: &[Phase]) -> Vec<Source> {
         let s = p.squeeze;
         // A step without a force of its own keeps the squeeze it finds; a
         // release lets it fall from there.
-        let keeps = s.start == held && (s.end == held || p.name == "unsqueeze");
+        let releases = match p.kind {
+            PhaseKind::Unsqueeze => true,
+            PhaseKind::Approach
+            | PhaseKind::Close
+            | PhaseKind::Squeeze
+            | PhaseKind::Lift
+            | PhaseKind::Move
+            | PhaseKind::Rotate
+            | PhaseKind::Place
+            | PhaseKind::Align
+            | PhaseKind::Insert
+            | PhaseKind::Open
+            | PhaseKind::Retreat
+            | PhaseKind::Wait => false,
+        };
+        let keeps = s.start == held && (s.end == held || releases);
         match out.last_mut() {
             Some(source) if open && keeps => source.phases.end = k + 1,
             _ => {
-                let set_by = if p.name == "squeeze" && p.primitive.is_none() {
-                    SqueezeSetBy::Grasp
-                } else if p.name == "squeeze" {
-                    SqueezeSetBy::Primitive
-                } else if s.ramp > 0.0 && s.start != s.end && p.name != "squeeze" {
-                    SqueezeSetBy::Ramp
-                } else {
-                    SqueezeSetBy::Force
+                let ramp = s.ramp > 0.0 && s.start != s.end;
+                let set_by = match p.kind {
+                    // The grasp's own squeeze, or the grasp of a primitive.
+                    PhaseKind::Squeeze if p.primitive.is_none() => SqueezeSetBy::Grasp,
+                    PhaseKind::Squeeze => SqueezeSetBy::Primitive,
+                    PhaseKind::Approach
+                    | PhaseKind::Close
+                    | PhaseKind::Lift
+                    | PhaseKind::Move
+                    | PhaseKind::Rotate
+                    | PhaseKind::Place
+                    | PhaseKind::Align
+                    | PhaseKind::Insert
+                    | PhaseKind::Unsqueeze
+                    | PhaseKind::Open
+                    | PhaseKind::Retreat
+                    | PhaseKind::Wait => {
+                        if ramp {
+                            SqueezeSetBy::Ramp
+                        } else {
+                            SqueezeSetBy::Force
+                        }
+                    }
                 };
                 out.push(Source {
                     op: p.op,

@@ -59,10 +59,10 @@ pub fn plan_one(data: &[u8]) {
         assert!(
             in_bounds(p.span),
             "phase {} at {:?} outside the input",
-            p.name,
+            p.kind,
             p.span
         );
-        assert!(p.start <= p.end, "phase {} ends before it starts", p.name);
+        assert!(p.start <= p.end, "phase {} ends before it starts", p.kind);
     }
     if !planned.issues.is_empty() {
         return;

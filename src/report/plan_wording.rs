@@ -3,7 +3,7 @@
 
 use crate::lang::units::Dim;
 use crate::lang::wording::{Wording, quantity, round, w};
-use crate::plan::{PlanError, SqueezeSetBy};
+use crate::plan::{PhaseKind, PlanError, SqueezeSetBy};
 
 fn at(time: f64) -> String {
     format!("t = {} s", round(time, 2))
@@ -335,7 +335,21 @@ fn grip(e: &PlanError) -> Wording {
     let at_least = (needed * 1.1).ceil();
     // While the object only hangs in the grip (the squeeze phase of a grasp,
     // a wait) only a harder grasp helps.
-    let help = if matches!(phase, "squeeze" | "wait") {
+    let hangs = match phase {
+        PhaseKind::Squeeze | PhaseKind::Wait => true,
+        PhaseKind::Approach
+        | PhaseKind::Close
+        | PhaseKind::Lift
+        | PhaseKind::Move
+        | PhaseKind::Rotate
+        | PhaseKind::Place
+        | PhaseKind::Align
+        | PhaseKind::Insert
+        | PhaseKind::Unsqueeze
+        | PhaseKind::Open
+        | PhaseKind::Retreat => false,
+    };
+    let help = if hangs {
         format!("grasp with at least {at_least} N (`grasp ... with {at_least} N`)")
     } else {
         format!("squeeze harder (`with force {at_least} N`), or give the step more time")

@@ -121,7 +121,7 @@ pub fn summary(
         .zip(&outcome.figures)
         .enumerate()
         .map(|(i, (p, f))| PhaseJson {
-            name: p.name,
+            name: p.kind.name(),
             line: line(i),
             start_s: p.start,
             end_s: p.end,

@@ -122,7 +122,7 @@ pub fn run(
     let h = s.dt / substeps;
     let substeps = substeps as u64;
     let mut trace = setup.record.then(|| Trace {
-        phases: plan.phases.iter().map(|p| p.name).collect(),
+        phases: plan.phases.iter().map(|p| p.kind).collect(),
         ..Trace::default()
     });
     let mut steps = 0u64;

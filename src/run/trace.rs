@@ -11,6 +11,7 @@ use std::fmt::Write as _;
 use nalgebra::Vector3;
 
 use crate::coord::{Readings, Tick};
+use crate::plan::PhaseKind;
 use crate::plant::BodyState;
 
 /// Values per link per row.
@@ -22,7 +23,7 @@ pub const WIDTH: usize = 6 * PER_LINK.len() + 4 + 3;
 /// The rows of a run.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Trace {
-    pub phases: Vec<&'static str>,
+    pub phases: Vec<PhaseKind>,
     pub time: Vec<f64>,
     pub phase: Vec<u32>,
     /// `WIDTH` numbers per row (NaN for an absent object).
@@ -78,8 +79,7 @@ impl Trace {
             let name = self
                 .phases
                 .get(self.phase[k] as usize)
-                .copied()
-                .unwrap_or("");
+                .map_or("", |p| p.name());
             let _ = write!(out, "{},{}", self.time[k], name);
             for v in self.row(k) {
                 if v.is_nan() {
@@ -136,7 +136,7 @@ mod tests {
     #[test]
     fn rows_have_as_many_fields_as_the_header() {
         let mut t = Trace {
-            phases: vec!["approach"],
+            phases: vec![PhaseKind::Approach],
             ..Trace::default()
         };
         let mut row = [0.5; WIDTH];

@@ -10,7 +10,7 @@ use super::event::{Event, EventKind, Tolerances};
 use crate::coord::Tick;
 use crate::model::ArmModel;
 use crate::plan::phases::Phase;
-use crate::plan::{Chain, Plan};
+use crate::plan::{Chain, PhaseKind, Plan};
 use crate::plant::{FixtureBox, Plant};
 use crate::robot::{ArmSide, Robot};
 
@@ -301,21 +301,32 @@ impl<'a> Watch<'a> {
             return;
         };
         let object = motion.object;
-        // The grip is made in `squeeze` and given up in `unsqueeze`.
-        if matches!(phase.name, "squeeze" | "unsqueeze") {
-            if phase.name == "unsqueeze" {
+        // The grip is made in `squeeze` and given up in `unsqueeze`; in an
+        // insertion an object held back is a jam, not a slip.
+        let inserting = match phase.kind {
+            PhaseKind::Squeeze => return,
+            PhaseKind::Unsqueeze => {
                 self.hold = None;
+                return;
             }
-            return;
-        }
+            PhaseKind::Insert => true,
+            PhaseKind::Approach
+            | PhaseKind::Close
+            | PhaseKind::Lift
+            | PhaseKind::Move
+            | PhaseKind::Rotate
+            | PhaseKind::Place
+            | PhaseKind::Align
+            | PhaseKind::Open
+            | PhaseKind::Retreat
+            | PhaseKind::Wait => false,
+        };
         let name = || plant.object_name(object).unwrap_or("").to_string();
         let now = relative(plant, object, tips);
         match (self.hold, now) {
             (None, Some(r)) => self.hold = Some(r),
             (Some(r0), Some(r)) => {
                 let slip = ((r.along - r0.along).powi(2) + (r.across - r0.across).powi(2)).sqrt();
-                // In an insertion, an object held back is a jam, checked below.
-                let inserting = phase.name == "insert";
                 if !inserting && (slip.is_nan() || slip > self.tolerances.slip) {
                     let turn = r.turn() - r0.turn();
                     let tolerance = self.tolerances.slip;
@@ -343,7 +354,7 @@ impl<'a> Watch<'a> {
             }
         }
         // Where the plan has the object matters only for these two checks.
-        let planned = if lost == 2 || phase.name == "insert" {
+        let planned = if lost == 2 || inserting {
             crate::plan::sample::evaluate(phase, t - phase.start, self.robot).object
         } else {
             None
@@ -361,7 +372,7 @@ impl<'a> Watch<'a> {
                 );
                 return;
             }
-            if phase.name == "insert" {
+            if inserting {
                 let behind = (Vector2::new(pose[0], pose[1]) - body.position).norm();
                 if behind > self.tolerances.jam {
                     let force = tick.squeeze;

@@ -89,7 +89,7 @@ fn phase_spans(plan: &Plan) -> Vec<PhaseSpan> {
     plan.phases
         .iter()
         .map(|p| PhaseSpan {
-            name: p.name,
+            name: p.kind.name(),
             start: p.start,
             end: p.end,
         })
@@ -530,7 +530,7 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
             out,
             "<tr><td>{}</td><td><a href=\"#L{line}\">{}</a></td><td><a href=\"#L{line}\">{line}</a></td><td>{:.3}</td><td>{:.3}</td></tr>",
             i + 1,
-            escape(p.name),
+            escape(p.kind.name()),
             p.start,
             p.end
         );

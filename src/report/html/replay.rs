@@ -72,7 +72,7 @@ fn json(
             out.push(',');
         }
         out.push_str("{\"name\":");
-        out.push_str(&serde_json::to_string(p.name).unwrap_or_else(|_| "\"\"".into()));
+        out.push_str(&serde_json::to_string(p.kind.name()).unwrap_or_else(|_| "\"\"".into()));
         out.push_str(",\"object\":");
         match p.object {
             Some(o) => {
