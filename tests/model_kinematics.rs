@@ -205,7 +205,10 @@ fn joint_angles_are_relative_and_limits_apply_to_them() {
     });
     let m = ArmModel::of(&robot, ArmSide::Left);
     match m.check_limits(&theta) {
-        Err(e) => assert_eq!((e.joint, e.angle, e.min, e.max), (3, -0.5, -0.4, 0.4)),
+        Err(e) => assert_eq!(
+            (e.joint, e.angle, e.min, e.max),
+            (duet::robot::LinkIndex::LAST, -0.5, -0.4, 0.4)
+        ),
         Ok(()) => panic!("joint 3 at −0.5 rad is outside [−0.4, 0.4]"),
     }
     assert!(m.check_limits(&Vector3::new(0.5, 1.25, 1.5)).is_ok());

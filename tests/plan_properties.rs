@@ -13,7 +13,7 @@ use duet::plan::{
     Chain, PhaseKind, Plan,
     phases::{TipMotion, support_force},
 };
-use duet::robot::{ArmSide, Robot};
+use duet::robot::{ArmSide, LinkId, LinkIndex, Robot};
 use nalgebra::{Vector2, Vector3};
 
 fn plan_of(name: &str) -> (duet::program::Program, Plan) {
@@ -55,7 +55,7 @@ fn tip_paths_start_and_end_on_the_commanded_poses_and_join_up() {
         let first = evaluate(&plan.phases[0], 0.0, &robot);
         for side in ArmSide::BOTH {
             let home = robot.arm(side).home;
-            worst = worst.finite_max((first.tips[side.index()].pose - home).norm());
+            worst = worst.finite_max((first.tips[side].pose - home).norm());
         }
         for (k, phase) in plan.phases.iter().enumerate() {
             let start = evaluate(phase, 0.0, &robot);
@@ -183,7 +183,7 @@ fn planned_torques_produce_the_planned_accelerations() {
         let (_, plan) = plan_of(&name);
         for side in ArmSide::BOTH {
             let model = ArmModel::of(&robot, side);
-            let t = &plan.samples.arms[side.index()];
+            let t = &plan.samples.arms[side];
             for i in (0..plan.samples.time.len()).step_by(7) {
                 let theta = Vector3::from(t.theta[i]);
                 let omega = Vector3::from(t.omega[i]);
@@ -322,7 +322,7 @@ fn state_at(
         .position(|p| if after { t < p.end } else { t <= p.end })
         .unwrap_or(plan.phases.len() - 1);
     let phase = &plan.phases[k];
-    let tip = evaluate(phase, t - phase.start, robot).tips[side.index()];
+    let tip = evaluate(phase, t - phase.start, robot).tips[side];
     let model = ArmModel::of(robot, side);
     let pose = duet::model::TipPose::new(tip.pose[0], tip.pose[1], tip.pose[2]);
     let theta = model
@@ -345,7 +345,7 @@ fn reference_models_driven_by_r_reproduce_the_planned_angles() {
         let s = &plan.samples;
         let mut worst: f64 = 0.0;
         for side in ArmSide::BOTH {
-            let arm = &s.arms[side.index()];
+            let arm = &s.arms[side];
             // r at any time, from the plan itself.
             let r = |t: f64, after: bool, near: &[f64; 3]| {
                 let [th, w, a] = state_at(&plan, &robot, side, t, after, &Vector3::from(*near));
@@ -392,16 +392,16 @@ fn a_still_arm_feels_only_its_own_gravity_as_interaction() {
     let plan = planned.plan;
     for side in ArmSide::BOTH {
         let model = ArmModel::of(&robot, side);
-        let t = &plan.samples.arms[side.index()];
+        let t = &plan.samples.arms[side];
         let interaction = plan.unkept(&robot, side).interaction;
         let theta = Vector3::from(t.theta[0]);
         // e_j = −(gravity on θ_j)/M_jj when nothing moves.
         let g = model.bias(&theta, &Vector3::zeros()).gravity;
         let m = model.mass_matrix(&theta);
-        for j in 0..3 {
-            let expected = -g[j] / m[(j, j)];
+        for j in LinkIndex::ALL {
+            let expected = -g[j] / m[(j.position(), j.position())];
             assert!((interaction[500][j] - expected).abs() < 1e-9);
-            let delta = plan.delta[0][3 * side.index() + j];
+            let delta = plan.delta[0][LinkId::new(side, j)];
             assert!((delta - (1.0 + plan.margin) * expected.abs()).abs() < 1e-9);
         }
     }
@@ -414,10 +414,10 @@ fn delta_is_the_margined_peak_of_each_phase() {
     let robot = Robot::dual_planar();
     let interaction = ArmSide::BOTH.map(|side| plan.unkept(&robot, side).interaction);
     for (k, delta) in plan.delta.iter().enumerate() {
-        for (slot, &d) in delta.iter().enumerate() {
+        for (link, &d) in delta.iter() {
             let peak = (0..s.time.len())
                 .filter(|&i| s.phase[i] as usize == k)
-                .map(|i| interaction[slot / 3][i][slot % 3].abs())
+                .map(|i| interaction[link.arm][i][link.index].abs())
                 .fold(0.0, |m, x| m.finite_max(x));
             assert!((d - (1.0 + plan.margin) * peak).abs() < 1e-12);
         }
@@ -549,7 +549,6 @@ fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_gravity_erro
         let (program, plan) = plan_of(&name);
         let margin = program.settings.vss.margin;
         for side in ArmSide::BOTH {
-            let a = side.index();
             let m = ArmModel::of(&robot, side);
             let (mii, gm, len, g) = (
                 m.inertia_coefficients(),
@@ -557,7 +556,7 @@ fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_gravity_erro
                 m.lengths(),
                 m.gravity(),
             );
-            let track = &plan.samples.arms[a];
+            let track = &plan.samples.arms[side];
             assert_eq!(track.coupling.len(), plan.samples.time.len());
             for k in 0..plan.samples.time.len() {
                 // Q_i = M_ii θ̈_i + g γ_i sin θ_i − L_i (F·(cos, sin)) + c_i.
@@ -577,9 +576,9 @@ fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_gravity_erro
                 }
             }
             for bound in &plan.unmeasured {
-                for i in 0..3 {
-                    let gravity = margin * g * gm[i] / mii[(i, i)];
-                    let b = bound[3 * a + i];
+                for i in LinkIndex::ALL {
+                    let gravity = margin * g * gm[i] / m.link_inertias()[i];
+                    let b = bound[LinkId::new(side, i)];
                     assert!(
                         b.is_finite() && b >= gravity * (1.0 - 1e-12),
                         "{name}: Δu {b} < {gravity}"

@@ -27,12 +27,11 @@ impl Squeeze {
         let pose = model.tip_pose(&arm.theta);
         let jac = model.jacobian(&arm.theta);
         let rate = jac * arm.omega;
-        let a = side.index();
         let inward = if side == ArmSide::Left { 1.0 } else { -1.0 };
         let wrench = Vector3::new(
             inward * self.push - 20.0 * rate[0],
-            2000.0 * (self.height[a] - pose.y) - 60.0 * rate[1],
-            20.0 * (self.phi[a] - pose.phi) - 1.0 * rate[2],
+            2000.0 * (self.height[side] - pose.y) - 60.0 * rate[1],
+            20.0 * (self.phi[side] - pose.phi) - 1.0 * rate[2],
         );
         let generalized =
             model.bias(&arm.theta, &Vector3::zeros()).gravity + jac.transpose() * wrench;

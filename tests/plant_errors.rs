@@ -7,7 +7,7 @@ use duet::plant::{
     ArmState, BodyState, FixtureBox, MAX_OBJECTS, ObjectSpec, Plant, PlantError, Quantity,
     SimError, Subject,
 };
-use duet::robot::{ArmSide, Robot};
+use duet::robot::{ArmSide, LinkIndex, Robot};
 
 fn plant() -> Plant {
     let block = ObjectSpec::new("block", 0.1, 0.1, 0.5, Vector2::new(0.3, -0.5), 0.0);
@@ -35,7 +35,7 @@ fn an_injected_nan_is_named_with_arm_link_and_time() {
             subject:
                 Subject::Arm {
                     side: ArmSide::Right,
-                    link: 2,
+                    link: LinkIndex::SECOND,
                 },
             time,
             value,
@@ -112,7 +112,7 @@ fn bad_steps_and_torques_are_rejected() {
             subject:
                 Subject::Arm {
                     side: ArmSide::Left,
-                    link: 3,
+                    link: LinkIndex::LAST,
                 },
             ..
         }) => {}

@@ -93,7 +93,7 @@ proptest! {
             }
             let trace = outcome.trace.as_ref().expect("trace");
             prop_assert!(!trace.is_empty());
-            prop_assert!(trace.values.iter().all(|v| v.is_finite() || v.is_nan()));
+            prop_assert!(trace.rows.iter().flat_map(|r| r.values()).all(|v| v.is_finite() || v.is_nan()));
             if let Some(p) = &outcome.final_pose {
                 prop_assert!(p.error_m.is_finite() && p.x_m.is_finite());
             }

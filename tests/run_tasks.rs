@@ -334,7 +334,10 @@ fn a_link_that_runs_into_a_fixture_the_plan_did_not_know_is_a_collision() {
         })
         .expect("a collision");
     let (phase, time, side, link, obstacle, depth) = hit;
-    assert_eq!((side, link, obstacle.as_str()), (ArmSide::Left, 2, "post"));
+    assert_eq!(
+        (side, link, obstacle.as_str()),
+        (ArmSide::Left, duet::robot::LinkIndex::SECOND, "post")
+    );
     assert_eq!(
         planned.plan.phases[phase].kind,
         duet::plan::PhaseKind::Approach

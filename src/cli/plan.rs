@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use duet::plan::{Chain, Plan};
 use duet::report::{self, Finding, SourceFile};
-use duet::robot::{ArmSide, Robot};
+use duet::robot::{ArmSide, LinkId, LinkIndex, Links, Robot};
 
 use super::{Context, ExitStatus, Format, output, script};
 
@@ -83,13 +83,15 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
 /// The peak torque of an arm over a phase, the joint it is at (the one
 /// closest to its limit) and the margin left to that limit.
 fn torque_cell(peaks: &[f64; 3], limits: &[f64; 3]) -> String {
-    let (j, ratio) = (0..3)
+    let (j, ratio) = LinkIndex::ALL
+        .into_iter()
         .map(|j| (j, peaks[j] / limits[j]))
-        .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+        .fold((LinkIndex::FIRST, f64::NEG_INFINITY), |a, b| {
+            if b.1 > a.1 { b } else { a }
+        });
     format!(
-        "{:>5.1} j{} {:>3.0} %",
+        "{:>5.1} j{j} {:>3.0} %",
         peaks[j],
-        j + 1,
         (100.0 * (1.0 - ratio)).max(-999.0)
     )
 }
@@ -133,7 +135,11 @@ pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
     for (i, phase) in plan.phases.iter().enumerate() {
         let stats = &plan.stats[i];
         let delta = &plan.delta[i];
-        let unmeasured = plan.unmeasured.get(i).copied().unwrap_or([f64::NAN; 6]);
+        let unmeasured = plan
+            .unmeasured
+            .get(i)
+            .copied()
+            .unwrap_or(Links::splat(f64::NAN));
         let arms = match phase.arms {
             [true, true] => "both",
             [true, false] => "left",
@@ -150,9 +156,13 @@ pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
         } else {
             format!("{lo:.1}-{hi:.1}")
         };
-        let d = |k: usize| {
-            let cell = |j: usize| format!("{:>5.0}/{:<4.0}", delta[j], unmeasured[j]);
-            format!("{} {} {}", cell(k), cell(k + 1), cell(k + 2))
+        let d = |side: ArmSide| {
+            let cell = |i: LinkIndex| {
+                let l = LinkId::new(side, i);
+                format!("{:>5.0}/{:<4.0}", delta[l], unmeasured[l])
+            };
+            let [a, b, c] = LinkIndex::ALL.map(cell);
+            format!("{a} {b} {c}")
         };
         let _ = writeln!(
             out,
@@ -164,11 +174,14 @@ pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
             phase.end,
             arms,
             chain,
-            stats.peak_rate[0].max(stats.peak_rate[1]),
-            torque_cell(&stats.peak_torque[0], &limits[0]),
-            torque_cell(&stats.peak_torque[1], &limits[1]),
-            d(0),
-            d(3),
+            stats.peak_rate[ArmSide::Left].max(stats.peak_rate[ArmSide::Right]),
+            torque_cell(stats.peak_torque.arm(ArmSide::Left), &limits[ArmSide::Left]),
+            torque_cell(
+                stats.peak_torque.arm(ArmSide::Right),
+                &limits[ArmSide::Right]
+            ),
+            d(ArmSide::Left),
+            d(ArmSide::Right),
             squeeze
         );
     }
@@ -210,10 +223,10 @@ struct PhaseJson<'a> {
     peak_rate: [f64; 2],
     peak_speed: [f64; 2],
     peak_torque: ArmsJson<[f64; 3]>,
-    delta: [f64; 6],
+    delta: Links<f64>,
     /// Δ_iu: what interaction compensation leaves out, rad/s².
-    unmeasured_bound: [f64; 6],
-    switching_gain: [f64; 6],
+    unmeasured_bound: Links<f64>,
+    switching_gain: Links<f64>,
     squeeze: [f64; 2],
 }
 
@@ -294,7 +307,7 @@ fn write_json(
                 end: p.end,
                 arms: ArmSide::BOTH
                     .iter()
-                    .filter(|s| p.arms[s.index()])
+                    .filter(|&&s| p.arms[s])
                     .map(|s| s.name())
                     .collect(),
                 chain: p.chain,
@@ -302,11 +315,15 @@ fn write_json(
                 peak_rate: stats.peak_rate,
                 peak_speed: stats.peak_speed,
                 peak_torque: ArmsJson {
-                    left: stats.peak_torque[0],
-                    right: stats.peak_torque[1],
+                    left: *stats.peak_torque.arm(ArmSide::Left),
+                    right: *stats.peak_torque.arm(ArmSide::Right),
                 },
                 delta: plan.delta[i],
-                unmeasured_bound: plan.unmeasured.get(i).copied().unwrap_or([f64::NAN; 6]),
+                unmeasured_bound: plan
+                    .unmeasured
+                    .get(i)
+                    .copied()
+                    .unwrap_or(Links::splat(f64::NAN)),
                 switching_gain: plan.switching_gain[i],
                 squeeze: {
                     let (lo, hi) = squeeze_range(p);
@@ -332,8 +349,8 @@ fn write_json(
             time: &s.time,
             phase: &s.phase,
             squeeze: &s.squeeze,
-            left: TrackJson::of(&s.arms[0], &unkept[0]),
-            right: TrackJson::of(&s.arms[1], &unkept[1]),
+            left: TrackJson::of(&s.arms[ArmSide::Left], &unkept[ArmSide::Left]),
+            right: TrackJson::of(&s.arms[ArmSide::Right], &unkept[ArmSide::Right]),
             objects: program
                 .objects
                 .iter()

@@ -25,7 +25,7 @@ use crate::model::{ArmModel, Trig};
 use crate::plan::phases::TipMotion;
 use crate::plan::{Chain, PhaseKind, Plan};
 use crate::plant::{ArmState, TipSensor};
-use crate::robot::ArmSide;
+use crate::robot::{ArmSide, LinkId, LinkIndex, Links};
 
 /// Which controller drives the arms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -72,8 +72,8 @@ pub struct Config {
     pub sensor_period: f64,
     pub sensor_noise: f64,
     pub seed: u64,
-    /// Δ_i per phase and link (left 1–3, right 1–3), rad/s².
-    pub bounds: Vec<[f64; 6]>,
+    /// Δ_i per phase and link, rad/s².
+    pub bounds: Vec<Links<f64>>,
 }
 
 /// What the coordinator reads from the plant at a tick.
@@ -102,10 +102,10 @@ pub struct Tick {
     /// Commanded joint torques (before the actuators saturate them), N·m.
     pub torques: [Vector3<f64>; 2],
     /// The six local controllers' outputs (zero under a baseline).
-    pub links: [LinkOutput; 6],
+    pub links: Links<LinkOutput>,
     /// The reference input each link was given (r_i, or θ_ref for a
     /// baseline), rad.
-    pub reference: [f64; 6],
+    pub reference: Links<f64>,
     /// The force sensors' readings.
     pub sensed: [Reading; 2],
     /// Mean normal force of the two tips on the held object, N.
@@ -120,7 +120,7 @@ pub struct Coordinator<'p> {
     plan: &'p Plan,
     config: Config,
     models: [ArmModel; 2],
-    links: [LinkController; 6],
+    links: Links<LinkController>,
     pd: [JointPd; 2],
     computed_torque: ComputedTorque,
     sensors: [ForceSensor; 2],
@@ -141,24 +141,28 @@ impl<'p> Coordinator<'p> {
         let s = &plan.samples;
         let period = s.dt;
         let model = Discrete::new(plan.reference.omega, plan.reference.zeta, period);
-        let links = std::array::from_fn(|k| {
-            let (a, i) = (k / 3, k % 3);
-            let m = &models[a];
+        let links = Links::from_fn(|LinkId { arm, index: i }| {
+            let m = &models[arm];
             let constants = LinkConstants {
-                inertia: m.inertia_coefficients()[(i, i)],
+                inertia: m.link_inertias()[i],
                 gravity_moment: m.gravity() * m.gravity_moments()[i],
                 length: m.lengths()[i],
             };
-            let track = &s.arms[a];
+            let track = &s.arms[arm];
             let (theta, omega) = (track.theta[0][i], track.omega[0][i]);
             LinkController::new(constants, config.vss, model, theta, omega)
         });
-        let pd = std::array::from_fn(|a| {
-            let start = Vector3::from(s.arms[a].theta[0]);
-            JointPd::new(&models[a], &start, config.pd)
+        let pd = ArmSide::BOTH.map(|side| {
+            let start = Vector3::from(s.arms[side].theta[0]);
+            JointPd::new(&models[side], &start, config.pd)
         });
-        let sensors = std::array::from_fn(|a| {
-            let seed = config.seed.wrapping_mul(2).wrapping_add(a as u64);
+        // Each sensor its own stream of noise: seeds 2s and 2s + 1.
+        let sensors = ArmSide::BOTH.map(|side| {
+            let stream = match side {
+                ArmSide::Left => 0,
+                ArmSide::Right => 1,
+            };
+            let seed = config.seed.wrapping_mul(2).wrapping_add(stream);
             ForceSensor::new(config.sensor_period, config.sensor_noise, seed)
         });
         Coordinator {
@@ -184,7 +188,7 @@ impl<'p> Coordinator<'p> {
         let t = s.time[k];
         let phase_index = s.phase[k] as usize;
         let phase = &self.plan.phases[phase_index];
-        let sensed = [0, 1].map(|a| self.sensors[a].read(t, &readings.tips[a]));
+        let sensed = ArmSide::BOTH.map(|side| self.sensors[side].read(t, &readings.tips[side]));
         let held = phase.object.map(|o| o.object);
         let on_held = |r: &Reading| match (held, r.object) {
             (Some(h), Some(o)) if h == o => r.normal.max(0.0),
@@ -212,9 +216,10 @@ impl<'p> Coordinator<'p> {
             | PhaseKind::Retreat
             | PhaseKind::Wait => match held {
                 Some(grasps) => {
-                    for (a, g) in grasps.iter().enumerate() {
-                        let angle = s.arms[a].tip[k][2] - g.phi_offset;
-                        self.normals[a] = -rotate(g.local_normal, angle);
+                    for side in ArmSide::BOTH {
+                        let g = grasps[side];
+                        let angle = s.arms[side].tip[k][2] - g.phi_offset;
+                        self.normals[side] = -rotate(g.local_normal, angle);
                     }
                     self.grip.hold(s.squeeze[k], squeeze, s.dt)
                 }
@@ -232,26 +237,26 @@ impl<'p> Coordinator<'p> {
         };
         let next = (k + 1).min(s.time.len() - 1);
         for side in ArmSide::BOTH {
-            let a = side.index();
-            let track = &s.arms[a];
+            let track = &s.arms[side];
             let theta_plan = Vector3::from(track.theta[k]);
             let offset = if shift != 0.0 {
-                self.joint_shift(a, &theta_plan, self.normals[a] * shift)
+                joint_shift(&self.models[side], &theta_plan, self.normals[side] * shift)
             } else {
                 Vector3::zeros()
             };
-            let arm = &readings.arms[a];
+            let arm = &readings.arms[side];
             let planned_force = Vector2::from(track.contact[k]);
-            tick.torques[a] = match self.config.controller {
+            tick.torques[side] = match self.config.controller {
                 ControllerKind::Vss => {
                     let tip_force = match self.config.force_source {
-                        ForceSource::Measured => sensed[a].force,
+                        ForceSource::Measured => sensed[side].force,
                         ForceSource::Planned => planned_force,
                     };
                     let ff = track.coupling.get(k).copied().unwrap_or_default();
                     let mut u = Vector3::zeros();
-                    for i in 0..3 {
-                        let trig = &readings.trig[a];
+                    let trig = &readings.trig[side];
+                    for i in LinkIndex::ALL {
+                        let link = LinkId::new(side, i);
                         let input = LinkInput {
                             theta: Angle {
                                 rad: arm.theta[i],
@@ -263,11 +268,11 @@ impl<'p> Coordinator<'p> {
                             reference_next: track.reference[next][i] + offset[i],
                             feedforward: ff[i],
                             tip_force,
-                            bound: self.config.bounds[phase_index][3 * a + i],
+                            bound: self.config.bounds[phase_index][link],
                         };
-                        let out = self.links[3 * a + i].step(&input);
-                        tick.links[3 * a + i] = out;
-                        tick.reference[3 * a + i] = input.reference;
+                        let out = self.links[link].step(&input);
+                        tick.links[link] = out;
+                        tick.reference[link] = input.reference;
                         u[i] = out.input;
                     }
                     ArmModel::generalized_to_torque(&u)
@@ -281,29 +286,24 @@ impl<'p> Coordinator<'p> {
                         alpha_ref: Vector3::from(track.alpha[k]),
                         tip_force: track.contact[k],
                     };
-                    for i in 0..3 {
-                        tick.reference[3 * a + i] = input.theta_ref[i];
+                    for i in LinkIndex::ALL {
+                        tick.reference[LinkId::new(side, i)] = input.theta_ref[i];
                     }
                     if kind == ControllerKind::Pd {
-                        self.pd[a].torques(&self.models[a], &input)
+                        self.pd[side].torques(&self.models[side], &input)
                     } else {
-                        self.computed_torque.torques(&self.models[a], &input)
+                        self.computed_torque.torques(&self.models[side], &input)
                     }
                 }
             };
         }
         tick
     }
-
-    /// The joint offsets that move arm `a`'s tip by `dp` at the planned pose
-    /// `theta`, its angle kept: link 3 stays, links 1 and 2 solve the 2×2
-    /// position Jacobian, whose determinant is L₁L₂·sin(θ₂ − θ₁).
-    fn joint_shift(&self, a: usize, theta: &Vector3<f64>, dp: Vector2<f64>) -> Vector3<f64> {
-        joint_shift(&self.models[a], theta, dp)
-    }
 }
 
-/// See [`Coordinator::joint_shift`].
+/// The joint offsets that move the tip of the arm of `model` by `dp` at the
+/// planned pose `theta`, its angle kept: link 3 stays, links 1 and 2 solve
+/// the 2×2 position Jacobian, whose determinant is L₁L₂·sin(θ₂ − θ₁).
 fn joint_shift(model: &ArmModel, theta: &Vector3<f64>, dp: Vector2<f64>) -> Vector3<f64> {
     let l = model.lengths();
     let (s1, c1) = crate::model::sin_cos(theta[0]);

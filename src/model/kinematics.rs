@@ -7,6 +7,7 @@ use serde::Serialize;
 use thiserror::Error;
 
 use super::{ArmModel, Trig};
+use crate::robot::LinkIndex;
 
 /// Position and angle of the tip (the end of link 3): φ = θ3.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -43,8 +44,7 @@ impl TipPose {
     help("joint limits apply to the relative angle q_j = θ_j − θ_(j−1); see docs/robot.md")
 )]
 pub struct LimitError {
-    /// 1–3.
-    pub joint: usize,
+    pub joint: LinkIndex,
     pub angle: f64,
     pub min: f64,
     pub max: f64,
@@ -151,13 +151,13 @@ impl ArmModel {
     /// the first joint out of range is the error.
     pub fn check_limits(&self, theta: &Vector3<f64>) -> Result<(), LimitError> {
         let q = ArmModel::joint_angles(theta);
-        for (j, limits) in self.limits.iter().enumerate() {
-            if let Some(lim) = limits
-                && !(q[j] >= lim.min && q[j] <= lim.max)
+        for joint in LinkIndex::ALL {
+            if let Some(lim) = self.limits[joint]
+                && !(q[joint] >= lim.min && q[joint] <= lim.max)
             {
                 return Err(LimitError {
-                    joint: j + 1,
-                    angle: q[j],
+                    joint,
+                    angle: q[joint],
                     min: lim.min,
                     max: lim.max,
                 });

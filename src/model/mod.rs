@@ -125,6 +125,13 @@ impl ArmModel {
         self.inertia_coeff
     }
 
+    /// M_ii of each link: the constant diagonal of the mass matrix in
+    /// absolute angles, kg·m².
+    pub fn link_inertias(&self) -> [f64; 3] {
+        let m = &self.inertia_coeff;
+        [m[(0, 0)], m[(1, 1)], m[(2, 2)]]
+    }
+
     /// γ_a of `docs/dynamics.md`: the gravity torque on θ_a is g·γ_a·sin θ_a.
     pub fn gravity_moments(&self) -> [f64; 3] {
         self.gravity_moment

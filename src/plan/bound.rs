@@ -13,6 +13,7 @@
 
 use super::sample::PhaseStats;
 use crate::model::{ArmModel, Trig};
+use crate::robot::Links;
 
 /// The planned coupling input of one arm's links at one sample: the planned
 /// actuator share `u` of the generalized forces less each link's own
@@ -39,17 +40,16 @@ pub fn load(model: &ArmModel, alpha: &[f64; 3], coupling: &[f64; 3]) -> [f64; 3]
     std::array::from_fn(|i| mii[(i, i)] * alpha[i].abs() + coupling[i].abs())
 }
 
-/// Δ_iu per phase and link (left 1–3, right 1–3, rad/s²), from each phase's
-/// largest load ([`PhaseStats::peak_load`], NaN if any is).
-pub fn unmeasured(stats: &[PhaseStats], models: &[ArmModel; 2], margin: f64) -> Vec<[f64; 6]> {
+/// Δ_iu per phase and link, rad/s², from each phase's largest load
+/// ([`PhaseStats::peak_load`], NaN if any is).
+pub fn unmeasured(stats: &[PhaseStats], models: &[ArmModel; 2], margin: f64) -> Vec<Links<f64>> {
     stats
         .iter()
         .map(|p| {
-            std::array::from_fn(|k| {
-                let model = &models[k / 3];
-                let i = k % 3;
-                let gravity = model.gravity() * model.gravity_moments()[i];
-                margin * (gravity + p.peak_load[k]) / model.inertia_coefficients()[(i, i)]
+            Links::from_fn(|l| {
+                let model = &models[l.arm];
+                let gravity = model.gravity() * model.gravity_moments()[l.index];
+                margin * (gravity + p.peak_load[l]) / model.link_inertias()[l.index]
             })
         })
         .collect()

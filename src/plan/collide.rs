@@ -21,7 +21,7 @@ use super::shape::{self, Turned};
 use crate::model::{ArmModel, Trig};
 use crate::plant::FixtureBox;
 use crate::program::Program;
-use crate::robot::{ArmSide, Robot};
+use crate::robot::{ArmSide, LinkId, LinkIndex, Robot};
 
 /// Half the width of a link: the radius of its capsule, m.
 pub const LINK_RADIUS: f64 = 0.01;
@@ -72,9 +72,12 @@ enum Who {
 }
 
 impl Who {
-    fn index(self) -> usize {
+    /// Its slot among the counts of collisions going on: the two arms, the
+    /// arms against each other, then the objects.
+    fn slot(self) -> usize {
         match self {
-            Who::Arm(side) => side.index(),
+            Who::Arm(ArmSide::Left) => 0,
+            Who::Arm(ArmSide::Right) => 1,
             Who::Arms => 2,
             Who::Object(i) => 3 + i,
         }
@@ -172,7 +175,7 @@ impl Check {
     /// Records what `who` overlaps at time `t`; every pair not listed, or
     /// listed no deeper than [`TOLERANCE`], is clear.
     fn record(&mut self, who: Who, overlaps: &[Overlap], t: f64, op: usize) {
-        let w = who.index();
+        let w = who.slot();
         let deep = |o: &&Overlap| o.depth > TOLERANCE;
         // Nearly always: nothing touches, and nothing did.
         if self.open[w] == 0 && !overlaps.iter().any(|o| deep(&o)) {
@@ -224,7 +227,7 @@ impl Check {
     /// Returns the clearance: how far every part is from touching anything
     /// (at most [`LOOK`]; negative while something touches).
     fn instant(&mut self, t: f64, op: usize, trig: &[Trig; 2], scene: &Scene) -> f64 {
-        let joints = [0, 1].map(|a| self.models[a].joint_positions_trig(&trig[a]));
+        let joints = ArmSide::BOTH.map(|side| self.models[side].joint_positions_trig(&trig[side]));
         let mut overlaps = Vec::new();
         let mut clearance = LOOK;
         let mut seen = |overlaps: &[Overlap]| {
@@ -234,7 +237,7 @@ impl Check {
         };
         for side in ArmSide::BOTH {
             overlaps.clear();
-            self.arm(side, &joints[side.index()], scene, &mut overlaps);
+            self.arm(side, &joints[side], scene, &mut overlaps);
             seen(&overlaps);
             self.record(Who::Arm(side), &overlaps, t, op);
         }
@@ -264,18 +267,19 @@ impl Check {
         } else {
             joints[2]
         };
-        let links = [
-            (joints[0], joints[1]),
-            (joints[1], joints[2]),
-            (joints[2], wrist_end),
-        ];
+        let ends = |index: LinkIndex| match index {
+            // Link 3 less its pad, which the pad's own check covers.
+            LinkIndex::LAST => (joints[2], wrist_end),
+            _ => index.ends(joints),
+        };
         let mut push =
             |what, obstacle, top: f64, skip_wrist: bool, seg: &dyn Fn(V, V) -> f64, pt: f64| {
-                for (i, &(p, q)) in links.iter().enumerate() {
-                    if !(skip_wrist && i == 2) {
+                for index in LinkIndex::ALL {
+                    let (p, q) = ends(index);
+                    if !(skip_wrist && index == LinkIndex::LAST) {
                         out.push(Overlap {
                             what,
-                            part: Body::Link(side, i + 1),
+                            part: Body::Link(LinkId::new(side, index)),
                             obstacle,
                             depth: LINK_RADIUS - seg(p, q),
                             rise: top + LINK_RADIUS - p.y.min(q.y),
@@ -358,17 +362,18 @@ fn arms(joints: &[[V; 4]; 2], out: &mut Vec<Overlap>) {
     if !near(bounds(l), bounds(r), 2.0 * LINK_RADIUS + LOOK) {
         return;
     }
-    for i in 0..3 {
-        for j in 0..3 {
-            let (a, b) = (bounds2(l[i], l[i + 1]), bounds2(r[j], r[j + 1]));
+    for i in LinkIndex::ALL {
+        for j in LinkIndex::ALL {
+            let ((l0, l1), (r0, r1)) = (i.ends(l), j.ends(r));
+            let (a, b) = (bounds2(l0, l1), bounds2(r0, r1));
             if !near(a, b, 2.0 * LINK_RADIUS + LOOK) {
                 continue;
             }
-            let gap = shape::segment_segment(l[i], l[i + 1], r[j], r[j + 1]);
+            let gap = shape::segment_segment(l0, l1, r0, r1);
             out.push(Overlap {
                 what: What::OtherArm,
-                part: Body::Link(ArmSide::Left, i + 1),
-                obstacle: Obstacle::Link(ArmSide::Right, j + 1),
+                part: Body::Link(LinkId::new(ArmSide::Left, i)),
+                obstacle: Obstacle::Link(LinkId::new(ArmSide::Right, j)),
                 depth: 2.0 * LINK_RADIUS - gap,
                 rise: f64::NAN,
             });
@@ -445,9 +450,9 @@ fn motion(s: &Samples, program: &Program, lengths: &[[f64; 3]; 2], k: usize) -> 
         return 0.0;
     };
     let mut moved = 0.0;
-    for (a, lengths) in lengths.iter().enumerate() {
-        let track = &s.arms[a].theta;
-        for i in 0..3 {
+    for side in ArmSide::BOTH {
+        let (track, lengths) = (&s.arms[side].theta, &lengths[side]);
+        for i in LinkIndex::ALL {
             moved += lengths[i] * (track[next][i] - track[k][i]).abs();
         }
     }
@@ -488,9 +493,9 @@ pub(super) fn check(
         falling: Vec::new(),
     };
     let mut poses = vec![[f64::NAN; 3]; n_objects];
-    let theta_at = |a: usize, k: usize| Vector3::from(s.arms[a].theta[k]);
+    let theta_at = |side: ArmSide, k: usize| Vector3::from(s.arms[side].theta[k]);
     // Each instant's sines and cosines from the last one's: they are close.
-    let mut last = [theta_at(0, 0), theta_at(1, 0)];
+    let mut last = ArmSide::BOTH.map(|side| theta_at(side, 0));
     let mut trig = last.map(|th| Trig::new(&th));
     let lengths = check.models.map(|m| m.lengths());
     // Conservative advancement: after an instant that is clear by c, no
@@ -514,11 +519,11 @@ pub(super) fn check(
             }
             let f = j as f64 / n as f64;
             let t = s.time[k] + f * (s.time[next] - s.time[k]);
-            for a in 0..2 {
-                let (p, q) = (theta_at(a, k), theta_at(a, next));
+            for side in ArmSide::BOTH {
+                let (p, q) = (theta_at(side, k), theta_at(side, next));
                 let theta = p + (q - p) * f;
-                trig[a] = trig[a].near(&last[a], &theta);
-                last[a] = theta;
+                trig[side] = trig[side].near(&last[side], &theta);
+                last[side] = theta;
             }
             update_scene(&mut scene, &mut poses, program, phases, s, k, f);
             let op = phases[s.phase[k] as usize].op;

@@ -2,7 +2,7 @@
 //! that show it. Every finding names its operation; the report room
 //! (`crate::report`) locates it at the step the operation came from and
 //! words it.
-use crate::robot::ArmSide;
+use crate::robot::{ArmSide, LinkId, LinkIndex};
 
 /// A finding about one operation of the program.
 #[derive(Debug, Clone, PartialEq)]
@@ -15,8 +15,8 @@ pub struct PlanIssue {
 /// A part of the robot or the held object, in a collision.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Body {
-    /// Link 1, 2 or 3 of an arm (link 3 less its pad).
-    Link(ArmSide, usize),
+    /// A link of an arm (link 3 less its pad).
+    Link(LinkId),
     /// The fingertip pad at the tip of link 3.
     Pad(ArmSide),
     /// An object, by its index in the program.
@@ -31,7 +31,7 @@ pub enum Obstacle {
     /// An object not held, by its index.
     Object(usize),
     /// A link of an arm (the other arm).
-    Link(ArmSide, usize),
+    Link(LinkId),
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -58,8 +58,7 @@ pub enum PlanError {
     },
     JointLimit {
         arm: ArmSide,
-        /// 1, 2 or 3.
-        joint: usize,
+        joint: LinkIndex,
         time: f64,
         angle: f64,
         min: f64,
@@ -67,7 +66,7 @@ pub enum PlanError {
     },
     TorqueLimit {
         arm: ArmSide,
-        joint: usize,
+        joint: LinkIndex,
         time: f64,
         torque: f64,
         limit: f64,
@@ -231,7 +230,8 @@ impl PlanError {
     }
 
     /// Which arm and joint it is about, to keep one finding of a kind per
-    /// operation, arm and joint (the worst).
+    /// operation, arm and joint (the worst), and to sort them: a joint's
+    /// findings after those of its whole arm, by joint.
     pub(crate) fn key(&self) -> (std::mem::Discriminant<PlanError>, Option<ArmSide>, usize) {
         let d = std::mem::discriminant(self);
         match *self {
@@ -241,7 +241,7 @@ impl PlanError {
             | PlanError::GripSlips { arm, .. }
             | PlanError::NotFinite { arm, .. } => (d, Some(arm), 0),
             PlanError::JointLimit { arm, joint, .. }
-            | PlanError::TorqueLimit { arm, joint, .. } => (d, Some(arm), joint),
+            | PlanError::TorqueLimit { arm, joint, .. } => (d, Some(arm), joint.number()),
             PlanError::FacesNotOpposed { .. }
             | PlanError::TooLong { .. }
             | PlanError::SqueezeTooHard { .. }
@@ -253,7 +253,7 @@ impl PlanError {
             PlanError::Collision { body, obstacle, .. } => {
                 // Every body and obstacle pair apart.
                 let (arm, b) = match body {
-                    Body::Link(arm, _) | Body::Pad(arm) => (Some(arm), 0),
+                    Body::Link(LinkId { arm, .. }) | Body::Pad(arm) => (Some(arm), 0),
                     Body::Object(i) => (None, 1 + i),
                 };
                 let o = match obstacle {

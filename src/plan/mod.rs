@@ -28,7 +28,7 @@ pub use sample::{ArmTrack, PhaseStats, Samples};
 
 use crate::model::ArmModel;
 use crate::program::{PathKind, Program};
-use crate::robot::{ArmSide, Robot};
+use crate::robot::{ArmSide, Links, Robot};
 use path::{Profile, SETTLE};
 
 /// Most control periods a plan spans: ten minutes at 1 kHz (600,001
@@ -44,18 +44,18 @@ pub const MAX_DURATION: f64 = 600.0;
 pub struct Plan {
     pub phases: Vec<Phase>,
     pub stats: Vec<PhaseStats>,
-    /// Δ_i per phase and link (left 1–3, right 1–3), rad/s²:
-    /// (1 + margin)·max|e_i| over the phase.
-    pub delta: Vec<[f64; 6]>,
+    /// Δ_i per phase and link, rad/s²: (1 + margin)·max|e_i| over the
+    /// phase.
+    pub delta: Vec<Links<f64>>,
     /// The margin of Δ_i.
     pub margin: f64,
     /// The switching gain δ_i of eq. (15) per phase and link, N·m:
     /// Δ_i·(C_i B_i)⁻¹·‖C_i‖ = Δ_i·M_ii·√(1 + λ²), with C_i = (λ, 1) the
     /// sliding surface and B_i = (0, 1/M_ii) the link's input.
-    pub switching_gain: Vec<[f64; 6]>,
+    pub switching_gain: Vec<Links<f64>>,
     /// Δ_iu per phase and link, rad/s²: the bound of what interaction
     /// compensation leaves out ([`bound`]).
-    pub unmeasured: Vec<[f64; 6]>,
+    pub unmeasured: Vec<Links<f64>>,
     pub reference: ReferenceModel,
     pub samples: Samples,
 }
@@ -70,7 +70,6 @@ impl Plan {
     /// interaction. The run needs none of it; `duet plan --format json`
     /// prints it, equal to the values the checks used.
     pub fn unkept(&self, robot: &Robot, arm: ArmSide) -> Unkept {
-        let a = arm.index();
         let model = ArmModel::of(robot, arm);
         let s = &self.samples;
         let n = s.time.len();
@@ -80,10 +79,10 @@ impl Plan {
             interaction: Vec::with_capacity(n),
         };
         for k in 0..n {
-            let (v, acc) = sample::tip_rates(s, &self.phases, robot, a, k);
+            let (v, acc) = sample::tip_rates(s, &self.phases, robot, arm, k);
             out.tip_velocity.push(v);
             out.tip_acceleration.push(acc);
-            out.interaction.push(sample::interaction(s, &model, a, k));
+            out.interaction.push(sample::interaction(s, &model, arm, k));
         }
         out
     }
@@ -142,9 +141,9 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         return Planned {
             plan: Plan {
                 stats: vec![PhaseStats::default(); phases.len()],
-                delta: vec![[0.0; 6]; phases.len()],
-                switching_gain: vec![[0.0; 6]; phases.len()],
-                unmeasured: vec![[0.0; 6]; phases.len()],
+                delta: vec![Links::default(); phases.len()],
+                switching_gain: vec![Links::default(); phases.len()],
+                unmeasured: vec![Links::default(); phases.len()],
                 phases,
                 margin,
                 reference,
@@ -165,32 +164,28 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
     };
     let (samples, stats) = sampler.run(dt, &mut findings);
     collide::check(program, robot, &phases, &samples, &mut findings);
-    let delta: Vec<[f64; 6]> = stats
+    let delta: Vec<Links<f64>> = stats
         .iter()
         .map(|s| s.peak_interaction.map(|e| (1.0 + margin) * e))
         .collect();
     let lambda = settings.vss.surface;
-    let inertia: Vec<f64> = ArmSide::BOTH
-        .iter()
-        .flat_map(|&s| {
-            let m = ArmModel::of(robot, s).inertia_coefficients();
-            [m[(0, 0)], m[(1, 1)], m[(2, 2)]]
-        })
-        .collect();
+    let models = ArmSide::BOTH.map(|s| ArmModel::of(robot, s));
+    let inertia = Links::from_arms(models.map(|m| m.link_inertias()));
     let switching_gain = delta
         .iter()
-        .map(|d| std::array::from_fn(|k| d[k] * inertia[k] * (1.0 + lambda * lambda).sqrt()))
+        .map(|d| Links::from_fn(|l| d[l] * inertia[l] * (1.0 + lambda * lambda).sqrt()))
         .collect();
     let issues = root_causes(findings.issues);
     let issues = once_at_boundaries(issues, &phases, dt);
     let mut issues = squeeze::squeeze_causes(program, robot, reference, &phases, dt, issues);
-    // By operation, then arm and joint: the same every run.
+    // By operation, then arm (those of neither first) and joint: the same
+    // every run.
     issues.sort_by_key(|i| {
         let (_, arm, joint) = i.error.key();
-        (i.op, arm.map_or(0, |a| a.index() + 1), joint)
+        (i.op, arm, joint)
     });
     let mut plan = Plan {
-        unmeasured: vec![[0.0; 6]; phases.len()],
+        unmeasured: vec![Links::default(); phases.len()],
         phases,
         stats,
         delta,
@@ -199,7 +194,6 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         reference,
         samples,
     };
-    let models = ArmSide::BOTH.map(|s| ArmModel::of(robot, s));
     plan.unmeasured = bound::unmeasured(&plan.stats, &models, margin);
     Planned { plan, issues }
 }

@@ -410,11 +410,10 @@ impl Layout {
         let mut motion = self.standing();
         let mut arms = [false; 2];
         for side in ArmSide::BOTH {
-            let i = side.index();
-            let Some(TipGoal { point, face }) = goals[i] else {
+            let Some(TipGoal { point, face }) = goals[side] else {
                 continue;
             };
-            let from = self.tips[i];
+            let from = self.tips[side];
             // Link 3 turns to point into the face it will grasp.
             let phi = match face {
                 Some(f) => {
@@ -428,9 +427,9 @@ impl Layout {
                 None => from.phi,
             };
             let to = TipPose::new(point.x, point.y, phi);
-            motion[i] = TipMotion::Free { from, to, path };
-            self.tips[i] = to;
-            arms[i] = true;
+            motion[side] = TipMotion::Free { from, to, path };
+            self.tips[side] = to;
+            arms[side] = true;
         }
         let phase = self.open(kind, self.current.duration, arms, motion);
         self.push(phase);
@@ -456,21 +455,20 @@ impl Layout {
         let mut motion = [TipMotion::Held(dummy_grasp()); 2];
         let mut grasp = [dummy_grasp(); 2];
         for side in ArmSide::BOTH {
-            let i = side.index();
-            let c = contacts[i];
+            let c = contacts[side];
             let p = face_point(pose, &c, self.pad);
             let phi = nearest(
                 phi_into(rotate(c.local_normal, pose.angle)),
-                self.tips[i].phi,
+                self.tips[side].phi,
             );
             let to = TipPose::new(p.x, p.y, phi);
-            motion[i] = TipMotion::Free {
-                from: self.tips[i],
+            motion[side] = TipMotion::Free {
+                from: self.tips[side],
                 to,
                 path: PathKind::Quintic,
             };
-            self.tips[i] = to;
-            grasp[i] = Grasp {
+            self.tips[side] = to;
+            grasp[side] = Grasp {
                 local_point: c.local_point,
                 local_normal: c.local_normal,
                 phi_offset: phi - pose.angle,
@@ -531,7 +529,7 @@ impl Layout {
             *p = to;
         }
         for side in ArmSide::BOTH {
-            self.tips[side.index()] = held_tip(&to, &grasp[side.index()], self.pad);
+            self.tips[side] = held_tip(&to, &grasp[side], self.pad);
         }
         let phase = self.closed(kind, self.current.duration, &grasp, motion, force, friction);
         self.push(phase);
@@ -587,20 +585,19 @@ impl Layout {
         self.push(phase);
         let mut motion = [TipMotion::Held(dummy_grasp()); 2];
         for side in ArmSide::BOTH {
-            let i = side.index();
-            let g = &h.grasp[i];
+            let g = &h.grasp[side];
             let p = h.pose.position
                 + rotate(
                     g.local_point + g.local_normal * (self.pad + STANDOFF),
                     h.pose.angle,
                 );
-            let to = TipPose::new(p.x, p.y, self.tips[i].phi);
-            motion[i] = TipMotion::Free {
-                from: self.tips[i],
+            let to = TipPose::new(p.x, p.y, self.tips[side].phi);
+            motion[side] = TipMotion::Free {
+                from: self.tips[side],
                 to,
                 path: PathKind::Quintic,
             };
-            self.tips[i] = to;
+            self.tips[side] = to;
         }
         if let (Some(p), Some(pose)) = (self.poses.get_mut(h.object), after) {
             *p = pose;

@@ -13,7 +13,7 @@ use super::phases::{self, Grasp, Phase, PhaseKind, TipMotion};
 use super::reference::ReferenceModel;
 use crate::model::{ArmModel, Elbow, IkError, TipPose, Trig};
 use crate::program::{ArmSide, PathKind, Program};
-use crate::robot::Robot;
+use crate::robot::{LinkId, LinkIndex, Links, Robot};
 
 /// Hard limit on a planned tip speed, m/s: twice the peak speed that default
 /// durations are chosen for (`lang::defaults::SPEED_LIMIT`).
@@ -73,15 +73,15 @@ pub struct Samples {
 pub struct PhaseStats {
     /// Largest |θ̇| of any link, per arm, rad/s.
     pub peak_rate: [f64; 2],
-    /// Largest |T_j| per joint, per arm, N·m.
-    pub peak_torque: [[f64; 3]; 2],
+    /// Largest |T_j| per joint, N·m.
+    pub peak_torque: Links<f64>,
     /// Largest tip speed per arm, m/s.
     pub peak_speed: [f64; 2],
-    /// Largest |e_i| per link (left 1–3, right 1–3), rad/s².
-    pub peak_interaction: [f64; 6],
+    /// Largest |e_i| per link, rad/s².
+    pub peak_interaction: Links<f64>,
     /// Largest M_ii·|θ̈_i| + |c_i| per link over the kept samples (NaN once
     /// any is), N·m ([`super::bound::load`]).
-    pub peak_load: [f64; 6],
+    pub peak_load: Links<f64>,
 }
 
 /// A tip's pose (x, y, φ) with its first two time derivatives.
@@ -200,7 +200,7 @@ pub fn interaction_of(model: &ArmModel, alpha: &Vector3<f64>, torque: &Vector3<f
 
 /// The interaction of arm `arm`'s links at sample `k` (see
 /// [`interaction_of`]), from the kept accelerations and torques.
-pub fn interaction(samples: &Samples, model: &ArmModel, arm: usize, k: usize) -> [f64; 3] {
+pub fn interaction(samples: &Samples, model: &ArmModel, arm: ArmSide, k: usize) -> [f64; 3] {
     let track = &samples.arms[arm];
     interaction_of(
         model,
@@ -215,7 +215,7 @@ pub fn tip_rates(
     samples: &Samples,
     phases: &[Phase],
     robot: &Robot,
-    arm: usize,
+    arm: ArmSide,
     k: usize,
 ) -> ([f64; 3], [f64; 3]) {
     let Some(phase) = phases.get(samples.phase[k] as usize) else {
@@ -356,14 +356,19 @@ impl Sampler<'_> {
                         Ok(r) => r,
                         Err(panic) => std::panic::resume_unwind(panic),
                     };
+                    let right = ArmSide::Right;
                     let [_, right_track] = r_out.arms;
-                    out.arms[1] = right_track;
+                    out.arms[right] = right_track;
                     for (s, r) in stats.iter_mut().zip(&r_stats) {
-                        s.peak_rate[1] = r.peak_rate[1];
-                        s.peak_torque[1] = r.peak_torque[1];
-                        s.peak_speed[1] = r.peak_speed[1];
-                        s.peak_interaction[3..].copy_from_slice(&r.peak_interaction[3..]);
-                        s.peak_load[3..].copy_from_slice(&r.peak_load[3..]);
+                        s.peak_rate[right] = r.peak_rate[right];
+                        s.peak_speed[right] = r.peak_speed[right];
+                        for table in [
+                            (&mut s.peak_torque, &r.peak_torque),
+                            (&mut s.peak_interaction, &r.peak_interaction),
+                            (&mut s.peak_load, &r.peak_load),
+                        ] {
+                            *table.0.arm_mut(right) = *table.1.arm(right);
+                        }
                     }
                     for issue in r_f.issues {
                         f.add(issue.op, issue.error);
@@ -404,7 +409,7 @@ impl Sampler<'_> {
             out.objects = vec![Vec::with_capacity(n); self.program.objects.len()];
         }
         for &side in sides {
-            let track = &mut out.arms[side.index()];
+            let track = &mut out.arms[side];
             for v in [
                 &mut track.tip,
                 &mut track.theta,
@@ -478,14 +483,13 @@ impl Sampler<'_> {
             }
         }
         for &side in sides {
-            let i = side.index();
-            let tip = tips[i];
-            let model = &self.models[i];
+            let tip = tips[side];
+            let model = &self.models[side];
             let pose = TipPose::new(tip.pose[0], tip.pose[1], tip.pose[2]);
             // Each arm keeps the elbow of its default for the whole plan; the
             // angles stay within half a turn of the last sample's.
             let elbow = Elbow::default_for(side);
-            let theta = match last[i] {
+            let theta = match last[side] {
                 Some(prev) => model.inverse_kinematics_near(&pose, elbow, &prev),
                 None => model.inverse_kinematics(&pose, elbow),
             };
@@ -514,15 +518,15 @@ impl Sampler<'_> {
                     };
                     findings.add(phase.op, error);
                     // Keep the last good configuration so sampling goes on.
-                    last[i].unwrap_or_else(Vector3::zeros)
+                    last[side].unwrap_or_else(Vector3::zeros)
                 }
             };
-            last[i] = Some(theta);
+            last[side] = Some(theta);
             let trig = Trig::new(&theta);
             let omega = solve_jacobian(model, &trig, &tip.vel);
             let jdot = model.jacobian_dot_omega_trig(&trig, &omega);
             let alpha = solve_jacobian(model, &trig, &(tip.acc - jdot));
-            let f = tip_forces[i];
+            let f = tip_forces[side];
             // The object pushes back on the tip.
             let wrench = Vector3::new(-f.x, -f.y, 0.0);
             let terms = model.terms_trig(&trig, &omega);
@@ -531,15 +535,16 @@ impl Sampler<'_> {
             // The actuators' share of the generalized forces: joint friction
             // is part of the interaction, not of the link's input.
             let interaction = interaction_of(model, &alpha, &torque);
-            for j in 0..3 {
-                let slot = 3 * i + j;
-                stats.peak_interaction[slot] =
-                    stats.peak_interaction[slot].max(interaction[j].abs());
-                stats.peak_torque[i][j] = stats.peak_torque[i][j].max(torque[j].abs());
+            for index in LinkIndex::ALL {
+                let link = LinkId::new(side, index);
+                let e = &mut stats.peak_interaction[link];
+                *e = e.max(interaction[index].abs());
+                let peak = &mut stats.peak_torque[link];
+                *peak = peak.max(torque[index].abs());
             }
-            stats.peak_rate[i] = stats.peak_rate[i].max(omega.amax());
+            stats.peak_rate[side] = stats.peak_rate[side].max(omega.amax());
             let speed = tip.vel.xy().norm();
-            stats.peak_speed[i] = stats.peak_speed[i].max(speed);
+            stats.peak_speed[side] = stats.peak_speed[side].max(speed);
             let measure = trig.sin_diff(1, 0).abs();
             let finite = [&theta, &omega, &alpha, &torque]
                 .iter()
@@ -556,7 +561,7 @@ impl Sampler<'_> {
             let Some(out) = out.as_deref_mut() else {
                 continue;
             };
-            let track = &mut out.arms[i];
+            let track = &mut out.arms[side];
             track.tip.push(tip.pose.into());
             track.theta.push(theta.into());
             track.omega.push(omega.into());
@@ -570,11 +575,8 @@ impl Sampler<'_> {
             let (alpha, f) = (alpha.into(), [-f.x, -f.y]);
             let c = super::bound::coupling(model, &trig, &alpha, &u.into(), &f);
             track.coupling.push(c);
-            for (j, load) in super::bound::load(model, &alpha, &c)
-                .into_iter()
-                .enumerate()
-            {
-                let p = &mut stats.peak_load[3 * i + j];
+            let loads = super::bound::load(model, &alpha, &c);
+            for (load, p) in loads.into_iter().zip(stats.peak_load.arm_mut(side)) {
                 // NaN must survive the max, once in and after.
                 *p = if load.is_nan() || p.is_nan() {
                     f64::NAN
@@ -705,7 +707,7 @@ impl Sampler<'_> {
         speed: f64,
         findings: &mut Findings,
     ) {
-        let model = &self.models[arm.index()];
+        let model = &self.models[arm];
         if measure < SINGULARITY_MARGIN {
             let error = PlanError::NearSingular {
                 arm,
@@ -727,14 +729,14 @@ impl Sampler<'_> {
             findings.add(phase.op, error);
         }
         let limits = model.torque_limits();
-        for j in 0..3 {
-            if torque[j].abs() > limits[j] {
+        for joint in LinkIndex::ALL {
+            if torque[joint].abs() > limits[joint] {
                 let error = PlanError::TorqueLimit {
                     arm,
-                    joint: j + 1,
+                    joint,
                     time,
-                    torque: torque[j],
-                    limit: limits[j],
+                    torque: torque[joint],
+                    limit: limits[joint],
                 };
                 findings.add(phase.op, error);
             }
@@ -765,7 +767,7 @@ impl Sampler<'_> {
             return;
         }
         for side in ArmSide::BOTH {
-            let (f, n) = (forces[side.index()], normals[side.index()]);
+            let (f, n) = (forces[side], normals[side]);
             let push = -f.dot(&n);
             let slide = (f + n * push).norm();
             // The squeeze that would hold: the push grows one for one with it.

@@ -4,7 +4,7 @@
 use miette::Diagnostic;
 use thiserror::Error;
 
-use crate::robot::ArmSide;
+use crate::robot::{ArmSide, LinkIndex};
 
 /// Values beyond this magnitude count as a blown-up simulation.
 pub const STATE_LIMIT: f64 = 1e10;
@@ -47,8 +47,8 @@ impl std::fmt::Display for Quantity {
 /// Whose quantity it is.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Subject {
-    /// Link or joint 1–3 of an arm.
-    Arm { side: ArmSide, link: usize },
+    /// A link (or its joint) of an arm.
+    Arm { side: ArmSide, link: LinkIndex },
     /// An object, by its index in the plant and its name.
     Object { index: usize, name: String },
 }

@@ -10,7 +10,7 @@ use super::body::{BodyState, FixtureBox};
 use super::contact::{self, Anchors, ContactForce, Frame, Law};
 use super::{MAX_FIXTURES, MAX_OBJECTS, TipSensor};
 use crate::model::{ArmModel, Terms, Trig, sin_cos};
-use crate::robot::ContactParams;
+use crate::robot::{ArmSide, ContactParams};
 
 /// Angles and angular velocities of one arm (absolute angles, see
 /// [`crate::model`]).
@@ -428,7 +428,13 @@ impl Scene {
             loads.force[i].y = -body.mass * self.gravity;
         }
 
-        let tips = [0, 1].map(|a| tip_motion(arms[a].tip, &arms[a].jacobian, &state.arms[a].omega));
+        let tips = ArmSide::BOTH.map(|side| {
+            tip_motion(
+                arms[side].tip,
+                &arms[side].jacobian,
+                &state.arms[side].omega,
+            )
+        });
         self.contacts(&tips, &frames, |c| {
             let f = contact::resolve(c.depth, &c.normal, &c.v_rel, &c.law, c.mu, |normal| {
                 friction.stretch(c, normal)
@@ -507,10 +513,14 @@ impl Scene {
         trig: &[Trig; 2],
         friction: &mut impl Friction,
     ) -> [TipSensor; 2] {
-        let tips = [0, 1].map(|a| {
-            let model = &self.models[a];
-            let tip = model.tip_position_trig(&trig[a]);
-            tip_motion(tip, &model.jacobian_trig(&trig[a]), &state.arms[a].omega)
+        let tips = ArmSide::BOTH.map(|side| {
+            let model = &self.models[side];
+            let tip = model.tip_position_trig(&trig[side]);
+            tip_motion(
+                tip,
+                &model.jacobian_trig(&trig[side]),
+                &state.arms[side].omega,
+            )
         });
         let frames = self.frames(state);
         let mut sensors = [TipSensor::default(); 2];

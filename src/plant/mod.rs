@@ -27,7 +27,7 @@ pub use readout::{Energy, Power, TipSensor};
 use nalgebra::{Vector2, Vector3};
 
 use crate::model::{ArmModel, Trig};
-use crate::robot::{ArmSide, ContactParams, Robot};
+use crate::robot::{ArmSide, ContactParams, LinkIndex, Robot};
 use contact::Anchors;
 use eval::{BodyParams, Forces, Scene, State};
 use integrate::Scratch;
@@ -195,7 +195,7 @@ impl Plant {
     }
 
     pub fn model(&self, side: ArmSide) -> &ArmModel {
-        &self.scene.models[side.index()]
+        &self.scene.models[side]
     }
 
     pub fn contact_params(&self) -> &ContactParams {
@@ -207,19 +207,19 @@ impl Plant {
     }
 
     pub fn arm(&self, side: ArmSide) -> ArmState {
-        self.state.arms[side.index()]
+        self.state.arms[side]
     }
 
     /// Sines and cosines of an arm's absolute angles now.
     pub fn arm_trig(&self, side: ArmSide) -> Trig {
-        self.trig[side.index()]
+        self.trig[side]
     }
 
     /// Puts an arm in a state. Not checked here: the next [`Plant::step`]
     /// reports a non-finite value by name. Every contact's friction anchor
     /// is dropped: the next step anchors each contact where it then is.
     pub fn set_arm(&mut self, side: ArmSide, state: ArmState) {
-        self.state.arms[side.index()] = state;
+        self.state.arms[side] = state;
         self.trig = self.state.arm_trig();
         self.placed();
     }
@@ -276,13 +276,13 @@ impl Plant {
     ) -> Result<(), PlantError> {
         self.object_slot(object)?;
         check_friction(mu)?;
-        self.scene.grip[side.index()][object] = mu;
+        self.scene.grip[side][object] = mu;
         self.sensed = None;
         Ok(())
     }
 
     pub fn grip_friction(&self, side: ArmSide, object: usize) -> Option<f64> {
-        (object < self.scene.n_bodies).then(|| self.scene.grip[side.index()][object])
+        (object < self.scene.n_bodies).then(|| self.scene.grip[side][object])
     }
 
     /// Commands joint torques for the following steps. Each is clamped to its
@@ -293,33 +293,32 @@ impl Plant {
         side: ArmSide,
         torque: Vector3<f64>,
     ) -> Result<[bool; 3], SimError> {
-        let a = side.index();
-        if let Some(j) = torque.iter().position(|t| !t.is_finite()) {
+        if let Some(link) = LinkIndex::ALL.into_iter().find(|&j| !torque[j].is_finite()) {
             return Err(SimError::NonFinite {
                 quantity: Quantity::Torque,
-                subject: Subject::Arm { side, link: j + 1 },
+                subject: Subject::Arm { side, link },
                 time: self.time,
-                value: torque[j],
+                value: torque[link],
             });
         }
-        let limits = self.scene.models[a].torque_limits();
+        let limits = self.scene.models[side].torque_limits();
         let mut saturated = [false; 3];
-        for j in 0..3 {
+        for j in LinkIndex::ALL {
             saturated[j] = torque[j].abs() > limits[j];
-            self.torques[a][j] = torque[j].clamp(-limits[j], limits[j]);
+            self.torques[side][j] = torque[j].clamp(-limits[j], limits[j]);
         }
-        self.saturated[a] = saturated;
+        self.saturated[side] = saturated;
         Ok(saturated)
     }
 
     /// The torques the actuators apply (after saturation).
     pub fn applied_torques(&self, side: ArmSide) -> Vector3<f64> {
-        self.torques[side.index()]
+        self.torques[side]
     }
 
     /// Which joints the last [`Plant::set_torques`] clamped.
     pub fn saturated(&self, side: ArmSide) -> [bool; 3] {
-        self.saturated[side.index()]
+        self.saturated[side]
     }
 
     /// Advances the simulation by `dt` seconds with the commanded torques
@@ -356,17 +355,17 @@ impl Plant {
     fn check(&self, state: &State, time: f64) -> Result<(), SimError> {
         let bad = |v: f64| v.is_nan() || v.abs() > STATE_LIMIT;
         for side in ArmSide::BOTH {
-            let arm = &state.arms[side.index()];
+            let arm = &state.arms[side];
             for (quantity, values) in [
                 (Quantity::Angle, &arm.theta),
                 (Quantity::AngularVelocity, &arm.omega),
             ] {
-                if let Some(j) = values.iter().position(|v| bad(*v)) {
+                if let Some(link) = LinkIndex::ALL.into_iter().find(|&j| bad(values[j])) {
                     return Err(SimError::NonFinite {
                         quantity,
-                        subject: Subject::Arm { side, link: j + 1 },
+                        subject: Subject::Arm { side, link },
                         time,
-                        value: values[j],
+                        value: values[link],
                     });
                 }
             }

@@ -79,7 +79,7 @@ impl Plant {
 
     /// What the tip force sensor of one arm reads now.
     pub fn tip_sensor(&self, side: ArmSide) -> TipSensor {
-        self.tip_sensors()[side.index()]
+        self.tip_sensors()[side]
     }
 
     /// Both tip sensors, as [`Plant::tip_sensors`], from an evaluation of
@@ -154,7 +154,7 @@ impl Plant {
     /// while the grasp holds (the spring's stretch, up to μ·f_n / k, is not
     /// sliding).
     pub fn grip_slip(&self, side: ArmSide, object: usize) -> Option<f64> {
-        (object < self.scene.n_bodies).then(|| self.extras().1.grip_slip[side.index()][object])
+        (object < self.scene.n_bodies).then(|| self.extras().1.grip_slip[side][object])
     }
 
     pub fn power(&self) -> Power {

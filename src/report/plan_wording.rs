@@ -4,6 +4,7 @@
 use crate::lang::units::Dim;
 use crate::lang::wording::{Wording, quantity, round, w};
 use crate::plan::{PhaseKind, PlanError, SqueezeSetBy};
+use crate::robot::LinkId;
 
 fn at(time: f64) -> String {
     format!("t = {} s", round(time, 2))
@@ -145,13 +146,13 @@ fn collision(e: &PlanError) -> Wording {
         return w(e.code(), "", None);
     };
     let who = match body {
-        Body::Link(arm, link) => format!("link {link} of the {arm} arm"),
+        Body::Link(link) => format!("link {} of the {} arm", link.index, link.arm),
         Body::Pad(arm) => format!("the {arm} arm's fingertip pad"),
         Body::Object(_) => format!("`{body_name}`"),
     };
     let what = match obstacle {
         Obstacle::Fixture(_) | Obstacle::Object(_) => format!("`{obstacle_name}`"),
-        Obstacle::Link(arm, link) => format!("link {link} of the {arm} arm"),
+        Obstacle::Link(link) => format!("link {} of the {} arm", link.index, link.arm),
     };
     let when = if start <= 0.0 {
         "in the start pose".to_string()
@@ -165,26 +166,27 @@ fn collision(e: &PlanError) -> Wording {
     };
     let rise = length(((rise + 0.01) * 100.0).ceil() / 100.0);
     let (message, help) = match (body, obstacle) {
-        (Body::Link(arm, _) | Body::Pad(arm), Obstacle::Link(other, _)) => (
+        (Body::Link(LinkId { arm, .. }) | Body::Pad(arm), Obstacle::Link(other)) => (
             format!(
                 "{who} runs into {what} {when}{during}: they overlap by {}",
                 length(depth)
             ),
             format!(
-                "keep the arms apart: move the {other} arm out of the way first, or give the {arm} arm a target farther from it"
+                "keep the arms apart: move the {} arm out of the way first, or give the {arm} arm a target farther from it",
+                other.arm
             ),
         ),
         (Body::Object(_), _) => (
             format!("{who} passes {} into {what} {when}{during}", length(depth)),
             format!("carry `{body_name}` over {what}: lift it by at least {rise} before this step"),
         ),
-        (Body::Link(arm, _) | Body::Pad(arm), _) if start <= 0.0 => (
+        (Body::Link(LinkId { arm, .. }) | Body::Pad(arm), _) if start <= 0.0 => (
             format!("{who} passes {} into {what} {when}", length(depth)),
             format!(
                 "move {what} out of the {arm} arm's start pose, or give the arm another `home` in the robot file"
             ),
         ),
-        (Body::Link(arm, _) | Body::Pad(arm), _) => (
+        (Body::Link(LinkId { arm, .. }) | Body::Pad(arm), _) => (
             format!("{who} passes {} into {what} {when}{during}", length(depth)),
             format!(
                 "take the {arm} arm around {what}: add a waypoint before this step (an `approach {arm} to ...` at least {rise} higher), or move {what} out of its way"

@@ -286,7 +286,7 @@ impl Checker<'_> {
         let mut arm = Arm {
             base,
             links,
-            home: Vector3::from(DEFAULT_HOME[side.index()]),
+            home: Vector3::from(DEFAULT_HOME[side]),
         };
         if let Some(raw_home) = &raw.home {
             let items = raw_home.get_ref();

@@ -8,8 +8,10 @@
 //! [`crate::plant`] never check them again.
 
 mod file;
+mod link;
 
 pub use file::{RobotFileError, RobotProblem};
+pub use link::{LinkId, LinkIndex, Links};
 
 /// Whether an arm (with the gravity of its robot) can start at its home pose:
 /// `Err` says why not.
@@ -20,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 /// Which of the two arms. In robot files, scripts and JSON it is written
 /// `left` or `right`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ArmSide {
     Left,
@@ -28,16 +30,9 @@ pub enum ArmSide {
 }
 
 impl ArmSide {
-    /// Both sides, in index order.
+    /// Both sides, left first: the order of per-arm arrays (`[T; 2]`, which
+    /// an `ArmSide` indexes).
     pub const BOTH: [ArmSide; 2] = [ArmSide::Left, ArmSide::Right];
-
-    /// 0 for the left arm, 1 for the right: the index of per-arm arrays.
-    pub fn index(self) -> usize {
-        match self {
-            ArmSide::Left => 0,
-            ArmSide::Right => 1,
-        }
-    }
 
     /// The name used in files and messages.
     pub fn name(self) -> &'static str {

@@ -3,7 +3,7 @@
 //! places it on the step of that phase.
 
 use crate::plant::SimError;
-use crate::robot::ArmSide;
+use crate::robot::{ArmSide, LinkIndex};
 
 /// One thing that happened during a run.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,7 +37,7 @@ pub enum EventKind {
     /// An actuator stayed at its limit for `duration` s.
     Saturated {
         side: ArmSide,
-        joint: usize,
+        joint: LinkIndex,
         duration: f64,
         limit: f64,
         /// Whether it lasted past the tolerance (a failure) or not.
@@ -46,7 +46,7 @@ pub enum EventKind {
     /// A relative joint angle left its range.
     JointLimit {
         side: ArmSide,
-        joint: usize,
+        joint: LinkIndex,
         angle: f64,
         min: f64,
         max: f64,
@@ -67,7 +67,7 @@ pub enum EventKind {
     /// A link passed into a fixture or an object it does not hold.
     Collision {
         side: ArmSide,
-        link: usize,
+        link: LinkIndex,
         obstacle: String,
         depth: f64,
     },

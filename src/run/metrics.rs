@@ -4,6 +4,8 @@
 
 use nalgebra::Vector3;
 
+use crate::robot::{LinkId, Links};
+
 /// What one phase of a run measured.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct PhaseFigures {
@@ -23,8 +25,8 @@ pub struct PhaseFigures {
     pub peak_torque_ratio: f64,
     /// Σ_j Σ_k |T_j,k − T_j,k−1| / duration over the six joints, N·m/s.
     pub chattering_nm_per_s: f64,
-    /// The same per joint (left 1–3, right 1–3).
-    pub chattering_per_joint: [f64; 6],
+    /// The same per joint.
+    pub chattering_per_joint: Links<f64>,
     /// Ticks counted.
     pub ticks: usize,
 }
@@ -34,14 +36,14 @@ pub struct PhaseFigures {
 pub struct Meter {
     figures: Vec<PhaseFigures>,
     sums: Vec<(f64, f64, f64)>,
-    variation: Vec<[f64; 6]>,
+    variation: Vec<Links<f64>>,
     last: Option<[Vector3<f64>; 2]>,
 }
 
 /// One tick's measurements.
 pub struct Sample<'a> {
     pub phase: usize,
-    pub joint_error: [f64; 6],
+    pub joint_error: Links<f64>,
     pub tip_error: [f64; 2],
     /// (profile, measured) when the object is held.
     pub squeeze: Option<(f64, f64)>,
@@ -54,7 +56,7 @@ impl Meter {
         Meter {
             figures: vec![PhaseFigures::default(); phases],
             sums: vec![(0.0, 0.0, 0.0); phases],
-            variation: vec![[0.0; 6]; phases],
+            variation: vec![Links::default(); phases],
             last: None,
         }
     }
@@ -68,7 +70,7 @@ impl Meter {
             return;
         };
         f.ticks += 1;
-        for e in s.joint_error {
+        for &e in &s.joint_error {
             // NaN must not hide behind a max: keep it.
             f.max_tracking_error_rad = nan_max(f.max_tracking_error_rad, e.abs());
             sum.0 += e * e;
@@ -80,14 +82,12 @@ impl Meter {
             sum.1 += (got - want) * (got - want);
             sum.2 += want * want;
         }
-        for a in 0..2 {
-            for j in 0..3 {
-                let t = s.torques[a][j];
-                f.peak_torque_nm = nan_max(f.peak_torque_nm, t.abs());
-                f.peak_torque_ratio = nan_max(f.peak_torque_ratio, t.abs() / s.limits[a][j]);
-                if let Some(last) = &self.last {
-                    var[3 * a + j] += (t - last[a][j]).abs();
-                }
+        for l in LinkId::ALL {
+            let t = s.torques[l.arm][l.index];
+            f.peak_torque_nm = nan_max(f.peak_torque_nm, t.abs());
+            f.peak_torque_ratio = nan_max(f.peak_torque_ratio, t.abs() / s.limits[l.arm][l.index]);
+            if let Some(last) = &self.last {
+                var[l] += (t - last[l.arm][l.index]).abs();
             }
         }
         self.last = Some(*s.torques);
@@ -104,7 +104,7 @@ impl Meter {
             let d = durations.get(k).copied().unwrap_or(0.0);
             if d > 0.0 {
                 f.chattering_per_joint = self.variation[k].map(|v| v / d);
-                f.chattering_nm_per_s = f.chattering_per_joint.iter().sum();
+                f.chattering_nm_per_s = f.chattering_per_joint.values().sum();
             }
         }
         self.figures
@@ -133,7 +133,7 @@ mod tests {
         for (t, e) in [(&t0, 0.1), (&t1, -0.3)] {
             m.add(&Sample {
                 phase: 0,
-                joint_error: [e, 0.0, 0.0, 0.0, 0.0, 0.0],
+                joint_error: Links::from_fn(|l| if l == LinkId::ALL[0] { e } else { 0.0 }),
                 tip_error: [0.0, 0.002],
                 squeeze: Some((10.0, 9.0)),
                 torques: t,

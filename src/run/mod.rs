@@ -25,7 +25,7 @@ use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::plant::{ArmState, Integrator, PlantError};
 use crate::program::Program;
-use crate::robot::{ArmSide, Robot};
+use crate::robot::{ArmSide, Links, Robot};
 
 /// Everything a run needs besides the program, the robot and the plan.
 #[derive(Debug, Clone)]
@@ -98,12 +98,11 @@ pub fn run(
     }
     let mut plant = scene::build(program, robot, &setup.actual)?.with_integrator(setup.integrator);
     for side in ArmSide::BOTH {
-        let a = side.index();
         plant.set_arm(
             side,
             ArmState {
-                theta: Vector3::from(s.arms[a].theta[0]),
-                omega: Vector3::from(s.arms[a].omega[0]),
+                theta: Vector3::from(s.arms[side].theta[0]),
+                omega: Vector3::from(s.arms[side].omega[0]),
             },
         );
     }
@@ -152,7 +151,7 @@ pub fn run(
         let tick = coord.tick(k, &readings);
         let mut failed = None;
         for side in ArmSide::BOTH {
-            if let Err(e) = plant.set_torques(side, tick.torques[side.index()]) {
+            if let Err(e) = plant.set_torques(side, tick.torques[side]) {
                 failed = Some(e);
             }
         }
@@ -160,18 +159,15 @@ pub fn run(
             plant.applied_torques(ArmSide::Left),
             plant.applied_torques(ArmSide::Right),
         ];
-        let joints = ArmSide::BOTH
-            .map(|side| models[side.index()].joint_positions_trig(&plant.arm_trig(side)));
-        let mut joint_error = [0.0; 6];
-        let mut tip_error = [0.0; 2];
-        for a in 0..2 {
-            let arm = readings.arms[a];
-            for i in 0..3 {
-                joint_error[3 * a + i] = s.arms[a].theta[k][i] - arm.theta[i];
-            }
-            let p = s.arms[a].tip[k];
-            tip_error[a] = (joints[a][3] - Vector2::new(p[0], p[1])).norm();
-        }
+        let joints =
+            ArmSide::BOTH.map(|side| models[side].joint_positions_trig(&plant.arm_trig(side)));
+        let joint_error = Links::from_fn(|l| {
+            s.arms[l.arm].theta[k][l.index] - readings.arms[l.arm].theta[l.index]
+        });
+        let tip_error = ArmSide::BOTH.map(|side| {
+            let p = s.arms[side].tip[k];
+            (joints[side][3] - Vector2::new(p[0], p[1])).norm()
+        });
         let held = phase.object.is_some() && phase.chain == crate::plan::Chain::Closed;
         meter.add(&metrics::Sample {
             phase: index,
@@ -184,7 +180,7 @@ pub fn run(
         if let Some(trace) = trace.as_mut() {
             let body = phase.object.and_then(|o| plant.object(o.object));
             let row = trace::row(&readings, &tick, &applied, body.as_ref());
-            trace.push(s.time[k], s.phase[k], &row);
+            trace.push(s.time[k], s.phase[k], row);
         }
         watch.check(k, &plant, &tick, &joints);
         if let Some(e) = failed {

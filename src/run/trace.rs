@@ -4,21 +4,84 @@
 //! the measured force on each tip (`force_left_x`, ...) and the pose of the
 //! phase's object (`object_x`, `object_y`, `object_angle`; empty when the
 //! phase has none). Numbers are printed shortest-round-trip, so the same
-//! run gives the same bytes.
+//! run gives the same bytes. This module alone knows the columns: the pages
+//! read a row's fields.
 
 use std::fmt::Write as _;
 
-use nalgebra::Vector3;
+use nalgebra::{Vector2, Vector3};
 
 use crate::coord::{Readings, Tick};
 use crate::plan::PhaseKind;
 use crate::plant::BodyState;
+use crate::robot::{ArmSide, LinkId, Links};
 
-/// Values per link per row.
-const PER_LINK: [&str; 7] = ["theta", "omega", "model", "ref", "sigma", "u", "torque"];
-const LINKS: [&str; 6] = ["l1", "l2", "l3", "r1", "r2", "r3"];
-/// Numbers in one row after `time_s` and `phase`.
-pub const WIDTH: usize = 6 * PER_LINK.len() + 4 + 3;
+/// What one link did at one tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LinkRow {
+    /// Measured angle and rate, rad and rad/s.
+    pub theta: f64,
+    pub omega: f64,
+    /// The reference model's state x̂ (0 under a baseline), rad.
+    pub model: f64,
+    /// The reference input as handed to the controller, rad.
+    pub reference: f64,
+    /// σ (0 under a baseline), rad/s.
+    pub sigma: f64,
+    /// The link input u_i (0 under a baseline), N·m.
+    pub input: f64,
+    /// The applied joint torque, N·m.
+    pub torque: f64,
+}
+
+impl LinkRow {
+    /// The column names after the link's label, in order.
+    const COLUMNS: [&'static str; 7] = ["theta", "omega", "model", "ref", "sigma", "u", "torque"];
+
+    /// The values in the order of [`LinkRow::COLUMNS`].
+    fn values(&self) -> [f64; 7] {
+        [
+            self.theta,
+            self.omega,
+            self.model,
+            self.reference,
+            self.sigma,
+            self.input,
+            self.torque,
+        ]
+    }
+}
+
+/// One tick's row after its time and phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Row {
+    pub links: Links<LinkRow>,
+    /// The measured force on each tip, N.
+    pub forces: [Vector2<f64>; 2],
+    /// The pose of the phase's object (x, y, angle), if it has one.
+    pub object: Option<Vector3<f64>>,
+}
+
+impl Row {
+    /// The columns after the links'.
+    const TAIL: [&'static str; 7] = [
+        "force_left_x",
+        "force_left_y",
+        "force_right_x",
+        "force_right_y",
+        "object_x",
+        "object_y",
+        "object_angle",
+    ];
+
+    /// Every number of the row in column order (NaN for an absent object).
+    pub fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        let links = self.links.values().flat_map(LinkRow::values);
+        let forces = self.forces.iter().flat_map(|f| [f.x, f.y]);
+        let object = self.object.map_or([f64::NAN; 3], |o| [o.x, o.y, o.z]);
+        links.chain(forces).chain(object)
+    }
+}
 
 /// The rows of a run.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -26,27 +89,18 @@ pub struct Trace {
     pub phases: Vec<PhaseKind>,
     pub time: Vec<f64>,
     pub phase: Vec<u32>,
-    /// `WIDTH` numbers per row (NaN for an absent object).
-    pub values: Vec<f64>,
+    pub rows: Vec<Row>,
 }
 
 impl Trace {
     pub fn header() -> String {
         let mut h = String::from("time_s,phase");
-        for link in LINKS {
-            for v in PER_LINK {
-                let _ = write!(h, ",{link}_{v}");
+        for link in LinkId::ALL {
+            for v in LinkRow::COLUMNS {
+                let _ = write!(h, ",{}_{v}", link.label());
             }
         }
-        for col in [
-            "force_left_x",
-            "force_left_y",
-            "force_right_x",
-            "force_right_y",
-            "object_x",
-            "object_y",
-            "object_angle",
-        ] {
+        for col in Row::TAIL {
             let _ = write!(h, ",{col}");
         }
         h
@@ -60,28 +114,20 @@ impl Trace {
         self.time.is_empty()
     }
 
-    pub fn push(&mut self, time: f64, phase: u32, row: &[f64; WIDTH]) {
+    pub fn push(&mut self, time: f64, phase: u32, row: Row) {
         self.time.push(time);
         self.phase.push(phase);
-        self.values.extend_from_slice(row);
-    }
-
-    /// One row's numbers.
-    pub fn row(&self, k: usize) -> &[f64] {
-        &self.values[k * WIDTH..(k + 1) * WIDTH]
+        self.rows.push(row);
     }
 
     /// The whole trace as CSV text.
     pub fn to_csv(&self) -> String {
         let mut out = Trace::header();
         out.push('\n');
-        for k in 0..self.len() {
-            let name = self
-                .phases
-                .get(self.phase[k] as usize)
-                .map_or("", |p| p.name());
-            let _ = write!(out, "{},{}", self.time[k], name);
-            for v in self.row(k) {
+        for ((time, phase), row) in self.time.iter().zip(&self.phase).zip(&self.rows) {
+            let name = self.phases.get(*phase as usize).map_or("", |p| p.name());
+            let _ = write!(out, "{time},{name}");
+            for v in row.values() {
                 if v.is_nan() {
                     out.push(',');
                 } else {
@@ -94,39 +140,31 @@ impl Trace {
     }
 }
 
-/// The numbers of one tick's row.
+/// One tick's row.
 pub fn row(
     readings: &Readings,
     tick: &Tick,
     applied: &[Vector3<f64>; 2],
     object: Option<&BodyState>,
-) -> [f64; WIDTH] {
-    let mut row = [f64::NAN; WIDTH];
-    for (l, out) in tick.links.iter().enumerate() {
-        let (a, i) = (l / 3, l % 3);
-        let arm = &readings.arms[a];
-        let values = [
-            arm.theta[i],
-            arm.omega[i],
-            out.model.position,
-            tick.reference[l],
-            out.sigma,
-            out.input,
-            applied[a][i],
-        ];
-        row[PER_LINK.len() * l..PER_LINK.len() * (l + 1)].copy_from_slice(&values);
+) -> Row {
+    let links = Links::from_fn(|l| {
+        let arm = &readings.arms[l.arm];
+        let out = &tick.links[l];
+        LinkRow {
+            theta: arm.theta[l.index],
+            omega: arm.omega[l.index],
+            model: out.model.position,
+            reference: tick.reference[l],
+            sigma: out.sigma,
+            input: out.input,
+            torque: applied[l.arm][l.index],
+        }
+    });
+    Row {
+        links,
+        forces: ArmSide::BOTH.map(|side| tick.sensed[side].force),
+        object: object.map(|b| Vector3::new(b.position.x, b.position.y, b.angle)),
     }
-    let forces = 6 * PER_LINK.len();
-    for (a, sensed) in tick.sensed.iter().enumerate() {
-        row[forces + 2 * a] = sensed.force.x;
-        row[forces + 2 * a + 1] = sensed.force.y;
-    }
-    if let Some(body) = object {
-        row[forces + 4] = body.position.x;
-        row[forces + 5] = body.position.y;
-        row[forces + 6] = body.angle;
-    }
-    row
 }
 
 #[cfg(test)]
@@ -139,15 +177,27 @@ mod tests {
             phases: vec![PhaseKind::Approach],
             ..Trace::default()
         };
-        let mut row = [0.5; WIDTH];
-        row[WIDTH - 1] = f64::NAN;
-        t.push(0.001, 0, &row);
+        let link = LinkRow {
+            theta: 0.5,
+            ..LinkRow::default()
+        };
+        let row = Row {
+            links: Links::splat(link),
+            forces: [Vector2::new(1.5, 2.0); 2],
+            object: None,
+        };
+        t.push(0.001, 0, row);
         let csv = t.to_csv();
         let lines: Vec<&str> = csv.lines().collect();
         let fields = |l: &str| l.split(',').count();
         assert_eq!(lines.len(), 2);
         assert_eq!(fields(lines[0]), fields(lines[1]));
-        assert_eq!(fields(lines[0]), WIDTH + 2);
-        assert!(lines[1].starts_with("0.001,approach,0.5,") && lines[1].ends_with(','));
+        assert_eq!(
+            fields(lines[0]),
+            2 + 6 * LinkRow::COLUMNS.len() + Row::TAIL.len()
+        );
+        assert!(lines[0].starts_with("time_s,phase,l1_theta,l1_omega,"));
+        assert!(lines[0].ends_with(",r3_torque,force_left_x,force_left_y,force_right_x,force_right_y,object_x,object_y,object_angle"));
+        assert!(lines[1].starts_with("0.001,approach,0.5,0,") && lines[1].ends_with("1.5,2,,,"));
     }
 }

@@ -12,7 +12,7 @@ use crate::model::ArmModel;
 use crate::plan::phases::Phase;
 use crate::plan::{Chain, PhaseKind, Plan};
 use crate::plant::{FixtureBox, Plant};
-use crate::robot::{ArmSide, Robot};
+use crate::robot::{ArmSide, LinkId, LinkIndex, Links, Robot};
 
 /// The held object's place in the frame of the two tips: its centre, and
 /// the direction from tip to tip with the object's angle (the turn is worked
@@ -61,7 +61,8 @@ pub struct Watch<'a> {
     halves: Vec<Vector2<f64>>,
     hold: Option<Relative>,
     off_contact: [f64; 2],
-    saturated_for: [[f64; 3]; 2],
+    /// How long each actuator has been at its limit, s.
+    saturated_for: Links<f64>,
     /// Per arm, how far its links may still move before the collision
     /// check needs another look, m.
     clear_for: [f64; 2],
@@ -104,7 +105,7 @@ impl<'a> Watch<'a> {
             halves,
             hold: None,
             off_contact: [0.0; 2],
-            saturated_for: [[0.0; 3]; 2],
+            saturated_for: Links::default(),
             clear_for: [0.0; 2],
             events: Vec::new(),
         }
@@ -128,12 +129,11 @@ impl<'a> Watch<'a> {
         let phase = &self.plan.phases[index];
         let mut tips = [Vector2::zeros(); 2];
         for side in ArmSide::BOTH {
-            let a = side.index();
             let arm = plant.arm(side);
-            let limits = self.models[a].check_limits(&arm.theta);
-            let joints = joints[a];
-            tips[a] = joints[3];
-            let planned = s.arms[a].tip[k];
+            let limits = self.models[side].check_limits(&arm.theta);
+            let joints = joints[side];
+            tips[side] = joints[3];
+            let planned = s.arms[side].tip[k];
             let error = (joints[3] - Vector2::new(planned[0], planned[1])).norm();
             if error.is_nan() || error > self.tolerances.tracking {
                 let tolerance = self.tolerances.tracking;
@@ -168,20 +168,20 @@ impl<'a> Watch<'a> {
     }
 
     fn saturation(&mut self, index: usize, t: f64, dt: f64, side: ArmSide, plant: &Plant) {
-        let a = side.index();
-        let limits = self.models[a].torque_limits();
+        let limits = self.models[side].torque_limits();
         let flags = plant.saturated(side);
-        for j in 0..3 {
-            let before = self.saturated_for[a][j];
-            if flags[j] {
-                self.saturated_for[a][j] += dt;
-                let now = self.saturated_for[a][j];
+        for joint in LinkIndex::ALL {
+            let link = LinkId::new(side, joint);
+            let before = self.saturated_for[link];
+            if flags[joint] {
+                self.saturated_for[link] += dt;
+                let now = self.saturated_for[link];
                 if before <= self.tolerances.saturation && now > self.tolerances.saturation {
                     let kind = EventKind::Saturated {
                         side,
-                        joint: j + 1,
+                        joint,
                         duration: now,
-                        limit: limits[j],
+                        limit: limits[joint],
                         failed: true,
                     };
                     self.push(index, t, kind);
@@ -190,14 +190,14 @@ impl<'a> Watch<'a> {
                 if before > 0.0 && before <= self.tolerances.saturation {
                     let kind = EventKind::Saturated {
                         side,
-                        joint: j + 1,
+                        joint,
                         duration: before,
-                        limit: limits[j],
+                        limit: limits[joint],
                         failed: false,
                     };
                     self.push(index, t, kind);
                 }
-                self.saturated_for[a][j] = 0.0;
+                self.saturated_for[link] = 0.0;
             }
         }
     }
@@ -216,26 +216,28 @@ impl<'a> Watch<'a> {
         // r·|ω| (half again for what the velocities may gain within a tick);
         // while all that cannot close the clearance of the last look, no
         // link can be in anything.
-        let a = side.index();
         let omega = plant.arm(side).omega;
-        let lengths = self.models[a].lengths();
-        let mut speed: f64 = (0..3).map(|i| lengths[i] * omega[i].abs()).sum();
+        let lengths = self.models[side].lengths();
+        let mut speed: f64 = LinkIndex::ALL
+            .iter()
+            .map(|&i| lengths[i] * omega[i].abs())
+            .sum();
         for (o, half) in self.halves.iter().enumerate() {
             if let Some(body) = plant.object(o) {
                 speed += body.velocity.norm() + half.norm() * body.omega.abs();
             }
         }
         let moved = 1.5 * speed * self.plan.samples.dt;
-        if self.clear_for[a] > moved {
-            self.clear_for[a] -= moved;
+        if self.clear_for[side] > moved {
+            self.clear_for[side] -= moved;
             return;
         }
         let pad = self.robot.contact.pad_radius;
         let held = phase.object.map(|o| o.object);
         let mut clearance = LOOK;
-        for link in 0..3 {
-            let (p, mut q) = (joints[link], joints[link + 1]);
-            if link == 2 {
+        for link in LinkIndex::ALL {
+            let (p, mut q) = link.ends(joints);
+            if link == LinkIndex::LAST {
                 // The pad at the tip touches things on purpose.
                 let d = q - p;
                 let len = d.norm();
@@ -259,7 +261,7 @@ impl<'a> Watch<'a> {
                 let (Some(body), Some(name)) = (plant.object(o), plant.object_name(o)) else {
                     continue;
                 };
-                if held == Some(o) && link == 2 {
+                if held == Some(o) && link == LinkIndex::LAST {
                     continue;
                 }
                 let half = self.halves.get(o).copied().unwrap_or_default();
@@ -273,7 +275,7 @@ impl<'a> Watch<'a> {
             if let Some((obstacle, depth)) = hit {
                 let kind = EventKind::Collision {
                     side,
-                    link: link + 1,
+                    link,
                     obstacle,
                     depth,
                 };
@@ -281,7 +283,7 @@ impl<'a> Watch<'a> {
             }
         }
         // Skipped ticks could not reach past the tolerance.
-        self.clear_for[a] = clearance + self.tolerances.collision - moved;
+        self.clear_for[side] = clearance + self.tolerances.collision - moved;
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -343,12 +345,11 @@ impl<'a> Watch<'a> {
         }
         let mut lost = 0;
         for side in ArmSide::BOTH {
-            let a = side.index();
-            if tick.sensed[a].object == Some(object) {
-                self.off_contact[a] = 0.0;
+            if tick.sensed[side].object == Some(object) {
+                self.off_contact[side] = 0.0;
             } else {
-                self.off_contact[a] += dt;
-                if self.off_contact[a] > self.tolerances.contact_loss {
+                self.off_contact[side] += dt;
+                if self.off_contact[side] > self.tolerances.contact_loss {
                     lost += 1;
                 }
             }
@@ -389,11 +390,10 @@ impl<'a> Watch<'a> {
             }
         }
         for side in ArmSide::BOTH {
-            let a = side.index();
-            if self.off_contact[a] > self.tolerances.contact_loss
-                && self.off_contact[a] - dt <= self.tolerances.contact_loss
+            if self.off_contact[side] > self.tolerances.contact_loss
+                && self.off_contact[side] - dt <= self.tolerances.contact_loss
             {
-                let duration = self.off_contact[a];
+                let duration = self.off_contact[side];
                 let kind = EventKind::ContactLost {
                     side,
                     object: name(),

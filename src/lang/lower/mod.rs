@@ -402,7 +402,7 @@ impl Lowering<'_, '_> {
         match target {
             Value::Object(id) => {
                 for &side in sides {
-                    goals[side.index()] = self.grasp_goal(id, side);
+                    goals[side] = self.grasp_goal(id, side);
                 }
             }
             Value::Point(p) => {
@@ -412,7 +412,7 @@ impl Lowering<'_, '_> {
                     return;
                 }
                 for &side in sides {
-                    goals[side.index()] = Some(self.point_goal(p));
+                    goals[side] = Some(self.point_goal(p));
                 }
             }
             Value::Poison => return,

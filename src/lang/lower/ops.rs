@@ -158,30 +158,29 @@ impl Lowering<'_, '_> {
         let mut distance: f64 = 0.0;
         let mut turn: f64 = 0.0;
         for side in ArmSide::BOTH {
-            let i = side.index();
-            if let (Some(goal), Some(tip)) = (goals[i], self.tips[i]) {
+            if let (Some(goal), Some(tip)) = (goals[side], self.tips[side]) {
                 distance = distance.max((goal.point - tip).norm());
             }
-            let Some(goal) = goals[i] else { continue };
-            self.tips[i] = Some(goal.point);
+            let Some(goal) = goals[side] else { continue };
+            self.tips[side] = Some(goal.point);
             // Link 3 turns to point into the face the tip goes to.
             if let Some(f) = goal.face {
                 if let Some(rect) = self.rect(f.object) {
                     let phi = geometry::phi_into(rect.dir_to_world(f.local_normal));
-                    let delta = geometry::wrap(phi - self.phis[i]);
+                    let delta = geometry::wrap(phi - self.phis[side]);
                     turn = turn.max(delta.abs());
-                    self.phis[i] += delta;
+                    self.phis[side] += delta;
                 }
             }
             if approach {
-                self.faces[i] = goal.face;
+                self.faces[side] = goal.face;
                 if goal.face.is_some() {
-                    self.touched[i] = goal.face;
+                    self.touched[side] = goal.face;
                 }
             } else {
                 // Backed away: no longer at a face (the direction of a next
                 // retreat is kept in `touched`).
-                self.faces[i] = None;
+                self.faces[side] = None;
             }
         }
         let duration = tail
@@ -204,11 +203,10 @@ impl Lowering<'_, '_> {
         side: ArmSide,
         name: &Ident,
     ) -> Option<FaceRef> {
-        let i = side.index();
-        if let Some(face) = self.faces[i].filter(|f| f.object == id) {
+        if let Some(face) = self.faces[side].filter(|f| f.object == id) {
             return Some(face);
         }
-        let tip = self.tips[i]?;
+        let tip = self.tips[side]?;
         let face = rect.face_for(id, side);
         let local = rect.to_local(tip);
         let n = face.local_normal;
@@ -309,7 +307,7 @@ impl Lowering<'_, '_> {
         };
         let approached = ArmSide::BOTH
             .iter()
-            .any(|s| self.faces[s.index()].is_some_and(|f| f.object == id));
+            .any(|s| self.faces[*s].is_some_and(|f| f.object == id));
         let contacts = if approached {
             let l = self.contact(id, &rect, ArmSide::Left, name);
             let r = self.contact(id, &rect, ArmSide::Right, name);
@@ -334,12 +332,12 @@ impl Lowering<'_, '_> {
         };
         let contacts = [l, r];
         for side in ArmSide::BOTH {
-            let c = contacts[side.index()];
-            self.tips[side.index()] = Some(self.tip_goal(&rect, c, self.ctx.pad_radius).point);
-            self.faces[side.index()] = Some(c);
-            self.touched[side.index()] = Some(c);
+            let c = contacts[side];
+            self.tips[side] = Some(self.tip_goal(&rect, c, self.ctx.pad_radius).point);
+            self.faces[side] = Some(c);
+            self.touched[side] = Some(c);
             let phi = geometry::phi_into(rect.dir_to_world(c.local_normal));
-            self.phis[side.index()] += geometry::wrap(phi - self.phis[side.index()]);
+            self.phis[side] += geometry::wrap(phi - self.phis[side]);
         }
         self.held = Some(Held {
             object: id,
@@ -470,8 +468,8 @@ impl Lowering<'_, '_> {
             .support(id, &moved)
             .is_some_and(|(_, gap)| gap <= REST_TOLERANCE);
         for side in ArmSide::BOTH {
-            let c = held.contacts[side.index()];
-            self.tips[side.index()] = Some(self.tip_goal(&moved, c, self.ctx.pad_radius).point);
+            let c = held.contacts[side];
+            self.tips[side] = Some(self.tip_goal(&moved, c, self.ctx.pad_radius).point);
         }
         self.held = Some(held);
         self.push(
@@ -601,9 +599,9 @@ impl Lowering<'_, '_> {
                 .is_none_or(|rect| self.check_clear(id, &rect, span, 0));
         let Some(rect) = self.rect(id) else { return };
         for side in ArmSide::BOTH {
-            let c = held.contacts[side.index()];
+            let c = held.contacts[side];
             let open = self.ctx.pad_radius + STANDOFF;
-            self.tips[side.index()] = Some(self.tip_goal(&rect, c, open).point);
+            self.tips[side] = Some(self.tip_goal(&rect, c, open).point);
         }
         if clear && !held.overlapping {
             self.fall(id, span, None);
@@ -713,13 +711,12 @@ impl Lowering<'_, '_> {
         let sides = arms.sides();
         let mut goals = [None, None];
         for &side in sides {
-            let i = side.index();
-            let Some(tip) = self.tips[i] else { continue };
+            let Some(tip) = self.tips[side] else { continue };
             // Straight back from the face the tip last touched, else up.
-            let dir = self.touched[i]
+            let dir = self.touched[side]
                 .and_then(|f| self.rect(f.object).map(|r| r.dir_to_world(f.local_normal)))
                 .unwrap_or(Vec2::new(0.0, 1.0));
-            goals[i] = Some(TipGoal {
+            goals[side] = Some(TipGoal {
                 point: tip + dir * by,
                 face: None,
             });

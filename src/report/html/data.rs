@@ -6,22 +6,15 @@ use nalgebra::{Vector2, Vector3};
 use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::program::Program;
-use crate::robot::{ArmSide, Robot};
+use crate::robot::{ArmSide, LinkId, LinkIndex, Robot};
 use crate::run::Trace;
+use crate::run::trace::LinkRow;
 
 /// Buckets a time plot keeps per curve: each holds the smallest and the
 /// largest value of its span of ticks, so chattering keeps its envelope.
 pub const PLOT_BUCKETS: usize = 500;
 /// Most frames the replay embeds.
 pub const REPLAY_FRAMES: usize = 600;
-
-/// Values per link per trace row, in the trace's order.
-const PER_LINK: usize = 7;
-const THETA: usize = 0;
-const MODEL: usize = 2;
-const SIGMA: usize = 4;
-const TORQUE: usize = 6;
-const FORCES: usize = 6 * PER_LINK;
 
 /// One motion as the pages see it, from a run or from a plan.
 pub struct Motion<'a> {
@@ -64,48 +57,50 @@ impl<'a> Motion<'a> {
         matches!(self.source, Source::Run(_))
     }
 
-    /// Link `l`'s (0–5: left 1–3, right 1–3) angle at tick `k`, rad.
-    pub fn theta(&self, k: usize, l: usize) -> f64 {
+    /// What link `l` did at tick `k` in a run (none in a plan).
+    fn run_link(&self, k: usize, l: LinkId) -> Option<LinkRow> {
         match self.source {
-            Source::Run(t) => t.row(k)[PER_LINK * l + THETA],
-            Source::Plan(p) => p.samples.arms[l / 3].theta[k][l % 3],
+            Source::Run(t) => t.rows.get(k).map(|r| r.links[l]),
+            Source::Plan(_) => None,
+        }
+    }
+
+    /// Link `l`'s angle at tick `k`, rad.
+    pub fn theta(&self, k: usize, l: LinkId) -> f64 {
+        match self.source {
+            Source::Run(_) => self.run_link(k, l).map_or(f64::NAN, |r| r.theta),
+            Source::Plan(p) => p.samples.arms[l.arm].theta[k][l.index],
         }
     }
 
     /// The reference model's state x̂ of link `l` (a run's only).
-    pub fn model(&self, k: usize, l: usize) -> f64 {
-        match self.source {
-            Source::Run(t) => t.row(k)[PER_LINK * l + MODEL],
-            Source::Plan(_) => f64::NAN,
-        }
+    pub fn model(&self, k: usize, l: LinkId) -> f64 {
+        self.run_link(k, l).map_or(f64::NAN, |r| r.model)
     }
 
     /// The sliding surface σ of link `l` (a run's only), rad/s.
-    pub fn sigma(&self, k: usize, l: usize) -> f64 {
-        match self.source {
-            Source::Run(t) => t.row(k)[PER_LINK * l + SIGMA],
-            Source::Plan(_) => f64::NAN,
-        }
+    pub fn sigma(&self, k: usize, l: LinkId) -> f64 {
+        self.run_link(k, l).map_or(f64::NAN, |r| r.sigma)
     }
 
     /// Joint torque of link `l`: applied in a run, needed in a plan, N·m.
-    pub fn torque(&self, k: usize, l: usize) -> f64 {
+    pub fn torque(&self, k: usize, l: LinkId) -> f64 {
         match self.source {
-            Source::Run(t) => t.row(k)[PER_LINK * l + TORQUE],
-            Source::Plan(p) => p.samples.arms[l / 3].torque[k][l % 3],
+            Source::Run(_) => self.run_link(k, l).map_or(f64::NAN, |r| r.torque),
+            Source::Plan(p) => p.samples.arms[l.arm].torque[k][l.index],
         }
     }
 
-    /// The force on tip `a` (0 left, 1 right): measured in a run, planned
+    /// The force on the tip of arm `side`: measured in a run, planned
     /// contact force in a plan, N.
-    pub fn force(&self, k: usize, a: usize) -> Vector2<f64> {
+    pub fn force(&self, k: usize, side: ArmSide) -> Vector2<f64> {
         match self.source {
-            Source::Run(t) => {
-                let r = t.row(k);
-                Vector2::new(r[FORCES + 2 * a], r[FORCES + 2 * a + 1])
-            }
+            Source::Run(t) => t
+                .rows
+                .get(k)
+                .map_or(Vector2::repeat(f64::NAN), |r| r.forces[side]),
             Source::Plan(p) => {
-                let c = p.samples.arms[a].contact[k];
+                let c = p.samples.arms[side].contact[k];
                 Vector2::new(c[0], c[1])
             }
         }
@@ -114,11 +109,11 @@ impl<'a> Motion<'a> {
     /// The pose of the phase's object (x, y, angle), if the run has it.
     pub fn object(&self, k: usize) -> Option<Vector3<f64>> {
         match self.source {
-            Source::Run(t) => {
-                let r = t.row(k);
-                let v = Vector3::new(r[FORCES + 4], r[FORCES + 5], r[FORCES + 6]);
-                (!v.x.is_nan()).then_some(v)
-            }
+            Source::Run(t) => t
+                .rows
+                .get(k)
+                .and_then(|r| r.object)
+                .filter(|v| !v.x.is_nan()),
             Source::Plan(_) => None,
         }
     }
@@ -195,13 +190,8 @@ pub fn frame_ticks(n: usize) -> Vec<usize> {
 /// The joints and tips of both arms at tick `k`.
 pub fn arm_points(motion: &Motion, models: &[ArmModel; 2], k: usize) -> [[Vector2<f64>; 4]; 2] {
     ArmSide::BOTH.map(|side| {
-        let a = side.index();
-        let theta = Vector3::new(
-            motion.theta(k, 3 * a),
-            motion.theta(k, 3 * a + 1),
-            motion.theta(k, 3 * a + 2),
-        );
-        models[a].joint_positions(&theta)
+        let theta = Vector3::from(LinkIndex::ALL.map(|i| motion.theta(k, LinkId::new(side, i))));
+        models[side].joint_positions(&theta)
     })
 }
 

@@ -5,20 +5,22 @@
 use super::data::Motion;
 use super::plots::{self, Band, Curve, Panel, TimeFigure};
 use super::*;
+use crate::robot::{LinkId, LinkIndex, Links};
 
 fn link_panels(
     motion: &Motion,
     unit: &'static str,
-    mut curves: impl FnMut(usize) -> Vec<Curve>,
-    mut band: impl FnMut(usize) -> Option<Band>,
-    mut limit: impl FnMut(usize) -> Option<f64>,
+    mut curves: impl FnMut(LinkId) -> Vec<Curve>,
+    mut band: impl FnMut(LinkId) -> Option<Band>,
+    mut limit: impl FnMut(LinkId) -> Option<f64>,
 ) -> Vec<Panel> {
     let _ = motion;
     // Left arm in the first column, right in the second.
-    [0, 3, 1, 4, 2, 5]
+    LinkIndex::ALL
         .into_iter()
+        .flat_map(|i| ArmSide::BOTH.map(|arm| LinkId::new(arm, i)))
         .map(|l| Panel {
-            title: LINKS[l].to_string(),
+            title: l.to_string(),
             unit,
             curves: curves(l),
             band: band(l),
@@ -27,10 +29,8 @@ fn link_panels(
         .collect()
 }
 
-fn torque_limits(robot: &Robot) -> [f64; 6] {
-    let m = models(robot);
-    let (a, b) = (m[0].torque_limits(), m[1].torque_limits());
-    [a[0], a[1], a[2], b[0], b[1], b[2]]
+fn torque_limits(robot: &Robot) -> Links<f64> {
+    Links::from_arms(models(robot).map(|m| m.torque_limits()))
 }
 
 /// The run's figures, in the order of the page.
@@ -81,13 +81,7 @@ pub(super) fn run_figures(
     ));
     // The boundary layer φ_i = κ·δ_i·T_s/M_ii, phase by phase (vss only).
     let vss = page.summary.controller == "vss";
-    let inertia: Vec<f64> = models(page.robot)
-        .iter()
-        .flat_map(|m| {
-            let c = m.inertia_coefficients();
-            [c[(0, 0)], c[(1, 1)], c[(2, 2)]]
-        })
-        .collect();
+    let inertia = Links::from_arms(models(page.robot).map(|m| m.link_inertias()));
     let kappa = page.program.settings.vss.boundary;
     let dt = plan.samples.dt;
     let sigma = TimeFigure {
@@ -192,7 +186,7 @@ fn torque_figure(
                         color: plots::GREY_,
                         dashed: true,
                         points: data::thin(&plan.samples.time, |k| {
-                            plan.samples.arms[l / 3].torque[k][l % 3]
+                            plan.samples.arms[l.arm].torque[k][l.index]
                         }),
                     });
                 }
@@ -222,13 +216,13 @@ fn squeeze_figure(motion: &Motion, plan: &Plan) -> TimeFigure {
                     label: "|F| left tip",
                     color: plots::BLUE_,
                     dashed: false,
-                    points: data::thin(t, |k| motion.force(k, 0).norm()),
+                    points: data::thin(t, |k| motion.force(k, ArmSide::Left).norm()),
                 },
                 Curve {
                     label: "|F| right tip",
                     color: plots::GREEN_,
                     dashed: false,
-                    points: data::thin(t, |k| motion.force(k, 1).norm()),
+                    points: data::thin(t, |k| motion.force(k, ArmSide::Right).norm()),
                 },
                 Curve {
                     label: "profile",
@@ -330,7 +324,7 @@ pub(super) fn plan_figures(page: &PlanPage) -> Vec<(&'static str, &'static str, 
                         label: "r reference input",
                         color: plots::ORANGE_,
                         dashed: true,
-                        points: data::thin(t, |k| plan.samples.arms[l / 3].reference[k][l % 3]),
+                        points: data::thin(t, |k| plan.samples.arms[l.arm].reference[k][l.index]),
                     },
                 ]
             },

@@ -76,15 +76,6 @@ pub fn escape(text: &str) -> String {
     out
 }
 
-const LINKS: [&str; 6] = [
-    "left link 1",
-    "left link 2",
-    "left link 3",
-    "right link 1",
-    "right link 2",
-    "right link 3",
-];
-
 fn phase_spans(plan: &Plan) -> Vec<PhaseSpan> {
     plan.phases
         .iter()
@@ -128,10 +119,10 @@ fn workspace_scene(program: &Program, robot: &Robot, plan: &Plan, run: Option<&M
         .collect();
     let tip_path = |m: &Motion| -> [Vec<(f64, f64)>; 2] {
         let ticks = data::frame_ticks(m.len());
-        [0, 1].map(|a| {
+        ArmSide::BOTH.map(|side| {
             ticks
                 .iter()
-                .map(|&k| xy(data::arm_points(m, &models, k)[a][3]))
+                .map(|&k| xy(data::arm_points(m, &models, k)[side][3]))
                 .collect()
         })
     };

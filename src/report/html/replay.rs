@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use super::data::{self, Motion};
 use crate::plan::Plan;
 use crate::program::Program;
-use crate::robot::Robot;
+use crate::robot::{ArmSide, Robot};
 
 const SCRIPT: &str = include_str!("replay.js");
 
@@ -116,8 +116,8 @@ fn json(
                 num(&mut out, p.y);
             }
         }
-        for a in 0..2 {
-            let f = motion.force(k, a);
+        for side in ArmSide::BOTH {
+            let f = motion.force(k, side);
             out.push(',');
             num(&mut out, f.x);
             out.push(',');
