@@ -119,7 +119,7 @@ fn bench(c: &mut Criterion) {
         "plant rk4 step (2 arms, object, tips + table contacts)",
         |b| b.iter_custom(|iters| steps(&plant, iters)),
     );
-    let euler = plant.clone().with_integrator(Integrator::SemiImplicitEuler);
+    let euler = plant.clone().with_integrator(Integrator::Euler);
     c.bench_function("plant semi-implicit Euler step (same scene)", |b| {
         b.iter_custom(|iters| steps(&euler, iters))
     });

@@ -63,7 +63,7 @@ fn stepping_a_stack_on_a_table_and_reading_sensors_does_not_allocate() {
     assert_eq!(allocations() - probe, 1);
     drop(boxed);
     let before = allocations();
-    for integrator in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
+    for integrator in [Integrator::Rk4, Integrator::Euler] {
         plant.set_integrator(integrator);
         for _ in 0..1000 {
             if plant

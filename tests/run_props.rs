@@ -6,8 +6,8 @@
 mod common;
 
 use common::shipped_scripts;
-use duet::coord::ControllerKind;
 use duet::lang::{Context, check};
+use duet::program::settings::ControllerChoice;
 use duet::robot::{ArmSide, Robot};
 use duet::run::config::{Choices, setup};
 use duet::run::{Actual, EventKind, Status};
@@ -52,7 +52,7 @@ proptest! {
     fn no_accepted_script_makes_the_run_panic_or_go_non_finite(
         which in any::<prop::sample::Index>(),
         factors in proptest::collection::vec(0.6f64..1.4, 1..6),
-        controller in prop::sample::select(vec![ControllerKind::Vss, ControllerKind::Pd, ControllerKind::ComputedTorque]),
+        controller in prop::sample::select(vec![ControllerChoice::Vss, ControllerChoice::Pd, ControllerChoice::ComputedTorque]),
         mass in 0.2f64..4.0,
         links in 0.7f64..1.5,
         friction in 0.1f64..1.0,

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use duet::coord::ControllerKind;
+use duet::program::settings::ControllerChoice;
 use duet::report::compare::{Comparison, Row, Value, chart, table, to_csv};
 use duet::report::{self, Finding};
 use duet::run::Actual;
@@ -27,7 +27,7 @@ pub struct CompareArgs {
     pub file: Option<PathBuf>,
     /// The controllers to compare, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "vss", value_parser = controller)]
-    pub controller: Vec<ControllerKind>,
+    pub controller: Vec<ControllerChoice>,
     /// A plant value and the values to try, e.g. `--set crate.mass=0.5kg,1.5kg`
     /// (repeatable; the names of `duet run --set`). Every combination runs.
     #[arg(long = "set", value_name = "NAME=V1,V2,...")]
@@ -57,16 +57,12 @@ pub struct CompareArgs {
     pub quiet: bool,
 }
 
-/// `vss`, `pd` or `computed_torque` (`computed-torque` too).
-fn controller(text: &str) -> Result<ControllerKind, String> {
-    match text.trim() {
-        "vss" => Ok(ControllerKind::Vss),
-        "pd" => Ok(ControllerKind::Pd),
-        "computed_torque" | "computed-torque" => Ok(ControllerKind::ComputedTorque),
-        other => Err(format!(
-            "`{other}` is not a controller: use vss, pd or computed_torque"
-        )),
-    }
+/// `vss`, `pd` or `computed_torque` (`computed-torque` too), spaces around
+/// it allowed.
+fn controller(text: &str) -> Result<ControllerChoice, String> {
+    let text = text.trim();
+    <ControllerChoice as clap::ValueEnum>::from_str(text, false)
+        .map_err(|_| format!("`{text}` is not a controller: use vss, pd or computed_torque"))
 }
 
 /// One axis of the grid: a name and its values.
@@ -111,14 +107,14 @@ fn axes(texts: &[String], program: &duet::program::Program) -> Result<Vec<Axis>,
 /// One case of the grid.
 struct Case {
     index: usize,
-    controller: ControllerKind,
+    controller: ControllerChoice,
     values: Vec<usize>,
     seed: u64,
 }
 
 /// The grid in its fixed order: controller, then each `--set` in the order
 /// given (the last varying fastest), then seed.
-fn grid(controllers: &[ControllerKind], axes: &[Axis], seeds: u64) -> Vec<Case> {
+fn grid(controllers: &[ControllerChoice], axes: &[Axis], seeds: u64) -> Vec<Case> {
     let mut combos: Vec<Vec<usize>> = vec![Vec::new()];
     for a in axes {
         combos = combos
@@ -201,7 +197,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         return output::emit(ctx, args.format, &script.file, &findings);
     }
     let plan = &planned.plan;
-    let mut controllers: Vec<ControllerKind> = Vec::new();
+    let mut controllers: Vec<ControllerChoice> = Vec::new();
     for c in &args.controller {
         let c = *c;
         if !controllers.contains(&c) {
@@ -250,7 +246,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
                     &script.file,
                     plan,
                     &outcome,
-                    setup.coord.controller.name(),
+                    setup.coord.controller,
                     case.seed,
                 );
                 Row::of_summary(case.index, of, values, &s)
@@ -258,7 +254,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             Ok(Err(e)) => Row::error(
                 case.index,
                 of,
-                case.controller.name(),
+                case.controller,
                 values,
                 case.seed,
                 format!("the run could not start: {e}"),
@@ -266,7 +262,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             Err(_) => Row::error(
                 case.index,
                 of,
-                case.controller.name(),
+                case.controller,
                 values,
                 case.seed,
                 "duet stopped on an unexpected condition (a bug in duet)".into(),

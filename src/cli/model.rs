@@ -26,7 +26,7 @@ pub struct ModelArgs {
     pub robot: Option<PathBuf>,
     /// Which arm to evaluate.
     #[arg(long, value_enum)]
-    pub arm: Side,
+    pub arm: ArmSide,
     /// Absolute link angles θ1,θ2,θ3 in rad, counterclockwise from the
     /// downward vertical.
     #[arg(long, value_name = "A,B,C", allow_hyphen_values = true)]
@@ -37,21 +37,6 @@ pub struct ModelArgs {
     /// Joint torques T1,T2,T3, N·m [default: 0,0,0].
     #[arg(long, value_name = "A,B,C", allow_hyphen_values = true)]
     pub torque: Option<String>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Side {
-    Left,
-    Right,
-}
-
-impl From<Side> for ArmSide {
-    fn from(side: Side) -> ArmSide {
-        match side {
-            Side::Left => ArmSide::Left,
-            Side::Right => ArmSide::Right,
-        }
-    }
 }
 
 /// A comma list on the command line that is not three finite numbers.
@@ -148,7 +133,7 @@ fn evaluate(args: &ModelArgs) -> Result<Output, Box<dyn Diagnostic + Send + Sync
         Some(path) => duet::model::load_robot(path)?,
         None => Robot::dual_planar(),
     };
-    let side = ArmSide::from(args.arm);
+    let side = args.arm;
     let model = ArmModel::of(&robot, side);
     let theta_ddot = model.forward_dynamics(&theta, &omega, &torque, None);
     if !theta_ddot.iter().all(|v| v.is_finite()) {

@@ -7,30 +7,12 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use duet::coord::ControllerKind;
+use duet::program::settings::ControllerChoice;
 use duet::report::summary::{Summary, summary, table};
 use duet::report::{self, Finding};
 use duet::run::{Outcome, Status, config::Choices};
 
 use super::{Context, ExitStatus, Format, output, script, set};
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ControllerArg {
-    Vss,
-    Pd,
-    #[value(name = "computed_torque")]
-    ComputedTorque,
-}
-
-impl From<ControllerArg> for ControllerKind {
-    fn from(c: ControllerArg) -> ControllerKind {
-        match c {
-            ControllerArg::Vss => ControllerKind::Vss,
-            ControllerArg::Pd => ControllerKind::Pd,
-            ControllerArg::ComputedTorque => ControllerKind::ComputedTorque,
-        }
-    }
-}
 
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
@@ -39,7 +21,7 @@ pub struct RunArgs {
     /// The controller: the decentralized sliding-mode law or a baseline.
     /// Default: the script's `controller` block, else vss.
     #[arg(long, value_enum)]
-    pub controller: Option<ControllerArg>,
+    pub controller: Option<ControllerChoice>,
     /// Make the simulated plant differ from what the script believes, e.g.
     /// `--set crate.mass=1.5kg`, `--set left.m2=3.6kg`, `--set crate.friction=0.3`
     /// (repeatable; see docs/run.md).
@@ -95,7 +77,7 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
     }
     let plan = &planned.plan;
     let choices = Choices {
-        controller: args.controller.map(ControllerKind::from),
+        controller: args.controller,
         seed: args.seed,
         actual,
         record: args.out.is_some(),
@@ -121,8 +103,13 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
     };
     findings.extend(report::finding::of_run(plan, &outcome.events));
     report::sort(&mut findings);
-    let controller = setup.coord.controller.name();
-    let mut summary = summary(&script.file, plan, &outcome, controller, args.seed);
+    let mut summary = summary(
+        &script.file,
+        plan,
+        &outcome,
+        setup.coord.controller,
+        args.seed,
+    );
     summary.wall_time_s = started.elapsed().as_secs_f64();
     if let Some(dir) = &args.out {
         summary.wall_time_s = started.elapsed().as_secs_f64();

@@ -23,47 +23,17 @@ use crate::control::{
 };
 use crate::model::{ArmModel, Trig};
 use crate::plan::phases::TipMotion;
-use crate::plan::{Chain, PhaseKind, Plan};
+use crate::plan::{ArmTrack, Chain, PhaseKind, Plan};
 use crate::plant::{ArmState, TipSensor};
+use crate::program::settings::{CompensationChoice, ControllerChoice};
 use crate::robot::{ArmSide, LinkId, LinkIndex, Links};
-
-/// Which controller drives the arms.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ControllerKind {
-    /// Six local sliding-mode controllers (Level IV).
-    Vss,
-    /// Independent joint PD with gravity compensation.
-    Pd,
-    /// Centralized computed torque with the nominal model.
-    ComputedTorque,
-}
-
-impl ControllerKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            ControllerKind::Vss => "vss",
-            ControllerKind::Pd => "pd",
-            ControllerKind::ComputedTorque => "computed_torque",
-        }
-    }
-}
-
-/// Which tip force the local controllers compensate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ForceSource {
-    /// The sensor's reading (the method's interaction compensation).
-    Measured,
-    /// The plan's force.
-    Planned,
-}
 
 /// How the coordinator and the controllers are set up.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Config {
-    pub controller: ControllerKind,
+    pub controller: ControllerChoice,
+    /// The local controllers' gains, with the tip force they compensate.
     pub vss: Gains,
-    pub force_source: ForceSource,
     pub pd: Bandwidth,
     pub computed_torque: Bandwidth,
     /// The grip loop's gains; `None` leaves the references as planned.
@@ -247,10 +217,13 @@ impl<'p> Coordinator<'p> {
             let arm = &readings.arms[side];
             let planned_force = Vector2::from(track.contact[k]);
             tick.torques[side] = match self.config.controller {
-                ControllerKind::Vss => {
-                    let tip_force = match self.config.force_source {
-                        ForceSource::Measured => sensed[side].force,
-                        ForceSource::Planned => planned_force,
+                ControllerChoice::Vss => {
+                    // Without compensation the force is not used.
+                    let tip_force = match self.config.vss.compensation {
+                        CompensationChoice::Measured | CompensationChoice::Off => {
+                            sensed[side].force
+                        }
+                        CompensationChoice::Planned => planned_force,
                     };
                     let ff = track.coupling.get(k).copied().unwrap_or_default();
                     let mut u = Vector3::zeros();
@@ -277,27 +250,32 @@ impl<'p> Coordinator<'p> {
                     }
                     ArmModel::generalized_to_torque(&u)
                 }
-                kind => {
-                    let input = ArmInput {
-                        theta: arm.theta,
-                        omega: arm.omega,
-                        theta_ref: theta_plan + offset,
-                        omega_ref: Vector3::from(track.omega[k]),
-                        alpha_ref: Vector3::from(track.alpha[k]),
-                        tip_force: track.contact[k],
-                    };
-                    for i in LinkIndex::ALL {
-                        tick.reference[LinkId::new(side, i)] = input.theta_ref[i];
-                    }
-                    if kind == ControllerKind::Pd {
-                        self.pd[side].torques(&self.models[side], &input)
-                    } else {
-                        self.computed_torque.torques(&self.models[side], &input)
-                    }
+                ControllerChoice::Pd => {
+                    let input = baseline_input(arm, track, k, theta_plan + offset);
+                    *tick.reference.arm_mut(side) = input.theta_ref.into();
+                    self.pd[side].torques(&self.models[side], &input)
+                }
+                ControllerChoice::ComputedTorque => {
+                    let input = baseline_input(arm, track, k, theta_plan + offset);
+                    *tick.reference.arm_mut(side) = input.theta_ref.into();
+                    self.computed_torque.torques(&self.models[side], &input)
                 }
             };
         }
         tick
+    }
+}
+
+/// What a baseline controller of an arm is handed at sample `k`: its state,
+/// the planned motion with the angles `theta_ref`, the planned tip force.
+fn baseline_input(arm: &ArmState, track: &ArmTrack, k: usize, theta_ref: Vector3<f64>) -> ArmInput {
+    ArmInput {
+        theta: arm.theta,
+        omega: arm.omega,
+        theta_ref,
+        omega_ref: Vector3::from(track.omega[k]),
+        alpha_ref: Vector3::from(track.alpha[k]),
+        tip_force: track.contact[k],
     }
 }
 

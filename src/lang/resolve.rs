@@ -521,11 +521,10 @@ fn settings_block(
     blocks.push((b.kind, spec.name, name_span));
     if b.kind == BlockKind::Controller && world.controller.is_none() {
         use crate::program::settings::ControllerChoice;
-        world.controller = match spec.name {
-            "pd" => Some(ControllerChoice::Pd),
-            "computed_torque" => Some(ControllerChoice::ComputedTorque),
-            _ => Some(ControllerChoice::Vss),
-        };
+        // The blocks are named after the controllers (and `vss` is the
+        // default when another block comes first).
+        world.controller =
+            Some(ControllerChoice::from_name(spec.name).unwrap_or(ControllerChoice::Vss));
     }
     let mut seen: Vec<(&'static str, Span)> = Vec::new();
     for s in &b.settings {

@@ -338,8 +338,14 @@ impl Plant {
             anchors: &mut self.anchors,
             sensed: self.sensed.as_ref(),
         };
-        self.integrator
-            .advance(&self.scene, start, &self.torques, dt, &mut self.scratch);
+        integrate::advance(
+            self.integrator,
+            &self.scene,
+            start,
+            &self.torques,
+            dt,
+            &mut self.scratch,
+        );
         // Read where it was found, not moved: the forces are large.
         self.sensed = None;
         let time = self.time + dt;

@@ -5,6 +5,12 @@
 //! To add a setting: add its field here, and one row to the table in
 //! `lang::settings` (key, dimension, range, default, and the field it fills).
 //! A unit test there fails if a field is left without a row.
+//!
+//! The choices are the one type of each kind every level uses: the run
+//! hands them to the coordinator, the controllers and the plant as they
+//! are, and the command line parses `--controller` into [`ControllerChoice`]
+//! (clap's `ValueEnum` is derived with the `cli` feature). Each has a
+//! `name()`, the word scripts, tables and JSON use.
 
 /// Every settings block of a script.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,29 +45,93 @@ pub struct VssSettings {
     pub compensation: CompensationChoice,
 }
 
-/// Which controller a script asks for: its first `controller` block.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Which controller drives the arms: a script's first `controller` block,
+/// or `--controller`. `Vss`: the six local sliding-mode controllers (Level
+/// IV); `Pd`: independent joint PD with gravity compensation;
+/// `ComputedTorque`: centralized computed torque with the nominal model.
+// (No doc comments on the variants: clap would print them in `--help`.)
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum ControllerChoice {
     Vss,
     Pd,
+    #[cfg_attr(
+        feature = "cli",
+        value(name = "computed_torque", alias = "computed-torque")
+    )]
     ComputedTorque,
 }
 
-/// `controller vss { law ... }`.
+impl ControllerChoice {
+    pub const ALL: [ControllerChoice; 3] = [
+        ControllerChoice::Vss,
+        ControllerChoice::Pd,
+        ControllerChoice::ComputedTorque,
+    ];
+
+    /// `vss`, `pd` or `computed_torque`: the name of its block and of its
+    /// runs.
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerChoice::Vss => "vss",
+            ControllerChoice::Pd => "pd",
+            ControllerChoice::ComputedTorque => "computed_torque",
+        }
+    }
+
+    /// The controller of that name.
+    pub fn from_name(name: &str) -> Option<ControllerChoice> {
+        ControllerChoice::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+impl std::fmt::Display for ControllerChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+/// `controller vss { law ... }`: which law a link controller applies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LawChoice {
     /// u = M(ẍ̂ + λė) + ŵ + δ·sat(σ/φ).
     Equivalent,
-    /// Eq. (9) with the gains of eq. (11)–(13).
+    /// Eq. (9) with the gains of eq. (11)–(13) and δ of eq. (15), sgn()
+    /// switching, the bracketed sums of (11)–(12) taken in absolute value
+    /// (as printed their sign defeats the reaching condition).
     Literal,
 }
 
-/// `controller vss { compensation ... }`.
+impl LawChoice {
+    pub fn name(self) -> &'static str {
+        match self {
+            LawChoice::Equivalent => "equivalent",
+            LawChoice::Literal => "literal",
+        }
+    }
+}
+
+/// `controller vss { compensation ... }`: which tip force the local
+/// controllers cancel, if any, with gravity and the planned coupling.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CompensationChoice {
+    /// The sensor's reading (the method's interaction compensation).
     Measured,
+    /// The plan's force.
     Planned,
+    /// None: ŵ_i = 0.
     Off,
+}
+
+impl CompensationChoice {
+    pub fn name(self) -> &'static str {
+        match self {
+            CompensationChoice::Measured => "measured",
+            CompensationChoice::Planned => "planned",
+            CompensationChoice::Off => "off",
+        }
+    }
 }
 
 /// `controller pd { ... }` and `controller computed_torque { ... }`.
@@ -92,12 +162,16 @@ pub struct SimSettings {
     pub integrator: IntegratorChoice,
 }
 
-/// `sim { integrator: ... }`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// `sim { integrator: ... }`: how the plant advances its state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum IntegratorChoice {
-    /// `rk4`: classical fourth-order Runge–Kutta.
+    /// `rk4`: classical fourth-order Runge–Kutta: four evaluations per
+    /// step, global error O(dt⁴).
+    #[default]
     Rk4,
-    /// `euler`: semi-implicit Euler.
+    /// `euler`: semi-implicit (symplectic) Euler: velocities first, then
+    /// positions with the new velocities: one evaluation per step, global
+    /// error O(dt), energy bounded for conservative motion.
     Euler,
 }
 
@@ -151,5 +225,33 @@ impl Settings {
             self.sim.step,
             self.sim.control,
         ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_controller_is_found_by_its_name() {
+        for c in ControllerChoice::ALL {
+            assert_eq!(ControllerChoice::from_name(c.name()), Some(c));
+        }
+        assert_eq!(ControllerChoice::from_name("computed-torque"), None);
+    }
+
+    /// `--controller` takes the names scripts and summaries use.
+    #[cfg(feature = "cli")]
+    #[test]
+    fn the_command_line_names_controllers_as_scripts_do() {
+        use clap::ValueEnum;
+        assert_eq!(ControllerChoice::value_variants(), ControllerChoice::ALL);
+        for c in ControllerChoice::ALL {
+            let value = c.to_possible_value().map(|v| v.get_name().to_string());
+            assert_eq!(value.as_deref(), Some(c.name()));
+            assert_eq!(ControllerChoice::from_str(c.name(), false), Ok(c));
+        }
+        let dashed = ControllerChoice::from_str("computed-torque", false);
+        assert_eq!(dashed, Ok(ControllerChoice::ComputedTorque));
     }
 }

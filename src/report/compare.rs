@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 
 use super::summary::Summary;
+use crate::program::settings::ControllerChoice;
 use crate::run::Status;
 
 /// One `--set` value of a case, in SI units.
@@ -24,11 +25,10 @@ pub struct Row {
     pub case: usize,
     /// Cases in the whole grid.
     pub of: usize,
-    pub controller: String,
+    pub controller: ControllerChoice,
     pub set: Vec<Value>,
     pub seed: u64,
-    /// `ok`, `failed` (the run failed) or `error` (it could not run).
-    pub status: String,
+    pub status: RowStatus,
     pub final_object_error_m: Option<f64>,
     pub max_tracking_error_rad: Option<f64>,
     pub rms_force_error_n: Option<f64>,
@@ -36,6 +36,29 @@ pub struct Row {
     pub peak_torque_nm: Option<f64>,
     /// Why a case failed: its first failure, or why it could not run.
     pub reason: String,
+}
+
+/// How a case went.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RowStatus {
+    /// The task was done.
+    Ok,
+    /// The run failed.
+    Failed,
+    /// It could not run.
+    Error,
+}
+
+impl RowStatus {
+    /// `ok`, `failed` or `error`, as compare.csv and compare.json write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            RowStatus::Ok => "ok",
+            RowStatus::Failed => "failed",
+            RowStatus::Error => "error",
+        }
+    }
 }
 
 impl Row {
@@ -58,14 +81,13 @@ impl Row {
         Row {
             case,
             of,
-            controller: s.controller.to_string(),
+            controller: s.controller,
             set,
             seed: s.seed,
             status: match s.status {
-                Status::Ok => "ok",
-                Status::Failed => "failed",
-            }
-            .into(),
+                Status::Ok => RowStatus::Ok,
+                Status::Failed => RowStatus::Failed,
+            },
             final_object_error_m: s.final_object_error_m,
             max_tracking_error_rad: Some(s.overall.max_tracking_error_rad),
             rms_force_error_n: Some(s.overall.rms_force_error_n),
@@ -79,7 +101,7 @@ impl Row {
     pub fn error(
         case: usize,
         of: usize,
-        controller: &str,
+        controller: ControllerChoice,
         set: Vec<Value>,
         seed: u64,
         reason: String,
@@ -87,10 +109,10 @@ impl Row {
         Row {
             case,
             of,
-            controller: controller.into(),
+            controller,
             set,
             seed,
-            status: "error".into(),
+            status: RowStatus::Error,
             final_object_error_m: None,
             max_tracking_error_rad: None,
             rms_force_error_n: None,
@@ -151,11 +173,11 @@ pub fn to_csv(c: &Comparison) -> String {
     }
     out.push_str(",reason\n");
     for r in &c.rows {
-        csv_field(&mut out, &r.controller);
+        csv_field(&mut out, r.controller.name());
         for v in &r.set {
             let _ = write!(out, ",{}", v.value);
         }
-        let _ = write!(out, ",{},{}", r.seed, r.status);
+        let _ = write!(out, ",{},{}", r.seed, r.status.name());
         for f in r.figures() {
             match f {
                 Some(v) => {
@@ -195,10 +217,10 @@ pub fn table(c: &Comparison) -> String {
         .rows
         .iter()
         .map(|r| {
-            let mut cells = vec![r.controller.clone()];
+            let mut cells = vec![r.controller.name().to_string()];
             cells.extend(r.set.iter().map(|v| v.text.clone()));
             cells.push(r.seed.to_string());
-            cells.push(r.status.clone());
+            cells.push(r.status.name().to_string());
             cells.push(cell(r.final_object_error_m, 1e3, 3));
             cells.push(cell(r.max_tracking_error_rad, 1e3, 3));
             cells.push(cell(r.rms_force_error_n, 1.0, 3));
@@ -239,7 +261,7 @@ pub fn table(c: &Comparison) -> String {
     for (cells, r) in rows.iter().zip(&c.rows) {
         line(&mut out, cells, &r.reason);
     }
-    let failed = c.rows.iter().filter(|r| r.status != "ok").count();
+    let failed = c.rows.iter().filter(|r| r.status != RowStatus::Ok).count();
     let _ = writeln!(out, "{} cases, {} not ok", c.rows.len(), failed);
     out
 }
@@ -250,7 +272,7 @@ pub fn chart(c: &Comparison) -> String {
         .rows
         .iter()
         .map(|r| {
-            let mut l = r.controller.clone();
+            let mut l = r.controller.name().to_string();
             for v in &r.set {
                 let _ = write!(l, " {}", v.text);
             }
@@ -260,7 +282,7 @@ pub fn chart(c: &Comparison) -> String {
             l
         })
         .collect();
-    let ok: Vec<bool> = c.rows.iter().map(|r| r.status == "ok").collect();
+    let ok: Vec<bool> = c.rows.iter().map(|r| r.status == RowStatus::Ok).collect();
     super::html::plots::bars(
         "Final object error and chattering per case",
         &labels,
@@ -291,7 +313,7 @@ mod tests {
         Row::error(
             0,
             1,
-            "pd",
+            ControllerChoice::Pd,
             vec![Value {
                 name: "crate.mass".into(),
                 text: "1500 g".into(),

@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 
 use super::SourceFile;
 use crate::plan::Plan;
+use crate::program::settings::ControllerChoice;
 use crate::run::metrics::nan_max;
 use crate::run::{Outcome, Status};
 
@@ -13,7 +14,7 @@ use crate::run::{Outcome, Status};
 pub struct Summary {
     pub script: String,
     pub status: Status,
-    pub controller: &'static str,
+    pub controller: ControllerChoice,
     pub seed: u64,
     pub sim_time_s: f64,
     /// The whole command, from reading the script to written outputs; set
@@ -107,7 +108,7 @@ pub fn summary(
     file: &SourceFile,
     plan: &Plan,
     outcome: &Outcome,
-    controller: &'static str,
+    controller: ControllerChoice,
     seed: u64,
 ) -> Summary {
     let line = |phase: usize| {

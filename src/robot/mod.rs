@@ -24,6 +24,7 @@ use serde::{Deserialize, Serialize};
 /// `left` or `right`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum ArmSide {
     Left,
     Right,

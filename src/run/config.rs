@@ -3,18 +3,17 @@
 //! the interaction bound each controller is handed.
 
 use super::{Actual, Setup, Tolerances};
-use crate::control::{Bandwidth, Gains, Law};
-use crate::coord::{Config, ControllerKind, ForceSource, GripGains};
+use crate::control::{Bandwidth, Gains};
+use crate::coord::{Config, GripGains};
 use crate::plan::Plan;
-use crate::plant::Integrator;
 use crate::program::Program;
-use crate::program::settings::{CompensationChoice, ControllerChoice, IntegratorChoice, LawChoice};
+use crate::program::settings::{CompensationChoice, ControllerChoice, LawChoice};
 
 /// What the command line adds to a script's settings.
 #[derive(Debug, Clone, Default)]
 pub struct Choices {
     /// `--controller`; the script's choice (or vss) when absent.
-    pub controller: Option<ControllerKind>,
+    pub controller: Option<ControllerChoice>,
     pub seed: u64,
     /// `--set`, applied after the script's `sim { actual ... }`.
     pub actual: Vec<Actual>,
@@ -25,34 +24,31 @@ pub struct Choices {
 /// The run of `plan` as `program`'s settings and `choices` ask.
 pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
     let s = &program.settings;
-    let controller = choices.controller.unwrap_or(match program.controller {
-        Some(ControllerChoice::Pd) => ControllerKind::Pd,
-        Some(ControllerChoice::ComputedTorque) => ControllerKind::ComputedTorque,
-        Some(ControllerChoice::Vss) | None => ControllerKind::Vss,
-    });
+    let controller = choices
+        .controller
+        .or(program.controller)
+        .unwrap_or(ControllerChoice::Vss);
     let tau = std::f64::consts::TAU;
     let vss = Gains {
         surface: s.vss.surface,
         boundary: s.vss.boundary,
-        law: match s.vss.law {
-            LawChoice::Equivalent => Law::Equivalent,
-            LawChoice::Literal => Law::Literal,
-        },
-        compensate: s.vss.compensation != CompensationChoice::Off,
+        law: s.vss.law,
+        compensation: s.vss.compensation,
     };
-    let bounds = if vss.compensate && vss.law == Law::Equivalent {
-        plan.unmeasured.clone()
-    } else {
-        plan.delta.clone()
+    // What the compensation leaves out, when the law compensates; all of
+    // the interaction otherwise.
+    let bounds = match (vss.law, vss.compensation) {
+        (LawChoice::Equivalent, CompensationChoice::Measured | CompensationChoice::Planned) => {
+            plan.unmeasured.clone()
+        }
+        (LawChoice::Equivalent, CompensationChoice::Off) | (LawChoice::Literal, _) => {
+            plan.delta.clone()
+        }
     };
     Setup {
         coord: Config {
             controller,
             vss,
-            force_source: match s.vss.compensation {
-                CompensationChoice::Planned => ForceSource::Planned,
-                _ => ForceSource::Measured,
-            },
             pd: Bandwidth {
                 omega: tau * s.pd.bandwidth,
                 zeta: s.pd.damping,
@@ -68,10 +64,7 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
             bounds,
         },
         step: s.sim.step,
-        integrator: match s.sim.integrator {
-            IntegratorChoice::Rk4 => Integrator::Rk4,
-            IntegratorChoice::Euler => Integrator::SemiImplicitEuler,
-        },
+        integrator: s.sim.integrator,
         // The script's `sim { actual ... }`, then `--set` (later ones win).
         actual: program
             .actual

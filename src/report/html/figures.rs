@@ -5,6 +5,7 @@
 use super::data::Motion;
 use super::plots::{self, Band, Curve, Panel, TimeFigure};
 use super::*;
+use crate::program::settings::ControllerChoice;
 use crate::robot::{LinkId, LinkIndex, Links};
 
 fn link_panels(
@@ -80,7 +81,7 @@ pub(super) fn run_figures(
         plots::time_figure(&joints, &phases, end),
     ));
     // The boundary layer φ_i = κ·δ_i·T_s/M_ii, phase by phase (vss only).
-    let vss = page.summary.controller == "vss";
+    let vss = page.summary.controller == ControllerChoice::Vss;
     let inertia = Links::from_arms(models(page.robot).map(|m| m.link_inertias()));
     let kappa = page.program.settings.vss.boundary;
     let dt = plan.samples.dt;

@@ -22,6 +22,7 @@ use super::summary::Summary;
 use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::program::Program;
+use crate::program::settings::ControllerChoice;
 use crate::robot::{ArmSide, Robot};
 use crate::run::{Status, Trace};
 
@@ -277,28 +278,23 @@ fn robot_name(program: &Program) -> String {
 }
 
 /// The settings of the controller that ran, as the header shows them.
-fn controller_settings(program: &Program, controller: &str) -> String {
+fn controller_settings(program: &Program, controller: ControllerChoice) -> String {
     let s = &program.settings;
     let body = match controller {
-        "vss" => format!(
+        ControllerChoice::Vss => format!(
             "λ = {} 1/s, κ = {}, reference model {} Hz ζ = {}, margin {}, law {}, compensation {}",
             s.vss.surface,
             s.vss.boundary,
             s.vss.model_frequency,
             s.vss.model_damping,
             s.vss.margin,
-            match s.vss.law {
-                crate::program::settings::LawChoice::Equivalent => "equivalent",
-                crate::program::settings::LawChoice::Literal => "literal",
-            },
-            match s.vss.compensation {
-                crate::program::settings::CompensationChoice::Measured => "measured",
-                crate::program::settings::CompensationChoice::Planned => "planned",
-                crate::program::settings::CompensationChoice::Off => "off",
-            }
+            s.vss.law.name(),
+            s.vss.compensation.name(),
         ),
-        "pd" => format!("bandwidth {} Hz, damping {}", s.pd.bandwidth, s.pd.damping),
-        _ => format!(
+        ControllerChoice::Pd => {
+            format!("bandwidth {} Hz, damping {}", s.pd.bandwidth, s.pd.damping)
+        }
+        ControllerChoice::ComputedTorque => format!(
             "bandwidth {} Hz, damping {}",
             s.computed_torque.bandwidth, s.computed_torque.damping
         ),
