@@ -345,3 +345,35 @@ fn a_link_that_runs_into_a_fixture_the_plan_did_not_know_is_a_collision() {
     assert!(time > 0.5 && time < 1.5 && depth > 0.002, "{time} {depth}");
     assert_eq!(outcome.status, duet::run::Status::Failed);
 }
+
+/// A controller that turns out torques that are not numbers fails the run
+/// on its first tick, and both arms' actuators report it: neither error
+/// hides the other.
+#[test]
+fn both_arms_report_a_torque_that_is_not_a_number() {
+    use duet::lang::{Context, check};
+    use duet::plant::{SimError, Subject};
+    use duet::robot::{ArmSide, Robot};
+    use duet::run::event::EventKind;
+    let path = root().join("tasks/pick_and_place.task");
+    let text = std::fs::read_to_string(path).expect("script");
+    let program = check(&text, Context::default()).program.expect("checks");
+    let robot = Robot::dual_planar();
+    let planned = duet::plan::plan(&program, &robot);
+    let mut setup = duet::run::config::setup(&program, &planned.plan, &Default::default());
+    setup.coord.vss.surface = f64::NAN;
+    let outcome = duet::run::run(&program, &robot, &planned.plan, &setup).expect("runs");
+    assert_eq!(outcome.status, duet::run::Status::Failed);
+    let sides: Vec<ArmSide> = outcome
+        .events
+        .iter()
+        .filter_map(|e| match &e.kind {
+            EventKind::Diverged(SimError::NonFinite {
+                subject: Subject::Arm { side, .. },
+                ..
+            }) if e.time == 0.0 => Some(*side),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(sides, ArmSide::BOTH, "{:?}", outcome.events);
+}

@@ -23,10 +23,10 @@ use crate::control::{
 };
 use crate::model::{ArmModel, Trig};
 use crate::plan::phases::TipMotion;
-use crate::plan::{ArmTrack, Chain, PhaseKind, Plan};
+use crate::plan::{Chain, PhaseKind, Plan};
 use crate::plant::{ArmState, TipSensor};
 use crate::program::settings::{CompensationChoice, ControllerChoice};
-use crate::robot::{ArmSide, LinkId, LinkIndex, Links};
+use crate::robot::{ArmSide, LinkId, Links};
 
 /// How the coordinator and the controllers are set up.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,6 +64,32 @@ impl Readings {
             tips,
         }
     }
+}
+
+/// What Level III hands the controllers at one tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Handed {
+    /// The force sensors' readings.
+    pub sensed: [Reading; 2],
+    /// Mean normal force of the two tips on the held object, N.
+    pub squeeze: f64,
+    /// The grip loop's shift of both tips into the object, m.
+    pub shift: f64,
+    pub inputs: Inputs,
+}
+
+/// The inputs of the controller that runs.
+// Made and read once a tick on the stack: boxing the larger one would
+// allocate every tick.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Inputs {
+    /// One per link, for the six local sliding-mode controllers.
+    Vss(Links<LinkInput>),
+    /// One per arm, for the joint PD baseline.
+    Pd([ArmInput; 2]),
+    /// One per arm, for the computed-torque baseline.
+    ComputedTorque([ArmInput; 2]),
 }
 
 /// What happened at one tick.
@@ -152,8 +178,16 @@ impl<'p> Coordinator<'p> {
         &self.config
     }
 
-    /// The controllers' torques at sample `k` of the plan.
+    /// The controllers' torques at sample `k` of the plan: Level III, then
+    /// Level IV.
     pub fn tick(&mut self, k: usize, readings: &Readings) -> Tick {
+        let handed = self.coordinate(k, readings);
+        self.control(&handed)
+    }
+
+    /// Level III at sample `k`: reads the force sensors, runs the grip
+    /// loop, and works out what each controller is handed.
+    pub fn coordinate(&mut self, k: usize, readings: &Readings) -> Handed {
         let s = &self.plan.samples;
         let t = s.time[k];
         let phase_index = s.phase[k] as usize;
@@ -199,83 +233,117 @@ impl<'p> Coordinator<'p> {
                 }
             },
         };
-        let mut tick = Tick {
-            sensed,
-            squeeze,
-            shift,
-            ..Tick::default()
-        };
-        let next = (k + 1).min(s.time.len() - 1);
-        for side in ArmSide::BOTH {
-            let track = &s.arms[side];
-            let theta_plan = Vector3::from(track.theta[k]);
-            let offset = if shift != 0.0 {
+        // Each arm's planned angles, shifted by the grip loop.
+        let offsets = ArmSide::BOTH.map(|side| {
+            let theta_plan = Vector3::from(s.arms[side].theta[k]);
+            if shift != 0.0 {
                 joint_shift(&self.models[side], &theta_plan, self.normals[side] * shift)
             } else {
                 Vector3::zeros()
-            };
-            let arm = &readings.arms[side];
-            let planned_force = Vector2::from(track.contact[k]);
-            tick.torques[side] = match self.config.controller {
-                ControllerChoice::Vss => {
+            }
+        });
+        let inputs = match self.config.controller {
+            ControllerChoice::Vss => {
+                let next = (k + 1).min(s.time.len() - 1);
+                let bounds = &self.config.bounds[phase_index];
+                let tip_force = ArmSide::BOTH.map(|side| match self.config.vss.compensation {
                     // Without compensation the force is not used.
-                    let tip_force = match self.config.vss.compensation {
-                        CompensationChoice::Measured | CompensationChoice::Off => {
-                            sensed[side].force
-                        }
-                        CompensationChoice::Planned => planned_force,
-                    };
+                    CompensationChoice::Measured | CompensationChoice::Off => sensed[side].force,
+                    CompensationChoice::Planned => Vector2::from(s.arms[side].contact[k]),
+                });
+                Inputs::Vss(Links::from_fn(|link| {
+                    let LinkId {
+                        arm: side,
+                        index: i,
+                    } = link;
+                    let (track, arm) = (&s.arms[side], &readings.arms[side]);
+                    let (trig, offset) = (&readings.trig[side], offsets[side]);
                     let ff = track.coupling.get(k).copied().unwrap_or_default();
-                    let mut u = Vector3::zeros();
-                    let trig = &readings.trig[side];
-                    for i in LinkIndex::ALL {
-                        let link = LinkId::new(side, i);
-                        let input = LinkInput {
-                            theta: Angle {
-                                rad: arm.theta[i],
-                                sin: trig.s[i],
-                                cos: trig.c[i],
-                            },
-                            omega: arm.omega[i],
-                            reference: track.reference[k][i] + offset[i],
-                            reference_next: track.reference[next][i] + offset[i],
-                            feedforward: ff[i],
-                            tip_force,
-                            bound: self.config.bounds[phase_index][link],
-                        };
-                        let out = self.links[link].step(&input);
-                        tick.links[link] = out;
-                        tick.reference[link] = input.reference;
-                        u[i] = out.input;
+                    LinkInput {
+                        theta: Angle {
+                            rad: arm.theta[i],
+                            sin: trig.s[i],
+                            cos: trig.c[i],
+                        },
+                        omega: arm.omega[i],
+                        reference: track.reference[k][i] + offset[i],
+                        reference_next: track.reference[next][i] + offset[i],
+                        feedforward: ff[i],
+                        tip_force: tip_force[side],
+                        bound: bounds[link],
                     }
-                    ArmModel::generalized_to_torque(&u)
+                }))
+            }
+            ControllerChoice::Pd => Inputs::Pd(self.baseline_inputs(k, readings, &offsets)),
+            ControllerChoice::ComputedTorque => {
+                Inputs::ComputedTorque(self.baseline_inputs(k, readings, &offsets))
+            }
+        };
+        Handed {
+            sensed,
+            squeeze,
+            shift,
+            inputs,
+        }
+    }
+
+    /// Level IV: runs the controllers on what Level III handed them, and
+    /// maps the six local controllers' link inputs to joint torques.
+    pub fn control(&mut self, handed: &Handed) -> Tick {
+        let mut tick = Tick {
+            sensed: handed.sensed,
+            squeeze: handed.squeeze,
+            shift: handed.shift,
+            ..Tick::default()
+        };
+        match &handed.inputs {
+            Inputs::Vss(inputs) => {
+                for (link, input) in inputs.iter() {
+                    let out = self.links[link].step(input);
+                    tick.links[link] = out;
+                    tick.reference[link] = input.reference;
                 }
-                ControllerChoice::Pd => {
-                    let input = baseline_input(arm, track, k, theta_plan + offset);
-                    *tick.reference.arm_mut(side) = input.theta_ref.into();
-                    self.pd[side].torques(&self.models[side], &input)
+                for side in ArmSide::BOTH {
+                    let u = Vector3::from(tick.links.arm(side).map(|out| out.input));
+                    tick.torques[side] = ArmModel::generalized_to_torque(&u);
                 }
-                ControllerChoice::ComputedTorque => {
-                    let input = baseline_input(arm, track, k, theta_plan + offset);
-                    *tick.reference.arm_mut(side) = input.theta_ref.into();
-                    self.computed_torque.torques(&self.models[side], &input)
+            }
+            Inputs::Pd(inputs) => {
+                for side in ArmSide::BOTH {
+                    *tick.reference.arm_mut(side) = inputs[side].theta_ref.into();
+                    tick.torques[side] = self.pd[side].torques(&self.models[side], &inputs[side]);
                 }
-            };
+            }
+            Inputs::ComputedTorque(inputs) => {
+                for side in ArmSide::BOTH {
+                    *tick.reference.arm_mut(side) = inputs[side].theta_ref.into();
+                    let model = &self.models[side];
+                    tick.torques[side] = self.computed_torque.torques(model, &inputs[side]);
+                }
+            }
         }
         tick
     }
-}
 
-/// What a baseline controller of an arm is handed at sample `k`: its state,
-/// the planned motion with the angles `theta_ref`, the planned tip force.
-fn baseline_input(arm: &ArmState, track: &ArmTrack, k: usize, theta_ref: Vector3<f64>) -> ArmInput {
-    ArmInput {
-        theta: arm.theta,
-        omega: arm.omega,
-        theta_ref,
-        omega_ref: Vector3::from(track.omega[k]),
-        alpha_ref: Vector3::from(track.alpha[k]),
-        tip_force: track.contact[k],
+    /// What the baseline of each arm is handed at sample `k`: its state, and
+    /// the planned motion with the angles shifted by `offsets`.
+    fn baseline_inputs(
+        &self,
+        k: usize,
+        readings: &Readings,
+        offsets: &[Vector3<f64>; 2],
+    ) -> [ArmInput; 2] {
+        ArmSide::BOTH.map(|side| {
+            let (track, arm) = (&self.plan.samples.arms[side], &readings.arms[side]);
+            ArmInput {
+                theta: arm.theta,
+                omega: arm.omega,
+                theta_ref: Vector3::from(track.theta[k]) + offsets[side],
+                omega_ref: Vector3::from(track.omega[k]),
+                alpha_ref: Vector3::from(track.alpha[k]),
+                tip_force: track.contact[k],
+            }
+        })
     }
 }
 

@@ -1,15 +1,18 @@
 //! The run: a plan executed on the simulated dual arm under Level III and
 //! Level IV. The plant starts from the plan's first sample; at every
-//! control tick the coordinator computes the torques, the actuators
-//! saturate them, the plant integrates one control period in equal steps,
-//! the meter and the watchdog look at the result. The run stops at the end
-//! of the plan or at the first event that fails it, keeping what it has.
-//! What the figures and the files mean: docs/run.md.
+//! control tick ([`stages`]) the sensors are read, the coordinator hands
+//! the controllers their inputs, the controllers compute the torques, the
+//! actuators saturate them, the meter, the trace and the watchdog look at
+//! the result, and the plant integrates one control period in equal steps.
+//! The run stops at the end of the plan or at the first event that fails
+//! it, keeping what it has. What the figures and the files mean:
+//! docs/run.md.
 
 pub mod config;
 pub mod event;
 pub mod metrics;
 pub mod scene;
+mod stages;
 pub mod trace;
 pub mod watch;
 
@@ -18,14 +21,13 @@ pub use metrics::PhaseFigures;
 pub use scene::Actual;
 pub use trace::Trace;
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector2;
 
-use crate::coord::{Config, Coordinator, Readings};
-use crate::model::ArmModel;
+use crate::coord::Config;
 use crate::plan::Plan;
-use crate::plant::{ArmState, Integrator, PlantError};
+use crate::plant::{Integrator, PlantError};
 use crate::program::Program;
-use crate::robot::{ArmSide, Links, Robot};
+use crate::robot::Robot;
 
 /// Everything a run needs besides the program, the robot and the plan.
 #[derive(Debug, Clone)]
@@ -84,135 +86,38 @@ pub enum SetupError {
     Plant(#[from] PlantError),
 }
 
-/// Runs `plan` (made from `program` for `robot`) on the simulated plant.
+/// Runs `plan` (made from `program` for `robot`) on the simulated plant,
+/// tick by tick through the stages of [`stages`].
 pub fn run(
     program: &Program,
     robot: &Robot,
     plan: &Plan,
     setup: &Setup,
 ) -> Result<Outcome, SetupError> {
-    let s = &plan.samples;
-    let n = s.time.len();
-    if n == 0 {
-        return Err(SetupError::EmptyPlan);
-    }
-    let mut plant = scene::build(program, robot, &setup.actual)?.with_integrator(setup.integrator);
-    for side in ArmSide::BOTH {
-        plant.set_arm(
-            side,
-            ArmState {
-                theta: Vector3::from(s.arms[side].theta[0]),
-                omega: Vector3::from(s.arms[side].omega[0]),
-            },
-        );
-    }
-    let models = ArmSide::BOTH.map(|side| ArmModel::of(robot, side));
-    let limits = models.map(|m| m.torque_limits());
-    let mut coord = Coordinator::new(plan, models, setup.coord.clone());
-    let named = scene::named_fixture_boxes(program, &setup.actual);
-    let halves = program
-        .objects
-        .iter()
-        .map(|o| Vector2::new(o.width / 2.0, o.height / 2.0))
-        .collect();
-    let mut watch = watch::Watch::new(plan, robot, named, halves, setup.tolerances);
-    let mut meter = metrics::Meter::new(plan.phases.len());
-    let substeps = (s.dt / setup.step).round().max(1.0);
-    let h = s.dt / substeps;
-    let substeps = substeps as u64;
-    let mut trace = setup.record.then(|| Trace {
-        phases: plan.phases.iter().map(|p| p.kind).collect(),
-        ..Trace::default()
-    });
-    let mut steps = 0u64;
-    let mut grip_set = vec![false; plan.phases.len()];
+    let mut run = stages::Runner::new(program, robot, plan, setup)?;
+    let n = plan.samples.time.len();
     let mut sim_time = 0.0;
     for k in 0..n {
-        let index = s.phase[k] as usize;
-        let phase = &plan.phases[index];
-        // The grip's friction is the grasp's, or what the plant really has.
-        if let Some(o) = phase.object
-            && !grip_set[index]
-        {
-            grip_set[index] = true;
-            let mu = scene::actual_friction(&setup.actual, o.object).unwrap_or(phase.friction);
-            for side in ArmSide::BOTH {
-                plant.set_grip_friction(side, o.object, mu)?;
-            }
-        }
-        let readings = Readings {
-            arms: [plant.arm(ArmSide::Left), plant.arm(ArmSide::Right)],
-            trig: [
-                plant.arm_trig(ArmSide::Left),
-                plant.arm_trig(ArmSide::Right),
-            ],
-            tips: plant.sense(),
-        };
-        let tick = coord.tick(k, &readings);
-        let mut failed = None;
-        for side in ArmSide::BOTH {
-            if let Err(e) = plant.set_torques(side, tick.torques[side]) {
-                failed = Some(e);
-            }
-        }
-        let applied = [
-            plant.applied_torques(ArmSide::Left),
-            plant.applied_torques(ArmSide::Right),
-        ];
-        let joints =
-            ArmSide::BOTH.map(|side| models[side].joint_positions_trig(&plant.arm_trig(side)));
-        let joint_error = Links::from_fn(|l| {
-            s.arms[l.arm].theta[k][l.index] - readings.arms[l.arm].theta[l.index]
-        });
-        let tip_error = ArmSide::BOTH.map(|side| {
-            let p = s.arms[side].tip[k];
-            (joints[side][3] - Vector2::new(p[0], p[1])).norm()
-        });
-        let held = phase.object.is_some() && phase.chain == crate::plan::Chain::Closed;
-        meter.add(&metrics::Sample {
-            phase: index,
-            joint_error,
-            tip_error,
-            squeeze: held.then_some((s.squeeze[k], tick.squeeze)),
-            torques: &applied,
-            limits: &limits,
-        });
-        if let Some(trace) = trace.as_mut() {
-            let body = phase.object.and_then(|o| plant.object(o.object));
-            let row = trace::row(&readings, &tick, &applied, body.as_ref());
-            trace.push(s.time[k], s.phase[k], row);
-        }
-        watch.check(k, &plant, &tick, &joints);
-        if let Some(e) = failed {
-            watch.events.push(Event {
-                phase: index,
-                time: s.time[k],
-                kind: EventKind::Diverged(e),
-            });
-        }
-        sim_time = s.time[k];
-        if watch.failed() || k + 1 == n {
+        run.begin(k)?;
+        let mut tick = run.sense(k);
+        let handed = run.coordinate(&tick);
+        run.control(&mut tick, &handed);
+        run.actuate(&mut tick);
+        run.measure(&tick);
+        run.record(&tick);
+        run.watch(&mut tick);
+        sim_time = tick.time;
+        if run.watch.failed() || k + 1 == n {
             break;
         }
-        for _ in 0..substeps {
-            if let Err(e) = plant.step(h) {
-                watch.events.push(Event {
-                    phase: index,
-                    time: plant.time(),
-                    kind: EventKind::Diverged(e),
-                });
-                break;
-            }
-            steps += 1;
-        }
-        if watch.failed() {
-            sim_time = plant.time();
+        run.integrate(&tick);
+        if run.watch.failed() {
+            sim_time = run.plant.time();
             break;
         }
     }
     let durations: Vec<f64> = plan.phases.iter().map(|p| p.duration()).collect();
-    let final_pose = final_pose(program, plan, &plant);
-    let status = if watch.failed() {
+    let status = if run.watch.failed() {
         Status::Failed
     } else {
         Status::Ok
@@ -220,11 +125,11 @@ pub fn run(
     Ok(Outcome {
         status,
         sim_time,
-        steps,
-        figures: meter.finish(&durations),
-        events: watch.events,
-        final_pose,
-        trace,
+        steps: run.steps,
+        final_pose: final_pose(program, plan, &run.plant),
+        figures: run.meter.finish(&durations),
+        events: run.watch.into_events(),
+        trace: run.trace,
     })
 }
 

@@ -66,7 +66,7 @@ pub struct Watch<'a> {
     /// Per arm, how far its links may still move before the collision
     /// check needs another look, m.
     clear_for: [f64; 2],
-    pub events: Vec<Event>,
+    events: Vec<Event>,
 }
 
 /// How far a segment is from a box (negative inside, by its deepest point),
@@ -112,12 +112,23 @@ impl<'a> Watch<'a> {
     }
 
     fn push(&mut self, phase: usize, time: f64, kind: EventKind) {
-        self.events.push(Event { phase, time, kind });
+        self.report(Event { phase, time, kind });
+    }
+
+    /// Records an event the watchdog did not see itself (the plant's
+    /// failures).
+    pub fn report(&mut self, event: Event) {
+        self.events.push(event);
     }
 
     /// Whether an event so far fails the run.
     pub fn failed(&self) -> bool {
         self.events.iter().any(|e| e.kind.is_failure())
+    }
+
+    /// Every event, in the order they happened.
+    pub fn into_events(self) -> Vec<Event> {
+        self.events
     }
 
     /// Looks at the plant after tick `k` set its torques; `joints` are both

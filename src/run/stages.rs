@@ -1,0 +1,239 @@
+//! One control tick of a run, stage by stage, over a shared context: what
+//! the run keeps from tick to tick ([`Runner`]) and what one tick works out
+//! ([`TickContext`]). [`super::run`] calls the stages in order:
+//!
+//! 1. [`Runner::begin`]: a phase that starts sets the grip's real friction;
+//! 2. [`Runner::sense`]: the arms' state, the tip sensors, where the joints are;
+//! 3. [`Runner::coordinate`]: Level III, what each controller is handed;
+//! 4. [`Runner::control`]: Level IV, the controllers' torques;
+//! 5. [`Runner::actuate`]: the actuators saturate them (a non-finite torque
+//!    of either arm is kept, to report);
+//! 6. [`Runner::measure`]: the per-phase meter;
+//! 7. [`Runner::record`]: the trace row;
+//! 8. [`Runner::watch`]: the watchdog's events, and the actuators' errors;
+//! 9. [`Runner::integrate`]: the plant moves on by one control period.
+//!
+//! Measuring, recording and watching look at the state the tick's torques
+//! were worked out from, before it moves on.
+
+use nalgebra::{Vector2, Vector3};
+
+use super::event::{Event, EventKind};
+use super::metrics::{self, Meter};
+use super::trace::{self, Trace};
+use super::watch::Watch;
+use super::{Setup, SetupError, scene};
+use crate::coord::{Coordinator, Handed, Readings, Tick};
+use crate::model::ArmModel;
+use crate::plan::{Chain, Plan};
+use crate::plant::{ArmState, Plant, SimError};
+use crate::program::Program;
+use crate::robot::{ArmSide, Links, Robot};
+
+/// What a run keeps from tick to tick.
+pub(super) struct Runner<'a> {
+    plan: &'a Plan,
+    setup: &'a Setup,
+    pub plant: Plant,
+    models: [ArmModel; 2],
+    /// Each joint's torque limit, N·m.
+    limits: [[f64; 3]; 2],
+    coord: Coordinator<'a>,
+    pub watch: Watch<'a>,
+    pub meter: Meter,
+    pub trace: Option<Trace>,
+    /// Whether each phase has set the grip's friction.
+    grip_set: Vec<bool>,
+    /// Plant steps per control period, and their length, s.
+    substeps: u64,
+    step: f64,
+    /// Plant steps taken.
+    pub steps: u64,
+}
+
+/// What one tick works out, stage by stage.
+pub(super) struct TickContext {
+    /// The sample of the plan, its time (s) and its phase.
+    pub k: usize,
+    pub time: f64,
+    phase: usize,
+    readings: Readings,
+    /// Both arms' joints and tips.
+    joints: [[Vector2<f64>; 4]; 2],
+    tick: Tick,
+    /// The torques the actuators apply.
+    applied: [Vector3<f64>; 2],
+    /// Each arm's actuator error: a torque that is not a number.
+    actuator: [Option<SimError>; 2],
+}
+
+impl<'a> Runner<'a> {
+    /// The plant at the plan's first sample, and the run's parts.
+    pub fn new(
+        program: &'a Program,
+        robot: &'a Robot,
+        plan: &'a Plan,
+        setup: &'a Setup,
+    ) -> Result<Runner<'a>, SetupError> {
+        let s = &plan.samples;
+        if s.time.is_empty() {
+            return Err(SetupError::EmptyPlan);
+        }
+        let mut plant =
+            scene::build(program, robot, &setup.actual)?.with_integrator(setup.integrator);
+        for side in ArmSide::BOTH {
+            let start = ArmState {
+                theta: Vector3::from(s.arms[side].theta[0]),
+                omega: Vector3::from(s.arms[side].omega[0]),
+            };
+            plant.set_arm(side, start);
+        }
+        let models = ArmSide::BOTH.map(|side| ArmModel::of(robot, side));
+        let named = scene::named_fixture_boxes(program, &setup.actual);
+        let halves = program
+            .objects
+            .iter()
+            .map(|o| Vector2::new(o.width / 2.0, o.height / 2.0))
+            .collect();
+        let substeps = (s.dt / setup.step).round().max(1.0);
+        Ok(Runner {
+            plan,
+            setup,
+            plant,
+            limits: models.map(|m| m.torque_limits()),
+            coord: Coordinator::new(plan, models, setup.coord.clone()),
+            watch: Watch::new(plan, robot, named, halves, setup.tolerances),
+            models,
+            meter: Meter::new(plan.phases.len()),
+            trace: setup.record.then(|| Trace {
+                phases: plan.phases.iter().map(|p| p.kind).collect(),
+                ..Trace::default()
+            }),
+            grip_set: vec![false; plan.phases.len()],
+            step: s.dt / substeps,
+            substeps: substeps as u64,
+            steps: 0,
+        })
+    }
+
+    /// The first tick of a phase that holds an object sets the grip's
+    /// friction: the grasp's, or what the plant really has.
+    pub fn begin(&mut self, k: usize) -> Result<(), SetupError> {
+        let index = self.plan.samples.phase[k] as usize;
+        let phase = &self.plan.phases[index];
+        if let Some(o) = phase.object
+            && !self.grip_set[index]
+        {
+            self.grip_set[index] = true;
+            let actual = scene::actual_friction(&self.setup.actual, o.object);
+            let mu = actual.unwrap_or(phase.friction);
+            for side in ArmSide::BOTH {
+                self.plant.set_grip_friction(side, o.object, mu)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// What the sensors and the joints' encoders read at sample `k`.
+    pub fn sense(&mut self, k: usize) -> TickContext {
+        let s = &self.plan.samples;
+        let plant = &mut self.plant;
+        let readings = Readings {
+            arms: ArmSide::BOTH.map(|side| plant.arm(side)),
+            trig: ArmSide::BOTH.map(|side| plant.arm_trig(side)),
+            tips: plant.sense(),
+        };
+        let joints =
+            ArmSide::BOTH.map(|side| self.models[side].joint_positions_trig(&readings.trig[side]));
+        TickContext {
+            k,
+            time: s.time[k],
+            phase: s.phase[k] as usize,
+            readings,
+            joints,
+            tick: Tick::default(),
+            applied: [Vector3::zeros(); 2],
+            actuator: [None, None],
+        }
+    }
+
+    /// Level III: what each controller is handed.
+    pub fn coordinate(&mut self, c: &TickContext) -> Handed {
+        self.coord.coordinate(c.k, &c.readings)
+    }
+
+    /// Level IV: the controllers' torques.
+    pub fn control(&mut self, c: &mut TickContext, handed: &Handed) {
+        c.tick = self.coord.control(handed);
+    }
+
+    /// The actuators take the torques and saturate them.
+    pub fn actuate(&mut self, c: &mut TickContext) {
+        for side in ArmSide::BOTH {
+            c.actuator[side] = self.plant.set_torques(side, c.tick.torques[side]).err();
+            c.applied[side] = self.plant.applied_torques(side);
+        }
+    }
+
+    /// The per-phase figures.
+    pub fn measure(&mut self, c: &TickContext) {
+        let s = &self.plan.samples;
+        let k = c.k;
+        let phase = &self.plan.phases[c.phase];
+        let arms = &c.readings.arms;
+        let joint_error =
+            Links::from_fn(|l| s.arms[l.arm].theta[k][l.index] - arms[l.arm].theta[l.index]);
+        let tip_error = ArmSide::BOTH.map(|side| {
+            let p = s.arms[side].tip[k];
+            (c.joints[side][3] - Vector2::new(p[0], p[1])).norm()
+        });
+        let held = phase.object.is_some() && phase.chain == Chain::Closed;
+        self.meter.add(&metrics::Sample {
+            phase: c.phase,
+            joint_error,
+            tip_error,
+            squeeze: held.then_some((s.squeeze[k], c.tick.squeeze)),
+            torques: &c.applied,
+            limits: &self.limits,
+        });
+    }
+
+    /// The trace's row, when the run keeps one.
+    pub fn record(&mut self, c: &TickContext) {
+        let Some(trace) = self.trace.as_mut() else {
+            return;
+        };
+        let phase = &self.plan.phases[c.phase];
+        let body = phase.object.and_then(|o| self.plant.object(o.object));
+        let row = trace::row(&c.readings, &c.tick, &c.applied, body.as_ref());
+        trace.push(c.time, self.plan.samples.phase[c.k], row);
+    }
+
+    /// The watchdog's look at the plant, and either arm's actuator error.
+    pub fn watch(&mut self, c: &mut TickContext) {
+        self.watch.check(c.k, &self.plant, &c.tick, &c.joints);
+        for side in ArmSide::BOTH {
+            if let Some(e) = c.actuator[side].take() {
+                self.diverged(c.phase, c.time, e);
+            }
+        }
+    }
+
+    /// The plant moves on by one control period, in equal steps; the first
+    /// step that fails is reported and ends it.
+    pub fn integrate(&mut self, c: &TickContext) {
+        for _ in 0..self.substeps {
+            if let Err(e) = self.plant.step(self.step) {
+                let time = self.plant.time();
+                self.diverged(c.phase, time, e);
+                return;
+            }
+            self.steps += 1;
+        }
+    }
+
+    fn diverged(&mut self, phase: usize, time: f64, e: SimError) {
+        let kind = EventKind::Diverged(e);
+        self.watch.report(Event { phase, time, kind });
+    }
+}
