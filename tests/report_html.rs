@@ -121,3 +121,74 @@ fn a_dry_run_writes_its_page_and_plots() {
     }
     assert_eq!(select(&doc, "canvas#replay-canvas"), 1);
 }
+
+/// Where the band drawn as ±φ is at `t`: at a point's time, its value;
+/// between two points, on the straight line, as the polygon is drawn.
+fn band_at(points: &[(f64, f64, f64)], t: f64) -> (f64, f64) {
+    let i = points.partition_point(|p| p.0 < t);
+    let b = points
+        .get(i)
+        .copied()
+        .unwrap_or((f64::NAN, f64::NAN, f64::NAN));
+    if b.0 == t {
+        return (b.1, b.2);
+    }
+    let Some(a) = i.checked_sub(1).and_then(|j| points.get(j)) else {
+        return (f64::NAN, f64::NAN);
+    };
+    let f = (t - a.0) / (b.0 - a.0);
+    (a.1 + (b.1 - a.1) * f, a.2 + (b.2 - a.2) * f)
+}
+
+/// The sigma plot's boundary layer is the one each link's controller used,
+/// at every tick of every shipped task: the trace's φ, which is κ·Δ·T_s of
+/// the bound the controller was handed for the phase. Under a baseline
+/// there is no layer, and none is drawn.
+#[test]
+fn the_drawn_boundary_layer_is_the_controllers_at_every_tick() {
+    use duet::lang::{Context, check};
+    use duet::program::settings::ControllerChoice;
+    use duet::report::html::data::{Motion, boundary_band};
+    use duet::robot::{LinkId, Robot};
+    use duet::run::config::Choices;
+    let robot = Robot::dual_planar();
+    for task in tasks() {
+        let name = task.display().to_string();
+        let text = std::fs::read_to_string(&task).expect("script");
+        let program = check(&text, Context::default()).program.expect("checks");
+        let plan = duet::plan::plan(&program, &robot).plan;
+        for controller in [ControllerChoice::Vss, ControllerChoice::Pd] {
+            let choices = Choices {
+                controller: Some(controller),
+                record: true,
+                ..Choices::default()
+            };
+            let setup = duet::run::config::setup(&program, &plan, &choices);
+            let outcome = duet::run::run(&program, &robot, &plan, &setup).expect("runs");
+            let trace = outcome.trace.expect("a trace");
+            let motion = Motion::of_trace(&trace);
+            assert!(trace.len() > 1000, "{name}");
+            let (kappa, dt) = (program.settings.vss.boundary, plan.samples.dt);
+            for link in LinkId::ALL {
+                let band = boundary_band(&motion, link);
+                let Some(band) = band else {
+                    assert_eq!(controller, ControllerChoice::Pd, "{name} {link}: no band");
+                    continue;
+                };
+                assert_eq!(controller, ControllerChoice::Vss, "{name} {link}: a band");
+                for k in 0..trace.len() {
+                    let phi = trace.rows[k].links[link].phi;
+                    let bound = setup.coord.bounds[trace.phase[k] as usize][link];
+                    let expected = kappa * bound * dt;
+                    assert!(
+                        phi > 0.0 && (phi - expected).abs() <= 1e-12 * expected,
+                        "{name} {link} at {}: φ {phi}, κ·Δ·T_s {expected}",
+                        trace.time[k]
+                    );
+                    let (lo, hi) = band_at(&band, trace.time[k]);
+                    assert_eq!((lo, hi), (-phi, phi), "{name} {link} at {}", trace.time[k]);
+                }
+            }
+        }
+    }
+}

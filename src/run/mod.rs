@@ -139,8 +139,7 @@ fn final_pose(program: &Program, plan: &Plan, plant: &crate::plant::Plant) -> Op
     let body = plant.object(motion.object)?;
     let want = motion.to;
     let name = program.objects.get(motion.object)?.name.clone();
-    let turn = body.angle - want.angle;
-    let turn = turn - (turn / std::f64::consts::TAU).round() * std::f64::consts::TAU;
+    let turn = crate::program::geometry::wrap(body.angle - want.angle);
     Some(FinalPose {
         object: name,
         x_m: body.position.x,

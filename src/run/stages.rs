@@ -3,7 +3,8 @@
 //! ([`TickContext`]). [`super::run`] calls the stages in order:
 //!
 //! 1. [`Runner::begin`]: a phase that starts sets the grip's real friction;
-//! 2. [`Runner::sense`]: the arms' state, the tip sensors, where the joints are;
+//! 2. [`Runner::sense`]: the arms' state, the tip sensors, where the joints
+//!    and the tips are and how far each tip is from its plan;
 //! 3. [`Runner::coordinate`]: Level III, what each controller is handed;
 //! 4. [`Runner::control`]: Level IV, the controllers' torques;
 //! 5. [`Runner::actuate`]: the actuators saturate them (a non-finite torque
@@ -60,6 +61,8 @@ pub(super) struct TickContext {
     readings: Readings,
     /// Both arms' joints and tips.
     joints: [[Vector2<f64>; 4]; 2],
+    /// Each tip's distance from its planned position, m.
+    tip_error: [f64; 2],
     tick: Tick,
     /// The torques the actuators apply.
     applied: [Vector3<f64>; 2],
@@ -145,12 +148,17 @@ impl<'a> Runner<'a> {
         };
         let joints =
             ArmSide::BOTH.map(|side| self.models[side].joint_positions_trig(&readings.trig[side]));
+        let tip_error = ArmSide::BOTH.map(|side| {
+            let p = s.arms[side].tip[k];
+            (joints[side][3] - Vector2::new(p[0], p[1])).norm()
+        });
         TickContext {
             k,
             time: s.time[k],
             phase: s.phase[k] as usize,
             readings,
             joints,
+            tip_error,
             tick: Tick::default(),
             applied: [Vector3::zeros(); 2],
             actuator: [None, None],
@@ -183,15 +191,11 @@ impl<'a> Runner<'a> {
         let arms = &c.readings.arms;
         let joint_error =
             Links::from_fn(|l| s.arms[l.arm].theta[k][l.index] - arms[l.arm].theta[l.index]);
-        let tip_error = ArmSide::BOTH.map(|side| {
-            let p = s.arms[side].tip[k];
-            (c.joints[side][3] - Vector2::new(p[0], p[1])).norm()
-        });
         let held = phase.object.is_some() && phase.chain == Chain::Closed;
         self.meter.add(&metrics::Sample {
             phase: c.phase,
             joint_error,
-            tip_error,
+            tip_error: c.tip_error,
             squeeze: held.then_some((s.squeeze[k], c.tick.squeeze)),
             torques: &c.applied,
             limits: &self.limits,
@@ -211,7 +215,8 @@ impl<'a> Runner<'a> {
 
     /// The watchdog's look at the plant, and either arm's actuator error.
     pub fn watch(&mut self, c: &mut TickContext) {
-        self.watch.check(c.k, &self.plant, &c.tick, &c.joints);
+        self.watch
+            .check(c.k, &self.plant, &c.tick, &c.joints, &c.tip_error);
         for side in ArmSide::BOTH {
             if let Some(e) = c.actuator[side].take() {
                 self.diverged(c.phase, c.time, e);

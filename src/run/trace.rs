@@ -1,6 +1,7 @@
 //! The run's trace: one row per control tick, written as CSV. Columns:
 //! `time_s`, `phase`, then for each link (`l1`–`l3` left, `r1`–`r3` right)
-//! `theta`, `omega`, `model` (x̂), `ref` (r), `sigma`, `u`, `torque`, then
+//! `theta`, `omega`, `model` (x̂), `ref` (r), `sigma`, `phi` (φ, the
+//! boundary layer the controller used), `u`, `torque`, then
 //! the measured force on each tip (`force_left_x`, ...) and the pose of the
 //! phase's object (`object_x`, `object_y`, `object_angle`; empty when the
 //! phase has none). Numbers are printed shortest-round-trip, so the same
@@ -28,6 +29,9 @@ pub struct LinkRow {
     pub reference: f64,
     /// σ (0 under a baseline), rad/s.
     pub sigma: f64,
+    /// φ_i, the width of the boundary layer the controller used (0 under
+    /// the literal law and the baselines), rad/s.
+    pub phi: f64,
     /// The link input u_i (0 under a baseline), N·m.
     pub input: f64,
     /// The applied joint torque, N·m.
@@ -36,16 +40,19 @@ pub struct LinkRow {
 
 impl LinkRow {
     /// The column names after the link's label, in order.
-    const COLUMNS: [&'static str; 7] = ["theta", "omega", "model", "ref", "sigma", "u", "torque"];
+    const COLUMNS: [&'static str; 8] = [
+        "theta", "omega", "model", "ref", "sigma", "phi", "u", "torque",
+    ];
 
     /// The values in the order of [`LinkRow::COLUMNS`].
-    fn values(&self) -> [f64; 7] {
+    fn values(&self) -> [f64; 8] {
         [
             self.theta,
             self.omega,
             self.model,
             self.reference,
             self.sigma,
+            self.phi,
             self.input,
             self.torque,
         ]
@@ -156,6 +163,7 @@ pub fn row(
             model: out.model.position,
             reference: tick.reference[l],
             sigma: out.sigma,
+            phi: out.boundary,
             input: out.input,
             torque: applied[l.arm][l.index],
         }
@@ -196,7 +204,9 @@ mod tests {
             fields(lines[0]),
             2 + 6 * LinkRow::COLUMNS.len() + Row::TAIL.len()
         );
-        assert!(lines[0].starts_with("time_s,phase,l1_theta,l1_omega,"));
+        assert!(lines[0].starts_with(
+            "time_s,phase,l1_theta,l1_omega,l1_model,l1_ref,l1_sigma,l1_phi,l1_u,l1_torque,l2_theta,"
+        ));
         assert!(lines[0].ends_with(",r3_torque,force_left_x,force_left_y,force_right_x,force_right_y,object_x,object_y,object_angle"));
         assert!(lines[1].starts_with("0.001,approach,0.5,0,") && lines[1].ends_with("1.5,2,,,"));
     }

@@ -132,8 +132,16 @@ impl<'a> Watch<'a> {
     }
 
     /// Looks at the plant after tick `k` set its torques; `joints` are both
-    /// arms' joint and tip positions now.
-    pub fn check(&mut self, k: usize, plant: &Plant, tick: &Tick, joints: &[[Vector2<f64>; 4]; 2]) {
+    /// arms' joint and tip positions now, and `tip_error` each tip's
+    /// distance from its planned position, m.
+    pub fn check(
+        &mut self,
+        k: usize,
+        plant: &Plant,
+        tick: &Tick,
+        joints: &[[Vector2<f64>; 4]; 2],
+        tip_error: &[f64; 2],
+    ) {
         let s = &self.plan.samples;
         let (t, dt) = (s.time[k], s.dt);
         let index = s.phase[k] as usize;
@@ -144,8 +152,7 @@ impl<'a> Watch<'a> {
             let limits = self.models[side].check_limits(&arm.theta);
             let joints = joints[side];
             tips[side] = joints[3];
-            let planned = s.arms[side].tip[k];
-            let error = (joints[3] - Vector2::new(planned[0], planned[1])).norm();
+            let error = tip_error[side];
             if error.is_nan() || error > self.tolerances.tracking {
                 let tolerance = self.tolerances.tracking;
                 self.push(
@@ -175,7 +182,7 @@ impl<'a> Watch<'a> {
             self.saturation(index, t, dt, side, plant);
             self.collisions(index, t, side, &joints, plant, phase);
         }
-        self.grip(index, t, dt, phase, plant, tick, &tips);
+        self.grip(k, plant, tick, &tips);
     }
 
     fn saturation(&mut self, index: usize, t: f64, dt: f64, side: ArmSide, plant: &Plant) {
@@ -297,17 +304,12 @@ impl<'a> Watch<'a> {
         self.clear_for[side] = clearance + self.tolerances.collision - moved;
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn grip(
-        &mut self,
-        index: usize,
-        t: f64,
-        dt: f64,
-        phase: &Phase,
-        plant: &Plant,
-        tick: &Tick,
-        tips: &[Vector2<f64>; 2],
-    ) {
+    /// The held object at tick `k`: slipping, dropped, jammed, or a tip off
+    /// it for too long.
+    fn grip(&mut self, k: usize, plant: &Plant, tick: &Tick, tips: &[Vector2<f64>; 2]) {
+        let s = &self.plan.samples;
+        let (t, dt, index) = (s.time[k], s.dt, s.phase[k] as usize);
+        let phase = &self.plan.phases[index];
         let Some(motion) = phase.object.filter(|_| phase.chain == Chain::Closed) else {
             self.hold = None;
             self.off_contact = [0.0; 2];
@@ -365,13 +367,9 @@ impl<'a> Watch<'a> {
                 }
             }
         }
-        // Where the plan has the object matters only for these two checks.
-        let planned = if lost == 2 || inserting {
-            crate::plan::sample::evaluate(phase, t - phase.start, self.robot).object
-        } else {
-            None
-        };
-        if let (Some((pose, _, _)), Some(body)) = (planned, plant.object(object)) {
+        // Where the plan has the object now, as it keeps it.
+        let planned = s.objects.get(object).and_then(|poses| poses.get(k));
+        if let (Some(pose), Some(body)) = (planned, plant.object(object)) {
             let below = pose[1] - body.position.y;
             if lost == 2 && below > 0.01 {
                 self.push(

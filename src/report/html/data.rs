@@ -6,7 +6,7 @@ use nalgebra::{Vector2, Vector3};
 use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::program::Program;
-use crate::robot::{ArmSide, LinkId, LinkIndex, Robot};
+use crate::robot::{ArmSide, LinkId, LinkIndex};
 use crate::run::Trace;
 use crate::run::trace::LinkRow;
 
@@ -83,6 +83,12 @@ impl<'a> Motion<'a> {
         self.run_link(k, l).map_or(f64::NAN, |r| r.sigma)
     }
 
+    /// The width φ of link `l`'s boundary layer as its controller used it
+    /// (a run's only), rad/s.
+    pub fn phi(&self, k: usize, l: LinkId) -> f64 {
+        self.run_link(k, l).map_or(f64::NAN, |r| r.phi)
+    }
+
     /// Joint torque of link `l`: applied in a run, needed in a plan, N·m.
     pub fn torque(&self, k: usize, l: LinkId) -> f64 {
         match self.source {
@@ -119,23 +125,52 @@ impl<'a> Motion<'a> {
     }
 }
 
+/// The boundary layer ±φ of link `l`, as (t, −φ, φ): the trace's φ, one
+/// point at each end of every stretch of ticks with the same φ (it changes
+/// only where a phase does), so that the band is the controller's φ at every
+/// tick and a straight line between two ticks. Ticks with a φ that is not a
+/// number are left out. `None` when φ is zero at every tick (the literal
+/// law, the baselines, `boundary 0`) and for a plan.
+pub fn boundary_band(motion: &Motion, l: LinkId) -> Option<Vec<(f64, f64, f64)>> {
+    let mut points: Vec<(f64, f64, f64)> = Vec::new();
+    // The stretch being drawn: its φ and the time of its last tick.
+    let mut open: Option<(f64, f64)> = None;
+    let end = |points: &mut Vec<(f64, f64, f64)>, open: Option<(f64, f64)>| {
+        if let Some((phi, last)) = open
+            && points.last().is_none_or(|p| p.0 != last)
+        {
+            points.push((last, -phi, phi));
+        }
+    };
+    for k in 0..motion.len() {
+        let (t, phi) = (motion.time[k], motion.phi(k, l));
+        match open {
+            Some((same, _)) if same == phi => open = Some((phi, t)),
+            _ => {
+                end(&mut points, open);
+                open = (!phi.is_nan()).then_some((phi, t));
+                if !phi.is_nan() {
+                    points.push((t, -phi, phi));
+                }
+            }
+        }
+    }
+    end(&mut points, open);
+    points.iter().any(|p| p.2 != 0.0).then_some(points)
+}
+
 /// The planned squeeze at tick `k` of the plan, N.
 pub fn planned_squeeze(plan: &Plan, k: usize) -> f64 {
     plan.samples.squeeze.get(k).copied().unwrap_or(f64::NAN)
 }
 
-/// The planned pose of the object that phase `index` moves, `time` s into
-/// the plan.
-pub fn planned_object(
-    plan: &Plan,
-    robot: &Robot,
-    index: usize,
-    time: f64,
-) -> Option<(usize, Vector3<f64>)> {
-    let phase = plan.phases.get(index)?;
-    let motion = phase.object?;
-    let snap = crate::plan::sample::evaluate(phase, time - phase.start, robot);
-    snap.object.map(|(p, _, _)| (motion.object, p))
+/// The planned pose of the object that phase `index` moves, at sample `k`
+/// of the plan (a run's tick `k` is the plan's sample `k`), as the plan
+/// keeps it.
+pub fn planned_object(plan: &Plan, index: usize, k: usize) -> Option<(usize, Vector3<f64>)> {
+    let motion = plan.phases.get(index)?.object?;
+    let pose = plan.samples.objects.get(motion.object)?.get(k)?;
+    Some((motion.object, Vector3::from(*pose)))
 }
 
 /// Thins `y` over `time` into (t, y) points: per bucket of ticks the first
@@ -213,14 +248,14 @@ impl Objects {
     }
 
     /// Moves on to tick `k`.
-    pub fn update(&mut self, motion: &Motion, plan: &Plan, robot: &Robot, k: usize) {
+    pub fn update(&mut self, motion: &Motion, plan: &Plan, k: usize) {
         let index = motion.phase[k] as usize;
         let object = plan.phases.get(index).and_then(|p| p.object);
         let Some(o) = object else { return };
         let pose = if motion.is_run() {
             motion.object(k)
         } else {
-            planned_object(plan, robot, index, motion.time[k]).map(|(_, p)| p)
+            planned_object(plan, index, k).map(|(_, p)| p)
         };
         if let (Some(p), Some(slot)) = (pose, self.poses.get_mut(o.object)) {
             *slot = p;
@@ -299,6 +334,45 @@ mod tests {
         assert!(points.contains(&(4321.0, 100.0)));
         assert!(points.windows(2).all(|w| w[0].0 < w[1].0));
         assert!(thin(&time, |_| f64::NAN).is_empty());
+    }
+
+    fn trace_with_phi(phi: &[f64]) -> Trace {
+        let mut t = Trace::default();
+        for (k, &p) in phi.iter().enumerate() {
+            let link = LinkRow {
+                phi: p,
+                ..LinkRow::default()
+            };
+            let row = crate::run::trace::Row {
+                links: crate::robot::Links::splat(link),
+                forces: [Vector2::zeros(); 2],
+                object: None,
+            };
+            t.push(k as f64, 0, row);
+        }
+        t
+    }
+
+    #[test]
+    fn the_band_has_a_point_at_each_end_of_every_stretch_of_one_width() {
+        let t = trace_with_phi(&[1.0, 1.0, 1.0, 2.0, 3.0, 3.0, f64::NAN, 3.0]);
+        let band = boundary_band(&Motion::of_trace(&t), LinkId::ALL[4]).unwrap();
+        let want = [
+            (0.0, 1.0),
+            (2.0, 1.0),
+            (3.0, 2.0),
+            (4.0, 3.0),
+            (5.0, 3.0),
+            (7.0, 3.0),
+        ];
+        let got: Vec<(f64, f64)> = band.iter().map(|p| (p.0, p.2)).collect();
+        assert_eq!(got, want);
+        assert!(band.iter().all(|p| p.1 == -p.2));
+        let none = trace_with_phi(&[0.0; 5]);
+        assert_eq!(
+            boundary_band(&Motion::of_trace(&none), LinkId::ALL[0]),
+            None
+        );
     }
 
     #[test]

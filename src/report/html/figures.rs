@@ -5,7 +5,6 @@
 use super::data::Motion;
 use super::plots::{self, Band, Curve, Panel, TimeFigure};
 use super::*;
-use crate::program::settings::ControllerChoice;
 use crate::robot::{LinkId, LinkIndex, Links};
 
 fn link_panels(
@@ -80,11 +79,6 @@ pub(super) fn run_figures(
         "Link angles against the reference model",
         plots::time_figure(&joints, &phases, end),
     ));
-    // The boundary layer φ_i = κ·δ_i·T_s/M_ii, phase by phase (vss only).
-    let vss = page.summary.controller == ControllerChoice::Vss;
-    let inertia = Links::from_arms(models(page.robot).map(|m| m.link_inertias()));
-    let kappa = page.program.settings.vss.boundary;
-    let dt = plan.samples.dt;
     let sigma = TimeFigure {
         title: "Sliding surfaces σ_i with the boundary layer ±φ_i".into(),
         cols: 2,
@@ -99,19 +93,12 @@ pub(super) fn run_figures(
                     points: data::thin(t, |k| motion.sigma(k, l)),
                 }]
             },
+            // The layer each controller used, as the trace recorded it.
             |l| {
-                (vss && kappa > 0.0).then(|| Band {
+                data::boundary_band(motion, l).map(|points| Band {
                     label: "boundary layer ±φ",
                     color: plots::ORANGE_,
-                    points: plan
-                        .phases
-                        .iter()
-                        .zip(&plan.switching_gain)
-                        .flat_map(|(p, g)| {
-                            let phi = kappa * g[l] * dt / inertia[l];
-                            [(p.start, -phi, phi), (p.end, -phi, phi)]
-                        })
-                        .collect(),
+                    points,
                 })
             },
             |_| None,
@@ -141,7 +128,7 @@ pub(super) fn run_figures(
     out.push((
         "pose_error.svg",
         "Object pose error",
-        plots::time_figure(&pose_error_figure(motion, plan, page.robot), &phases, end),
+        plots::time_figure(&pose_error_figure(motion, plan), &phases, end),
     ));
     let scene = workspace_scene(page.program, page.robot, plan, Some(motion));
     out.push((
@@ -240,7 +227,7 @@ fn squeeze_figure(motion: &Motion, plan: &Plan) -> TimeFigure {
 
 const RGB_BLACK: plotters::style::RGBColor = plotters::style::RGBColor(0, 0, 0);
 
-fn pose_error_figure(motion: &Motion, plan: &Plan, robot: &Robot) -> TimeFigure {
+fn pose_error_figure(motion: &Motion, plan: &Plan) -> TimeFigure {
     let n = motion.len();
     let mut position = vec![f64::NAN; n];
     let mut angle = vec![f64::NAN; n];
@@ -248,15 +235,11 @@ fn pose_error_figure(motion: &Motion, plan: &Plan, robot: &Robot) -> TimeFigure 
         let Some(actual) = motion.object(k) else {
             continue;
         };
-        let Some((_, want)) =
-            data::planned_object(plan, robot, motion.phase[k] as usize, motion.time[k])
-        else {
+        let Some((_, want)) = data::planned_object(plan, motion.phase[k] as usize, k) else {
             continue;
         };
         position[k] = 1e3 * ((actual.x - want.x).powi(2) + (actual.y - want.y).powi(2)).sqrt();
-        let turn = actual.z - want.z;
-        let turn = turn - (turn / std::f64::consts::TAU).round() * std::f64::consts::TAU;
-        angle[k] = turn.to_degrees();
+        angle[k] = crate::program::geometry::wrap(actual.z - want.z).to_degrees();
     }
     let t = motion.time;
     TimeFigure {

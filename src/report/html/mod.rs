@@ -135,7 +135,7 @@ fn workspace_scene(program: &Program, robot: &Robot, plan: &Plan, run: Option<&M
     }
     for k in 0..planned.len() {
         if k + 1 == planned.len() || planned.phase[k] != planned.phase[k + 1] {
-            end.update(&planned, plan, robot, k);
+            end.update(&planned, plan, k);
         }
     }
     let corners = |w: f64, h: f64, pose: &nalgebra::Vector3<f64>| {

@@ -99,7 +99,7 @@ fn json(
     let mut last = 0;
     for (i, &k) in ticks.iter().enumerate() {
         for j in last..=k {
-            objects.update(motion, plan, robot, j);
+            objects.update(motion, plan, j);
         }
         last = k + 1;
         if i > 0 {
