@@ -60,12 +60,12 @@ fn tip_paths_start_and_end_on_the_commanded_poses_and_join_up() {
         for (k, phase) in plan.phases.iter().enumerate() {
             let start = evaluate(phase, 0.0, &robot);
             let end = evaluate(phase, phase.duration(), &robot);
-            for i in 0..2 {
-                if let TipMotion::Free { from, to, .. } = phase.tips[i] {
+            for side in ArmSide::BOTH {
+                if let TipMotion::Free { from, to, .. } = phase.tips[side] {
                     let from = Vector3::new(from.x, from.y, from.phi);
                     let to = Vector3::new(to.x, to.y, to.phi);
-                    worst = worst.finite_max((start.tips[i].pose - from).norm());
-                    worst = worst.finite_max((end.tips[i].pose - to).norm());
+                    worst = worst.finite_max((start.tips[side].pose - from).norm());
+                    worst = worst.finite_max((end.tips[side].pose - to).norm());
                 }
             }
             if let (Some(o), Some((p0, ..)), Some((p1, ..))) =
@@ -80,14 +80,14 @@ fn tip_paths_start_and_end_on_the_commanded_poses_and_join_up() {
             // Where one phase ends the next begins, position and velocity.
             if let Some(next) = plan.phases.get(k + 1) {
                 let n = evaluate(next, 0.0, &robot);
-                for i in 0..2 {
-                    let gap = (end.tips[i].pose - n.tips[i].pose).norm();
+                for side in ArmSide::BOTH {
+                    let gap = (end.tips[side].pose - n.tips[side].pose).norm();
                     assert!(
                         gap < 1e-9,
                         "{name}: tips jump by {gap} m between phases {k} and {}",
                         k + 1
                     );
-                    let dv = (end.tips[i].vel - n.tips[i].vel).norm();
+                    let dv = (end.tips[side].vel - n.tips[side].vel).norm();
                     assert!(
                         dv < 1e-9,
                         "{name}: tip velocity jumps by {dv} between phases {k} and {}",
@@ -223,7 +223,7 @@ fn the_tips_carry_the_held_object_by_newtons_law() {
                 .iter()
                 .flatten()
                 .map(|&touch| support_force(touch, p[1], v[1], &robot.contact))
-                .fold(0.0, f64::max);
+                .fold(0.0, |m, f| m.finite_max(f));
             if support > 0.0 {
                 shared += 1;
             }
@@ -232,9 +232,9 @@ fn the_tips_carry_the_held_object_by_newtons_law() {
             // support's and gravity.
             let mut on_object = Vector2::zeros();
             let mut moment = 0.0;
-            for k in 0..2 {
-                let f = -Vector2::new(s.arms[k].contact[i][0], s.arms[k].contact[i][1]);
-                let r = Vector2::new(s.arms[k].tip[i][0] - p[0], s.arms[k].tip[i][1] - p[1]);
+            for arm in &s.arms {
+                let f = -Vector2::new(arm.contact[i][0], arm.contact[i][1]);
+                let r = Vector2::new(arm.tip[i][0] - p[0], arm.tip[i][1] - p[1]);
                 on_object += f;
                 moment += r.x * f.y - r.y * f.x;
             }
@@ -290,7 +290,7 @@ fn load_passes_between_support_and_tips_without_a_torque_step() {
                     for i in range.clone() {
                         let step = (0..3)
                             .map(|j| (arm.torque[i + 1][j] - arm.torque[i][j]).abs())
-                            .fold(0.0, f64::max);
+                            .fold(0.0, |m, x| m.finite_max(x));
                         assert!(
                             step < 0.15,
                             "{name}: phase {k} ({}) torque step {step} N·m at t = {}",

@@ -8,7 +8,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{duet, duet_in, root, shipped_scripts};
+use common::{FiniteMax, duet, duet_in, root, shipped_scripts};
 use serde_json::Value;
 
 /// `duet run ARGS --format json`: the exit code and summary.json's content.
@@ -40,10 +40,7 @@ fn carry_error(summary: &Value) -> f64 {
         .map(|p| num(p, "max_tip_error_m"))
         .collect();
     assert!(!carried.is_empty(), "no carrying phase");
-    carried.iter().fold(0.0, |a, &b| {
-        assert!(b.is_finite(), "non-finite tip error");
-        a.max(b)
-    })
+    carried.iter().fold(0.0, |a, &b| a.finite_max(b))
 }
 
 #[test]

@@ -8,6 +8,8 @@
 //!
 //! The law, the reaching condition and the gains: docs/control.md.
 
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
 pub mod baseline;
 pub mod reference;
 pub mod vss;

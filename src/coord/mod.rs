@@ -9,6 +9,8 @@
 //! of the six local controllers in the same loop. Phases switch on the
 //! plan's clock. Details: docs/control.md.
 
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
 pub mod grip;
 pub mod sensor;
 

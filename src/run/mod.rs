@@ -8,6 +8,8 @@
 //! it, keeping what it has. What the figures and the files mean:
 //! docs/run.md.
 
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
 pub mod config;
 pub mod event;
 pub mod metrics;
