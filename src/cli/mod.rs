@@ -1,8 +1,14 @@
-//! Command-line interface: one subcommand per module, dispatched from here.
+//! The `duet` command: the arguments, and the dispatch to one module per
+//! subcommand (`check`, `plan`, `run`, `compare`, `model`); beside them
+//! what the subcommands share: reading and checking a script with its robot
+//! (`script`), printing findings (`output`), writing pages whole (`page`),
+//! the progress bar (`progress`) and `--set` (`set`). The levels below are
+//! the library's (`duet::...`), which the command calls.
 //!
-//! Exit codes (documented in README.md and `duet --help`):
-//! 0 success; 1 the input (script, robot file, numbers) has errors; 2 bad
-//! command line (clap's own code) or a failure of duet itself.
+//! Exit codes (documented in README.md and `duet --help`): 0 success
+//! (warnings allowed); 1 the input (script, robot file, numbers) has errors;
+//! 2 bad command line (clap's own code, a bad `--set`) or a failure of duet
+//! itself; 3 the task failed while running (`duet run`).
 
 mod check;
 mod compare;

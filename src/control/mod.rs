@@ -1,7 +1,7 @@
 //! Level IV: the local controllers. Six alike, one per link of each arm,
 //! each a model-reference sliding-mode controller ([`vss`]) with its own
 //! reference model integrated exactly at the control period
-//! ([`reference`]); and, for comparison in the same framework, the two
+//! ([`reference`](mod@reference)); and, for comparison in the same framework, the two
 //! arm-level baselines ([`baseline`]). A local controller is handed its
 //! link's data and nothing else (see [`LinkInput`]); mapping the six link
 //! inputs to joint torques is Level III's (`crate::coord`).

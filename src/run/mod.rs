@@ -1,6 +1,6 @@
 //! The run: a plan executed on the simulated dual arm under Level III and
 //! Level IV. The plant starts from the plan's first sample; at every
-//! control tick ([`stages`]) the sensors are read, the coordinator hands
+//! control tick (`stages`) the sensors are read, the coordinator hands
 //! the controllers their inputs, the controllers compute the torques, the
 //! actuators saturate them, the meter, the trace and the watchdog look at
 //! the result, and the plant integrates one control period in equal steps.
@@ -89,7 +89,7 @@ pub enum SetupError {
 }
 
 /// Runs `plan` (made from `program` for `robot`) on the simulated plant,
-/// tick by tick through the stages of [`stages`].
+/// tick by tick through the stages of `run::stages`.
 pub fn run(
     program: &Program,
     robot: &Robot,
