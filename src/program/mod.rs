@@ -260,23 +260,3 @@ pub enum OpKind {
     Wait,
 }
 
-impl OpKind {
-    /// A short name for tables: `approach`, `grasp`, `lift`, ...
-    pub fn name(&self) -> &'static str {
-        match self {
-            OpKind::Approach { .. } => "approach",
-            OpKind::Grasp { .. } => "grasp",
-            OpKind::Carry { kind, .. } => match kind {
-                CarryKind::Lift => "lift",
-                CarryKind::Move => "move",
-                CarryKind::Rotate => "rotate",
-                CarryKind::Place => "place",
-                CarryKind::Align => "align",
-                CarryKind::Insert => "insert",
-            },
-            OpKind::Release { .. } => "release",
-            OpKind::Retreat { .. } => "retreat",
-            OpKind::Wait => "wait",
-        }
-    }
-}
