@@ -28,9 +28,11 @@ mod errors;
 mod expr;
 mod invisible;
 mod rules;
+pub mod tree;
 
 use expr::unescape;
 use rules::{is_clause, is_step_keyword_rule, is_token};
+pub use tree::{Tree, tree};
 
 use errors::{ITEM_KEYWORDS, find_word, form_of, is_name, syntax_error};
 
