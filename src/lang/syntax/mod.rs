@@ -11,7 +11,9 @@
 //! diagnostic.
 //!
 //! Here: the builder of items, steps and clauses. `expr.rs` builds
-//! expressions; `errors.rs` turns pest's errors into diagnostics.
+//! expressions; `errors.rs` turns pest's errors into diagnostics; `tree.rs`
+//! gives the lossless view of a script (every token, comment and blank, as
+//! written) that the formatter works from.
 
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
