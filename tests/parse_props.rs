@@ -28,112 +28,6 @@ fn check_spans(text: &str) {
     assert_eq!(checked.program.is_some(), !checked.has_errors());
 }
 
-/// Pieces of the language, so that random sequences get deep into the grammar.
-const TOKENS: &[&str] = &[
-    "task",
-    "t",
-    "{",
-    "}",
-    "\n",
-    "\n",
-    "\n",
-    " ",
-    " ",
-    "object",
-    "crate",
-    "fixture",
-    "table",
-    "box",
-    "from",
-    "to",
-    "hole",
-    "at",
-    "width",
-    "depth",
-    "size",
-    "x",
-    "mass",
-    "let",
-    "=",
-    "approach",
-    "both",
-    "left",
-    "right",
-    "grasp",
-    "with",
-    "friction",
-    "lift",
-    "by",
-    "move",
-    "rotate",
-    "place",
-    "on",
-    "insert",
-    "into",
-    "release",
-    "retreat",
-    "wait",
-    "in",
-    "pick_and_place",
-    "pin_in_hole",
-    "rotate_translate",
-    "path",
-    "quintic",
-    "exponential",
-    "alpha",
-    "m",
-    "force",
-    "ramp",
-    "->",
-    "over",
-    "(",
-    ")",
-    ",",
-    "+",
-    "-",
-    "*",
-    "/",
-    ".",
-    "left",
-    "top",
-    "0.2",
-    "-0.7",
-    "12",
-    "1e3",
-    "1e999",
-    "0",
-    "m",
-    "cm",
-    "mm",
-    "s",
-    "ms",
-    "N",
-    "kg",
-    "g",
-    "deg",
-    "rad",
-    "Hz",
-    "kHz",
-    "/s",
-    "N/m",
-    "#",
-    "# note\n",
-    "\"r.toml\"",
-    "robot",
-    "controller",
-    "vss",
-    "surface",
-    "boundary",
-    "sensor",
-    "sim",
-    "step",
-    "control",
-    "é",
-    "\t",
-    "\r\n",
-    "\u{feff}",
-];
-
 /// The acceptance scripts (the shipped ones), for mutation.
 fn scripts() -> Vec<String> {
     let texts: Vec<String> = common::shipped_scripts()
@@ -161,7 +55,7 @@ proptest! {
     }
 
     #[test]
-    fn token_soup_never_panics(tokens in proptest::collection::vec(proptest::sample::select(TOKENS), 0..120)) {
+    fn token_soup_never_panics(tokens in proptest::collection::vec(proptest::sample::select(common::TOKENS), 0..120)) {
         let text: String = tokens.iter().map(|t| format!("{t} ")).collect();
         check_spans(&text);
     }
@@ -169,17 +63,10 @@ proptest! {
     #[test]
     fn mutated_scripts_never_panic(
         which in any::<prop::sample::Index>(),
-        cuts in proptest::collection::vec((any::<prop::sample::Index>(), 0usize..8, proptest::sample::select(TOKENS)), 1..6),
+        cuts in proptest::collection::vec((any::<prop::sample::Index>(), 0usize..8, proptest::sample::select(common::TOKENS)), 1..6),
     ) {
         let scripts = scripts();
-        let mut text = scripts[which.index(scripts.len())].clone();
-        for (at, len, insert) in cuts {
-            let mut i = at.index(text.len() + 1);
-            while !text.is_char_boundary(i) { i -= 1; }
-            let mut j = (i + len).min(text.len());
-            while !text.is_char_boundary(j) { j -= 1; }
-            text.replace_range(i..j, insert);
-        }
+        let text = common::mutate(&scripts[which.index(scripts.len())], &cuts);
         check_spans(&text);
     }
 }

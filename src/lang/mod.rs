@@ -11,6 +11,7 @@ pub mod check;
 pub(crate) mod consteval;
 pub(crate) mod defaults;
 pub mod diag;
+pub mod format;
 pub(crate) mod geometry;
 pub mod limits;
 pub(crate) mod lower;

@@ -126,3 +126,128 @@ impl FiniteMax for f64 {
         self.max(x)
     }
 }
+
+/// Pieces of the language, so that random sequences get deep into the grammar.
+pub const TOKENS: &[&str] = &[
+    "task",
+    "t",
+    "{",
+    "}",
+    "\n",
+    "\n",
+    "\n",
+    " ",
+    " ",
+    "object",
+    "crate",
+    "fixture",
+    "table",
+    "box",
+    "from",
+    "to",
+    "hole",
+    "at",
+    "width",
+    "depth",
+    "size",
+    "x",
+    "mass",
+    "let",
+    "=",
+    "approach",
+    "both",
+    "left",
+    "right",
+    "grasp",
+    "with",
+    "friction",
+    "lift",
+    "by",
+    "move",
+    "rotate",
+    "place",
+    "on",
+    "insert",
+    "into",
+    "release",
+    "retreat",
+    "wait",
+    "in",
+    "pick_and_place",
+    "pin_in_hole",
+    "rotate_translate",
+    "path",
+    "quintic",
+    "exponential",
+    "alpha",
+    "m",
+    "force",
+    "ramp",
+    "->",
+    "over",
+    "(",
+    ")",
+    ",",
+    "+",
+    "-",
+    "*",
+    "/",
+    ".",
+    "left",
+    "top",
+    "0.2",
+    "-0.7",
+    "12",
+    "1e3",
+    "1e999",
+    "0",
+    "m",
+    "cm",
+    "mm",
+    "s",
+    "ms",
+    "N",
+    "kg",
+    "g",
+    "deg",
+    "rad",
+    "Hz",
+    "kHz",
+    "/s",
+    "N/m",
+    "#",
+    "# note\n",
+    "\"r.toml\"",
+    "robot",
+    "controller",
+    "vss",
+    "surface",
+    "boundary",
+    "sensor",
+    "sim",
+    "step",
+    "control",
+    "é",
+    "\t",
+    "\r\n",
+    "\u{feff}",
+];
+
+/// `text` with each cut `(at, len, insert)` made in turn: the `len` bytes
+/// from the place `at` picks (both moved back to character boundaries)
+/// replaced by `insert`.
+pub fn mutate(text: &str, cuts: &[(proptest::sample::Index, usize, &str)]) -> String {
+    let mut text = text.to_string();
+    for (at, len, insert) in cuts {
+        let mut i = at.index(text.len() + 1);
+        while !text.is_char_boundary(i) {
+            i -= 1;
+        }
+        let mut j = (i + len).min(text.len());
+        while !text.is_char_boundary(j) {
+            j -= 1;
+        }
+        text.replace_range(i..j, insert);
+    }
+    text
+}
