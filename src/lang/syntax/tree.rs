@@ -409,7 +409,7 @@ fn run(bytes: &[u8], f: impl Fn(u8) -> bool) -> usize {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
+#[allow(clippy::panic)]
 mod tests {
     use super::*;
 
