@@ -4,7 +4,9 @@
 //! must fail (`duet run` failures while running: exit 3); beside each script, `NAME.stderr` holds what the command prints
 //! (no colour, fixed width, the file named by its bare file name) and the exit
 //! code. The shipped scripts in `tasks/` have their `duet plan` tables in
-//! `tests/golden/plan/tasks/`. To update every snapshot after an intended
+//! `tests/golden/plan/tasks/`. `tests/golden/fmt/NAME.task` formats to
+//! `NAME.formatted.task`, and `duet fmt --check` of the scripts in
+//! `tests/golden/fmt/check/` prints what they show. To update every snapshot after an intended
 //! change:
 //!
 //!     DUET_BLESS=1 cargo test --test golden
@@ -27,10 +29,15 @@ fn header(script: &str, command: &str, code: i32) -> String {
     )
 }
 
-/// Runs `duet --color never <command> <file>` in `dir`: the exit code, and
-/// standard error followed by standard output (when there is any).
-fn run(dir: &Path, command: &str, file: &str) -> (i32, String) {
-    let out = common::duet_in(dir, &["--color", "never", command, file], None);
+/// Runs `duet --color never <command...> <file>` in `dir`: the exit code,
+/// and standard error followed by standard output (when there is any).
+fn run(dir: &Path, command: &[&str], file: &str) -> (i32, String) {
+    let args: Vec<&str> = ["--color", "never"]
+        .into_iter()
+        .chain(command.iter().copied())
+        .chain([file])
+        .collect();
+    let out = common::duet_in(dir, &args, None);
     let mut text = out.stderr;
     if !out.stdout.is_empty() {
         text.push_str("----- stdout\n");
@@ -45,12 +52,12 @@ fn golden(command: &str, kind: &str) {
         .join("tests/golden")
         .join(command)
         .join(kind);
-    compare(command, &dir, &dir, kind == "pass");
+    compare(&[command], &dir, &dir, kind == "pass");
 }
 
 /// Runs `command` on every script in `dir` (from that folder) and compares
 /// the output with the snapshot of the same name in `snapshots`.
-fn compare(command: &str, dir: &Path, snapshots: &Path, pass: bool) {
+fn compare(command: &[&str], dir: &Path, snapshots: &Path, pass: bool) {
     let bless = std::env::var_os(BLESS).is_some();
     let mut failures = String::new();
     let files = scripts(dir);
@@ -64,7 +71,7 @@ fn compare(command: &str, dir: &Path, snapshots: &Path, pass: bool) {
         // A run that starts and fails exits with 3; a rejected script with 1.
         let expected_code = match (pass, command) {
             (true, _) => 0,
-            (false, "run") => 3,
+            (false, ["run"]) => 3,
             (false, _) => 1,
         };
         if code != expected_code {
@@ -73,7 +80,7 @@ fn compare(command: &str, dir: &Path, snapshots: &Path, pass: bool) {
                 "{name}: exit {code}, expected {expected_code}\n{stderr}"
             );
         }
-        let actual = header(name, command, code) + &stderr;
+        let actual = header(name, &command.join(" "), code) + &stderr;
         let snapshot = snapshots.join(name).with_extension("stderr");
         if bless {
             std::fs::write(&snapshot, &actual).expect("write snapshot");
@@ -159,7 +166,7 @@ fn plan_shipped_tasks() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let snapshots = root.join("tests/golden/plan/tasks");
     std::fs::create_dir_all(&snapshots).expect("snapshot folder");
-    compare("plan", &root.join("tasks"), &snapshots, true);
+    compare(&["plan"], &root.join("tasks"), &snapshots, true);
 }
 
 /// The shipped example scripts check clean: no errors and no warnings.
@@ -173,11 +180,72 @@ fn shipped_tasks_check_clean() {
             "tasks/{}",
             path.file_name().and_then(|n| n.to_str()).expect("name")
         );
-        let (code, stderr) = run(root, "check", &name);
+        let (code, stderr) = run(root, &["check"], &name);
         assert_eq!(code, 0, "{name}:\n{stderr}");
         assert!(
             stderr.starts_with("checked ") && stderr.lines().count() == 1,
             "{name} is not clean:\n{stderr}"
         );
     }
+}
+
+/// The formatter's rules, one case a file: `tests/golden/fmt/NAME.task`
+/// formatted by `duet fmt -` is `NAME.formatted.task`, which formats to
+/// itself.
+#[test]
+fn fmt_cases() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/fmt");
+    let bless = std::env::var_os(BLESS).is_some();
+    let expected_of = |p: &Path| p.with_extension("formatted.task");
+    let is_expected = |p: &Path| p.to_string_lossy().ends_with(".formatted.task");
+    let all = scripts(&dir);
+    let cases: Vec<_> = all.iter().filter(|p| !is_expected(p)).collect();
+    assert!(cases.len() >= 8, "only {} cases", cases.len());
+    let format = |input: &[u8]| {
+        let out = common::duet_in(&dir, &["fmt", "-"], Some(input));
+        assert_eq!(out.code, 0, "{}", out.stderr);
+        out.stdout
+    };
+    let mut failures = String::new();
+    for case in cases {
+        let input = std::fs::read(case).expect("read case");
+        let actual = format(&input);
+        let expected_path = expected_of(case);
+        if bless {
+            std::fs::write(&expected_path, &actual).expect("write expected");
+            continue;
+        }
+        let name = case.display();
+        match std::fs::read_to_string(&expected_path) {
+            Ok(expected) if expected == actual => {
+                let again = format(expected.as_bytes());
+                if again != expected {
+                    let _ = writeln!(failures, "{name}: its formatted form changes again");
+                    diff(&expected, &again, &mut failures);
+                }
+            }
+            Ok(expected) => {
+                let _ = writeln!(failures, "{name}: formats otherwise than expected");
+                diff(&expected, &actual, &mut failures);
+            }
+            Err(_) => {
+                let _ = writeln!(failures, "{name}: no {}; run with {BLESS}=1", expected_path.display());
+            }
+        }
+    }
+    for p in all.iter().filter(|p| is_expected(p)) {
+        let case = p.to_string_lossy().replace(".formatted.task", ".task");
+        if !Path::new(&case).exists() {
+            let _ = writeln!(failures, "stale {} has no case", p.display());
+        }
+    }
+    assert!(failures.is_empty(), "{failures}");
+}
+
+/// `duet fmt --check` on scripts that are not formatted (the diff) or do not
+/// parse (the syntax errors): exit 1, and the file as it was.
+#[test]
+fn fmt_check_fail() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/fmt/check");
+    compare(&["fmt", "--check"], &dir, &dir, false);
 }
