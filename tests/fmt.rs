@@ -303,3 +303,15 @@ proptest! {
         }
     }
 }
+
+/// A task body long enough to be read in two pieces at once formats as a
+/// short one does.
+#[test]
+fn a_long_task_formats_faithfully() {
+    let steps = "  wait 1 s # a pause\n\n\n    wait 2  s\n".repeat(2000);
+    let text = format!("task t {{\n{steps}  # the end\n\n}}\n");
+    assert!(text.len() > 64 * 1024);
+    assert_eq!(formats_faithfully(&text), Ok(true));
+    let out = format(&text).expect("parses");
+    assert_eq!(out.lines().filter(|l| *l == "  wait 2 s").count(), 2000);
+}

@@ -119,6 +119,17 @@ struct Builder<'s> {
 /// Task bodies at least this long (bytes) are read in two pieces at once.
 const PARALLEL_BODY: usize = 64 * 1024;
 
+/// Where a task body is split to be read in two pieces at once, if it is
+/// long enough: just after the first line feed past its middle (a step is
+/// one line, and a line feed always a character boundary).
+fn body_split(body: &str) -> Option<usize> {
+    let half = body.len() / 2;
+    (body.len() >= PARALLEL_BODY)
+        .then(|| body.as_bytes()[half..].iter().position(|&b| b == b'\n'))
+        .flatten()
+        .map(|i| half + i + 1)
+}
+
 impl Builder<'_> {
     /// The span of a pair without the whitespace and comments pest leaves at
     /// the end of a rule that ends in an optional or repeated part.
@@ -559,13 +570,7 @@ impl Builder<'_> {
     /// The steps of a task body that starts at byte `start` of the file. A
     /// long body is read in two pieces at once, split at a line break.
     fn task_body(&mut self, body: &str, start: usize) -> Vec<Step> {
-        // Split just after a line feed, which is always a character boundary.
-        let half = body.len() / 2;
-        let split = (body.len() >= PARALLEL_BODY)
-            .then(|| body.as_bytes()[half..].iter().position(|&b| b == b'\n'))
-            .flatten()
-            .map(|i| half + i + 1);
-        let Some(split) = split else {
+        let Some(split) = body_split(body) else {
             return self.steps(body, start);
         };
         let (first, second) = body.split_at(split);

@@ -19,7 +19,7 @@ use pest::iterators::Pair;
 
 use super::expr::split_quantity;
 use super::grammar::{Rule, TaskParser};
-use super::{invisible, limits};
+use super::{body_split, invisible, limits};
 use crate::lang::ast::BinOp;
 use crate::span::Span;
 
@@ -335,8 +335,44 @@ impl Builder<'_> {
     }
 
     /// The steps of a task body that starts at byte `start` of the file, as
-    /// children of the task.
+    /// children of the task; a long one in two pieces at once, as the AST
+    /// reads it.
     fn body(&mut self, body: &str, start: usize, out: &mut Vec<Element>) {
+        let Some(split) = body_split(body) else {
+            return self.steps(body, start, out);
+        };
+        let (first, second) = body.split_at(split);
+        let text = self.text;
+        let read_second = || {
+            let mut builder = Builder {
+                text,
+                pos: start + split,
+                base: 0,
+            };
+            let mut steps = Vec::new();
+            builder.steps(second, start + split, &mut steps);
+            (steps, builder.pos)
+        };
+        let (rest, pos) = std::thread::scope(|scope| {
+            let other = std::thread::Builder::new().spawn_scoped(scope, read_second);
+            self.steps(first, start, out);
+            match other {
+                Ok(handle) => match handle.join() {
+                    Ok(rest) => rest,
+                    Err(panic) => std::panic::resume_unwind(panic),
+                },
+                Err(_) => read_second(),
+            }
+        });
+        // What ends the first piece, then the second, whose trailing trivia
+        // is the task's like any.
+        self.trivia(start + split, out);
+        out.extend(rest);
+        self.pos = pos;
+    }
+
+    /// The steps of `body`, which starts at byte `start` of the file.
+    fn steps(&mut self, body: &str, start: usize, out: &mut Vec<Element>) {
         match TaskParser::parse(Rule::steps, body) {
             Ok(pairs) => {
                 let outer = std::mem::replace(&mut self.base, start);
@@ -443,6 +479,30 @@ mod tests {
                 .collect();
             assert_eq!(rebuilt, text);
         }
+    }
+
+    #[test]
+    fn a_long_body_read_in_two_pieces_is_whole() {
+        let line = "  wait 1 s  # a pause\n\n";
+        let text = format!("task t {{\n{}  # last\n\n}}\n# after\n", line.repeat(4000));
+        assert!(body_split(&text).is_some());
+        let whole = tree(&text);
+        let rebuilt: String = whole
+            .root
+            .tokens()
+            .iter()
+            .map(|t| &text[t.span.range()])
+            .collect();
+        assert_eq!(rebuilt, text);
+        let Some(Element::Node(task)) = whole.root.children.first() else {
+            panic!("a task first")
+        };
+        let steps = task
+            .children
+            .iter()
+            .filter(|c| matches!(c, Element::Node(n) if n.kind == NodeKind::Entry))
+            .count();
+        assert_eq!(steps, 4000);
     }
 
     #[test]
