@@ -1,7 +1,8 @@
-//! Parsing and checking a generated 10,000-line script (goal: under 20 ms).
+//! Parsing, checking and formatting a generated 10,000-line script (goal:
+//! under 20 ms each).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use duet::lang::{Context, check, syntax};
+use duet::lang::{Context, check, format, syntax};
 
 /// A scene and one task that carries a crate back and forth between two
 /// places on a table, seven steps a round, until the script is `lines` long.
@@ -45,6 +46,10 @@ fn bench(c: &mut Criterion) {
     c.bench_function("parse and check 10k lines", |b| {
         b.iter(|| check(&text, Context::default()))
     });
+    // Blank lines go in between its blocks; the steps stay as they are.
+    let formatted = format::format(&text).expect("parses");
+    assert_eq!(formatted.lines().count(), text.lines().count() + 3);
+    c.bench_function("format 10k lines", |b| b.iter(|| format::format(&text)));
 }
 
 criterion_group!(benches, bench);
