@@ -49,6 +49,9 @@ fn bench(c: &mut Criterion) {
     // Blank lines go in between its blocks; the steps stay as they are.
     let formatted = format::format(&text).expect("parses");
     assert_eq!(formatted.lines().count(), text.lines().count() + 3);
+    c.bench_function("lossless tree of 10k lines", |b| {
+        b.iter(|| syntax::tree(&text))
+    });
     c.bench_function("format 10k lines", |b| b.iter(|| format::format(&text)));
 }
 
