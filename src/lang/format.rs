@@ -1,5 +1,5 @@
 //! `duet fmt`'s engine: a script rewritten in the one canonical layout
-//! (docs/fmt.md), from its lossless tree ([`super::syntax::tree`]). Only
+//! (docs/fmt.md), from its lossless tree ([`super::syntax::tree()`]). Only
 //! blanks and line ends change: every token, comment and number is given
 //! back as written, in the order written, so the script means what it meant.
 //!

@@ -4,7 +4,9 @@
 //! (`lower`), which make the [`crate::program::Program`] handed down to the
 //! levels below. Every mistake is a [`diag::Diagnostic`] with its span, a code
 //! and words (`wording`); the report room (`crate::report`) renders them.
-//! [`check::check`] runs it all.
+//! [`check::check`] runs it all. [`format::format`] rewrites a script in the
+//! canonical layout (`duet fmt`), from the lossless view of it that
+//! [`syntax::tree()`] gives.
 
 pub mod ast;
 pub mod check;
