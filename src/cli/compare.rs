@@ -2,8 +2,8 @@
 //! (`--set NAME=V1,V2`) × seeds, in parallel, and prints one row per case;
 //! `--out DIR` writes compare.csv, compare.json and compare.svg. `--shard
 //! K/N` runs one interleaved slice of the grid as JSON lines, and `--merge
-//! DIR...` joins the slices into the same table and files. See
-//! docs/compare.md.
+//! DIR...` joins the slices into the same table and files; `--slurm N`
+//! hands them to Slurm (slurm.rs). See docs/compare.md.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -18,7 +18,7 @@ use duet::run::config::Choices;
 
 use super::page::write_atomic;
 use super::progress::Progress;
-use super::{Context, ExitStatus, Format, output, script, set};
+use super::{Context, ExitStatus, Format, output, script, set, slurm};
 
 #[derive(Debug, clap::Args)]
 pub struct CompareArgs {
@@ -55,6 +55,8 @@ pub struct CompareArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub slurm: slurm::SlurmArgs,
 }
 
 /// `vss`, `pd` or `computed_torque` (`computed-torque` too).
@@ -210,6 +212,9 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
     }
     let cases = grid(&controllers, &axes, args.seeds);
     let of = cases.len();
+    if args.slurm.slurm.is_some() {
+        return slurm::submit(args, of);
+    }
     let mine: Vec<&Case> = cases
         .iter()
         .filter(|c| shard.is_none_or(|(k, n)| c.index % n == k - 1))

@@ -14,6 +14,7 @@ mod progress;
 mod run;
 mod script;
 mod set;
+mod slurm;
 
 use std::io::IsTerminal;
 use std::process::ExitCode;
