@@ -309,6 +309,28 @@ fn misread_value(
         let word = word.to_string();
         return Some(Diagnostic::new(Error::KeywordAsName { word }, span));
     }
+    // In a settings block, a word after a number that names no setting was
+    // read as the next setting, which then has no value: it is the number's
+    // unit (`step 1 mss`, `actual crate.mass 1.5 kgs`), as it is everywhere
+    // else.
+    let setting = |w: &str| {
+        w == "actual"
+            || crate::lang::settings::BLOCKS
+                .iter()
+                .any(|b| b.settings.iter().any(|s| s.key == w))
+    };
+    if expected.contains(&"a value")
+        && is_name(word)
+        && !is_keyword(word)
+        && !setting(word)
+        && follows_number(source, at)
+    {
+        let error = Error::UnknownUnit {
+            word: word.to_string(),
+            suggestion: Unit::suggest(word),
+        };
+        return Some(Diagnostic::new(error, span));
+    }
     None
 }
 
