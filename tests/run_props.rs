@@ -8,9 +8,10 @@ mod common;
 use common::shipped_scripts;
 use duet::coord::ControllerKind;
 use duet::lang::{Context, check};
+use duet::program::actual::{Actual, Given, Origin, Setting};
 use duet::robot::{ArmSide, Robot};
 use duet::run::config::{Choices, setup};
-use duet::run::{Actual, EventKind, Status};
+use duet::run::{EventKind, Status};
 use proptest::prelude::*;
 
 /// `text` with every number after the first `task` scaled by `factors`
@@ -73,12 +74,19 @@ proptest! {
         let choices = Choices {
             controller: Some(controller),
             seed,
-            actual: vec![
-                Actual::ObjectMass { object: 0, value: mass },
-                Actual::ObjectFriction { object: 0, value: friction },
-                Actual::LinkMassScale { value: links },
-                Actual::LinkMass { side: ArmSide::Right, link: 2, value: 3.0 * links },
-            ],
+            actual: [
+                (Setting::ObjectMass { object: 0 }, mass),
+                (Setting::ObjectFriction { object: 0 }, friction),
+                (Setting::LinkMassScale, links),
+                (Setting::LinkMass { side: ArmSide::Right, link: 2 }, 3.0 * links),
+            ]
+            .into_iter()
+            .enumerate()
+            .map(|(i, (setting, value))| Given {
+                actual: Actual { setting, value },
+                origin: Origin::CommandLine(i),
+            })
+            .collect(),
             record: true,
         };
         let run_setup = setup(&program, &planned.plan, &choices);

@@ -238,27 +238,6 @@ fn a_grip_too_weak_for_the_real_object_fails_at_the_lift() {
 }
 
 #[test]
-fn a_bad_set_is_a_command_line_error() {
-    let path = root().join("tasks/pick_and_place.task");
-    let path = path.to_string_lossy();
-    for (bad, says) in [
-        ("crate.mass=1.5", "needs a unit"),
-        ("crate.mass=1.5m", "not a unit of mass"),
-        ("box.mass=1kg", "not an object"),
-        ("crate.colour=red", "has `mass`, `friction` and `width`"),
-        ("left.m4=1kg", "`m1`, `m2` and `m3`"),
-        ("crate.mass=-1kg", "positive"),
-        ("crate.friction=NaN", "needs a number"),
-        ("crate.friction=-0.1", "non-negative"),
-        ("nonsense", "NAME=VALUE"),
-    ] {
-        let r = duet(&["run", &path, "--set", bad]);
-        assert_eq!(r.code, 2, "{bad}: {}", r.stderr);
-        assert!(r.stderr.contains(says), "{bad}: {}", r.stderr);
-    }
-}
-
-#[test]
 fn the_script_can_say_what_the_plant_really_is_and_which_controller_runs() {
     let dir = tempfile::tempdir().expect("temp dir");
     let text = std::fs::read_to_string(root().join("tasks/pick_and_place.task")).expect("read");

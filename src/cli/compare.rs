@@ -11,9 +11,9 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use duet::coord::ControllerKind;
+use duet::lang::actual::Axis;
 use duet::report::compare::{Comparison, Row, Value, chart, table, to_csv};
 use duet::report::{self, Finding};
-use duet::run::Actual;
 use duet::run::config::Choices;
 
 use super::page::write_atomic;
@@ -67,45 +67,6 @@ fn controller(text: &str) -> Result<ControllerKind, String> {
             "`{other}` is not a controller: use vss, pd or computed_torque"
         )),
     }
-}
-
-/// One axis of the grid: a name and its values.
-struct Axis {
-    name: String,
-    values: Vec<(String, Actual, f64)>,
-}
-
-/// The value of an `Actual` in SI units.
-fn si(a: &Actual) -> f64 {
-    a.value()
-}
-
-fn axes(texts: &[String], program: &duet::program::Program) -> Result<Vec<Axis>, String> {
-    let mut axes: Vec<Axis> = Vec::new();
-    for text in texts {
-        let Some((name, values)) = text.split_once('=') else {
-            return Err(format!(
-                "`--set {text}` needs the form NAME=V1,V2,..., e.g. `crate.mass=0.5kg,1.5kg`"
-            ));
-        };
-        let name = name.trim();
-        if axes.iter().any(|a| a.name == name) {
-            return Err(format!(
-                "`{name}` is given twice: list all its values in one `--set`"
-            ));
-        }
-        let mut list = Vec::new();
-        for v in values.split(',') {
-            let v = v.trim();
-            let actual = set::parse(&format!("{name}={v}"), program)?;
-            list.push((v.to_string(), actual, si(&actual)));
-        }
-        axes.push(Axis {
-            name: name.to_string(),
-            values: list,
-        });
-    }
-    Ok(axes)
 }
 
 /// One case of the grid.
@@ -176,12 +137,9 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         Ok(p) => p,
         Err(status) => return status,
     };
-    let axes = match axes(&args.set, program) {
+    let axes = match set::read_axes(&args.set, program) {
         Ok(a) => a,
-        Err(message) => {
-            eprintln!("error: {message}");
-            return ExitStatus::Usage;
-        }
+        Err(rejected) => return rejected.report(ctx, args.format),
     };
     let shard = match args.shard.as_deref().map(parse_shard).transpose() {
         Ok(s) => s,
@@ -227,7 +185,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             .map(|(a, &i)| Value {
                 name: a.name.clone(),
                 text: a.values[i].0.clone(),
-                value: a.values[i].2,
+                value: a.values[i].1,
             })
             .collect();
         let choices = Choices {
@@ -236,7 +194,8 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             actual: axes
                 .iter()
                 .zip(&case.values)
-                .map(|(a, &i)| a.values[i].1)
+                .enumerate()
+                .filter_map(|(index, (a, &i))| a.given(i, index))
                 .collect(),
             record: false,
         };

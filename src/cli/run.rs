@@ -40,9 +40,11 @@ pub struct RunArgs {
     /// Default: the script's `controller` block, else vss.
     #[arg(long, value_enum)]
     pub controller: Option<ControllerArg>,
-    /// Make the simulated plant differ from what the script believes, e.g.
-    /// `--set crate.mass=1.5kg`, `--set left.m2=3.6kg`, `--set crate.friction=0.3`
-    /// (repeatable; see docs/run.md).
+    /// Make the simulated plant differ from what the script believes, as
+    /// `sim { actual ... }` does, e.g. `--set crate.mass=1.5kg`, `--set
+    /// left.m2=3.6kg`, `--set crate.friction=0.3` (repeatable, after the
+    /// script's lines, a later value of a name replacing an earlier one; see
+    /// docs/run.md).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
     /// Write trace.csv and summary.json into this folder.
@@ -79,12 +81,9 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         Ok(p) => p,
         Err(status) => return status,
     };
-    let actual = match set::parse_all(&args.set, program) {
+    let actual = match set::read(&args.set, program) {
         Ok(a) => a,
-        Err(message) => {
-            eprintln!("error: {message}");
-            return ExitStatus::Usage;
-        }
+        Err(rejected) => return rejected.report(ctx, args.format),
     };
     let planned = duet::plan::plan(program, &script.robot);
     findings.extend(report::finding::of_plan(program, &planned.issues));

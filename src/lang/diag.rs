@@ -239,8 +239,17 @@ pub enum Error {
     ActualProperty {
         owner: String,
         property: String,
-        valid: &'static [&'static str],
+        valid: Vec<&'static str>,
         suggestion: Option<String>,
+    },
+    /// A `--set` that is not `NAME.PROPERTY=VALUE` (`list`: `duet
+    /// compare`'s `NAME.PROPERTY=V1,V2,...`).
+    SetForm {
+        list: bool,
+    },
+    /// `duet compare` given two `--set` of one setting.
+    SetTwice {
+        name: String,
     },
 
     // ---- units and values
@@ -482,6 +491,8 @@ impl Error {
             Error::ActualForm => "duet::actual::form",
             Error::ActualOwner { .. } => "duet::actual::unknown",
             Error::ActualProperty { .. } => "duet::actual::property",
+            Error::SetForm { .. } => "duet::set::form",
+            Error::SetTwice { .. } => "duet::set::duplicate",
             Error::Mismatch { .. } => "duet::unit::mismatch",
             Error::Operands { .. } => "duet::unit::operands",
             Error::OutOfRange { .. } => "duet::value::range",

@@ -6,6 +6,7 @@
 //! and words (`wording`); the report room (`crate::report`) renders them.
 //! [`check::check`] runs it all.
 
+pub mod actual;
 pub mod ast;
 pub mod check;
 pub(crate) mod consteval;

@@ -2,6 +2,7 @@
 //! robot line and the settings blocks, checked in the order they are written
 //! (a name must be declared above the line that uses it; tasks see them all).
 
+use super::actual;
 use super::ast::{
     BlockKind, Expr, ExprKind, FixtureShape as AstShape, HolePropKind, Item, ObjectPropKind,
     Script, Setting, SettingsBlock, TaskDecl,
@@ -14,7 +15,6 @@ use super::suggest;
 use super::units::Dim;
 use crate::program::{Fixture, FixtureShape, Object, Pose};
 use crate::program::{MAX_FIXTURE_BOXES, MAX_OBJECTS};
-use crate::robot::ArmSide;
 use crate::span::Span;
 use std::collections::{HashMap, HashSet};
 
@@ -27,7 +27,7 @@ pub struct World<'s> {
     pub fixtures: Vec<Option<Fixture>>,
     pub settings: Given,
     /// `sim { actual ... }`.
-    pub actual: Vec<crate::program::actual::Actual>,
+    pub actual: Vec<crate::program::actual::Given>,
     /// The `actual FIXTURE.width` lines: the fixture's name and the span of
     /// `width`, checked to be holes after every fixture is read.
     hole_widths: Vec<(String, Span)>,
@@ -161,7 +161,7 @@ pub fn resolve<'s>(script: &'s Script, diagnostics: &mut Vec<Diagnostic>) -> Wor
             let error = Error::ActualProperty {
                 owner: name,
                 property: "width".into(),
-                valid: &[],
+                valid: Vec::new(),
                 suggestion: None,
             };
             diagnostics.push(Diagnostic::new(error, span));
@@ -595,11 +595,10 @@ fn settings_block(
 }
 
 /// `actual OWNER.PROPERTY VALUE` of a `sim` block: how the simulated plant
-/// differs from the script (`program::actual`).
+/// differs from the script (`program::actual`), read as `--set` is
+/// (`lang::actual`).
 fn actual_setting(world: &mut World<'_>, s: &Setting, diagnostics: &mut Vec<Diagnostic>) {
-    use crate::program::actual::{
-        ARM_PROPERTIES, Actual, HOLE_PROPERTIES, LINKS_PROPERTIES, OBJECT_PROPERTIES,
-    };
+    use crate::program::actual::{Actual, Given, Origin, Setting as Plant};
     // `actual left.m2 -1 kg` reads as a subtraction: take it as the name and
     // a negative value, so that the value's own check reports it.
     let negated;
@@ -623,81 +622,57 @@ fn actual_setting(world: &mut World<'_>, s: &Setting, diagnostics: &mut Vec<Diag
             return;
         }
     };
-    let side = match base.name.as_str() {
-        "left" => Some(ArmSide::Left),
-        "right" => Some(ArmSide::Right),
-        _ => None,
-    };
-    let object = match world.names.get(&base.name).map(|e| e.binding.clone()) {
-        Some(Binding::Object(id)) => Some(id),
-        _ => None,
-    };
-    let fixture = match world.names.get(&base.name).map(|e| e.binding.clone()) {
-        Some(Binding::Fixture(id)) => Some(id),
-        _ => None,
-    };
-    let valid: &'static [&'static str] = match (side, object, base.name.as_str()) {
-        (Some(_), _, _) => ARM_PROPERTIES,
-        (_, Some(_), _) => OBJECT_PROPERTIES,
-        (_, _, "links") => LINKS_PROPERTIES,
-        _ if fixture.is_some() => HOLE_PROPERTIES,
-        _ => {
-            let objects = world.objects.iter().flatten().map(|o| o.name.as_str());
-            let mut names: Vec<&str> = objects.collect();
-            names.extend(["left", "right", "links"]);
-            let error = Error::ActualOwner {
-                name: base.name.clone(),
-                suggestion: suggest::closest(&base.name, names.iter().copied()).map(str::to_string),
-            };
-            diagnostics.push(Diagnostic::new(error, base.span));
+    let (setting, spec) = match actual::read_name(base, member, &*world) {
+        Ok(found) => found,
+        Err(d) => {
+            diagnostics.push(d);
             return;
         }
     };
-    let Some(&property) = valid.iter().find(|p| **p == member.name) else {
-        let error = Error::ActualProperty {
-            owner: base.name.clone(),
-            property: member.name.clone(),
-            valid,
-            suggestion: suggest::closest(&member.name, valid.iter().copied()).map(str::to_string),
-        };
-        diagnostics.push(Diagnostic::new(error, member.span));
+    let Some(value) = eval(world, diagnostics, |e| actual::read_value(e, spec, value)) else {
         return;
     };
-    let (dim, bound) = match property {
-        "friction" => (Dim::PLAIN, Bound::NonNegative),
-        "width" => (Dim::LENGTH, Bound::Positive),
-        "mass_scale" => (Dim::PLAIN, Bound::Positive),
-        _ => (Dim::MASS, Bound::Positive),
-    };
-    let context = match property {
-        "friction" => "the plant's real friction coefficient",
-        "width" => "the object's real width",
-        "mass_scale" => "the factor on the link masses",
-        _ => "the plant's real mass",
-    };
-    let Some(v) = eval(world, diagnostics, |e| {
-        e.bounded(value, dim, bound, context)
-    }) else {
-        return;
-    };
-    if let Some(fixture) = fixture {
+    if let Plant::HoleWidth { fixture } = setting
+        && world.fixtures.get(fixture).is_some_and(Option::is_none)
+    {
         // Whether it is a hole is known once every fixture is read.
         world.hole_widths.push((base.name.clone(), member.span));
-        world.actual.push(Actual::HoleWidth { fixture, value: v });
-        return;
     }
-    let actual = match (side, object, property) {
-        (Some(side), _, p) => Actual::LinkMass {
-            side,
-            link: ARM_PROPERTIES.iter().position(|x| *x == p).unwrap_or(0) + 1,
-            value: v,
-        },
-        (_, Some(object), "mass") => Actual::ObjectMass { object, value: v },
-        (_, Some(object), "width") => Actual::ObjectWidth { object, value: v },
-        (_, Some(object), _) => Actual::ObjectFriction { object, value: v },
-        _ => Actual::LinkMassScale { value: v },
-    };
-    world.actual.push(actual);
+    world.actual.push(Given {
+        actual: Actual { setting, value },
+        origin: Origin::Script(s.span),
+    });
+}
+
+impl actual::Owners for World<'_> {
+    fn object(&self, name: &str) -> Option<usize> {
+        match self.names.get(name)?.binding {
+            Binding::Object(id) => Some(id),
+            _ => None,
+        }
+    }
+
+    fn fixture(&self, name: &str) -> Option<(usize, Option<bool>)> {
+        match self.names.get(name)?.binding {
+            Binding::Fixture(id) => {
+                let shape = self
+                    .fixtures
+                    .get(id)
+                    .and_then(|f| f.as_ref().map(|f| f.shape));
+                Some((id, shape.map(|s| matches!(s, FixtureShape::Hole { .. }))))
+            }
+            _ => None,
+        }
+    }
+
+    /// The objects read so far.
+    fn object_names(&self) -> Vec<&str> {
+        self.objects
+            .iter()
+            .flatten()
+            .map(|o| o.name.as_str())
+            .collect()
+    }
 }
 
 /// The phrase used for a setting in "X must be ...".

@@ -53,8 +53,9 @@ pub struct Program {
     pub objects: Vec<Object>,
     pub fixtures: Vec<Fixture>,
     pub settings: Settings,
-    /// `sim { actual ... }`: how the simulated plant differs from the script.
-    pub actual: Vec<actual::Actual>,
+    /// `sim { actual ... }`: how the simulated plant differs from the
+    /// script, line by line (`actual::RealPlant` combines them).
+    pub actual: Vec<actual::Given>,
     /// The script's first `controller` block, which `duet run` uses unless
     /// told otherwise.
     pub controller: Option<settings::ControllerChoice>,

@@ -2,12 +2,13 @@
 //! controller, its gains, the grip loop, the sensors, the plant's step, and
 //! the interaction bound each controller is handed.
 
-use super::{Actual, Setup, Tolerances};
+use super::{Setup, Tolerances};
 use crate::control::{Bandwidth, Gains, Law};
 use crate::coord::{Config, ControllerKind, ForceSource, GripGains};
 use crate::plan::Plan;
 use crate::plant::Integrator;
 use crate::program::Program;
+use crate::program::actual::{Given, RealPlant};
 use crate::program::settings::{CompensationChoice, ControllerChoice, IntegratorChoice, LawChoice};
 
 /// What the command line adds to a script's settings.
@@ -16,8 +17,8 @@ pub struct Choices {
     /// `--controller`; the script's choice (or vss) when absent.
     pub controller: Option<ControllerKind>,
     pub seed: u64,
-    /// `--set`, applied after the script's `sim { actual ... }`.
-    pub actual: Vec<Actual>,
+    /// `--set`, in order, applied after the script's `sim { actual ... }`.
+    pub actual: Vec<Given>,
     /// Keep the trace.
     pub record: bool,
 }
@@ -73,12 +74,7 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
             IntegratorChoice::Euler => Integrator::SemiImplicitEuler,
         },
         // The script's `sim { actual ... }`, then `--set` (later ones win).
-        actual: program
-            .actual
-            .iter()
-            .chain(&choices.actual)
-            .copied()
-            .collect(),
+        actual: RealPlant::resolve(program.actual.iter().chain(&choices.actual)),
         tolerances: Tolerances::default(),
         record: choices.record,
     }

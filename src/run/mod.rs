@@ -36,7 +36,7 @@ pub struct Setup {
     pub step: f64,
     pub integrator: Integrator,
     /// How the real plant differs from the believed one.
-    pub actual: Vec<Actual>,
+    pub actual: scene::RealPlant,
     pub tolerances: Tolerances,
     /// Keep a trace row for every tick.
     pub record: bool,

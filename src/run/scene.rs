@@ -8,46 +8,33 @@ use crate::plant::{FixtureBox, ObjectSpec, Plant, PlantError};
 use crate::program::Program;
 use crate::robot::{ArmSide, Robot};
 
-pub use crate::program::actual::Actual;
+pub use crate::program::actual::{Actual, RealPlant, Setting};
 
-/// The robot as it really is.
-pub fn actual_robot(robot: &Robot, actual: &[Actual]) -> Robot {
-    let mut real = *robot;
-    for a in actual {
-        match *a {
-            Actual::LinkMass { side, link, value } => {
-                if let Some(l) = real.arm_mut(side).links.get_mut(link.wrapping_sub(1)) {
-                    // The link's inertia about its centre scales with its mass.
-                    l.inertia *= value / l.mass;
-                    l.mass = value;
-                }
+/// The robot as it really is: each link's mass as [`RealPlant::link_mass`]
+/// says, its inertia about its centre scaled with it.
+pub fn actual_robot(robot: &Robot, real: &RealPlant) -> Robot {
+    let mut out = *robot;
+    for side in ArmSide::BOTH {
+        for (i, l) in out.arm_mut(side).links.iter_mut().enumerate() {
+            let mass = real.link_mass(side, i + 1, l.mass);
+            if mass != l.mass {
+                l.inertia *= mass / l.mass;
+                l.mass = mass;
             }
-            Actual::LinkMassScale { value } => {
-                for side in ArmSide::BOTH {
-                    for l in real.arm_mut(side).links.iter_mut() {
-                        l.mass *= value;
-                        l.inertia *= value;
-                    }
-                }
-            }
-            _ => {}
         }
     }
-    real
+    out
 }
 
 /// The friction of `object` in the real plant, if it differs from the plan's.
-pub fn actual_friction(actual: &[Actual], object: usize) -> Option<f64> {
-    actual.iter().rev().find_map(|a| match *a {
-        Actual::ObjectFriction { object: o, value } if o == object => Some(value),
-        _ => None,
-    })
+pub fn actual_friction(real: &RealPlant, object: usize) -> Option<f64> {
+    real.value(Setting::ObjectFriction { object })
 }
 
 /// The fixture boxes of a program as the plant really has them, holes as
 /// their three boxes.
-pub fn fixture_boxes(program: &Program, actual: &[Actual]) -> Vec<FixtureBox> {
-    named_fixture_boxes(program, actual)
+pub fn fixture_boxes(program: &Program, real: &RealPlant) -> Vec<FixtureBox> {
+    named_fixture_boxes(program, real)
         .into_iter()
         .map(|(_, b)| b)
         .collect()
@@ -55,13 +42,10 @@ pub fn fixture_boxes(program: &Program, actual: &[Actual]) -> Vec<FixtureBox> {
 
 /// [`fixture_boxes`], each with the name of its fixture (a hole's three
 /// boxes all carry the hole's).
-pub fn named_fixture_boxes(program: &Program, actual: &[Actual]) -> Vec<(String, FixtureBox)> {
+pub fn named_fixture_boxes(program: &Program, real: &RealPlant) -> Vec<(String, FixtureBox)> {
     let mut named = Vec::new();
-    for (i, f) in program.fixtures.iter().enumerate() {
-        let real_width = actual.iter().rev().find_map(|a| match *a {
-            Actual::HoleWidth { fixture, value } if fixture == i => Some(value),
-            _ => None,
-        });
+    for (fixture, f) in program.fixtures.iter().enumerate() {
+        let real_width = real.value(Setting::HoleWidth { fixture });
         for b in FixtureBox::of_shape(&f.shape, real_width) {
             named.push((f.name.clone(), b));
         }
@@ -70,20 +54,14 @@ pub fn named_fixture_boxes(program: &Program, actual: &[Actual]) -> Vec<(String,
 }
 
 /// The plant of `program` on `robot` as it really is.
-pub fn build(program: &Program, robot: &Robot, actual: &[Actual]) -> Result<Plant, PlantError> {
+pub fn build(program: &Program, robot: &Robot, real: &RealPlant) -> Result<Plant, PlantError> {
     let objects: Vec<ObjectSpec> = program
         .objects
         .iter()
         .enumerate()
-        .map(|(i, o)| {
-            let mass = actual.iter().rev().find_map(|a| match *a {
-                Actual::ObjectMass { object, value } if object == i => Some(value),
-                _ => None,
-            });
-            let width = actual.iter().rev().find_map(|a| match *a {
-                Actual::ObjectWidth { object, value } if object == i => Some(value),
-                _ => None,
-            });
+        .map(|(object, o)| {
+            let mass = real.value(Setting::ObjectMass { object });
+            let width = real.value(Setting::ObjectWidth { object });
             ObjectSpec::new(
                 &o.name,
                 width.unwrap_or(o.width),
@@ -95,8 +73,8 @@ pub fn build(program: &Program, robot: &Robot, actual: &[Actual]) -> Result<Plan
         })
         .collect();
     Plant::new(
-        &actual_robot(robot, actual),
+        &actual_robot(robot, real),
         &objects,
-        &fixture_boxes(program, actual),
+        &fixture_boxes(program, real),
     )
 }

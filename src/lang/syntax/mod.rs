@@ -11,7 +11,9 @@
 //! diagnostic.
 //!
 //! Here: the builder of items, steps and clauses. `expr.rs` builds
-//! expressions; `errors.rs` turns pest's errors into diagnostics.
+//! expressions; `errors.rs` turns pest's errors into diagnostics;
+//! `alone.rs` reads a name or a value out of another text (the command
+//! line's `--set`).
 
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -24,11 +26,13 @@ use super::limits;
 use super::suggest;
 use crate::span::{Span, Spanned};
 
+mod alone;
 mod errors;
 mod expr;
 mod invisible;
 mod rules;
 
+pub use alone::{name_in, value_in};
 use expr::unescape;
 use rules::{is_clause, is_step_keyword_rule, is_token};
 

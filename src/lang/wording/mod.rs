@@ -211,7 +211,9 @@ pub fn describe(error: &Error) -> Wording {
         | Error::ActualOutsideSim { .. }
         | Error::ActualForm
         | Error::ActualOwner { .. }
-        | Error::ActualProperty { .. } => names(error),
+        | Error::ActualProperty { .. }
+        | Error::SetForm { .. }
+        | Error::SetTwice { .. } => names(error),
         Error::Mismatch { .. }
         | Error::Operands { .. }
         | Error::Negate { .. }
@@ -404,6 +406,20 @@ fn names(error: &Error) -> Wording {
                 None if valid.is_empty() => "of a fixture, only a hole's `width` can differ".into(),
                 None => format!("it has {}", ticks(valid)),
             }),
+        ),
+        Error::SetForm { list } => w(
+            "`--set` names what the real plant has, then `=` and its value",
+            "expected NAME.PROPERTY=VALUE",
+            Some(if *list {
+                "write e.g. `--set crate.mass=0.5kg,1.5kg` or `--set links.mass_scale=0.9,1.1`".into()
+            } else {
+                "write e.g. `--set crate.mass=1.5kg`, `--set left.m2=3.6kg` or `--set crate.friction=0.3`".into()
+            }),
+        ),
+        Error::SetTwice { name } => w(
+            format!("`{name}` is given twice"),
+            "given again here",
+            Some(format!("list all the values of `{name}` in one `--set`")),
         ),
         Error::UnknownChoice {
             setting,

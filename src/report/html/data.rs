@@ -250,9 +250,11 @@ pub fn corners(width: f64, height: f64, pose: &Vector3<f64>) -> [Vector2<f64>; 4
         .map(|(x, y)| Vector2::new(pose.x + c * x - s * y, pose.y + s * x + c * y))
 }
 
-/// The fixtures as boxes (min, max), holes as their three walls.
+/// The fixtures as boxes (min, max), holes as their three walls, as the
+/// script says the real plant has them.
 pub fn fixture_boxes(program: &Program) -> Vec<(Vector2<f64>, Vector2<f64>)> {
-    crate::run::scene::fixture_boxes(program, &program.actual)
+    let real = crate::run::scene::RealPlant::of_script(program);
+    crate::run::scene::fixture_boxes(program, &real)
         .iter()
         .map(|b| (b.min, b.max))
         .collect()

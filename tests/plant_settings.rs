@@ -1,0 +1,224 @@
+//! What the real plant is: `sim { actual ... }` in a script and `--set` on
+//! the command line are one road. The same bad value gets the same finding
+//! from both (code, words, label under the same part), a bad `--set` is a
+//! command-line error pointing into the `--set` argument, the script's
+//! values come first and a later value of a setting replaces an earlier
+//! one.
+
+mod common;
+
+use common::{duet, duet_in, root};
+use serde_json::Value;
+
+fn pick_and_place() -> String {
+    std::fs::read_to_string(root().join("tasks/pick_and_place.task")).expect("read")
+}
+
+fn json(bytes: &[u8], what: &str) -> Value {
+    serde_json::from_slice(bytes).unwrap_or_else(|e| panic!("{what}: no JSON ({e})"))
+}
+
+/// The one diagnostic of a JSON report.
+fn only(report: &Value, what: &str) -> Value {
+    let found = report["diagnostics"].as_array().expect("diagnostics");
+    assert_eq!(found.len(), 1, "{what}: {report:#}");
+    found[0].clone()
+}
+
+/// Bad values, written as a script writes them (NAME VALUE); `--set`
+/// writes the same text as NAME=VALUE.
+const BAD: &[(&str, &str, &str)] = &[
+    ("crat.mass", "1 kg", "duet::actual::unknown"),
+    ("box.mass", "1 kg", "duet::actual::unknown"),
+    ("crate.mas", "1 kg", "duet::actual::property"),
+    ("left.m4", "1 kg", "duet::actual::property"),
+    ("table.width", "1 cm", "duet::actual::property"),
+    ("crate.mass", "1.5 m", "duet::unit::mismatch"),
+    ("crate.friction", "2 N", "duet::unit::mismatch"),
+    ("crate.mass", "1.5", "duet::unit::mismatch"),
+    ("crate.mass", "1.5 kgs", "duet::syntax::unit"),
+    ("crate.mass", "0 kg", "duet::value::range"),
+    ("links.mass_scale", "0", "duet::value::range"),
+    ("crate.friction", "-0.1", "duet::value::range"),
+    ("crate.mass", "-1 kg", "duet::value::range"),
+    ("crate.friction", "NaN", "duet::syntax::number"),
+    ("crate.mass", "1e999 kg", "duet::syntax::number"),
+];
+
+#[test]
+fn a_bad_set_and_a_bad_actual_line_get_the_same_finding() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let task = dir.path().join("task.task");
+    let task = task.to_string_lossy();
+    let base = pick_and_place();
+    for &(name, value, code) in BAD {
+        // After the objects, so that a misspelt name has the same names to
+        // be suggested from.
+        let script = format!("{base}\nsim {{\n  actual {name} {value}\n}}\n");
+        std::fs::write(&*task, &script).expect("write");
+        let check = duet(&["check", &task, "--format", "json"]);
+        assert_eq!(check.code, 1, "{name} {value}: {}", check.stdout);
+        let by_script = only(&json(&check.stdout_bytes, name), name);
+        let set = format!("{name}={value}");
+        let run = duet(&[
+            "run",
+            "tasks/pick_and_place.task",
+            "--set",
+            &set,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(run.code, 2, "{set}: {}", run.stdout);
+        let by_set = only(&json(&run.stdout_bytes, &set), &set);
+        assert_eq!(by_script["code"], code, "{name} {value}: {by_script:#}");
+        for key in ["code", "severity", "message", "label", "help"] {
+            assert_eq!(by_set[key], by_script[key], "{set}: {key}");
+        }
+        assert!(by_set["help"].is_string(), "{set}: no help");
+        // The label stands under the same part: `  actual ` is 9 characters
+        // before the name in the script. The script takes `NAME -1 kg` as a
+        // subtraction and labels from the blank before the sign.
+        assert_eq!(by_set["file"], "--set");
+        assert_eq!(by_set["line"], 1);
+        let column = |d: &Value| d["column"].as_i64().expect("column");
+        let shift = if value.starts_with('-') { 8 } else { 9 };
+        assert_eq!(column(&by_set), column(&by_script) - shift, "{set}");
+    }
+}
+
+#[test]
+fn a_misspelt_set_is_reported_under_its_bad_part_with_a_suggestion() {
+    let r = duet(&[
+        "--color",
+        "never",
+        "run",
+        "tasks/pick_and_place.task",
+        "--set",
+        "crate.mass=1kg",
+        "--set",
+        "crate.mass=1.5 kgs",
+        "--set",
+        "crat.mass=1kg",
+        "--set",
+        "nonsense",
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stdout.is_empty(), "ran anyway: {}", r.stdout);
+    // Each argument is a line of the `--set` source, in the order given.
+    for (line, code, under) in [
+        (
+            "--set:2:16",
+            "duet::syntax::unit",
+            "2 │ crate.mass=1.5 kgs\n   ·                ─┬─",
+        ),
+        (
+            "--set:3:1",
+            "duet::actual::unknown",
+            "3 │ crat.mass=1kg\n   · ──┬─",
+        ),
+        (
+            "--set:4:1",
+            "duet::set::form",
+            "4 │ nonsense\n   · ────┬───",
+        ),
+    ] {
+        let at = r
+            .stderr
+            .find(line)
+            .unwrap_or_else(|| panic!("no {line}: {}", r.stderr));
+        // The report's code is the last one above its place.
+        let last = r.stderr[..at].rfind("duet::").expect("a code");
+        assert!(r.stderr[last..].starts_with(code), "{line}: {}", r.stderr);
+        assert!(r.stderr[at..].contains(under), "{line}: {}", r.stderr);
+    }
+    assert!(r.stderr.contains("did you mean `crate`?"), "{}", r.stderr);
+    assert!(r.stderr.contains("help: write `kg`"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("error: `--set` has 3 errors"),
+        "{}",
+        r.stderr
+    );
+}
+
+#[test]
+fn a_bad_compare_axis_is_reported_as_a_bad_set() {
+    let r = duet(&[
+        "--color",
+        "never",
+        "compare",
+        "tasks/pick_and_place.task",
+        "--set",
+        "crate.mass=0.5kg,heavy,-1kg",
+        "--set",
+        "crate.mass=2kg",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let report = json(&r.stdout_bytes, "compare");
+    let found = report["diagnostics"].as_array().expect("diagnostics");
+    let codes: Vec<&str> = found.iter().filter_map(|d| d["code"].as_str()).collect();
+    assert_eq!(
+        codes,
+        [
+            "duet::name::unknown",
+            "duet::value::range",
+            "duet::set::duplicate"
+        ],
+        "{report:#}"
+    );
+    assert_eq!(
+        (found[0]["line"].as_i64(), found[0]["column"].as_i64()),
+        (Some(1), Some(18))
+    );
+    assert_eq!(
+        (found[1]["line"].as_i64(), found[1]["column"].as_i64()),
+        (Some(1), Some(24))
+    );
+    assert_eq!(found[2]["line"], 2);
+    assert_eq!(found[2]["related"][0]["line"], 1);
+}
+
+/// `duet run FILE ARGS --out DIR --format json` in `dir`: the exit code,
+/// the summary, and trace.csv.
+fn run_out(dir: &std::path::Path, file: &str, args: &[&str], out: &str) -> (i32, Value, Vec<u8>) {
+    let mut all = vec!["run", file, "--out", out, "--format", "json"];
+    all.extend_from_slice(args);
+    let r = duet_in(dir, &all, None);
+    let summary = json(&r.stdout_bytes, file);
+    let trace = std::fs::read(dir.join(out).join("trace.csv")).expect("trace.csv");
+    (r.code, summary, trace)
+}
+
+#[test]
+fn a_set_replaces_the_scripts_value_and_the_last_set_of_a_name_counts() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let base = pick_and_place();
+    std::fs::write(dir.path().join("plain.task"), &base).expect("write");
+    // The `sim` block first: its line is line 2.
+    let heavy = format!("sim {{\n  actual links.mass_scale 2\n}}\n{base}");
+    std::fs::write(dir.path().join("heavy.task"), &heavy).expect("write");
+    let (_, _, plain_trace) = run_out(dir.path(), "plain.task", &[], "plain");
+    let (_, _, script_trace) = run_out(dir.path(), "heavy.task", &[], "heavy");
+    assert!(
+        script_trace != plain_trace,
+        "the script's line changed nothing"
+    );
+    // `--set links.mass_scale=1` undoes it: it replaces the script's 2,
+    // where a factor on a factor would leave 2.
+    let undo = ["--set", "links.mass_scale=1"];
+    let (code, _, undone_trace) = run_out(dir.path(), "heavy.task", &undo, "undone");
+    assert_eq!(code, 0);
+    assert!(
+        undone_trace == plain_trace,
+        "--set did not undo the script's value"
+    );
+    // Two values of one name: the last one counts. 14.4 N of grip holds
+    // 0.5 kg, not 3 kg.
+    let light_last = ["--set", "crate.mass=3kg", "--set", "crate.mass=0.5kg"];
+    let (code, light, _) = run_out(dir.path(), "plain.task", &light_last, "light");
+    assert_eq!(code, 0, "{light:#}");
+    let heavy_last = ["--set", "crate.mass=0.5kg", "--set", "crate.mass=3kg"];
+    let (code, heavy, _) = run_out(dir.path(), "plain.task", &heavy_last, "heavier");
+    assert_eq!(code, 3, "{heavy:#}");
+}
