@@ -3,7 +3,8 @@
 //! from both (code, words, label under the same part), a bad `--set` is a
 //! command-line error pointing into the `--set` argument, the script's
 //! values come first and a later value of a setting replaces an earlier
-//! one.
+//! one, and what differs is recorded in summary.json, the table and
+//! report.html.
 
 mod common;
 
@@ -198,27 +199,92 @@ fn a_set_replaces_the_scripts_value_and_the_last_set_of_a_name_counts() {
     // The `sim` block first: its line is line 2.
     let heavy = format!("sim {{\n  actual links.mass_scale 2\n}}\n{base}");
     std::fs::write(dir.path().join("heavy.task"), &heavy).expect("write");
-    let (_, _, plain_trace) = run_out(dir.path(), "plain.task", &[], "plain");
-    let (_, _, script_trace) = run_out(dir.path(), "heavy.task", &[], "heavy");
+    let (_, plain, plain_trace) = run_out(dir.path(), "plain.task", &[], "plain");
+    let (_, script, script_trace) = run_out(dir.path(), "heavy.task", &[], "heavy");
     assert!(
         script_trace != plain_trace,
         "the script's line changed nothing"
     );
+    assert_eq!(plain["plant"], serde_json::json!([]));
+    assert_eq!(
+        script["plant"],
+        serde_json::json!([{
+            "setting": "links.mass_scale", "value": 2.0, "believed": 1.0, "unit": "",
+            "from": "script", "line": 2, "given": "actual links.mass_scale 2"
+        }])
+    );
     // `--set links.mass_scale=1` undoes it: it replaces the script's 2,
     // where a factor on a factor would leave 2.
     let undo = ["--set", "links.mass_scale=1"];
-    let (code, _, undone_trace) = run_out(dir.path(), "heavy.task", &undo, "undone");
+    let (code, undone, undone_trace) = run_out(dir.path(), "heavy.task", &undo, "undone");
     assert_eq!(code, 0);
     assert!(
         undone_trace == plain_trace,
         "--set did not undo the script's value"
     );
+    assert_eq!(undone["plant"], serde_json::json!([]));
     // Two values of one name: the last one counts. 14.4 N of grip holds
     // 0.5 kg, not 3 kg.
     let light_last = ["--set", "crate.mass=3kg", "--set", "crate.mass=0.5kg"];
     let (code, light, _) = run_out(dir.path(), "plain.task", &light_last, "light");
     assert_eq!(code, 0, "{light:#}");
+    assert_eq!(light["plant"], serde_json::json!([]));
     let heavy_last = ["--set", "crate.mass=0.5kg", "--set", "crate.mass=3kg"];
     let (code, heavy, _) = run_out(dir.path(), "plain.task", &heavy_last, "heavier");
     assert_eq!(code, 3, "{heavy:#}");
+    assert_eq!(
+        heavy["plant"],
+        serde_json::json!([{
+            "setting": "crate.mass", "value": 3.0, "believed": 0.5, "unit": "kg",
+            "from": "--set", "line": null, "given": "--set crate.mass=3kg"
+        }])
+    );
+}
+
+#[test]
+fn the_table_and_the_page_say_where_the_plant_differs() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = format!(
+        "{}\nsim {{\n  actual crate.width 7.9 cm\n}}\n",
+        pick_and_place()
+    );
+    std::fs::write(dir.path().join("t.task"), &text).expect("write");
+    let r = duet_in(
+        dir.path(),
+        &[
+            "run",
+            "t.task",
+            "--set",
+            "left.m2=3.3kg",
+            "--out",
+            "out",
+            "--quiet",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let r = duet_in(
+        dir.path(),
+        &["run", "t.task", "--set", "left.m2=3.3kg"],
+        None,
+    );
+    let width = "real plant: crate.width 7.9 cm (the script: 8 cm), from line 24: actual crate.width 7.9 cm";
+    let link = "real plant: left.m2 3.3 kg (the script: 3 kg), from --set left.m2=3.3kg";
+    let lines: Vec<&str> = r.stdout.lines().collect();
+    assert!(
+        lines[0].starts_with("run of `t.task` under vss: ok"),
+        "{}",
+        r.stdout
+    );
+    assert_eq!(lines[1..3], [width, link], "{}", r.stdout);
+    let page = std::fs::read_to_string(dir.path().join("out/report.html")).expect("report.html");
+    let header =
+        &page[page.find("<header>").expect("header")..page.find("</header>").expect("end")];
+    for fact in [width, link] {
+        let dd = format!(
+            "<dt>real plant</dt><dd>{}</dd>",
+            &fact["real plant: ".len()..]
+        );
+        assert!(header.contains(&dd), "no {dd} in {header}");
+    }
 }

@@ -205,12 +205,24 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         }));
         let row = match result {
             Ok(Ok((outcome, setup))) => {
+                let sets: Vec<String> = values
+                    .iter()
+                    .map(|v| format!("{}={}", v.name, v.text))
+                    .collect();
+                let plant = report::summary::plant(
+                    &script.file,
+                    program,
+                    &script.robot,
+                    &setup.actual,
+                    &sets,
+                );
                 let s = report::summary::summary(
                     &script.file,
                     plan,
                     &outcome,
                     setup.coord.controller.name(),
                     case.seed,
+                    plant,
                 );
                 Row::of_summary(case.index, of, values, &s)
             }

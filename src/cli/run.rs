@@ -121,7 +121,14 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
     findings.extend(report::finding::of_run(plan, &outcome.events));
     report::sort(&mut findings);
     let controller = setup.coord.controller.name();
-    let mut summary = summary(&script.file, plan, &outcome, controller, args.seed);
+    let plant = report::summary::plant(
+        &script.file,
+        program,
+        &script.robot,
+        &setup.actual,
+        &args.set,
+    );
+    let mut summary = summary(&script.file, plan, &outcome, controller, args.seed, plant);
     summary.wall_time_s = started.elapsed().as_secs_f64();
     if let Some(dir) = &args.out {
         summary.wall_time_s = started.elapsed().as_secs_f64();

@@ -5,7 +5,12 @@
 use std::fmt::Write as _;
 
 use super::SourceFile;
+use crate::lang::units::Dim;
+use crate::lang::wording::quantity;
 use crate::plan::Plan;
+use crate::program::Program;
+use crate::program::actual::{Origin, RealPlant};
+use crate::robot::Robot;
 use crate::run::metrics::nan_max;
 use crate::run::{Outcome, Status};
 
@@ -15,6 +20,8 @@ pub struct Summary {
     pub status: Status,
     pub controller: &'static str,
     pub seed: u64,
+    /// Where the simulated plant differs from what the script believes.
+    pub plant: Vec<PlantJson>,
     pub sim_time_s: f64,
     /// The whole command, from reading the script to written outputs; set
     /// by the caller.
@@ -70,6 +77,92 @@ impl Overall {
     }
 }
 
+/// A setting of the real plant whose value differs from what the script
+/// believes, and where that value was given.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PlantJson {
+    /// Its name, as a script and `--set` write it: `crate.mass`.
+    pub setting: String,
+    /// The real plant's value, in SI units.
+    pub value: f64,
+    /// What the script believes, in SI units; `None` for a friction the
+    /// object does not declare (each grasp has its own).
+    pub believed: Option<f64>,
+    /// The SI unit of both: `kg`, `m`, or empty for a plain number.
+    pub unit: String,
+    /// `script` or `--set`.
+    pub from: &'static str,
+    /// The script's line; `None` for `--set`.
+    pub line: Option<usize>,
+    /// As it was written: `actual crate.mass 1.5 kg`, `--set crate.mass=1.5kg`.
+    pub given: String,
+    #[serde(skip)]
+    dim: Dim,
+}
+
+impl PlantJson {
+    /// One line of words for the table and the page: `crate.mass 1.5 kg
+    /// (the script: 0.5 kg), from --set crate.mass=1.5kg`.
+    pub fn describe(&self) -> String {
+        let believed = self
+            .believed
+            .map_or("each grasp's own".to_string(), |b| quantity(b, self.dim));
+        let from = match self.line {
+            Some(line) => format!("line {line}: {}", self.given),
+            None => self.given.clone(),
+        };
+        format!(
+            "{} {} (the script: {believed}), from {from}",
+            self.setting,
+            quantity(self.value, self.dim)
+        )
+    }
+}
+
+/// The settings of `real` whose value differs from what the script
+/// believes (`RealPlant::differences`), with where each was given: a line
+/// of `file`, or the `--set` of `sets` its origin names.
+pub fn plant(
+    file: &SourceFile,
+    program: &Program,
+    robot: &Robot,
+    real: &RealPlant,
+    sets: &[String],
+) -> Vec<PlantJson> {
+    real.differences(program, robot)
+        .into_iter()
+        .map(|d| {
+            let setting = d.given.actual.setting;
+            let dim = crate::lang::actual::spec(setting).map_or(Dim::PLAIN, |s| s.dim);
+            let (from, line, given) = match d.given.origin {
+                Origin::Script(span) => (
+                    "script",
+                    Some(file.line(span.start as usize)),
+                    file.text.get(span.range()).unwrap_or("").to_string(),
+                ),
+                Origin::CommandLine(i) => (
+                    "--set",
+                    None,
+                    format!("--set {}", sets.get(i).map_or("", String::as_str)),
+                ),
+            };
+            PlantJson {
+                setting: crate::lang::actual::name(setting, program),
+                value: d.given.actual.value,
+                believed: d.believed,
+                unit: match dim {
+                    Dim::PLAIN => String::new(),
+                    d => d.to_string(),
+                },
+                from,
+                line,
+                given,
+                dim,
+            }
+        })
+        .collect()
+}
+
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct PoseJson {
     pub x_m: f64,
@@ -109,6 +202,7 @@ pub fn summary(
     outcome: &Outcome,
     controller: &'static str,
     seed: u64,
+    plant: Vec<PlantJson>,
 ) -> Summary {
     let line = |phase: usize| {
         plan.phases
@@ -161,6 +255,7 @@ pub fn summary(
         status: outcome.status,
         controller,
         seed,
+        plant,
         sim_time_s: outcome.sim_time,
         wall_time_s: 0.0,
         steps: outcome.steps,
@@ -192,6 +287,9 @@ pub fn table(s: &Summary) -> String {
         },
         s.sim_time_s
     );
+    for p in &s.plant {
+        let _ = writeln!(out, "real plant: {}", p.describe());
+    }
     let _ = writeln!(
         out,
         "{:>3}  {:<10} {:>4}  {:>7} {:>7}  {:>11} {:>11}  {:>9}  {:>11}  {:>15}  {:>12}",

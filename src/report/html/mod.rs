@@ -427,6 +427,11 @@ pub fn run_page(page: &RunPage) -> Rendered {
             controller_settings(page.program, s.controller),
         ),
         ("seed", s.seed.to_string()),
+    ];
+    for p in &s.plant {
+        facts.push(("real plant", p.describe()));
+    }
+    facts.extend([
         ("status", status.to_string()),
         (
             "simulated time",
@@ -438,7 +443,7 @@ pub fn run_page(page: &RunPage) -> Rendered {
             ),
         ),
         ("wall time", format!("{:.2} s", s.wall_time_s)),
-    ];
+    ]);
     if let (Some(name), Some(e), Some(r)) = (
         &s.final_object,
         s.final_object_error_m,
