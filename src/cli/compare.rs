@@ -2,8 +2,8 @@
 //! (`--set NAME=V1,V2`) × seeds, in parallel, and prints one row per case;
 //! `--out DIR` writes compare.csv, compare.json and compare.svg. `--shard
 //! K/N` runs one interleaved slice of the grid as JSON lines, and `--merge
-//! DIR...` joins the slices into the same table and files. See
-//! docs/compare.md.
+//! DIR...` joins the slices into the same table and files; `--slurm N`
+//! hands them to Slurm (slurm.rs). See docs/compare.md.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -11,14 +11,14 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use duet::coord::ControllerKind;
+use duet::lang::actual::Axis;
 use duet::report::compare::{Comparison, Row, Value, chart, table, to_csv};
 use duet::report::{self, Finding};
-use duet::run::Actual;
 use duet::run::config::Choices;
 
 use super::page::write_atomic;
 use super::progress::Progress;
-use super::{Context, ExitStatus, Format, output, script, set};
+use super::{Context, ExitStatus, Format, output, script, set, slurm};
 
 #[derive(Debug, clap::Args)]
 pub struct CompareArgs {
@@ -55,6 +55,8 @@ pub struct CompareArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub slurm: slurm::SlurmArgs,
 }
 
 /// `vss`, `pd` or `computed_torque` (`computed-torque` too).
@@ -67,45 +69,6 @@ fn controller(text: &str) -> Result<ControllerKind, String> {
             "`{other}` is not a controller: use vss, pd or computed_torque"
         )),
     }
-}
-
-/// One axis of the grid: a name and its values.
-struct Axis {
-    name: String,
-    values: Vec<(String, Actual, f64)>,
-}
-
-/// The value of an `Actual` in SI units.
-fn si(a: &Actual) -> f64 {
-    a.value()
-}
-
-fn axes(texts: &[String], program: &duet::program::Program) -> Result<Vec<Axis>, String> {
-    let mut axes: Vec<Axis> = Vec::new();
-    for text in texts {
-        let Some((name, values)) = text.split_once('=') else {
-            return Err(format!(
-                "`--set {text}` needs the form NAME=V1,V2,..., e.g. `crate.mass=0.5kg,1.5kg`"
-            ));
-        };
-        let name = name.trim();
-        if axes.iter().any(|a| a.name == name) {
-            return Err(format!(
-                "`{name}` is given twice: list all its values in one `--set`"
-            ));
-        }
-        let mut list = Vec::new();
-        for v in values.split(',') {
-            let v = v.trim();
-            let actual = set::parse(&format!("{name}={v}"), program)?;
-            list.push((v.to_string(), actual, si(&actual)));
-        }
-        axes.push(Axis {
-            name: name.to_string(),
-            values: list,
-        });
-    }
-    Ok(axes)
 }
 
 /// One case of the grid.
@@ -176,12 +139,9 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         Ok(p) => p,
         Err(status) => return status,
     };
-    let axes = match axes(&args.set, program) {
+    let axes = match set::read_axes(&args.set, program) {
         Ok(a) => a,
-        Err(message) => {
-            eprintln!("error: {message}");
-            return ExitStatus::Usage;
-        }
+        Err(rejected) => return rejected.report(ctx, args.format),
     };
     let shard = match args.shard.as_deref().map(parse_shard).transpose() {
         Ok(s) => s,
@@ -210,6 +170,9 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
     }
     let cases = grid(&controllers, &axes, args.seeds);
     let of = cases.len();
+    if args.slurm.slurm.is_some() {
+        return slurm::submit(args, of);
+    }
     let mine: Vec<&Case> = cases
         .iter()
         .filter(|c| shard.is_none_or(|(k, n)| c.index % n == k - 1))
@@ -227,7 +190,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             .map(|(a, &i)| Value {
                 name: a.name.clone(),
                 text: a.values[i].0.clone(),
-                value: a.values[i].2,
+                value: a.values[i].1,
             })
             .collect();
         let choices = Choices {
@@ -236,7 +199,8 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             actual: axes
                 .iter()
                 .zip(&case.values)
-                .map(|(a, &i)| a.values[i].1)
+                .enumerate()
+                .filter_map(|(index, (a, &i))| a.given(i, index))
                 .collect(),
             record: false,
         };
@@ -246,12 +210,24 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         }));
         let row = match result {
             Ok(Ok((outcome, setup))) => {
+                let sets: Vec<String> = values
+                    .iter()
+                    .map(|v| format!("{}={}", v.name, v.text))
+                    .collect();
+                let plant = report::summary::plant(
+                    &script.file,
+                    program,
+                    &script.robot,
+                    &setup.actual,
+                    &sets,
+                );
                 let s = report::summary::summary(
                     &script.file,
                     plan,
                     &outcome,
                     setup.coord.controller.name(),
                     case.seed,
+                    plant,
                 );
                 Row::of_summary(case.index, of, values, &s)
             }

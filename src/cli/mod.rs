@@ -15,6 +15,7 @@ mod progress;
 mod run;
 mod script;
 mod set;
+mod slurm;
 
 use std::io::IsTerminal;
 use std::process::ExitCode;

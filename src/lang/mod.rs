@@ -8,6 +8,7 @@
 //! canonical layout (`duet fmt`), from the lossless view of it that
 //! [`syntax::tree()`] gives.
 
+pub mod actual;
 pub mod ast;
 pub mod check;
 pub(crate) mod consteval;

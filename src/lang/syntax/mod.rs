@@ -11,9 +11,10 @@
 //! diagnostic.
 //!
 //! Here: the builder of items, steps and clauses. `expr.rs` builds
-//! expressions; `errors.rs` turns pest's errors into diagnostics; `tree.rs`
-//! gives the lossless view of a script (every token, comment and blank, as
-//! written) that the formatter works from.
+//! expressions; `errors.rs` turns pest's errors into diagnostics;
+//! `alone.rs` reads a name or a value out of another text (the command
+//! line's `--set`); `tree.rs` gives the lossless view of a script (every
+//! token, comment and blank, as written) that the formatter works from.
 
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -26,12 +27,14 @@ use super::limits;
 use super::suggest;
 use crate::span::{Span, Spanned};
 
+mod alone;
 mod errors;
 mod expr;
 mod invisible;
 mod rules;
 pub mod tree;
 
+pub use alone::{name_in, value_in};
 use expr::unescape;
 use rules::{is_clause, is_step_keyword_rule, is_token};
 pub use tree::{Tree, tree};
