@@ -13,7 +13,8 @@
 //! Here: the builder of items, steps and clauses. `expr.rs` builds
 //! expressions; `errors.rs` turns pest's errors into diagnostics;
 //! `alone.rs` reads a name or a value out of another text (the command
-//! line's `--set`).
+//! line's `--set`); `tree.rs` gives the lossless view of a script (every
+//! token, comment and blank, as written) that the formatter works from.
 
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -31,10 +32,12 @@ mod errors;
 mod expr;
 mod invisible;
 mod rules;
+pub mod tree;
 
 pub use alone::{name_in, value_in};
 use expr::unescape;
 use rules::{is_clause, is_step_keyword_rule, is_token};
+pub use tree::{Tree, tree};
 
 use errors::{ITEM_KEYWORDS, find_word, form_of, is_name, syntax_error};
 
@@ -118,6 +121,17 @@ struct Builder<'s> {
 
 /// Task bodies at least this long (bytes) are read in two pieces at once.
 const PARALLEL_BODY: usize = 64 * 1024;
+
+/// Where a task body is split to be read in two pieces at once, if it is
+/// long enough: just after the first line feed past its middle (a step is
+/// one line, and a line feed always a character boundary).
+fn body_split(body: &str) -> Option<usize> {
+    let half = body.len() / 2;
+    (body.len() >= PARALLEL_BODY)
+        .then(|| body.as_bytes()[half..].iter().position(|&b| b == b'\n'))
+        .flatten()
+        .map(|i| half + i + 1)
+}
 
 impl Builder<'_> {
     /// The span of a pair without the whitespace and comments pest leaves at
@@ -559,13 +573,7 @@ impl Builder<'_> {
     /// The steps of a task body that starts at byte `start` of the file. A
     /// long body is read in two pieces at once, split at a line break.
     fn task_body(&mut self, body: &str, start: usize) -> Vec<Step> {
-        // Split just after a line feed, which is always a character boundary.
-        let half = body.len() / 2;
-        let split = (body.len() >= PARALLEL_BODY)
-            .then(|| body.as_bytes()[half..].iter().position(|&b| b == b'\n'))
-            .flatten()
-            .map(|i| half + i + 1);
-        let Some(split) = split else {
+        let Some(split) = body_split(body) else {
             return self.steps(body, start);
         };
         let (first, second) = body.split_at(split);
