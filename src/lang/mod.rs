@@ -4,13 +4,17 @@
 //! (`lower`), which make the [`crate::program::Program`] handed down to the
 //! levels below. Every mistake is a [`diag::Diagnostic`] with its span, a code
 //! and words (`wording`); the report room (`crate::report`) renders them.
-//! [`check::check`] runs it all.
+//! [`check::check`] runs it all. [`format::format`] rewrites a script in the
+//! canonical layout (`duet fmt`), from the lossless view of it that
+//! [`syntax::tree()`] gives.
 
+pub mod actual;
 pub mod ast;
 pub mod check;
 pub(crate) mod consteval;
 pub(crate) mod defaults;
 pub mod diag;
+pub mod format;
 pub(crate) mod geometry;
 pub mod limits;
 pub(crate) mod lower;

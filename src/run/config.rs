@@ -2,11 +2,12 @@
 //! controller, its gains, the grip loop, the sensors, the plant's step, and
 //! the interaction bound each controller is handed.
 
-use super::{Actual, Setup, Tolerances};
+use super::{Setup, Tolerances};
 use crate::control::{Bandwidth, Gains};
 use crate::coord::{Config, GripGains};
 use crate::plan::Plan;
 use crate::program::Program;
+use crate::program::actual::{Given, RealPlant};
 use crate::program::settings::{CompensationChoice, ControllerChoice, LawChoice};
 
 /// What the command line adds to a script's settings.
@@ -15,8 +16,8 @@ pub struct Choices {
     /// `--controller`; the script's choice (or vss) when absent.
     pub controller: Option<ControllerChoice>,
     pub seed: u64,
-    /// `--set`, applied after the script's `sim { actual ... }`.
-    pub actual: Vec<Actual>,
+    /// `--set`, in order, applied after the script's `sim { actual ... }`.
+    pub actual: Vec<Given>,
     /// Keep the trace.
     pub record: bool,
 }
@@ -66,12 +67,7 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
         step: s.sim.step,
         integrator: s.sim.integrator,
         // The script's `sim { actual ... }`, then `--set` (later ones win).
-        actual: program
-            .actual
-            .iter()
-            .chain(&choices.actual)
-            .copied()
-            .collect(),
+        actual: RealPlant::resolve(program.actual.iter().chain(&choices.actual)),
         tolerances: Tolerances::default(),
         record: choices.record,
     }
