@@ -9,7 +9,7 @@ use common::shipped_scripts;
 use duet::lang::{Context, check};
 use duet::program::actual::{Actual, Given, Origin, Setting};
 use duet::program::settings::ControllerChoice;
-use duet::robot::{ArmSide, Robot};
+use duet::robot::{ArmSide, LinkId, LinkIndex, Robot};
 use duet::run::config::{Choices, setup};
 use duet::run::{EventKind, Status};
 use proptest::prelude::*;
@@ -78,7 +78,7 @@ proptest! {
                 (Setting::ObjectMass { object: 0 }, mass),
                 (Setting::ObjectFriction { object: 0 }, friction),
                 (Setting::LinkMassScale, links),
-                (Setting::LinkMass { side: ArmSide::Right, link: 2 }, 3.0 * links),
+                (Setting::LinkMass { link: LinkId::new(ArmSide::Right, LinkIndex::SECOND) }, 3.0 * links),
             ]
             .into_iter()
             .enumerate()

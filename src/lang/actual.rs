@@ -19,7 +19,7 @@ use super::syntax;
 use super::units::Dim;
 use crate::program::actual::{Actual, Given, Origin, Owner, Setting};
 use crate::program::{FixtureId, FixtureShape, ObjectId, Program};
-use crate::robot::ArmSide;
+use crate::robot::{ArmSide, LinkId, LinkIndex};
 use crate::span::Span;
 
 /// How a row makes its setting from the setting's owner; also the kind of
@@ -106,21 +106,27 @@ pub static PLANT: &[PlantSpec] = &[
     ),
     row(
         "m1",
-        Make::Arm(|side| Setting::LinkMass { side, link: 1 }),
+        Make::Arm(|side| Setting::LinkMass {
+            link: LinkId::new(side, LinkIndex::FIRST),
+        }),
         Dim::MASS,
         Bound::Positive,
         REAL_MASS,
     ),
     row(
         "m2",
-        Make::Arm(|side| Setting::LinkMass { side, link: 2 }),
+        Make::Arm(|side| Setting::LinkMass {
+            link: LinkId::new(side, LinkIndex::SECOND),
+        }),
         Dim::MASS,
         Bound::Positive,
         REAL_MASS,
     ),
     row(
         "m3",
-        Make::Arm(|side| Setting::LinkMass { side, link: 3 }),
+        Make::Arm(|side| Setting::LinkMass {
+            link: LinkId::new(side, LinkIndex::LAST),
+        }),
         Dim::MASS,
         Bound::Positive,
         REAL_MASS,

@@ -11,7 +11,7 @@
 //! (`lang::actual::PLANT`).
 
 use super::{FixtureId, FixtureShape, ObjectId, Program};
-use crate::robot::{ArmSide, Robot};
+use crate::robot::{ArmSide, LinkId, Robot};
 use crate::span::Span;
 
 /// One property of the real plant that can differ from the believed one.
@@ -25,9 +25,9 @@ pub enum Setting {
     ObjectWidth { object: ObjectId },
     /// A hole's opening, m: a socket made off size.
     HoleWidth { fixture: FixtureId },
-    /// A link's mass, kg (`link` 1–3); its inertia scales with it. It is
-    /// the link's mass whatever [`Setting::LinkMassScale`] says.
-    LinkMass { side: ArmSide, link: usize },
+    /// A link's mass, kg; its inertia scales with it. It is the link's
+    /// mass whatever [`Setting::LinkMassScale`] says.
+    LinkMass { link: LinkId },
     /// Every link's mass and inertia times a factor, except a link whose
     /// own mass is given.
     LinkMassScale,
@@ -62,7 +62,7 @@ impl Setting {
             | Setting::ObjectFriction { object }
             | Setting::ObjectWidth { object } => Owner::Object(object),
             Setting::HoleWidth { fixture } => Owner::Fixture(fixture),
-            Setting::LinkMass { side, .. } => Owner::Arm(side),
+            Setting::LinkMass { link } => Owner::Arm(link.arm),
             Setting::LinkMassScale => Owner::Links,
         }
     }
@@ -79,11 +79,7 @@ impl Setting {
                 FixtureShape::Hole { width, .. } => Some(width),
                 FixtureShape::Box { .. } => None,
             },
-            Setting::LinkMass { side, link } => robot
-                .arm(side)
-                .links
-                .get(link.checked_sub(1)?)
-                .map(|l| l.mass),
+            Setting::LinkMass { link } => Some(robot.arm(link.arm).links[link.index].mass),
             Setting::LinkMassScale => Some(1.0),
         }
     }
@@ -163,11 +159,11 @@ impl RealPlant {
             .map(|g| g.actual.value)
     }
 
-    /// The real mass of link `link` (1–3) of `side`, whose robot file says
-    /// `believed`: the link's own value if it has one, else `believed` times
-    /// the scale on every link.
-    pub fn link_mass(&self, side: ArmSide, link: usize, believed: f64) -> f64 {
-        match self.value(Setting::LinkMass { side, link }) {
+    /// The real mass of `link`, whose robot file says `believed`: the
+    /// link's own value if it has one, else `believed` times the scale on
+    /// every link.
+    pub fn link_mass(&self, link: LinkId, believed: f64) -> f64 {
+        match self.value(Setting::LinkMass { link }) {
             Some(mass) => mass,
             None => match self.value(Setting::LinkMassScale) {
                 Some(scale) => believed * scale,
@@ -203,6 +199,7 @@ impl RealPlant {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::robot::LinkIndex;
 
     fn given(setting: Setting, value: f64, origin: Origin) -> Given {
         Given {
@@ -212,9 +209,11 @@ mod tests {
     }
 
     const SCALE: Setting = Setting::LinkMassScale;
+    const fn link(arm: ArmSide, index: LinkIndex) -> LinkId {
+        LinkId::new(arm, index)
+    }
     const LEFT_2: Setting = Setting::LinkMass {
-        side: ArmSide::Left,
-        link: 2,
+        link: link(ArmSide::Left, LinkIndex::SECOND),
     };
 
     #[test]
@@ -224,7 +223,8 @@ mod tests {
         let real = RealPlant::resolve(&[script, undo]);
         assert_eq!(real.value(SCALE), Some(1.0));
         assert_eq!(real.given(), &[undo]);
-        assert_eq!(real.link_mass(ArmSide::Right, 1, 3.6), 3.6);
+        let right_1 = link(ArmSide::Right, LinkIndex::FIRST);
+        assert_eq!(real.link_mass(right_1, 3.6), 3.6);
         // Two values on the command line: the last one counts.
         let a = given(SCALE, 1.3, Origin::CommandLine(0));
         let b = given(SCALE, 0.8, Origin::CommandLine(1));
@@ -241,9 +241,10 @@ mod tests {
             RealPlant::resolve(&[own, scale]),
             RealPlant::resolve(&[scale, own]),
         ] {
-            assert_eq!(real.link_mass(ArmSide::Left, 2, 3.0), 3.6);
-            assert_eq!(real.link_mass(ArmSide::Left, 1, 4.0), 8.0);
-            assert_eq!(real.link_mass(ArmSide::Right, 2, 3.2), 6.4);
+            let mass = |arm, index, believed| real.link_mass(link(arm, index), believed);
+            assert_eq!(mass(ArmSide::Left, LinkIndex::SECOND, 3.0), 3.6);
+            assert_eq!(mass(ArmSide::Left, LinkIndex::FIRST, 4.0), 8.0);
+            assert_eq!(mass(ArmSide::Right, LinkIndex::SECOND, 3.2), 6.4);
         }
     }
 }

@@ -6,7 +6,7 @@ use nalgebra::Vector2;
 
 use crate::plant::{FixtureBox, ObjectSpec, Plant, PlantError};
 use crate::program::Program;
-use crate::robot::{ArmSide, Robot};
+use crate::robot::{ArmSide, LinkId, LinkIndex, Robot};
 
 pub use crate::program::actual::{Actual, RealPlant, Setting};
 
@@ -15,8 +15,8 @@ pub use crate::program::actual::{Actual, RealPlant, Setting};
 pub fn actual_robot(robot: &Robot, real: &RealPlant) -> Robot {
     let mut out = *robot;
     for side in ArmSide::BOTH {
-        for (i, l) in out.arm_mut(side).links.iter_mut().enumerate() {
-            let mass = real.link_mass(side, i + 1, l.mass);
+        for (l, index) in out.arm_mut(side).links.iter_mut().zip(LinkIndex::ALL) {
+            let mass = real.link_mass(LinkId::new(side, index), l.mass);
             if mass != l.mass {
                 l.inertia *= mass / l.mass;
                 l.mass = mass;
