@@ -150,12 +150,12 @@ impl<'p> Coordinator<'p> {
             let (theta, omega) = (track.theta[0][i], track.omega[0][i]);
             LinkController::new(constants, config.vss, model, theta, omega)
         });
-        let pd = ArmSide::BOTH.map(|side| {
+        let pd = ArmSide::each(|side| {
             let start = Vector3::from(s.arms[side].theta[0]);
             JointPd::new(&models[side], &start, config.pd)
         });
         // Each sensor its own stream of noise: seeds 2s and 2s + 1.
-        let sensors = ArmSide::BOTH.map(|side| {
+        let sensors = ArmSide::each(|side| {
             let stream = match side {
                 ArmSide::Left => 0,
                 ArmSide::Right => 1,
@@ -194,7 +194,7 @@ impl<'p> Coordinator<'p> {
         let t = s.time[k];
         let phase_index = s.phase[k] as usize;
         let phase = &self.plan.phases[phase_index];
-        let sensed = ArmSide::BOTH.map(|side| self.sensors[side].read(t, &readings.tips[side]));
+        let sensed = ArmSide::each(|side| self.sensors[side].read(t, &readings.tips[side]));
         let held = phase.object.map(|o| o.object);
         let on_held = |r: &Reading| match (held, r.object) {
             (Some(h), Some(o)) if h == o => r.normal.max(0.0),
@@ -236,7 +236,7 @@ impl<'p> Coordinator<'p> {
             },
         };
         // Each arm's planned angles, shifted by the grip loop.
-        let offsets = ArmSide::BOTH.map(|side| {
+        let offsets = ArmSide::each(|side| {
             let theta_plan = Vector3::from(s.arms[side].theta[k]);
             if shift != 0.0 {
                 joint_shift(&self.models[side], &theta_plan, self.normals[side] * shift)
@@ -248,7 +248,7 @@ impl<'p> Coordinator<'p> {
             ControllerChoice::Vss => {
                 let next = (k + 1).min(s.time.len() - 1);
                 let bounds = &self.config.bounds[phase_index];
-                let tip_force = ArmSide::BOTH.map(|side| match self.config.vss.compensation {
+                let tip_force = ArmSide::each(|side| match self.config.vss.compensation {
                     // Without compensation the force is not used.
                     CompensationChoice::Measured | CompensationChoice::Off => sensed[side].force,
                     CompensationChoice::Planned => Vector2::from(s.arms[side].contact[k]),
@@ -335,7 +335,7 @@ impl<'p> Coordinator<'p> {
         readings: &Readings,
         offsets: &[Vector3<f64>; 2],
     ) -> [ArmInput; 2] {
-        ArmSide::BOTH.map(|side| {
+        ArmSide::each(|side| {
             let (track, arm) = (&self.plan.samples.arms[side], &readings.arms[side]);
             ArmInput {
                 theta: arm.theta,

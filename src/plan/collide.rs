@@ -227,7 +227,7 @@ impl Check {
     /// Returns the clearance: how far every part is from touching anything
     /// (at most [`LOOK`]; negative while something touches).
     fn instant(&mut self, t: f64, op: usize, trig: &[Trig; 2], scene: &Scene) -> f64 {
-        let joints = ArmSide::BOTH.map(|side| self.models[side].joint_positions_trig(&trig[side]));
+        let joints = ArmSide::each(|side| self.models[side].joint_positions_trig(&trig[side]));
         let mut overlaps = Vec::new();
         let mut clearance = LOOK;
         let mut seen = |overlaps: &[Overlap]| {
@@ -480,7 +480,7 @@ pub(super) fn check(
     let n_objects = program.objects.len().min(s.objects.len());
     let mut check = Check {
         blocks: blocks(program),
-        models: ArmSide::BOTH.map(|side| ArmModel::of(robot, side)),
+        models: ArmSide::each(|side| ArmModel::of(robot, side)),
         pad: robot.contact.pad_radius,
         pairs: HashMap::new(),
         open: vec![0; 3 + n_objects],
@@ -495,7 +495,7 @@ pub(super) fn check(
     let mut poses = vec![[f64::NAN; 3]; n_objects];
     let theta_at = |side: ArmSide, k: usize| Vector3::from(s.arms[side].theta[k]);
     // Each instant's sines and cosines from the last one's: they are close.
-    let mut last = ArmSide::BOTH.map(|side| theta_at(side, 0));
+    let mut last = ArmSide::each(|side| theta_at(side, 0));
     let mut trig = last.map(|th| Trig::new(&th));
     let lengths = check.models.map(|m| m.lengths());
     // Conservative advancement: after an instant that is clear by c, no

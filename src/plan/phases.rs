@@ -153,6 +153,26 @@ impl PhaseKind {
         }
     }
 
+    /// Whether the grip lets go of the held object in this phase: its force
+    /// falls to zero while the tips still touch (a release's first half).
+    pub fn lets_go(self) -> bool {
+        match self {
+            PhaseKind::Unsqueeze => true,
+            PhaseKind::Approach
+            | PhaseKind::Close
+            | PhaseKind::Squeeze
+            | PhaseKind::Lift
+            | PhaseKind::Move
+            | PhaseKind::Rotate
+            | PhaseKind::Place
+            | PhaseKind::Align
+            | PhaseKind::Insert
+            | PhaseKind::Open
+            | PhaseKind::Retreat
+            | PhaseKind::Wait => false,
+        }
+    }
+
     /// The phase of a carrying operation.
     pub fn carry(kind: CarryKind) -> PhaseKind {
         match kind {

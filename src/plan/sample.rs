@@ -9,7 +9,7 @@ use nalgebra::{Vector2, Vector3};
 
 use super::error::{PlanError, PlanIssue};
 use super::path::Profile;
-use super::phases::{self, Grasp, Phase, PhaseKind, TipMotion};
+use super::phases::{self, Grasp, Phase, TipMotion};
 use super::reference::ReferenceModel;
 use crate::model::{ArmModel, Elbow, IkError, TipPose, Trig};
 use crate::program::{ArmSide, PathKind, Program};
@@ -657,22 +657,7 @@ impl Sampler<'_> {
         let Some(mut f) = contact_forces(contacts, normals, centre, force, moment, push) else {
             return [Vector2::zeros(); 2];
         };
-        let letting_go = match phase.kind {
-            PhaseKind::Unsqueeze => true,
-            PhaseKind::Approach
-            | PhaseKind::Close
-            | PhaseKind::Squeeze
-            | PhaseKind::Lift
-            | PhaseKind::Move
-            | PhaseKind::Rotate
-            | PhaseKind::Place
-            | PhaseKind::Align
-            | PhaseKind::Insert
-            | PhaseKind::Open
-            | PhaseKind::Retreat
-            | PhaseKind::Wait => false,
-        };
-        if letting_go {
+        if phase.kind.lets_go() {
             // Letting go of an object in the air: as the grip falls the
             // object slips down between the tips, which hold what friction
             // lets them, μ times their push, and no more.

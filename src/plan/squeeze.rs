@@ -41,22 +41,7 @@ fn sources(phases: &[Phase]) -> Vec<Source> {
         let s = p.squeeze;
         // A step without a force of its own keeps the squeeze it finds; a
         // release lets it fall from there.
-        let releases = match p.kind {
-            PhaseKind::Unsqueeze => true,
-            PhaseKind::Approach
-            | PhaseKind::Close
-            | PhaseKind::Squeeze
-            | PhaseKind::Lift
-            | PhaseKind::Move
-            | PhaseKind::Rotate
-            | PhaseKind::Place
-            | PhaseKind::Align
-            | PhaseKind::Insert
-            | PhaseKind::Open
-            | PhaseKind::Retreat
-            | PhaseKind::Wait => false,
-        };
-        let keeps = s.start == held && (s.end == held || releases);
+        let keeps = s.start == held && (s.end == held || p.kind.lets_go());
         match out.last_mut() {
             Some(source) if open && keeps => source.phases.end = k + 1,
             _ => {

@@ -428,7 +428,7 @@ impl Scene {
             loads.force[i].y = -body.mass * self.gravity;
         }
 
-        let tips = ArmSide::BOTH.map(|side| {
+        let tips = ArmSide::each(|side| {
             tip_motion(
                 arms[side].tip,
                 &arms[side].jacobian,
@@ -513,7 +513,7 @@ impl Scene {
         trig: &[Trig; 2],
         friction: &mut impl Friction,
     ) -> [TipSensor; 2] {
-        let tips = ArmSide::BOTH.map(|side| {
+        let tips = ArmSide::each(|side| {
             let model = &self.models[side];
             let tip = model.tip_position_trig(&trig[side]);
             tip_motion(

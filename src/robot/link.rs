@@ -37,11 +37,12 @@ impl LinkIndex {
 
     /// 1, 2 or 3: the number people read.
     pub fn number(self) -> usize {
-        usize::from(self.0) + 1
+        self.position() + 1
     }
 
     /// Where the link is in an arm's slices (0–2), for the code that stores
     /// per-link values in a slice of its own.
+    #[inline]
     pub fn position(self) -> usize {
         usize::from(self.0)
     }
@@ -109,9 +110,13 @@ impl std::fmt::Display for LinkId {
 pub struct Links<T>([[T; 3]; 2]);
 
 impl<T> Links<T> {
-    /// The value `f` gives each link.
+    /// The value `f` gives each link, in the order of [`LinkId::ALL`].
+    // Written out: the tables are made every tick, and nested array maps
+    // are not always inlined.
+    #[inline]
     pub fn from_fn(mut f: impl FnMut(LinkId) -> T) -> Links<T> {
-        Links(ArmSide::BOTH.map(|arm| LinkIndex::ALL.map(|index| f(LinkId::new(arm, index)))))
+        let [l1, l2, l3, r1, r2, r3] = LinkId::ALL;
+        Links([[f(l1), f(l2), f(l3)], [f(r1), f(r2), f(r3)]])
     }
 
     /// The table of each arm's values, link 1 to 3.
@@ -142,8 +147,10 @@ impl<T> Links<T> {
         self.0.iter_mut().flatten()
     }
 
+    #[inline]
     pub fn map<U>(self, mut f: impl FnMut(T) -> U) -> Links<U> {
-        Links(self.0.map(|arm| arm.map(&mut f)))
+        let [[l1, l2, l3], [r1, r2, r3]] = self.0;
+        Links([[f(l1), f(l2), f(l3)], [f(r1), f(r2), f(r3)]])
     }
 }
 
@@ -164,12 +171,14 @@ impl<'a, T> IntoIterator for &'a Links<T> {
 
 impl<T> Index<LinkId> for Links<T> {
     type Output = T;
+    #[inline]
     fn index(&self, l: LinkId) -> &T {
         &self.0[l.arm][l.index]
     }
 }
 
 impl<T> IndexMut<LinkId> for Links<T> {
+    #[inline]
     fn index_mut(&mut self, l: LinkId) -> &mut T {
         &mut self.0[l.arm][l.index]
     }
@@ -181,33 +190,40 @@ impl<T: serde::Serialize> serde::Serialize for Links<T> {
     }
 }
 
+impl ArmSide {
+    /// Where the arm is in a per-arm array: its discriminant (0 left, 1
+    /// right), so that indexing is a plain offset.
+    #[inline]
+    fn position(self) -> usize {
+        self as usize
+    }
+}
+
 impl<T> Index<ArmSide> for [T; 2] {
     type Output = T;
+    #[inline]
     fn index(&self, side: ArmSide) -> &T {
-        match side {
-            ArmSide::Left => &self[0],
-            ArmSide::Right => &self[1],
-        }
+        &self[side.position()]
     }
 }
 
 impl<T> IndexMut<ArmSide> for [T; 2] {
+    #[inline]
     fn index_mut(&mut self, side: ArmSide) -> &mut T {
-        match side {
-            ArmSide::Left => &mut self[0],
-            ArmSide::Right => &mut self[1],
-        }
+        &mut self[side.position()]
     }
 }
 
 impl<T> Index<LinkIndex> for [T; 3] {
     type Output = T;
+    #[inline]
     fn index(&self, l: LinkIndex) -> &T {
         &self[l.position()]
     }
 }
 
 impl<T> IndexMut<LinkIndex> for [T; 3] {
+    #[inline]
     fn index_mut(&mut self, l: LinkIndex) -> &mut T {
         &mut self[l.position()]
     }
@@ -215,12 +231,14 @@ impl<T> IndexMut<LinkIndex> for [T; 3] {
 
 impl<T: Scalar> Index<LinkIndex> for Vector3<T> {
     type Output = T;
+    #[inline]
     fn index(&self, l: LinkIndex) -> &T {
         &self[l.position()]
     }
 }
 
 impl<T: Scalar> IndexMut<LinkIndex> for Vector3<T> {
+    #[inline]
     fn index_mut(&mut self, l: LinkIndex) -> &mut T {
         &mut self[l.position()]
     }

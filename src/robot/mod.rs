@@ -26,14 +26,22 @@ use serde::{Deserialize, Serialize};
 #[serde(rename_all = "lowercase")]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum ArmSide {
-    Left,
-    Right,
+    Left = 0,
+    Right = 1,
 }
 
 impl ArmSide {
     /// Both sides, left first: the order of per-arm arrays (`[T; 2]`, which
     /// an `ArmSide` indexes).
     pub const BOTH: [ArmSide; 2] = [ArmSide::Left, ArmSide::Right];
+
+    /// What `f` gives each arm, left first: `ArmSide::BOTH.map(f)`, written
+    /// out for the loops that run every tick (an array's `map` is not
+    /// always inlined).
+    #[inline]
+    pub fn each<T>(mut f: impl FnMut(ArmSide) -> T) -> [T; 2] {
+        [f(ArmSide::Left), f(ArmSide::Right)]
+    }
 
     /// The name used in files and messages.
     pub fn name(self) -> &'static str {

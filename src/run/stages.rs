@@ -91,7 +91,7 @@ impl<'a> Runner<'a> {
             };
             plant.set_arm(side, start);
         }
-        let models = ArmSide::BOTH.map(|side| ArmModel::of(robot, side));
+        let models = ArmSide::each(|side| ArmModel::of(robot, side));
         let named = scene::named_fixture_boxes(program, &setup.actual);
         let halves = program
             .objects
@@ -142,13 +142,13 @@ impl<'a> Runner<'a> {
         let s = &self.plan.samples;
         let plant = &mut self.plant;
         let readings = Readings {
-            arms: ArmSide::BOTH.map(|side| plant.arm(side)),
-            trig: ArmSide::BOTH.map(|side| plant.arm_trig(side)),
+            arms: ArmSide::each(|side| plant.arm(side)),
+            trig: ArmSide::each(|side| plant.arm_trig(side)),
             tips: plant.sense(),
         };
         let joints =
-            ArmSide::BOTH.map(|side| self.models[side].joint_positions_trig(&readings.trig[side]));
-        let tip_error = ArmSide::BOTH.map(|side| {
+            ArmSide::each(|side| self.models[side].joint_positions_trig(&readings.trig[side]));
+        let tip_error = ArmSide::each(|side| {
             let p = s.arms[side].tip[k];
             (joints[side][3] - Vector2::new(p[0], p[1])).norm()
         });

@@ -170,7 +170,7 @@ pub fn row(
     });
     Row {
         links,
-        forces: ArmSide::BOTH.map(|side| tick.sensed[side].force),
+        forces: ArmSide::each(|side| tick.sensed[side].force),
         object: object.map(|b| Vector3::new(b.position.x, b.position.y, b.angle)),
     }
 }
