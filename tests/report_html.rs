@@ -192,3 +192,46 @@ fn the_drawn_boundary_layer_is_the_controllers_at_every_tick() {
         }
     }
 }
+
+/// The replay of a run draws the plant as the run had it: with `--set`,
+/// the hole's real opening and the peg's real width, not the script's.
+#[test]
+fn the_replay_draws_the_plant_that_ran() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("out");
+    let (code, _, err) = duet(&[
+        "run",
+        "tasks/pin_in_hole.task",
+        "--set",
+        "socket.width=4.2cm",
+        "--set",
+        "peg.width=3.8cm",
+        "--out",
+        path_str(&out),
+        "--quiet",
+    ]);
+    assert!(code == 0 || code == 3, "exit {code}: {err}");
+    let doc = parse(&out.join("report.html"));
+    let data = doc
+        .select(&Selector::parse("script#replay-data").unwrap())
+        .next()
+        .expect("replay data")
+        .text()
+        .collect::<String>();
+    let data: serde_json::Value = serde_json::from_str(&data).expect("replay JSON");
+    // The hole's floor spans its opening, 6 cm under its top at −0.78 m.
+    let floors: Vec<f64> = data["fixtures"]
+        .as_array()
+        .expect("fixtures")
+        .iter()
+        .filter_map(|b| {
+            let b: Vec<f64> = b.as_array()?.iter().filter_map(|v| v.as_f64()).collect();
+            ((b[3] + 0.84).abs() < 1e-9).then(|| b[2] - b[0])
+        })
+        .collect();
+    assert_eq!(floors.len(), 1, "{floors:?}");
+    assert!((floors[0] - 0.042).abs() < 1e-12, "opening {}", floors[0]);
+    let peg = &data["objects"][0];
+    assert!((peg[0].as_f64().unwrap() - 0.038).abs() < 1e-12, "{peg}");
+    assert!((peg[1].as_f64().unwrap() - 0.16).abs() < 1e-12, "{peg}");
+}

@@ -125,6 +125,7 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
             plan,
             summary: &summary,
             trace: outcome.trace.as_ref(),
+            real: &setup.actual,
         };
         if let Err(e) = super::page::write(dir, "report.html", &duet::report::html::run_page(&page))
         {

@@ -53,19 +53,33 @@ pub fn named_fixture_boxes(program: &Program, real: &RealPlant) -> Vec<(String, 
     named
 }
 
-/// The plant of `program` on `robot` as it really is.
-pub fn build(program: &Program, robot: &Robot, real: &RealPlant) -> Result<Plant, PlantError> {
-    let objects: Vec<ObjectSpec> = program
+/// Each object's width and height as the plant really has them, m.
+pub fn object_sizes(program: &Program, real: &RealPlant) -> Vec<Vector2<f64>> {
+    program
         .objects
         .iter()
         .enumerate()
         .map(|(object, o)| {
-            let mass = real.value(Setting::ObjectMass { object });
             let width = real.value(Setting::ObjectWidth { object });
+            Vector2::new(width.unwrap_or(o.width), o.height)
+        })
+        .collect()
+}
+
+/// The plant of `program` on `robot` as it really is.
+pub fn build(program: &Program, robot: &Robot, real: &RealPlant) -> Result<Plant, PlantError> {
+    let sizes = object_sizes(program, real);
+    let objects: Vec<ObjectSpec> = program
+        .objects
+        .iter()
+        .zip(&sizes)
+        .enumerate()
+        .map(|(object, (o, size))| {
+            let mass = real.value(Setting::ObjectMass { object });
             ObjectSpec::new(
                 &o.name,
-                width.unwrap_or(o.width),
-                o.height,
+                size.x,
+                size.y,
                 mass.unwrap_or(o.mass),
                 Vector2::new(o.pose.position.x, o.pose.position.y),
                 o.pose.angle,

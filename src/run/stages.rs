@@ -93,10 +93,10 @@ impl<'a> Runner<'a> {
         }
         let models = ArmSide::each(|side| ArmModel::of(robot, side));
         let named = scene::named_fixture_boxes(program, &setup.actual);
-        let halves = program
-            .objects
-            .iter()
-            .map(|o| Vector2::new(o.width / 2.0, o.height / 2.0))
+        // The objects as the plant really has them.
+        let halves = scene::object_sizes(program, &setup.actual)
+            .into_iter()
+            .map(|size| size / 2.0)
             .collect();
         let substeps = (s.dt / setup.step).round().max(1.0);
         Ok(Runner {

@@ -6,6 +6,7 @@ use nalgebra::{Vector2, Vector3};
 use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::program::Program;
+use crate::program::actual::RealPlant;
 use crate::robot::{ArmSide, LinkId, LinkIndex};
 use crate::run::Trace;
 use crate::run::trace::LinkRow;
@@ -277,17 +278,37 @@ pub fn corners(width: f64, height: f64, pose: &Vector3<f64>) -> [Vector2<f64>; 4
 
 /// The fixtures as boxes (min, max), holes as their three walls, as the
 /// script says the real plant has them.
-pub fn fixture_boxes(program: &Program) -> Vec<(Vector2<f64>, Vector2<f64>)> {
-    let real = crate::run::scene::RealPlant::of_script(program);
-    crate::run::scene::fixture_boxes(program, &real)
-        .iter()
-        .map(|b| (b.min, b.max))
-        .collect()
+/// The fixtures and the objects' sizes as a page draws them: a run's as
+/// its plant really had them, a dry run's as the script says.
+pub struct Scenery {
+    /// The fixture boxes (min, max), holes as their three walls.
+    pub fixtures: Vec<(Vector2<f64>, Vector2<f64>)>,
+    /// Each object's width and height, m.
+    pub sizes: Vec<Vector2<f64>>,
+}
+
+impl Scenery {
+    pub fn of(program: &Program, real: &RealPlant) -> Scenery {
+        Scenery {
+            fixtures: crate::run::scene::fixture_boxes(program, real)
+                .iter()
+                .map(|b| (b.min, b.max))
+                .collect(),
+            sizes: crate::run::scene::object_sizes(program, real),
+        }
+    }
+
+    /// The corners of object `index` at `pose` (none for an object it does
+    /// not know).
+    pub fn corners(&self, index: usize, pose: &Vector3<f64>) -> Option<[Vector2<f64>; 4]> {
+        let size = self.sizes.get(index)?;
+        Some(corners(size.x, size.y, pose))
+    }
 }
 
 /// A box around everything the pages draw: fixtures, objects, both arms'
 /// reach, with a margin.
-pub fn bounds(program: &Program, models: &[ArmModel; 2]) -> [f64; 4] {
+pub fn bounds(program: &Program, scenery: &Scenery, models: &[ArmModel; 2]) -> [f64; 4] {
     let mut b = [
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -300,13 +321,13 @@ pub fn bounds(program: &Program, models: &[ArmModel; 2]) -> [f64; 4] {
         b[2] = b[2].min(p.y);
         b[3] = b[3].max(p.y);
     };
-    for (lo, hi) in fixture_boxes(program) {
+    for &(lo, hi) in &scenery.fixtures {
         add(lo);
         add(hi);
     }
-    for o in &program.objects {
+    for (i, o) in program.objects.iter().enumerate() {
         let pose = Vector3::new(o.pose.position.x, o.pose.position.y, o.pose.angle);
-        for c in corners(o.width, o.height, &pose) {
+        for c in scenery.corners(i, &pose).into_iter().flatten() {
             add(c);
         }
     }

@@ -36,6 +36,7 @@ fn torque_limits(robot: &Robot) -> Links<f64> {
 /// The run's figures, in the order of the page.
 pub(super) fn run_figures(
     page: &RunPage,
+    scenery: &data::Scenery,
     motion: &Motion,
 ) -> Vec<(&'static str, &'static str, String)> {
     let plan = page.plan;
@@ -130,7 +131,7 @@ pub(super) fn run_figures(
         "Object pose error",
         plots::time_figure(&pose_error_figure(motion, plan), &phases, end),
     ));
-    let scene = workspace_scene(page.program, page.robot, plan, Some(motion));
+    let scene = workspace_scene(page.program, scenery, page.robot, plan, Some(motion));
     out.push((
         "workspace.svg",
         "Workspace",
@@ -274,14 +275,17 @@ fn pose_error_figure(motion: &Motion, plan: &Plan) -> TimeFigure {
     }
 }
 
-pub(super) fn plan_figures(page: &PlanPage) -> Vec<(&'static str, &'static str, String)> {
+pub(super) fn plan_figures(
+    page: &PlanPage,
+    scenery: &data::Scenery,
+) -> Vec<(&'static str, &'static str, String)> {
     let plan = page.plan;
     let motion = Motion::of_plan(plan);
     let phases = phase_spans(plan);
     let end = plan.duration();
     let t = motion.time;
     let mut out = Vec::new();
-    let scene = workspace_scene(page.program, page.robot, plan, None);
+    let scene = workspace_scene(page.program, scenery, page.robot, plan, None);
     out.push((
         "workspace.svg",
         "Workspace",

@@ -22,6 +22,7 @@ use super::summary::Summary;
 use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::program::Program;
+use crate::program::actual::RealPlant;
 use crate::program::settings::ControllerChoice;
 use crate::robot::{ArmSide, Robot};
 use crate::run::{Status, Trace};
@@ -37,6 +38,9 @@ pub struct RunPage<'a> {
     pub summary: &'a Summary,
     /// The run's trace (the plots and the replay need it).
     pub trace: Option<&'a Trace>,
+    /// The plant as the run really had it: the fixtures and the objects
+    /// are drawn so.
+    pub real: &'a RealPlant,
 }
 
 /// A dry run's page.
@@ -110,7 +114,13 @@ fn boundaries(motion: &Motion) -> Vec<usize> {
     ticks
 }
 
-fn workspace_scene(program: &Program, robot: &Robot, plan: &Plan, run: Option<&Motion>) -> Scene {
+fn workspace_scene(
+    program: &Program,
+    scenery: &data::Scenery,
+    robot: &Robot,
+    plan: &Plan,
+    run: Option<&Motion>,
+) -> Scene {
     let models = models(robot);
     let planned = Motion::of_plan(plan);
     let shown = run.unwrap_or(&planned);
@@ -128,42 +138,41 @@ fn workspace_scene(program: &Program, robot: &Robot, plan: &Plan, run: Option<&M
         })
     };
     let mut end = data::Objects::new(program);
-    for p in &plan.phases {
-        if let Some(o) = p.object {
-            let _ = o;
-        }
-    }
     for k in 0..planned.len() {
         if k + 1 == planned.len() || planned.phase[k] != planned.phase[k + 1] {
             end.update(&planned, plan, k);
         }
     }
-    let corners = |w: f64, h: f64, pose: &nalgebra::Vector3<f64>| {
-        data::corners(w, h, pose)
-            .iter()
-            .map(|c| xy(*c))
+    let corners = |i: usize, pose: &nalgebra::Vector3<f64>| {
+        scenery
+            .corners(i, pose)
+            .into_iter()
+            .flatten()
+            .map(xy)
             .collect::<Vec<_>>()
     };
     Scene {
-        bounds: data::bounds(program, &models),
-        fixtures: data::fixture_boxes(program)
-            .into_iter()
-            .map(|(lo, hi)| (xy(lo), xy(hi)))
+        bounds: data::bounds(program, scenery, &models),
+        fixtures: scenery
+            .fixtures
+            .iter()
+            .map(|&(lo, hi)| (xy(lo), xy(hi)))
             .collect(),
         objects_start: program
             .objects
             .iter()
-            .map(|o| {
+            .enumerate()
+            .map(|(i, o)| {
                 let pose =
                     nalgebra::Vector3::new(o.pose.position.x, o.pose.position.y, o.pose.angle);
-                corners(o.width, o.height, &pose)
+                corners(i, &pose)
             })
             .collect(),
-        objects_end: program
-            .objects
+        objects_end: end
+            .poses()
             .iter()
-            .zip(end.poses())
-            .map(|(o, pose)| corners(o.width, o.height, pose))
+            .enumerate()
+            .map(|(i, pose)| corners(i, pose))
             .collect(),
         arms,
         planned_tips: tip_path(&planned),
@@ -448,18 +457,25 @@ pub fn run_page(page: &RunPage) -> Rendered {
     dl(&mut out, &facts);
     out.push_str("</header><main>");
     let motion = page.trace.map(Motion::of_trace);
+    let scenery = data::Scenery::of(page.program, page.real);
     if let Some(m) = motion.as_ref().filter(|m| !m.is_empty()) {
         let failed = s
             .events
             .iter()
             .find(|e| e.severity == "error")
             .map(|e| e.time_s);
-        replay::section(&mut out, page.program, page.robot, page.plan, m, failed);
+        let shown = replay::Shown {
+            program: page.program,
+            scenery: &scenery,
+            robot: page.robot,
+            plan: page.plan,
+        };
+        replay::section(&mut out, &shown, m, failed);
     }
     phase_table(&mut out, s);
     events_section(&mut out, s);
     let figures = match motion.as_ref().filter(|m| !m.is_empty()) {
-        Some(m) => run_figures(page, m),
+        Some(m) => run_figures(page, &scenery, m),
         None => Vec::new(),
     };
     figures_section(&mut out, &figures);
@@ -512,8 +528,16 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
     );
     out.push_str("</header><main>");
     let motion = Motion::of_plan(page.plan);
+    // The plan's scene as the script says it is.
+    let scenery = data::Scenery::of(page.program, &RealPlant::of_script(page.program));
     if !motion.is_empty() {
-        replay::section(&mut out, page.program, page.robot, page.plan, &motion, None);
+        let shown = replay::Shown {
+            program: page.program,
+            scenery: &scenery,
+            robot: page.robot,
+            plan: page.plan,
+        };
+        replay::section(&mut out, &shown, &motion, None);
     }
     out.push_str("<section id=\"phases\"><h2>Phases</h2><table class=\"phases\"><thead><tr><th>#</th><th>phase</th><th>line</th><th>start (s)</th><th>end (s)</th></tr></thead><tbody>");
     for (i, p) in page.plan.phases.iter().enumerate() {
@@ -531,7 +555,7 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
     let figures = if motion.is_empty() {
         Vec::new()
     } else {
-        plan_figures(page)
+        plan_figures(page, &scenery)
     };
     figures_section(&mut out, &figures);
     let marks: Vec<Mark> = page

@@ -24,25 +24,34 @@ fn num(out: &mut String, v: f64) {
     out.push_str(if s == "-0" || s.is_empty() { "0" } else { s });
 }
 
+/// What the replay shows besides the motion.
+pub struct Shown<'a> {
+    pub program: &'a Program,
+    /// The fixtures and the objects as drawn.
+    pub scenery: &'a data::Scenery,
+    pub robot: &'a Robot,
+    pub plan: &'a Plan,
+}
+
 /// The JSON the script reads, `<` written as `\u003c` so that nothing in
 /// it can end the script element.
-fn json(
-    program: &Program,
-    robot: &Robot,
-    plan: &Plan,
-    motion: &Motion,
-    focus: Option<f64>,
-) -> String {
+fn json(shown: &Shown, motion: &Motion, focus: Option<f64>) -> String {
+    let Shown {
+        program,
+        scenery,
+        robot,
+        plan,
+    } = *shown;
     let models = super::models(robot);
     let mut out = String::from("{\"bounds\":[");
-    for (i, b) in data::bounds(program, &models).iter().enumerate() {
+    for (i, b) in data::bounds(program, scenery, &models).iter().enumerate() {
         if i > 0 {
             out.push(',');
         }
         num(&mut out, *b);
     }
     out.push_str("],\"fixtures\":[");
-    for (i, (lo, hi)) in data::fixture_boxes(program).iter().enumerate() {
+    for (i, (lo, hi)) in scenery.fixtures.iter().enumerate() {
         if i > 0 {
             out.push(',');
         }
@@ -56,14 +65,14 @@ fn json(
         out.push(']');
     }
     out.push_str("],\"objects\":[");
-    for (i, o) in program.objects.iter().enumerate() {
+    for (i, size) in scenery.sizes.iter().enumerate() {
         if i > 0 {
             out.push(',');
         }
         out.push('[');
-        num(&mut out, o.width);
+        num(&mut out, size.x);
         out.push(',');
-        num(&mut out, o.height);
+        num(&mut out, size.y);
         out.push(']');
     }
     out.push_str("],\"phases\":[");
@@ -139,14 +148,7 @@ fn json(
 
 /// The replay's section, with its data; it opens at `focus` s (where a run
 /// failed), else at the start.
-pub fn section(
-    out: &mut String,
-    program: &Program,
-    robot: &Robot,
-    plan: &Plan,
-    motion: &Motion,
-    focus: Option<f64>,
-) {
+pub fn section(out: &mut String, shown: &Shown, motion: &Motion, focus: Option<f64>) {
     out.push_str("<section id=\"replay\"><h2>Replay</h2>");
     out.push_str("<canvas id=\"replay-canvas\" width=\"760\" height=\"520\">Both arms, the object and the fixtures, frame by frame.</canvas>");
     out.push_str(
@@ -159,7 +161,7 @@ pub fn section(
     );
     out.push_str("<span id=\"replay-time\">0.000 s</span></div>");
     out.push_str("<script type=\"application/json\" id=\"replay-data\">");
-    out.push_str(&json(program, robot, plan, motion, focus));
+    out.push_str(&json(shown, motion, focus));
     out.push_str("</script></section>");
 }
 
