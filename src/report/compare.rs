@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 
 use super::summary::Summary;
+use crate::lang::diag::Severity;
 use crate::program::settings::ControllerChoice;
 use crate::run::Status;
 
@@ -69,7 +70,7 @@ impl Row {
             Status::Failed => s
                 .events
                 .iter()
-                .find(|e| e.severity == "error")
+                .find(|e| e.severity == Severity::Error)
                 .map(|e| {
                     format!(
                         "{} at {:.3} s (line {}): {}",

@@ -28,13 +28,21 @@ pub struct Internal {
     pub message: String,
 }
 
+/// An event that fails the run is an error, one that does not a warning.
+pub fn event_severity(kind: &crate::run::EventKind) -> Severity {
+    if kind.is_failure() {
+        Severity::Error
+    } else {
+        Severity::Warning
+    }
+}
+
 impl Error {
     pub fn severity(&self) -> Severity {
         match self {
             Error::Lang(e) => e.severity(),
             Error::Plan(_) | Error::Internal(_) => Severity::Error,
-            Error::Run(e) if e.kind.is_failure() => Severity::Error,
-            Error::Run(_) => Severity::Warning,
+            Error::Run(e) => event_severity(&e.kind),
         }
     }
 

@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 
 use super::SourceFile;
+use crate::lang::diag::Severity;
 use crate::lang::units::Dim;
 use crate::lang::wording::quantity;
 use crate::plan::Plan;
@@ -191,7 +192,7 @@ pub struct PhaseJson {
 pub struct EventJson {
     pub kind: &'static str,
     pub code: &'static str,
-    pub severity: &'static str,
+    pub severity: Severity,
     pub time_s: f64,
     pub line: usize,
     pub message: String,
@@ -239,11 +240,7 @@ pub fn summary(
             EventJson {
                 kind: e.kind.name(),
                 code: super::run_wording::code(&e.kind),
-                severity: if e.kind.is_failure() {
-                    "error"
-                } else {
-                    "warning"
-                },
+                severity: super::finding::event_severity(&e.kind),
                 time_s: e.time,
                 line: line(e.phase),
                 message: wording.message,

@@ -19,6 +19,7 @@ use plots::{PhaseSpan, Scene};
 use super::SourceFile;
 use super::finding::Finding;
 use super::summary::Summary;
+use crate::lang::diag::Severity;
 use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::program::Program;
@@ -342,7 +343,7 @@ fn phase_table(out: &mut String, s: &Summary) {
         let failed = s
             .events
             .iter()
-            .any(|e| e.severity == "error" && e.time_s >= p.start_s && e.time_s <= p.end_s);
+            .any(|e| e.severity == Severity::Error && e.time_s >= p.start_s && e.time_s <= p.end_s);
         let _ = write!(
             out,
             "<tr{}><td>{}</td><td><a href=\"#L{line}\">{}</a></td><td><a href=\"#L{line}\">{line}</a></td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{:.2}</td><td>{:.0}</td><td>{:.1}</td></tr>",
@@ -383,7 +384,7 @@ fn events_section(out: &mut String, s: &Summary) {
             let _ = write!(
                 out,
                 "<li class=\"{}\"><code>{}</code> at {:.3} s, <a href=\"#L{}\">line {}</a>: ",
-                if e.severity == "error" {
+                if e.severity == Severity::Error {
                     "error"
                 } else {
                     "warning"
@@ -462,7 +463,7 @@ pub fn run_page(page: &RunPage) -> Rendered {
         let failed = s
             .events
             .iter()
-            .find(|e| e.severity == "error")
+            .find(|e| e.severity == Severity::Error)
             .map(|e| e.time_s);
         let shown = replay::Shown {
             program: page.program,
@@ -484,7 +485,7 @@ pub fn run_page(page: &RunPage) -> Rendered {
         .iter()
         .map(|e| Mark {
             line: e.line,
-            error: e.severity == "error",
+            error: e.severity == Severity::Error,
             message: format!("{} at {:.3} s: {}", e.code, e.time_s, e.message),
         })
         .collect();
