@@ -15,6 +15,7 @@ pub(crate) mod geometry;
 pub mod limits;
 pub(crate) mod lower;
 pub(crate) mod resolve;
+pub mod robot_line;
 pub(crate) mod settings;
 pub mod source;
 pub(crate) mod suggest;
