@@ -37,6 +37,8 @@ pub enum SpecKind {
 pub struct SettingSpec {
     pub key: &'static str,
     pub kind: SpecKind,
+    /// What the setting means, in the words of docs/language.md's table.
+    pub meaning: &'static str,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -53,6 +55,7 @@ const fn q(
     bound: Bound,
     default: f64,
     slot: NumberSlot,
+    meaning: &'static str,
 ) -> SettingSpec {
     SettingSpec {
         key,
@@ -62,6 +65,7 @@ const fn q(
             default,
             slot,
         },
+        meaning,
     }
 }
 
@@ -71,14 +75,24 @@ pub const BLOCKS: &[BlockSpec] = &[
         name: "vss",
         settings: &[
             // Slope λ of the sliding surface σ = ė + λ·e, 1/s.
-            q("surface", Dim::FREQUENCY, Bound::Positive, 20.0, |s| {
-                &mut s.vss.surface
-            }),
+            q(
+                "surface",
+                Dim::FREQUENCY,
+                Bound::Positive,
+                20.0,
+                |s| &mut s.vss.surface,
+                "slope λ of the sliding surface σ = ė + λe",
+            ),
             // κ of each link's boundary layer φ_i = κ·δ_i·T_s/M_ii, so that
             // the gain inside the layer is M_ii/(κ·T_s); 0 is pure switching.
-            q("boundary", Dim::PLAIN, Bound::NonNegative, 1.5, |s| {
-                &mut s.vss.boundary
-            }),
+            q(
+                "boundary",
+                Dim::PLAIN,
+                Bound::NonNegative,
+                1.5,
+                |s| &mut s.vss.boundary,
+                "κ of each link's boundary layer φ_i = κ·δ_i·T_s/M_ii; 0 is pure switching",
+            ),
             // Natural frequency (ω = 2π·f) and damping ratio of each link's
             // second-order reference model, eq. (4).
             q(
@@ -87,15 +101,26 @@ pub const BLOCKS: &[BlockSpec] = &[
                 Bound::Positive,
                 5.0,
                 |s| &mut s.vss.model_frequency,
+                "natural frequency f (ω = 2πf) of each link's reference model, eq. (4)",
             ),
-            q("model_damping", Dim::PLAIN, Bound::Positive, 1.0, |s| {
-                &mut s.vss.model_damping
-            }),
+            q(
+                "model_damping",
+                Dim::PLAIN,
+                Bound::Positive,
+                1.0,
+                |s| &mut s.vss.model_damping,
+                "damping ratio ζ of the reference model",
+            ),
             // Margin on the interaction bound Δ_i of eq. (14) for the model
             // error the controller must tolerate: Δ_i = (1 + margin)·max|e_i|.
-            q("margin", Dim::PLAIN, Bound::NonNegative, 0.5, |s| {
-                &mut s.vss.margin
-            }),
+            q(
+                "margin",
+                Dim::PLAIN,
+                Bound::NonNegative,
+                0.5,
+                |s| &mut s.vss.margin,
+                "margin on the interaction bound: Δ_i = (1 + margin)·max‖e_i‖, and the model error Δ_iu covers",
+            ),
             // The equivalent-control law, or eq. (9) with the gains of
             // eq. (11)-(13) as printed (to see what they do).
             SettingSpec {
@@ -110,6 +135,7 @@ pub const BLOCKS: &[BlockSpec] = &[
                         }
                     },
                 },
+                meaning: "the equivalent-control law, or eq. (9) with the gains of eq. (11)–(13) as printed",
             },
             // Which tip force the links compensate (eq. (16)): the sensor's,
             // the plan's, or none.
@@ -126,6 +152,7 @@ pub const BLOCKS: &[BlockSpec] = &[
                         }
                     },
                 },
+                meaning: "which tip force each link cancels (eq. (16)): the sensor's, the plan's, or none",
             },
         ],
     },
@@ -133,48 +160,88 @@ pub const BLOCKS: &[BlockSpec] = &[
         kind: BlockKind::Controller,
         name: "pd",
         settings: &[
-            q("bandwidth", Dim::FREQUENCY, Bound::Positive, 16.0, |s| {
-                &mut s.pd.bandwidth
-            }),
-            q("damping", Dim::PLAIN, Bound::Positive, 1.0, |s| {
-                &mut s.pd.damping
-            }),
+            q(
+                "bandwidth",
+                Dim::FREQUENCY,
+                Bound::Positive,
+                16.0,
+                |s| &mut s.pd.bandwidth,
+                "closed-loop bandwidth of the PD baseline",
+            ),
+            q(
+                "damping",
+                Dim::PLAIN,
+                Bound::Positive,
+                1.0,
+                |s| &mut s.pd.damping,
+                "its damping ratio",
+            ),
         ],
     },
     BlockSpec {
         kind: BlockKind::Controller,
         name: "computed_torque",
         settings: &[
-            q("bandwidth", Dim::FREQUENCY, Bound::Positive, 8.0, |s| {
-                &mut s.computed_torque.bandwidth
-            }),
-            q("damping", Dim::PLAIN, Bound::Positive, 1.0, |s| {
-                &mut s.computed_torque.damping
-            }),
+            q(
+                "bandwidth",
+                Dim::FREQUENCY,
+                Bound::Positive,
+                8.0,
+                |s| &mut s.computed_torque.bandwidth,
+                "closed-loop bandwidth of the computed-torque baseline",
+            ),
+            q(
+                "damping",
+                Dim::PLAIN,
+                Bound::Positive,
+                1.0,
+                |s| &mut s.computed_torque.damping,
+                "its damping ratio",
+            ),
         ],
     },
     BlockSpec {
         kind: BlockKind::Sensor,
         name: "force",
         settings: &[
-            q("noise", Dim::FORCE, Bound::NonNegative, 0.0, |s| {
-                &mut s.force.noise
-            }),
-            q("rate", Dim::FREQUENCY, Bound::Positive, 1000.0, |s| {
-                &mut s.force.rate
-            }),
+            q(
+                "noise",
+                Dim::FORCE,
+                Bound::NonNegative,
+                0.0,
+                |s| &mut s.force.noise,
+                "standard deviation of the tip force readings",
+            ),
+            q(
+                "rate",
+                Dim::FREQUENCY,
+                Bound::Positive,
+                1000.0,
+                |s| &mut s.force.rate,
+                "how often the force sensor is read",
+            ),
         ],
     },
     BlockSpec {
         kind: BlockKind::Sim,
         name: "",
         settings: &[
-            q("step", Dim::TIME, Bound::Positive, 1e-3, |s| {
-                &mut s.sim.step
-            }),
-            q("control", Dim::FREQUENCY, Bound::Positive, 1000.0, |s| {
-                &mut s.sim.control
-            }),
+            q(
+                "step",
+                Dim::TIME,
+                Bound::Positive,
+                1e-3,
+                |s| &mut s.sim.step,
+                "integration step",
+            ),
+            q(
+                "control",
+                Dim::FREQUENCY,
+                Bound::Positive,
+                1000.0,
+                |s| &mut s.sim.control,
+                "control rate; its period must be a whole number of steps",
+            ),
             SettingSpec {
                 key: "integrator",
                 kind: SpecKind::Choice {
@@ -187,6 +254,7 @@ pub const BLOCKS: &[BlockSpec] = &[
                         }
                     },
                 },
+                meaning: "fixed-step RK4 or semi-implicit Euler",
             },
         ],
     },

@@ -32,7 +32,20 @@ mod rules;
 use expr::unescape;
 use rules::{is_clause, is_step_keyword_rule, is_token};
 
-use errors::{ITEM_KEYWORDS, find_word, form_of, is_name, syntax_error};
+pub use errors::{ITEM_KEYWORDS, STEP_KEYWORDS};
+use errors::{find_word, form_of, is_name, syntax_error};
+
+/// Whether `word` reads as a name: a letter or `_`, then letters, digits
+/// and `_` (keywords read as names too, by where they stand).
+pub fn is_word(word: &str) -> bool {
+    is_name(word) && !word.chars().any(invisible::is_invisible)
+}
+
+/// Whether `word` is one of the grammar's keywords (`task`, `to`, `with`,
+/// `actual`, ...).
+pub fn is_keyword(word: &str) -> bool {
+    errors::is_keyword(word) || word == "actual"
+}
 
 /// The grammar, in a module of its own so that pest's `Rule` stays inside
 /// this folder.
