@@ -5,6 +5,8 @@
 //! (docs/architecture.md draws them, with the one direction imports go; the
 //! test `tests/layering.rs` holds every room to it). Top to bottom:
 //!
+//! - `lsp` (with the `lsp` feature) — the language server: what duet knows
+//!   of a script, told to an editor as it is written.
 //! - [`report`] — above every level: locates, words and renders the findings
 //!   of all levels ([`report::Finding`]), and failures of duet itself.
 //! - [`lang`] — Level I: the `.task` language: parse, resolve, check, and
@@ -24,6 +26,8 @@
 pub mod control;
 pub mod coord;
 pub mod lang;
+#[cfg(feature = "lsp")]
+pub mod lsp;
 pub mod model;
 pub mod plan;
 pub mod plant;

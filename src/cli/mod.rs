@@ -6,6 +6,7 @@
 
 mod check;
 mod compare;
+mod lsp;
 mod model;
 mod output;
 mod page;
@@ -49,6 +50,8 @@ pub enum Command {
     Compare(compare::CompareArgs),
     /// Evaluate the model of one arm at a state and print it as JSON.
     Model(model::ModelArgs),
+    /// Serve the Language Server Protocol on standard input and output.
+    Lsp(lsp::LspArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -150,6 +153,7 @@ pub fn main() -> ExitCode {
         Command::Run(a) => run::run(&ctx, a),
         Command::Compare(a) => compare::run(&ctx, a),
         Command::Model(a) => model::run(&ctx, a),
+        Command::Lsp(a) => lsp::run(&ctx, a),
     });
     // A panic is a failure of duet itself: the hook has printed where it
     // happened; report it as such and exit with 2.
