@@ -197,6 +197,10 @@ fn in_step(a: &Analysis, words: &[&str], lexemes: &[Lexeme], written: &str) -> V
         return keywords(STEP_KEYWORDS);
     };
     let mut out = after_number(words, lexemes, None).unwrap_or_default();
+    // A bare number where a quantity with a unit belongs wants its unit.
+    if !out.is_empty() && expected(words).is_some_and(|d| d != Dim::PLAIN) {
+        return out;
+    }
     let object = [NameKind::Object];
     let last = words.last().copied().unwrap_or("");
     let takes_object = matches!(

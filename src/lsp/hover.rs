@@ -114,13 +114,11 @@ fn kind_word(kind: NameKind) -> &'static str {
 
 fn name_hover(a: &Analysis, name: &str, token: &Token) -> Option<String> {
     let decl = a.index.declaration_of(token)?;
-    let at = a.lines.position(&a.text, decl.span.start as usize);
+    let (line, column) = a.lines.line_column(&a.text, decl.span.start as usize);
     let mut out = format!(
-        "**{} `{}`** — defined on line {}, column {}",
+        "**{} `{}`** — defined on line {line}, column {column}",
         kind_word(decl.kind),
         name,
-        at.line + 1,
-        at.character + 1
     );
     let value = match decl.kind {
         NameKind::Task => {
@@ -297,12 +295,12 @@ fn planned_step(head: &str, summary: &PlanSummary, step: &StepInfo) -> String {
             phase_figures(&mut out, p);
         }
     }
-    let issues: Vec<&str> = summary
-        .issues
-        .iter()
-        .filter(|(s, _)| *s == step.span)
-        .map(|(_, c)| *c)
-        .collect();
+    let mut issues: Vec<&str> = Vec::new();
+    for (_, code) in summary.issues.iter().filter(|(s, _)| *s == step.span) {
+        if !issues.contains(code) {
+            issues.push(code);
+        }
+    }
     if issues.is_empty() {
         out.push_str("\n\nfeasible");
     } else {

@@ -68,16 +68,15 @@ pub fn rename(a: &Analysis, offset: usize, new_name: &str) -> Result<Vec<Span>, 
     let task = decl.kind == NameKind::Task;
     if new_name != decl.name {
         if let Some(other) = a.index.declaration(new_name, task) {
-            let at = a.lines.position(&a.text, other.span.start as usize);
+            let (line, _) = a.lines.line_column(&a.text, other.span.start as usize);
             return Err(format!(
-                "`{new_name}` is already the name of {} on line {}",
+                "`{new_name}` is already the name of {} on line {line}",
                 match other.kind {
                     NameKind::Object => "an object",
                     NameKind::Fixture => "a fixture",
                     NameKind::Task => "a task",
                     _ => "a value",
                 },
-                at.line + 1
             ));
         }
     }

@@ -93,6 +93,18 @@ impl Lines {
         range.end
     }
 
+    /// The 1-based line and column (in characters, as `duet check` counts
+    /// them) of a byte offset, for people to read.
+    pub fn line_column(&self, text: &str, offset: usize) -> (usize, usize) {
+        let mut offset = offset.min(text.len());
+        while !text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let line = self.line_of(offset);
+        let start = self.line_range(text, line).start.min(offset);
+        (line + 1, text[start..offset].chars().count() + 1)
+    }
+
     pub fn range(&self, text: &str, span: Span) -> Range {
         Range::new(
             self.position(text, span.start as usize),
@@ -131,5 +143,7 @@ mod tests {
         assert_eq!(lines.position(text, last), Position::new(2, 0));
         assert_eq!(lines.offset(text, Position::new(9, 0)), text.len());
         assert_eq!(lines.position(text, text.len()), Position::new(3, 0));
+        // For people: columns in characters.
+        assert_eq!(lines.line_column(text, x), (2, 5));
     }
 }
