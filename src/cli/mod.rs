@@ -6,6 +6,7 @@
 
 mod check;
 mod compare;
+mod fmt;
 mod lsp;
 mod model;
 mod output;
@@ -52,6 +53,8 @@ pub enum Command {
     Model(model::ModelArgs),
     /// Serve the Language Server Protocol on standard input and output.
     Lsp(lsp::LspArgs),
+    /// Rewrite scripts in the canonical layout (`--check`: print what would change).
+    Fmt(fmt::FmtArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -154,6 +157,7 @@ pub fn main() -> ExitCode {
         Command::Compare(a) => compare::run(&ctx, a),
         Command::Model(a) => model::run(&ctx, a),
         Command::Lsp(a) => lsp::run(&ctx, a),
+        Command::Fmt(a) => fmt::run(&ctx, a),
     });
     // A panic is a failure of duet itself: the hook has printed where it
     // happened; report it as such and exit with 2.

@@ -11,7 +11,9 @@
 //! diagnostic.
 //!
 //! Here: the builder of items, steps and clauses. `expr.rs` builds
-//! expressions; `errors.rs` turns pest's errors into diagnostics.
+//! expressions; `errors.rs` turns pest's errors into diagnostics; `tree.rs`
+//! gives the lossless view of a script (every token, comment and blank, as
+//! written) that the formatter works from.
 
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -28,9 +30,11 @@ mod errors;
 mod expr;
 mod invisible;
 mod rules;
+pub mod tree;
 
 use expr::unescape;
 use rules::{is_clause, is_step_keyword_rule, is_token};
+pub use tree::{Tree, tree};
 
 pub use errors::{ITEM_KEYWORDS, STEP_KEYWORDS};
 use errors::{find_word, form_of, is_name, syntax_error};
