@@ -418,12 +418,27 @@ fn a_whole_session() {
         "`table` is already the name of a fixture on line 2"
     );
 
-    // Formatting.
-    let formatted = client.request(
-        "textDocument/formatting",
-        json!({"textDocument": {"uri": uri}, "options": {"tabSize": 2, "insertSpaces": true}}),
+    // Formatting: nothing to do on a formatted script, one edit of the
+    // whole text otherwise, and a refusal while it does not parse.
+    let options =
+        json!({"textDocument": {"uri": uri}, "options": {"tabSize": 2, "insertSpaces": true}});
+    assert_eq!(
+        client.result("textDocument/formatting", options.clone()),
+        json!([])
     );
-    assert_eq!(formatted["error"]["message"], "formatting is not available");
+    let messy = v3_text.replace("  grasp cräte with 12 N", "grasp   cräte   with 12N");
+    change(&mut client, &uri, 4, &messy);
+    let end = messy.lines().count() as u32;
+    assert_eq!(
+        client.result("textDocument/formatting", options.clone()),
+        json!([{"range": {"start": position(0, 0), "end": position(end, 0)}, "newText": v3_text}])
+    );
+    change(&mut client, &uri, 5, &format!("{messy}task {{\n"));
+    let refused = client.request("textDocument/formatting", options);
+    assert_eq!(
+        refused["error"]["message"],
+        "the script is not formatted, for it has syntax errors: line 24, column 6: expected a name, found `{`"
+    );
 
     assert_eq!(client.finish(), 0, "exit after shutdown is a clean end");
 }
