@@ -229,7 +229,11 @@ fn fmt_cases() {
                 diff(&expected, &actual, &mut failures);
             }
             Err(_) => {
-                let _ = writeln!(failures, "{name}: no {}; run with {BLESS}=1", expected_path.display());
+                let _ = writeln!(
+                    failures,
+                    "{name}: no {}; run with {BLESS}=1",
+                    expected_path.display()
+                );
             }
         }
     }

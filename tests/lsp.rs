@@ -5,7 +5,7 @@
 
 mod common;
 
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufRead, BufReader, Write};
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
 use std::time::{Duration, Instant};
@@ -101,7 +101,8 @@ impl Client {
     }
 
     /// The next diagnostics published for `uri` at `version` that `keep`
-    /// accepts (earlier ones of that version are passed over).
+    /// accepts (earlier ones of that version are passed over, other
+    /// messages kept).
     fn diagnostics(
         &mut self,
         uri: &str,
@@ -110,6 +111,8 @@ impl Client {
     ) -> Vec<Value> {
         let deadline = Instant::now() + PATIENCE;
         let mut seen = std::mem::take(&mut self.waiting).into_iter();
+        // What is not these diagnostics is kept for later.
+        let mut others = Vec::new();
         loop {
             let m = match seen.next() {
                 Some(m) => m,
@@ -128,10 +131,13 @@ impl Client {
             {
                 let list = p["diagnostics"].as_array().cloned().unwrap_or_default();
                 if keep(&list) {
-                    self.waiting.extend(seen);
+                    others.extend(seen);
+                    self.waiting = others;
                     return list;
                 }
+                continue;
             }
+            others.push(m);
         }
     }
 
@@ -556,4 +562,159 @@ fn expected_step_hover(plan: &Value, line: u64, word: &str, infeasible: &str) ->
     };
     out += infeasible;
     out
+}
+
+#[test]
+fn a_bad_client_is_answered_or_ignored_and_the_server_goes_on() {
+    let mut client = Client::start();
+    // Before `initialize`, a request is refused as the protocol says.
+    let early = client.request("textDocument/hover", at("file:///t/x.task", 0, 0));
+    assert_eq!(early["error"]["code"], -32002, "{early}");
+    initialize(&mut client);
+    let uri = "untitled:bad";
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "duet-task", "version": 1, "text": "task t {\n  wait 2 s\n}\n"}}),
+    );
+    assert!(client.diagnostics(uri, 1, |_| true).is_empty());
+    // Not JSON; then JSON that is no message but has an id; then a frame
+    // with no length; then a change whose text is not UTF-8 (a 0xFF byte).
+    client.write_raw(b"Content-Length: 3\r\n\r\n{{{");
+    client.write_raw(b"Content-Length: 25\r\n\r\n{\"jsonrpc\":\"2.0\",\"id\":99}");
+    client.write_raw(b"Content-Type: nothing\r\n\r\n");
+    let mut bad = br#"{"jsonrpc":"2.0","method":"textDocument/didChange","params":{"textDocument":{"uri":"untitled:bad","version":2},"contentChanges":[{"text":"task t {\n  "#.to_vec();
+    bad.extend_from_slice(b"\xff wait 1 s\\n}\\n\"}]}}");
+    client.write_raw(format!("Content-Length: {}\r\n\r\n", bad.len()).as_bytes());
+    client.write_raw(&bad);
+    // The bad byte reads as U+FFFD, an error at its place (columns 2..3).
+    let v2 = client.diagnostics(uri, 2, |_| true);
+    assert_eq!(
+        summary(&v2)
+            .into_iter()
+            .map(|d| (d.0, d.1))
+            .collect::<Vec<_>>(),
+        vec![("duet::syntax::unexpected".to_string(), range(1, 2, 3))]
+    );
+    let invalid = client
+        .waiting
+        .iter()
+        .find(|m| m["id"] == 99)
+        .cloned()
+        .unwrap_or(Value::Null);
+    assert_eq!(invalid["error"]["code"], -32600, "{invalid}");
+    // Unknown methods and unreadable parameters are answered as errors.
+    let unknown = client.request("textDocument/inlayHint", at(uri, 0, 0));
+    assert_eq!(unknown["error"]["code"], -32601);
+    let unreadable = client.request("textDocument/hover", json!({"position": "here"}));
+    assert_eq!(unreadable["error"]["code"], -32602);
+    let closed = client.request("textDocument/hover", at("untitled:never-opened", 0, 0));
+    assert_eq!(closed["error"]["code"], -32602);
+    // A change older than the version held is stale and passed over.
+    change(&mut client, uri, 4, "task t {\n  wait 4 s\n}\n");
+    assert!(client.diagnostics(uri, 4, |_| true).is_empty());
+    change(&mut client, uri, 3, "task t {\n  wait 3 kg\n}\n");
+    let hover = client.result("textDocument/hover", at(uri, 1, 7));
+    assert_eq!(
+        hover["contents"]["value"],
+        "**4 s** = 4 s — a duration (SI: s)"
+    );
+    // A robot file is read only beside a saved script.
+    change(
+        &mut client,
+        uri,
+        5,
+        "robot \"arm.toml\"\ntask t {\n  wait 1 s\n}\n",
+    );
+    let robot = client.diagnostics(uri, 5, |_| true);
+    assert_eq!(robot[0]["code"], "duet::robot::file", "{robot:?}");
+    assert_eq!(robot[0]["range"], range(0, 6, 16));
+    assert_eq!(client.finish(), 0);
+}
+
+#[test]
+fn a_document_of_100k_lines_is_checked_and_answered() {
+    let mut text = String::from("task t {\n");
+    for _ in 0..100_000 {
+        text.push_str("  wait 2 kg\n");
+    }
+    text.push_str("}\n");
+    let mut client = Client::start();
+    initialize(&mut client);
+    let uri = "untitled:long";
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "duet-task", "version": 1, "text": text}}),
+    );
+    // One error a line; the first thousand are published.
+    let published = client.diagnostics(uri, 1, |_| true);
+    assert_eq!(published.len(), 1000);
+    assert_eq!(published[0]["range"], range(1, 7, 11));
+    assert_eq!(published[999]["range"], range(1000, 7, 11));
+    let hover = client.result("textDocument/hover", at(uri, 100_000, 8));
+    assert_eq!(
+        hover["contents"]["value"],
+        "**2 kg** = 2 kg — a mass (SI: kg)"
+    );
+    assert_eq!(hover["range"], range(100_000, 7, 11));
+    let outline = client.result(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    assert_eq!(
+        outline[0]["children"].as_array().map(Vec::len),
+        Some(100_000)
+    );
+    // Exit without shutdown: the protocol's exit code 1.
+    client.notify("exit", Value::Null);
+    drop(client.stdin.take());
+    assert_eq!(client.child.wait().expect("wait").code(), Some(1));
+}
+
+#[test]
+fn a_plan_of_an_old_version_is_never_published() {
+    let mut client = Client::start();
+    initialize(&mut client);
+    let uri = "untitled:plans";
+    // Ten minutes to plan at 1 kHz: the thread is busy with it a while.
+    let long = "task t {\n  wait 600 s\n}\n";
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "duet-task", "version": 1, "text": long}}),
+    );
+    change(&mut client, uri, 2, "task t {\n  wait 1.5 s\n}\n");
+    assert!(client.diagnostics(uri, 2, |_| true).is_empty());
+    client.waiting.clear(); // what came before version 2's diagnostics
+    let hover = client.result("textDocument/hover", at(uri, 1, 3));
+    assert_eq!(hover["contents"]["value"], "**`wait`** — being planned…");
+    // Once planned, the hover is of the version it is asked on.
+    let deadline = Instant::now() + PATIENCE;
+    let planned = loop {
+        let hover = client.result("textDocument/hover", at(uri, 1, 3));
+        let text = hover["contents"]["value"]
+            .as_str()
+            .unwrap_or("")
+            .to_string();
+        if !text.ends_with("being planned…") {
+            break text;
+        }
+        assert!(Instant::now() < deadline, "never planned");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert!(
+        planned.starts_with(
+            "**`wait`** — plans to 1 phase of a 1.5 s plan\n\n`wait` 0 s → 1.5 s, no arm"
+        ),
+        "{planned}"
+    );
+    // Nothing was published for version 1 after version 2 arrived.
+    let after: Vec<&Value> = client
+        .waiting
+        .iter()
+        .filter(|m| m["method"] == "textDocument/publishDiagnostics")
+        .collect();
+    assert!(
+        after.iter().all(|m| m["params"]["version"] == 2),
+        "{after:?}"
+    );
+    assert_eq!(client.finish(), 0);
 }

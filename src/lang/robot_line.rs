@@ -54,7 +54,8 @@ pub fn check_in(text: &str, dir: &Path, root: &Path) -> WithRobot {
                 robot = r;
                 Ok(Context::of(&robot))
             }
-            Err((diagnostic, e)) => {
+            Err(failed) => {
+                let (diagnostic, e) = *failed;
                 robot_error = e;
                 Err(diagnostic)
             }
@@ -74,7 +75,7 @@ fn load(
     root: &Path,
     p: &str,
     span: Span,
-) -> Result<Robot, (Diagnostic, Option<RobotFileError>)> {
+) -> Result<Robot, Box<(Diagnostic, Option<RobotFileError>)>> {
     let file = dir.join(p);
     if !inside(root, &file) {
         let error = Error::RobotFile {
@@ -84,7 +85,7 @@ fn load(
                 root.display()
             ),
         };
-        return Err((error.at(span), None));
+        return Err(Box::new((error.at(span), None)));
     }
     crate::model::load_robot(&file).map_err(quiet).map_err(|e| {
         let reason = match &e {
@@ -103,7 +104,7 @@ fn load(
             path: p.to_string(),
             reason,
         };
-        (error.at(span), Some(e))
+        Box::new((error.at(span), Some(e)))
     })
 }
 

@@ -241,6 +241,31 @@ impl Index {
                     Some("fixture") => NameKind::Fixture,
                     Some("object") | None => NameKind::Object,
                     Some("task") => NameKind::Task,
+                    // A settings block being written: its keys complete.
+                    Some(word @ ("controller" | "sensor" | "sim")) => {
+                        let kind = match word {
+                            "controller" => BlockKind::Controller,
+                            "sensor" => BlockKind::Sensor,
+                            _ => BlockKind::Sim,
+                        };
+                        let name = b.name.as_ref().map_or(String::new(), |n| n.name.clone());
+                        let label = if name.is_empty() {
+                            word.to_string()
+                        } else {
+                            format!("{word} {name}")
+                        };
+                        self.blocks.push(BlockInfo {
+                            label,
+                            kind,
+                            name,
+                            span: b.span,
+                            keyword: Span::new(
+                                b.span.start as usize,
+                                b.span.start as usize + word.len(),
+                            ),
+                        });
+                        return;
+                    }
                     _ => return,
                 };
                 if let Some(n) = &b.name {

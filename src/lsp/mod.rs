@@ -29,6 +29,8 @@ mod navigate;
 mod planner;
 mod server;
 mod symbols;
+#[cfg(test)]
+mod tests;
 mod text;
 pub mod transport;
 

@@ -494,3 +494,29 @@ fn capabilities() -> lsp::ServerCapabilities {
         ..lsp::ServerCapabilities::default()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_answers_an_internal_error_and_the_server_goes_on() {
+        let (server_side, client_side) = Connection::memory();
+        let mut server = Server::new(&server_side);
+        server.respond(RequestId::from(1), |_| panic!("a bug in a handler"));
+        server.respond(RequestId::from(2), |_| Ok(Value::Bool(true)));
+        let answers: Vec<Message> = client_side.receiver.try_iter().collect();
+        match answers.as_slice() {
+            [Message::Response(first), Message::Response(second)] => {
+                assert_eq!(first.id, RequestId::from(1));
+                let e = first.response_result.as_ref().expect_err("an error");
+                assert_eq!(e.code, ErrorCode::InternalError as i32);
+                assert_eq!(
+                    second.response_result.as_ref().ok(),
+                    Some(&Value::Bool(true))
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}
