@@ -681,6 +681,11 @@ fn a_plan_of_an_old_version_is_never_published() {
         "textDocument/didOpen",
         json!({"textDocument": {"uri": uri, "languageId": "duet-task", "version": 1, "text": long}}),
     );
+    // A job still waiting would be replaced by the next version (that is
+    // the point), so let the thread start planning this one first; the
+    // plan takes longer than this.
+    assert!(client.diagnostics(uri, 1, |_| true).is_empty());
+    std::thread::sleep(Duration::from_millis(200));
     change(&mut client, uri, 2, "task t {\n  wait 1.5 s\n}\n");
     assert!(client.diagnostics(uri, 2, |_| true).is_empty());
     client.waiting.clear(); // what came before version 2's diagnostics
