@@ -369,6 +369,26 @@ fn a_whole_session() {
     let definition = client.result("textDocument/definition", at(&uri, 16, 10));
     assert_eq!(definition, json!({"uri": uri, "range": range(8, 7, 12)}));
 
+    // The uses of `cräte`, and the colours of the script.
+    let uses = client.result(
+        "textDocument/references",
+        json!({"textDocument": {"uri": uri}, "position": position(16, 10), "context": {"includeDeclaration": false}}),
+    );
+    let lines: Vec<u64> = uses
+        .as_array()
+        .cloned()
+        .unwrap_or_default()
+        .iter()
+        .map(|l| l["range"]["start"]["line"].as_u64().unwrap_or(0))
+        .collect();
+    assert_eq!(lines, [15, 16, 17, 18, 19, 20]);
+    let tokens = client.result(
+        "textDocument/semanticTokens/full",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    let data = tokens["data"].as_array().map_or(0, Vec::len);
+    assert!(data > 0 && data % 5 == 0, "{tokens}");
+
     // Completion: objects after `grasp `, fixtures and objects after
     // `place cräte on `, lengths after `retreat both by 1 `.
     let labels = |result: &Value| -> Vec<String> {
@@ -721,5 +741,60 @@ fn a_plan_of_an_old_version_is_never_published() {
         after.iter().all(|m| m["params"]["version"] == 2),
         "{after:?}"
     );
+    assert_eq!(client.finish(), 0);
+}
+
+#[test]
+fn the_robot_line_is_read_beside_the_document() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let sub = dir.path().join("scripts");
+    std::fs::create_dir(&sub).expect("mkdir");
+    let robot =
+        std::fs::read_to_string(common::root().join("robots/dual_planar.toml")).expect("robot");
+    std::fs::write(sub.join("arm.toml"), robot).expect("write");
+    std::fs::write(sub.join("bad.toml"), "this is = = not toml\n").expect("write");
+    std::fs::write(dir.path().join("above.toml"), "").expect("write");
+    let mut client = Client::start();
+    initialize(&mut client);
+    let cases = [
+        ("arm.toml", None),
+        (
+            "bad.toml",
+            Some("cannot load robot file `bad.toml`: it is not valid on line 1".to_string()),
+        ),
+        (
+            "../above.toml",
+            Some(format!(
+                "cannot load robot file `../above.toml`: it is outside `{}`, the folder robot files are read from (the script's folder, or `--root DIR`); nothing of it was read",
+                sub.display()
+            )),
+        ),
+    ];
+    for (i, (file, expected)) in cases.iter().enumerate() {
+        let uri = format!("file://{}/script{i}.task", sub.display());
+        let text = format!("robot \"{file}\"\ntask t {{\n  wait 1 s\n}}\n");
+        client.notify(
+            "textDocument/didOpen",
+            json!({"textDocument": {"uri": uri, "languageId": "duet-task", "version": 1, "text": text}}),
+        );
+        let found = client.diagnostics(&uri, 1, |_| true);
+        let messages: Vec<String> = found
+            .iter()
+            .map(|d| {
+                d["message"]
+                    .as_str()
+                    .unwrap_or("")
+                    .lines()
+                    .next()
+                    .unwrap_or("")
+                    .to_string()
+            })
+            .collect();
+        assert_eq!(
+            messages,
+            expected.iter().cloned().collect::<Vec<_>>(),
+            "{file}"
+        );
+    }
     assert_eq!(client.finish(), 0);
 }
