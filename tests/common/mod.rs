@@ -6,6 +6,8 @@
 //! every helper.
 #![allow(dead_code)]
 
+pub mod lsp;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
