@@ -37,7 +37,9 @@ pub enum SpecKind {
 pub struct SettingSpec {
     pub key: &'static str,
     pub kind: SpecKind,
-    /// What the setting means, in the words of docs/language.md's table.
+    /// What the setting means, in the words of docs/language.md's table
+    /// (the language server's hover shows it).
+    #[cfg_attr(not(feature = "lsp"), allow(dead_code))]
     pub meaning: &'static str,
 }
 
@@ -91,7 +93,7 @@ pub const BLOCKS: &[BlockSpec] = &[
                 Bound::NonNegative,
                 1.5,
                 |s| &mut s.vss.boundary,
-                "κ of each link's boundary layer φ_i = κ·δ_i·T_s/M_ii; 0 is pure switching",
+                "κ of each link's boundary layer φ_i = κ·δ_i·T_s/M_ii (docs/control.md); 0 is pure switching",
             ),
             // Natural frequency (ω = 2π·f) and damping ratio of each link's
             // second-order reference model, eq. (4).
@@ -119,7 +121,7 @@ pub const BLOCKS: &[BlockSpec] = &[
                 Bound::NonNegative,
                 0.5,
                 |s| &mut s.vss.margin,
-                "margin on the interaction bound: Δ_i = (1 + margin)·max‖e_i‖, and the model error Δ_iu covers",
+                "margin on the interaction bound: Δ_i = (1 + margin)·max‖e_i‖, and the model error Δ_iu covers (docs/planning.md)",
             ),
             // The equivalent-control law, or eq. (9) with the gains of
             // eq. (11)-(13) as printed (to see what they do).
@@ -232,7 +234,7 @@ pub const BLOCKS: &[BlockSpec] = &[
                 Bound::Positive,
                 1e-3,
                 |s| &mut s.sim.step,
-                "integration step",
+                "integration step (docs/dynamics.md, \"Which step\")",
             ),
             q(
                 "control",
@@ -240,7 +242,7 @@ pub const BLOCKS: &[BlockSpec] = &[
                 Bound::Positive,
                 1000.0,
                 |s| &mut s.sim.control,
-                "control rate; its period must be a whole number of steps",
+                "control rate; its period must be a whole number of steps (`duet::sim::rate`)",
             ),
             SettingSpec {
                 key: "integrator",
@@ -350,6 +352,44 @@ mod tests {
         assert_eq!(s.typed().pd.bandwidth, 16.0);
         assert_eq!(s.typed().sim.integrator, IntegratorChoice::Euler);
         assert_eq!(s.span("vss", "surface"), Some(Span::new(1, 2)));
+    }
+
+    #[test]
+    fn docs_language_md_gives_each_setting_the_meaning_of_its_row() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/language.md");
+        let doc = std::fs::read_to_string(path).unwrap_or_default();
+        // `| block | setting | dimension | rule | default | meaning |`, the
+        // block cell empty under the first row of a block.
+        let mut rows = Vec::new();
+        let mut block = String::new();
+        for line in doc.lines().filter(|l| l.starts_with("| ")) {
+            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+            // The cells between the outer bars.
+            let [_, b, key, _, _, _, meaning, _] = cells.as_slice() else {
+                continue;
+            };
+            if !b.is_empty() {
+                block = b.trim_matches('`').to_string();
+            }
+            let key = key.trim_matches('`').to_string();
+            rows.push((block.clone(), key, meaning.to_string()));
+        }
+        for spec in BLOCKS {
+            let label = match spec.kind {
+                BlockKind::Controller => format!("controller {}", spec.name),
+                BlockKind::Sensor => format!("sensor {}", spec.name),
+                BlockKind::Sim => "sim".to_string(),
+            };
+            for row in spec.settings {
+                let found = rows.iter().find(|(b, k, _)| *b == label && k == row.key);
+                assert_eq!(
+                    found.map(|(_, _, m)| m.as_str()),
+                    Some(row.meaning),
+                    "{label} {}",
+                    row.key
+                );
+            }
+        }
     }
 
     #[test]
