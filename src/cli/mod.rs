@@ -16,6 +16,7 @@ mod progress;
 mod run;
 mod script;
 mod set;
+mod slurm;
 
 use std::io::IsTerminal;
 use std::process::ExitCode;
