@@ -13,6 +13,7 @@
 mod check;
 mod compare;
 mod fmt;
+mod lsp;
 mod model;
 mod output;
 mod page;
@@ -57,6 +58,8 @@ pub enum Command {
     Compare(compare::CompareArgs),
     /// Evaluate the model of one arm at a state and print it as JSON.
     Model(model::ModelArgs),
+    /// Serve the Language Server Protocol on standard input and output.
+    Lsp(lsp::LspArgs),
     /// Rewrite scripts in the canonical layout (`--check`: print what would change).
     Fmt(fmt::FmtArgs),
 }
@@ -160,6 +163,7 @@ pub fn main() -> ExitCode {
         Command::Run(a) => run::run(&ctx, a),
         Command::Compare(a) => compare::run(&ctx, a),
         Command::Model(a) => model::run(&ctx, a),
+        Command::Lsp(a) => lsp::run(&ctx, a),
         Command::Fmt(a) => fmt::run(&ctx, a),
     });
     // A panic is a failure of duet itself: the hook has printed where it
