@@ -83,7 +83,7 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
 /// The peak torque of an arm over a phase, the joint it is at (the one
 /// closest to its limit) and the margin left to that limit.
 fn torque_cell(peaks: &[f64; 3], limits: &[f64; 3]) -> String {
-    let (j, ratio) = duet::plan::sample::closest_to_limit(peaks, limits);
+    let (j, ratio) = duet::plan::closest_to_limit(peaks, limits);
     format!(
         "{:>5.1} j{j} {:>3.0} %",
         peaks[j],

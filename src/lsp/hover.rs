@@ -14,7 +14,7 @@ use crate::lang::diag::NameKind;
 use crate::lang::settings::{self, SpecKind};
 use crate::lang::units::{Dim, Unit};
 use crate::lang::wording::{quantity, round};
-use crate::plan::sample::closest_to_limit;
+use crate::plan::closest_to_limit;
 use crate::program::{FixtureShape, Vec2};
 use crate::robot::{ArmSide, Links};
 use crate::span::Span;

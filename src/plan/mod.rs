@@ -28,7 +28,7 @@ pub use sample::{ArmTrack, PhaseStats, Samples};
 
 use crate::model::ArmModel;
 use crate::program::{PathKind, Program};
-use crate::robot::{ArmSide, Links, Robot};
+use crate::robot::{ArmSide, LinkIndex, Links, Robot};
 use path::{Profile, SETTLE};
 
 /// Most control periods a plan spans: ten minutes at 1 kHz (600,001
@@ -86,6 +86,17 @@ impl Plan {
         }
         out
     }
+}
+
+/// The joint of an arm whose peak torque `peaks` comes closest to its limit
+/// in `limits`, and that peak over the limit (the first of equals).
+pub fn closest_to_limit(peaks: &[f64; 3], limits: &[f64; 3]) -> (LinkIndex, f64) {
+    LinkIndex::ALL
+        .into_iter()
+        .map(|j| (j, peaks[j] / limits[j]))
+        .fold((LinkIndex::FIRST, f64::NEG_INFINITY), |a, b| {
+            if b.1 > a.1 { b } else { a }
+        })
 }
 
 /// See [`Plan::unkept`].

@@ -84,17 +84,6 @@ pub struct PhaseStats {
     pub peak_load: Links<f64>,
 }
 
-/// The joint of an arm whose peak torque `peaks` comes closest to its limit
-/// in `limits`, and that peak over the limit (the first of equals).
-pub fn closest_to_limit(peaks: &[f64; 3], limits: &[f64; 3]) -> (LinkIndex, f64) {
-    LinkIndex::ALL
-        .into_iter()
-        .map(|j| (j, peaks[j] / limits[j]))
-        .fold((LinkIndex::FIRST, f64::NEG_INFINITY), |a, b| {
-            if b.1 > a.1 { b } else { a }
-        })
-}
-
 /// A tip's pose (x, y, φ) with its first two time derivatives.
 #[derive(Debug, Clone, Copy)]
 pub struct TipState {
