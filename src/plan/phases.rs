@@ -155,6 +155,7 @@ impl PhaseKind {
 
     /// Whether the grip lets go of the held object in this phase: its force
     /// falls to zero while the tips still touch (a release's first half).
+    #[inline]
     pub fn lets_go(self) -> bool {
         match self {
             PhaseKind::Unsqueeze => true,
