@@ -10,10 +10,10 @@ use duet::lang::{Context, check};
 use duet::model::ArmModel;
 use duet::plan::sample::evaluate;
 use duet::plan::{
-    Chain, Plan,
+    Chain, PhaseKind, Plan,
     phases::{TipMotion, support_force},
 };
-use duet::robot::{ArmSide, Robot};
+use duet::robot::{ArmSide, LinkId, LinkIndex, Robot};
 use nalgebra::{Vector2, Vector3};
 
 fn plan_of(name: &str) -> (duet::program::Program, Plan) {
@@ -55,17 +55,17 @@ fn tip_paths_start_and_end_on_the_commanded_poses_and_join_up() {
         let first = evaluate(&plan.phases[0], 0.0, &robot);
         for side in ArmSide::BOTH {
             let home = robot.arm(side).home;
-            worst = worst.finite_max((first.tips[side.index()].pose - home).norm());
+            worst = worst.finite_max((first.tips[side].pose - home).norm());
         }
         for (k, phase) in plan.phases.iter().enumerate() {
             let start = evaluate(phase, 0.0, &robot);
             let end = evaluate(phase, phase.duration(), &robot);
-            for i in 0..2 {
-                if let TipMotion::Free { from, to, .. } = phase.tips[i] {
+            for side in ArmSide::BOTH {
+                if let TipMotion::Free { from, to, .. } = phase.tips[side] {
                     let from = Vector3::new(from.x, from.y, from.phi);
                     let to = Vector3::new(to.x, to.y, to.phi);
-                    worst = worst.finite_max((start.tips[i].pose - from).norm());
-                    worst = worst.finite_max((end.tips[i].pose - to).norm());
+                    worst = worst.finite_max((start.tips[side].pose - from).norm());
+                    worst = worst.finite_max((end.tips[side].pose - to).norm());
                 }
             }
             if let (Some(o), Some((p0, ..)), Some((p1, ..))) =
@@ -80,14 +80,14 @@ fn tip_paths_start_and_end_on_the_commanded_poses_and_join_up() {
             // Where one phase ends the next begins, position and velocity.
             if let Some(next) = plan.phases.get(k + 1) {
                 let n = evaluate(next, 0.0, &robot);
-                for i in 0..2 {
-                    let gap = (end.tips[i].pose - n.tips[i].pose).norm();
+                for side in ArmSide::BOTH {
+                    let gap = (end.tips[side].pose - n.tips[side].pose).norm();
                     assert!(
                         gap < 1e-9,
                         "{name}: tips jump by {gap} m between phases {k} and {}",
                         k + 1
                     );
-                    let dv = (end.tips[i].vel - n.tips[i].vel).norm();
+                    let dv = (end.tips[side].vel - n.tips[side].vel).norm();
                     assert!(
                         dv < 1e-9,
                         "{name}: tip velocity jumps by {dv} between phases {k} and {}",
@@ -183,7 +183,7 @@ fn planned_torques_produce_the_planned_accelerations() {
         let (_, plan) = plan_of(&name);
         for side in ArmSide::BOTH {
             let model = ArmModel::of(&robot, side);
-            let t = &plan.samples.arms[side.index()];
+            let t = &plan.samples.arms[side];
             for i in (0..plan.samples.time.len()).step_by(7) {
                 let theta = Vector3::from(t.theta[i]);
                 let omega = Vector3::from(t.omega[i]);
@@ -223,7 +223,7 @@ fn the_tips_carry_the_held_object_by_newtons_law() {
                 .iter()
                 .flatten()
                 .map(|&touch| support_force(touch, p[1], v[1], &robot.contact))
-                .fold(0.0, f64::max);
+                .fold(0.0, |m, f| m.finite_max(f));
             if support > 0.0 {
                 shared += 1;
             }
@@ -232,9 +232,9 @@ fn the_tips_carry_the_held_object_by_newtons_law() {
             // support's and gravity.
             let mut on_object = Vector2::zeros();
             let mut moment = 0.0;
-            for k in 0..2 {
-                let f = -Vector2::new(s.arms[k].contact[i][0], s.arms[k].contact[i][1]);
-                let r = Vector2::new(s.arms[k].tip[i][0] - p[0], s.arms[k].tip[i][1] - p[1]);
+            for arm in &s.arms {
+                let f = -Vector2::new(arm.contact[i][0], arm.contact[i][1]);
+                let r = Vector2::new(arm.tip[i][0] - p[0], arm.tip[i][1] - p[1]);
                 on_object += f;
                 moment += r.x * f.y - r.y * f.x;
             }
@@ -290,11 +290,11 @@ fn load_passes_between_support_and_tips_without_a_torque_step() {
                     for i in range.clone() {
                         let step = (0..3)
                             .map(|j| (arm.torque[i + 1][j] - arm.torque[i][j]).abs())
-                            .fold(0.0, f64::max);
+                            .fold(0.0, |m, x| m.finite_max(x));
                         assert!(
                             step < 0.15,
                             "{name}: phase {k} ({}) torque step {step} N·m at t = {}",
-                            phase.name,
+                            phase.kind,
                             s.time[i + 1]
                         );
                     }
@@ -322,7 +322,7 @@ fn state_at(
         .position(|p| if after { t < p.end } else { t <= p.end })
         .unwrap_or(plan.phases.len() - 1);
     let phase = &plan.phases[k];
-    let tip = evaluate(phase, t - phase.start, robot).tips[side.index()];
+    let tip = evaluate(phase, t - phase.start, robot).tips[side];
     let model = ArmModel::of(robot, side);
     let pose = duet::model::TipPose::new(tip.pose[0], tip.pose[1], tip.pose[2]);
     let theta = model
@@ -345,7 +345,7 @@ fn reference_models_driven_by_r_reproduce_the_planned_angles() {
         let s = &plan.samples;
         let mut worst: f64 = 0.0;
         for side in ArmSide::BOTH {
-            let arm = &s.arms[side.index()];
+            let arm = &s.arms[side];
             // r at any time, from the plan itself.
             let r = |t: f64, after: bool, near: &[f64; 3]| {
                 let [th, w, a] = state_at(&plan, &robot, side, t, after, &Vector3::from(*near));
@@ -392,16 +392,16 @@ fn a_still_arm_feels_only_its_own_gravity_as_interaction() {
     let plan = planned.plan;
     for side in ArmSide::BOTH {
         let model = ArmModel::of(&robot, side);
-        let t = &plan.samples.arms[side.index()];
+        let t = &plan.samples.arms[side];
         let interaction = plan.unkept(&robot, side).interaction;
         let theta = Vector3::from(t.theta[0]);
         // e_j = −(gravity on θ_j)/M_jj when nothing moves.
         let g = model.bias(&theta, &Vector3::zeros()).gravity;
         let m = model.mass_matrix(&theta);
-        for j in 0..3 {
-            let expected = -g[j] / m[(j, j)];
+        for j in LinkIndex::ALL {
+            let expected = -g[j] / m[(j.position(), j.position())];
             assert!((interaction[500][j] - expected).abs() < 1e-9);
-            let delta = plan.delta[0][3 * side.index() + j];
+            let delta = plan.delta[0][LinkId::new(side, j)];
             assert!((delta - (1.0 + plan.margin) * expected.abs()).abs() < 1e-9);
         }
     }
@@ -414,10 +414,10 @@ fn delta_is_the_margined_peak_of_each_phase() {
     let robot = Robot::dual_planar();
     let interaction = ArmSide::BOTH.map(|side| plan.unkept(&robot, side).interaction);
     for (k, delta) in plan.delta.iter().enumerate() {
-        for (slot, &d) in delta.iter().enumerate() {
+        for (link, &d) in delta.iter() {
             let peak = (0..s.time.len())
                 .filter(|&i| s.phase[i] as usize == k)
-                .map(|i| interaction[slot / 3][i][slot % 3].abs())
+                .map(|i| interaction[link.arm][i][link.index].abs())
                 .fold(0.0, |m, x| m.finite_max(x));
             assert!((d - (1.0 + plan.margin) * peak).abs() < 1e-12);
         }
@@ -487,7 +487,7 @@ fn a_release_in_the_air_stays_in_the_friction_cone_and_ends_at_rest() {
     let k = plan
         .phases
         .iter()
-        .position(|p| p.name == "unsqueeze")
+        .position(|p| p.kind == PhaseKind::Unsqueeze)
         .expect("unsqueeze");
     let phase = &plan.phases[k];
     let mut checked = 0;
@@ -549,7 +549,6 @@ fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_gravity_erro
         let (program, plan) = plan_of(&name);
         let margin = program.settings.vss.margin;
         for side in ArmSide::BOTH {
-            let a = side.index();
             let m = ArmModel::of(&robot, side);
             let (mii, gm, len, g) = (
                 m.inertia_coefficients(),
@@ -557,7 +556,7 @@ fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_gravity_erro
                 m.lengths(),
                 m.gravity(),
             );
-            let track = &plan.samples.arms[a];
+            let track = &plan.samples.arms[side];
             assert_eq!(track.coupling.len(), plan.samples.time.len());
             for k in 0..plan.samples.time.len() {
                 // Q_i = M_ii θ̈_i + g γ_i sin θ_i − L_i (F·(cos, sin)) + c_i.
@@ -577,9 +576,9 @@ fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_gravity_erro
                 }
             }
             for bound in &plan.unmeasured {
-                for i in 0..3 {
-                    let gravity = margin * g * gm[i] / mii[(i, i)];
-                    let b = bound[3 * a + i];
+                for i in LinkIndex::ALL {
+                    let gravity = margin * g * gm[i] / m.link_inertias()[i];
+                    let b = bound[LinkId::new(side, i)];
                     assert!(
                         b.is_finite() && b >= gravity * (1.0 - 1e-12),
                         "{name}: Δu {b} < {gravity}"
@@ -610,7 +609,7 @@ fn an_object_that_loses_its_support_is_planned_where_it_comes_to_rest() {
     let moving = plan
         .phases
         .iter()
-        .position(|p| p.name == "move")
+        .position(|p| p.kind == PhaseKind::Move)
         .expect("move");
     let mut seen = [0, 0];
     for k in 0..s.time.len() {

@@ -6,10 +6,10 @@
 mod common;
 
 use common::shipped_scripts;
-use duet::coord::ControllerKind;
 use duet::lang::{Context, check};
 use duet::program::actual::{Actual, Given, Origin, Setting};
-use duet::robot::{ArmSide, Robot};
+use duet::program::settings::ControllerChoice;
+use duet::robot::{ArmSide, LinkId, LinkIndex, Robot};
 use duet::run::config::{Choices, setup};
 use duet::run::{EventKind, Status};
 use proptest::prelude::*;
@@ -53,7 +53,7 @@ proptest! {
     fn no_accepted_script_makes_the_run_panic_or_go_non_finite(
         which in any::<prop::sample::Index>(),
         factors in proptest::collection::vec(0.6f64..1.4, 1..6),
-        controller in prop::sample::select(vec![ControllerKind::Vss, ControllerKind::Pd, ControllerKind::ComputedTorque]),
+        controller in prop::sample::select(vec![ControllerChoice::Vss, ControllerChoice::Pd, ControllerChoice::ComputedTorque]),
         mass in 0.2f64..4.0,
         links in 0.7f64..1.5,
         friction in 0.1f64..1.0,
@@ -78,7 +78,7 @@ proptest! {
                 (Setting::ObjectMass { object: 0 }, mass),
                 (Setting::ObjectFriction { object: 0 }, friction),
                 (Setting::LinkMassScale, links),
-                (Setting::LinkMass { side: ArmSide::Right, link: 2 }, 3.0 * links),
+                (Setting::LinkMass { link: LinkId::new(ArmSide::Right, LinkIndex::SECOND) }, 3.0 * links),
             ]
             .into_iter()
             .enumerate()
@@ -101,7 +101,7 @@ proptest! {
             }
             let trace = outcome.trace.as_ref().expect("trace");
             prop_assert!(!trace.is_empty());
-            prop_assert!(trace.values.iter().all(|v| v.is_finite() || v.is_nan()));
+            prop_assert!(trace.rows.iter().flat_map(|r| r.values()).all(|v| v.is_finite() || v.is_nan()));
             if let Some(p) = &outcome.final_pose {
                 prop_assert!(p.error_m.is_finite() && p.x_m.is_finite());
             }

@@ -8,7 +8,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{duet, duet_in, root, shipped_scripts};
+use common::{FiniteMax, duet, duet_in, root, shipped_scripts};
 use serde_json::Value;
 
 /// `duet run ARGS --format json`: the exit code and summary.json's content.
@@ -40,10 +40,7 @@ fn carry_error(summary: &Value) -> f64 {
         .map(|p| num(p, "max_tip_error_m"))
         .collect();
     assert!(!carried.is_empty(), "no carrying phase");
-    carried.iter().fold(0.0, |a, &b| {
-        assert!(b.is_finite(), "non-finite tip error");
-        a.max(b)
-    })
+    carried.iter().fold(0.0, |a, &b| a.finite_max(b))
 }
 
 #[test]
@@ -313,8 +310,46 @@ fn a_link_that_runs_into_a_fixture_the_plan_did_not_know_is_a_collision() {
         })
         .expect("a collision");
     let (phase, time, side, link, obstacle, depth) = hit;
-    assert_eq!((side, link, obstacle.as_str()), (ArmSide::Left, 2, "post"));
-    assert_eq!(planned.plan.phases[phase].name, "approach");
+    assert_eq!(
+        (side, link, obstacle.as_str()),
+        (ArmSide::Left, duet::robot::LinkIndex::SECOND, "post")
+    );
+    assert_eq!(
+        planned.plan.phases[phase].kind,
+        duet::plan::PhaseKind::Approach
+    );
     assert!(time > 0.5 && time < 1.5 && depth > 0.002, "{time} {depth}");
     assert_eq!(outcome.status, duet::run::Status::Failed);
+}
+
+/// A controller that turns out torques that are not numbers fails the run
+/// on its first tick, and both arms' actuators report it: neither error
+/// hides the other.
+#[test]
+fn both_arms_report_a_torque_that_is_not_a_number() {
+    use duet::lang::{Context, check};
+    use duet::plant::{SimError, Subject};
+    use duet::robot::{ArmSide, Robot};
+    use duet::run::event::EventKind;
+    let path = root().join("tasks/pick_and_place.task");
+    let text = std::fs::read_to_string(path).expect("script");
+    let program = check(&text, Context::default()).program.expect("checks");
+    let robot = Robot::dual_planar();
+    let planned = duet::plan::plan(&program, &robot);
+    let mut setup = duet::run::config::setup(&program, &planned.plan, &Default::default());
+    setup.coord.vss.surface = f64::NAN;
+    let outcome = duet::run::run(&program, &robot, &planned.plan, &setup).expect("runs");
+    assert_eq!(outcome.status, duet::run::Status::Failed);
+    let sides: Vec<ArmSide> = outcome
+        .events
+        .iter()
+        .filter_map(|e| match &e.kind {
+            EventKind::Diverged(SimError::NonFinite {
+                subject: Subject::Arm { side, .. },
+                ..
+            }) if e.time == 0.0 => Some(*side),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(sides, ArmSide::BOTH, "{:?}", outcome.events);
 }

@@ -7,30 +7,12 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use duet::coord::ControllerKind;
+use duet::program::settings::ControllerChoice;
 use duet::report::summary::{Summary, summary, table};
 use duet::report::{self, Finding};
 use duet::run::{Outcome, Status, config::Choices};
 
 use super::{Context, ExitStatus, Format, output, script, set};
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ControllerArg {
-    Vss,
-    Pd,
-    #[value(name = "computed_torque")]
-    ComputedTorque,
-}
-
-impl From<ControllerArg> for ControllerKind {
-    fn from(c: ControllerArg) -> ControllerKind {
-        match c {
-            ControllerArg::Vss => ControllerKind::Vss,
-            ControllerArg::Pd => ControllerKind::Pd,
-            ControllerArg::ComputedTorque => ControllerKind::ComputedTorque,
-        }
-    }
-}
 
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
@@ -39,7 +21,7 @@ pub struct RunArgs {
     /// The controller: the decentralized sliding-mode law or a baseline.
     /// Default: the script's `controller` block, else vss.
     #[arg(long, value_enum)]
-    pub controller: Option<ControllerArg>,
+    pub controller: Option<ControllerChoice>,
     /// Make the simulated plant differ from what the script believes, as
     /// `sim { actual ... }` does, e.g. `--set crate.mass=1.5kg`, `--set
     /// left.m2=3.6kg`, `--set crate.friction=0.3` (repeatable, after the
@@ -94,7 +76,7 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
     }
     let plan = &planned.plan;
     let choices = Choices {
-        controller: args.controller.map(ControllerKind::from),
+        controller: args.controller,
         seed: args.seed,
         actual,
         record: args.out.is_some(),
@@ -120,7 +102,6 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
     };
     findings.extend(report::finding::of_run(plan, &outcome.events));
     report::sort(&mut findings);
-    let controller = setup.coord.controller.name();
     let plant = report::summary::plant(
         &script.file,
         program,
@@ -128,6 +109,7 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         &setup.actual,
         &args.set,
     );
+    let controller = setup.coord.controller;
     let mut summary = summary(&script.file, plan, &outcome, controller, args.seed, plant);
     summary.wall_time_s = started.elapsed().as_secs_f64();
     if let Some(dir) = &args.out {
@@ -143,6 +125,7 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
             plan,
             summary: &summary,
             trace: outcome.trace.as_ref(),
+            real: &setup.actual,
         };
         if let Err(e) = super::page::write(dir, "report.html", &duet::report::html::run_page(&page))
         {

@@ -9,6 +9,8 @@
 //! of the six local controllers in the same loop. Phases switch on the
 //! plan's clock. Details: docs/control.md.
 
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
 pub mod grip;
 pub mod sensor;
 
@@ -23,47 +25,17 @@ use crate::control::{
 };
 use crate::model::{ArmModel, Trig};
 use crate::plan::phases::TipMotion;
-use crate::plan::{Chain, Plan};
+use crate::plan::{Chain, PhaseKind, Plan};
 use crate::plant::{ArmState, TipSensor};
-use crate::robot::ArmSide;
-
-/// Which controller drives the arms.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ControllerKind {
-    /// Six local sliding-mode controllers (Level IV).
-    Vss,
-    /// Independent joint PD with gravity compensation.
-    Pd,
-    /// Centralized computed torque with the nominal model.
-    ComputedTorque,
-}
-
-impl ControllerKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            ControllerKind::Vss => "vss",
-            ControllerKind::Pd => "pd",
-            ControllerKind::ComputedTorque => "computed_torque",
-        }
-    }
-}
-
-/// Which tip force the local controllers compensate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ForceSource {
-    /// The sensor's reading (the method's interaction compensation).
-    Measured,
-    /// The plan's force.
-    Planned,
-}
+use crate::program::settings::{CompensationChoice, ControllerChoice};
+use crate::robot::{ArmSide, LinkId, Links};
 
 /// How the coordinator and the controllers are set up.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Config {
-    pub controller: ControllerKind,
+    pub controller: ControllerChoice,
+    /// The local controllers' gains, with the tip force they compensate.
     pub vss: Gains,
-    pub force_source: ForceSource,
     pub pd: Bandwidth,
     pub computed_torque: Bandwidth,
     /// The grip loop's gains; `None` leaves the references as planned.
@@ -72,8 +44,8 @@ pub struct Config {
     pub sensor_period: f64,
     pub sensor_noise: f64,
     pub seed: u64,
-    /// Δ_i per phase and link (left 1–3, right 1–3), rad/s².
-    pub bounds: Vec<[f64; 6]>,
+    /// Δ_i per phase and link, rad/s².
+    pub bounds: Vec<Links<f64>>,
 }
 
 /// What the coordinator reads from the plant at a tick.
@@ -96,16 +68,42 @@ impl Readings {
     }
 }
 
+/// What Level III hands the controllers at one tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Handed {
+    /// The force sensors' readings.
+    pub sensed: [Reading; 2],
+    /// Mean normal force of the two tips on the held object, N.
+    pub squeeze: f64,
+    /// The grip loop's shift of both tips into the object, m.
+    pub shift: f64,
+    pub inputs: Inputs,
+}
+
+/// The inputs of the controller that runs.
+// Made and read once a tick on the stack: boxing the larger one would
+// allocate every tick.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Inputs {
+    /// One per link, for the six local sliding-mode controllers.
+    Vss(Links<LinkInput>),
+    /// One per arm, for the joint PD baseline.
+    Pd([ArmInput; 2]),
+    /// One per arm, for the computed-torque baseline.
+    ComputedTorque([ArmInput; 2]),
+}
+
 /// What happened at one tick.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Tick {
     /// Commanded joint torques (before the actuators saturate them), N·m.
     pub torques: [Vector3<f64>; 2],
     /// The six local controllers' outputs (zero under a baseline).
-    pub links: [LinkOutput; 6],
+    pub links: Links<LinkOutput>,
     /// The reference input each link was given (r_i, or θ_ref for a
     /// baseline), rad.
-    pub reference: [f64; 6],
+    pub reference: Links<f64>,
     /// The force sensors' readings.
     pub sensed: [Reading; 2],
     /// Mean normal force of the two tips on the held object, N.
@@ -120,7 +118,7 @@ pub struct Coordinator<'p> {
     plan: &'p Plan,
     config: Config,
     models: [ArmModel; 2],
-    links: [LinkController; 6],
+    links: Links<LinkController>,
     pd: [JointPd; 2],
     computed_torque: ComputedTorque,
     sensors: [ForceSensor; 2],
@@ -141,24 +139,28 @@ impl<'p> Coordinator<'p> {
         let s = &plan.samples;
         let period = s.dt;
         let model = Discrete::new(plan.reference.omega, plan.reference.zeta, period);
-        let links = std::array::from_fn(|k| {
-            let (a, i) = (k / 3, k % 3);
-            let m = &models[a];
+        let links = Links::from_fn(|LinkId { arm, index: i }| {
+            let m = &models[arm];
             let constants = LinkConstants {
-                inertia: m.inertia_coefficients()[(i, i)],
+                inertia: m.link_inertias()[i],
                 gravity_moment: m.gravity() * m.gravity_moments()[i],
                 length: m.lengths()[i],
             };
-            let track = &s.arms[a];
+            let track = &s.arms[arm];
             let (theta, omega) = (track.theta[0][i], track.omega[0][i]);
             LinkController::new(constants, config.vss, model, theta, omega)
         });
-        let pd = std::array::from_fn(|a| {
-            let start = Vector3::from(s.arms[a].theta[0]);
-            JointPd::new(&models[a], &start, config.pd)
+        let pd = ArmSide::each(|side| {
+            let start = Vector3::from(s.arms[side].theta[0]);
+            JointPd::new(&models[side], &start, config.pd)
         });
-        let sensors = std::array::from_fn(|a| {
-            let seed = config.seed.wrapping_mul(2).wrapping_add(a as u64);
+        // Each sensor its own stream of noise: seeds 2s and 2s + 1.
+        let sensors = ArmSide::each(|side| {
+            let stream = match side {
+                ArmSide::Left => 0,
+                ArmSide::Right => 1,
+            };
+            let seed = config.seed.wrapping_mul(2).wrapping_add(stream);
             ForceSensor::new(config.sensor_period, config.sensor_noise, seed)
         });
         Coordinator {
@@ -178,13 +180,21 @@ impl<'p> Coordinator<'p> {
         &self.config
     }
 
-    /// The controllers' torques at sample `k` of the plan.
+    /// The controllers' torques at sample `k` of the plan: Level III, then
+    /// Level IV.
     pub fn tick(&mut self, k: usize, readings: &Readings) -> Tick {
+        let handed = self.coordinate(k, readings);
+        self.control(&handed)
+    }
+
+    /// Level III at sample `k`: reads the force sensors, runs the grip
+    /// loop, and works out what each controller is handed.
+    pub fn coordinate(&mut self, k: usize, readings: &Readings) -> Handed {
         let s = &self.plan.samples;
         let t = s.time[k];
         let phase_index = s.phase[k] as usize;
         let phase = &self.plan.phases[phase_index];
-        let sensed = [0, 1].map(|a| self.sensors[a].read(t, &readings.tips[a]));
+        let sensed = ArmSide::each(|side| self.sensors[side].read(t, &readings.tips[side]));
         let held = phase.object.map(|o| o.object);
         let on_held = |r: &Reading| match (held, r.object) {
             (Some(h), Some(o)) if h == o => r.normal.max(0.0),
@@ -192,100 +202,156 @@ impl<'p> Coordinator<'p> {
         };
         let squeeze = (on_held(&sensed[0]) + on_held(&sensed[1])) / 2.0;
         // The grip loop's shift, and the direction of each tip's push.
-        let shift = match (phase.chain, phase.tips) {
-            (Chain::Closed, [TipMotion::Held(gl), TipMotion::Held(gr)]) => {
-                for (a, g) in [gl, gr].iter().enumerate() {
-                    let angle = s.arms[a].tip[k][2] - g.phi_offset;
-                    self.normals[a] = -rotate(g.local_normal, angle);
+        let held = match (phase.chain, phase.tips) {
+            (Chain::Closed, [TipMotion::Held(gl), TipMotion::Held(gr)]) => Some([gl, gr]),
+            _ => None,
+        };
+        let shift = match phase.kind {
+            // The opening fades out what the hold left.
+            PhaseKind::Open => self.grip.open(t, phase.start, phase.duration()),
+            PhaseKind::Approach
+            | PhaseKind::Close
+            | PhaseKind::Squeeze
+            | PhaseKind::Lift
+            | PhaseKind::Move
+            | PhaseKind::Rotate
+            | PhaseKind::Place
+            | PhaseKind::Align
+            | PhaseKind::Insert
+            | PhaseKind::Unsqueeze
+            | PhaseKind::Retreat
+            | PhaseKind::Wait => match held {
+                Some(grasps) => {
+                    for side in ArmSide::BOTH {
+                        let g = grasps[side];
+                        let angle = s.arms[side].tip[k][2] - g.phi_offset;
+                        self.normals[side] = -rotate(g.local_normal, angle);
+                    }
+                    self.grip.hold(s.squeeze[k], squeeze, s.dt)
                 }
-                self.grip.hold(s.squeeze[k], squeeze, s.dt)
+                None => {
+                    self.grip.idle();
+                    0.0
+                }
+            },
+        };
+        // Each arm's planned angles, shifted by the grip loop.
+        let offsets = ArmSide::each(|side| {
+            let theta_plan = Vector3::from(s.arms[side].theta[k]);
+            if shift != 0.0 {
+                joint_shift(&self.models[side], &theta_plan, self.normals[side] * shift)
+            } else {
+                Vector3::zeros()
             }
-            _ if phase.name == "open" => self.grip.open(t, phase.start, phase.duration()),
-            _ => {
-                self.grip.idle();
-                0.0
+        });
+        let inputs = match self.config.controller {
+            ControllerChoice::Vss => {
+                let next = (k + 1).min(s.time.len() - 1);
+                let bounds = &self.config.bounds[phase_index];
+                let tip_force = ArmSide::each(|side| match self.config.vss.compensation {
+                    // Without compensation the force is not used.
+                    CompensationChoice::Measured | CompensationChoice::Off => sensed[side].force,
+                    CompensationChoice::Planned => Vector2::from(s.arms[side].contact[k]),
+                });
+                Inputs::Vss(Links::from_fn(|link| {
+                    let LinkId {
+                        arm: side,
+                        index: i,
+                    } = link;
+                    let (track, arm) = (&s.arms[side], &readings.arms[side]);
+                    let (trig, offset) = (&readings.trig[side], offsets[side]);
+                    let ff = track.coupling.get(k).copied().unwrap_or_default();
+                    LinkInput {
+                        theta: Angle {
+                            rad: arm.theta[i],
+                            sin: trig.s[i],
+                            cos: trig.c[i],
+                        },
+                        omega: arm.omega[i],
+                        reference: track.reference[k][i] + offset[i],
+                        reference_next: track.reference[next][i] + offset[i],
+                        feedforward: ff[i],
+                        tip_force: tip_force[side],
+                        bound: bounds[link],
+                    }
+                }))
+            }
+            ControllerChoice::Pd => Inputs::Pd(self.baseline_inputs(k, readings, &offsets)),
+            ControllerChoice::ComputedTorque => {
+                Inputs::ComputedTorque(self.baseline_inputs(k, readings, &offsets))
             }
         };
-        let mut tick = Tick {
+        Handed {
             sensed,
             squeeze,
             shift,
+            inputs,
+        }
+    }
+
+    /// Level IV: runs the controllers on what Level III handed them, and
+    /// maps the six local controllers' link inputs to joint torques.
+    pub fn control(&mut self, handed: &Handed) -> Tick {
+        let mut tick = Tick {
+            sensed: handed.sensed,
+            squeeze: handed.squeeze,
+            shift: handed.shift,
             ..Tick::default()
         };
-        let next = (k + 1).min(s.time.len() - 1);
-        for side in ArmSide::BOTH {
-            let a = side.index();
-            let track = &s.arms[a];
-            let theta_plan = Vector3::from(track.theta[k]);
-            let offset = if shift != 0.0 {
-                self.joint_shift(a, &theta_plan, self.normals[a] * shift)
-            } else {
-                Vector3::zeros()
-            };
-            let arm = &readings.arms[a];
-            let planned_force = Vector2::from(track.contact[k]);
-            tick.torques[a] = match self.config.controller {
-                ControllerKind::Vss => {
-                    let tip_force = match self.config.force_source {
-                        ForceSource::Measured => sensed[a].force,
-                        ForceSource::Planned => planned_force,
-                    };
-                    let ff = track.coupling.get(k).copied().unwrap_or_default();
-                    let mut u = Vector3::zeros();
-                    for i in 0..3 {
-                        let trig = &readings.trig[a];
-                        let input = LinkInput {
-                            theta: Angle {
-                                rad: arm.theta[i],
-                                sin: trig.s[i],
-                                cos: trig.c[i],
-                            },
-                            omega: arm.omega[i],
-                            reference: track.reference[k][i] + offset[i],
-                            reference_next: track.reference[next][i] + offset[i],
-                            feedforward: ff[i],
-                            tip_force,
-                            bound: self.config.bounds[phase_index][3 * a + i],
-                        };
-                        let out = self.links[3 * a + i].step(&input);
-                        tick.links[3 * a + i] = out;
-                        tick.reference[3 * a + i] = input.reference;
-                        u[i] = out.input;
-                    }
-                    ArmModel::generalized_to_torque(&u)
+        match &handed.inputs {
+            Inputs::Vss(inputs) => {
+                for (link, input) in inputs.iter() {
+                    let out = self.links[link].step(input);
+                    tick.links[link] = out;
+                    tick.reference[link] = input.reference;
                 }
-                kind => {
-                    let input = ArmInput {
-                        theta: arm.theta,
-                        omega: arm.omega,
-                        theta_ref: theta_plan + offset,
-                        omega_ref: Vector3::from(track.omega[k]),
-                        alpha_ref: Vector3::from(track.alpha[k]),
-                        tip_force: track.contact[k],
-                    };
-                    for i in 0..3 {
-                        tick.reference[3 * a + i] = input.theta_ref[i];
-                    }
-                    if kind == ControllerKind::Pd {
-                        self.pd[a].torques(&self.models[a], &input)
-                    } else {
-                        self.computed_torque.torques(&self.models[a], &input)
-                    }
+                for side in ArmSide::BOTH {
+                    let u = Vector3::from(tick.links.arm(side).map(|out| out.input));
+                    tick.torques[side] = ArmModel::generalized_to_torque(&u);
                 }
-            };
+            }
+            Inputs::Pd(inputs) => {
+                for side in ArmSide::BOTH {
+                    *tick.reference.arm_mut(side) = inputs[side].theta_ref.into();
+                    tick.torques[side] = self.pd[side].torques(&self.models[side], &inputs[side]);
+                }
+            }
+            Inputs::ComputedTorque(inputs) => {
+                for side in ArmSide::BOTH {
+                    *tick.reference.arm_mut(side) = inputs[side].theta_ref.into();
+                    let model = &self.models[side];
+                    tick.torques[side] = self.computed_torque.torques(model, &inputs[side]);
+                }
+            }
         }
         tick
     }
 
-    /// The joint offsets that move arm `a`'s tip by `dp` at the planned pose
-    /// `theta`, its angle kept: link 3 stays, links 1 and 2 solve the 2×2
-    /// position Jacobian, whose determinant is L₁L₂·sin(θ₂ − θ₁).
-    fn joint_shift(&self, a: usize, theta: &Vector3<f64>, dp: Vector2<f64>) -> Vector3<f64> {
-        joint_shift(&self.models[a], theta, dp)
+    /// What the baseline of each arm is handed at sample `k`: its state, and
+    /// the planned motion with the angles shifted by `offsets`.
+    fn baseline_inputs(
+        &self,
+        k: usize,
+        readings: &Readings,
+        offsets: &[Vector3<f64>; 2],
+    ) -> [ArmInput; 2] {
+        ArmSide::each(|side| {
+            let (track, arm) = (&self.plan.samples.arms[side], &readings.arms[side]);
+            ArmInput {
+                theta: arm.theta,
+                omega: arm.omega,
+                theta_ref: Vector3::from(track.theta[k]) + offsets[side],
+                omega_ref: Vector3::from(track.omega[k]),
+                alpha_ref: Vector3::from(track.alpha[k]),
+                tip_force: track.contact[k],
+            }
+        })
     }
 }
 
-/// See [`Coordinator::joint_shift`].
+/// The joint offsets that move the tip of the arm of `model` by `dp` at the
+/// planned pose `theta`, its angle kept: link 3 stays, links 1 and 2 solve
+/// the 2×2 position Jacobian, whose determinant is L₁L₂·sin(θ₂ − θ₁).
 fn joint_shift(model: &ArmModel, theta: &Vector3<f64>, dp: Vector2<f64>) -> Vector3<f64> {
     let l = model.lengths();
     let (s1, c1) = crate::model::sin_cos(theta[0]);

@@ -14,7 +14,9 @@ use crate::lang::diag::NameKind;
 use crate::lang::settings::{self, SpecKind};
 use crate::lang::units::{Dim, Unit};
 use crate::lang::wording::{quantity, round};
+use crate::plan::closest_to_limit;
 use crate::program::{FixtureShape, Vec2};
+use crate::robot::{ArmSide, Links};
 use crate::span::Span;
 
 /// The hover at byte `offset`: its text (Markdown) and the span it is about.
@@ -286,7 +288,7 @@ fn planned_step(head: &str, summary: &PlanSummary, step: &StepInfo) -> String {
         let _ = write!(
             out,
             "\n\n`{}` {} s → {} s, {}{chain}",
-            p.name,
+            p.kind.name(),
             round(p.start, 3),
             round(p.end, 3),
             arms(p.arms)
@@ -320,20 +322,15 @@ fn arms(arms: [bool; 2]) -> &'static str {
 
 fn phase_figures(out: &mut String, p: &PhaseSummary) {
     let mut torques = Vec::new();
-    for (side, name) in [(0, "left"), (1, "right")] {
+    for side in ArmSide::BOTH {
         if !p.arms[side] {
             continue;
         }
-        let peaks = p.peak_torque[side];
-        let limits = p.torque_limit[side];
-        // The joint closest to its limit.
-        let (j, ratio) = (0..3)
-            .map(|j| (j, peaks[j] / limits[j]))
-            .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+        let peaks = p.peak_torque.arm(side);
+        let (j, ratio) = closest_to_limit(peaks, p.torque_limit.arm(side));
         torques.push(format!(
-            "{name} {} N·m at joint {} (margin {} %)",
+            "{side} {} N·m at joint {j} (margin {} %)",
             round(peaks[j], 2),
-            j + 1,
             round(100.0 * (1.0 - ratio), 0)
         ));
     }
@@ -346,20 +343,17 @@ fn phase_figures(out: &mut String, p: &PhaseSummary) {
     } else {
         let _ = write!(out, "\n- squeeze: {} N → {} N", round(lo, 2), round(hi, 2));
     }
-    let links = |v: &[f64; 6], k: usize| {
-        format!(
-            "{}, {}, {}",
-            round(v[k], 1),
-            round(v[k + 1], 1),
-            round(v[k + 2], 1)
-        )
+    let links = |v: &Links<f64>, side: ArmSide| {
+        let [a, b, c] = v.arm(side).map(|x| round(x, 1));
+        format!("{a}, {b}, {c}")
     };
+    let (left, right) = (ArmSide::Left, ArmSide::Right);
     let _ = write!(
         out,
         "\n- interaction bound Δ (rad/s²): left {}; right {} (Δu: left {}; right {})",
-        links(&p.delta, 0),
-        links(&p.delta, 3),
-        links(&p.unmeasured, 0),
-        links(&p.unmeasured, 3)
+        links(&p.delta, left),
+        links(&p.delta, right),
+        links(&p.unmeasured, left),
+        links(&p.unmeasured, right)
     );
 }

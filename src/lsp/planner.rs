@@ -11,10 +11,10 @@ use std::sync::{Arc, Condvar, Mutex};
 use crossbeam_channel::Sender;
 use lsp_types::Uri;
 
-use crate::plan::Chain;
+use crate::plan::{Chain, PhaseKind};
 use crate::program::Program;
 use crate::report::Finding;
-use crate::robot::{ArmSide, Robot};
+use crate::robot::{Links, Robot};
 use crate::span::Span;
 
 /// A version of a document to plan.
@@ -48,21 +48,21 @@ pub struct PlanSummary {
 
 #[derive(Debug, Clone)]
 pub struct PhaseSummary {
-    pub name: &'static str,
+    pub kind: PhaseKind,
     /// The step it comes from.
     pub span: Span,
     pub start: f64,
     pub end: f64,
     pub arms: [bool; 2],
     pub chain: Chain,
-    /// Largest |T_j| per arm and joint, N·m, and the joints' limits.
-    pub peak_torque: [[f64; 3]; 2],
-    pub torque_limit: [[f64; 3]; 2],
+    /// Largest |T_j| per joint, N·m, and the joints' limits.
+    pub peak_torque: Links<f64>,
+    pub torque_limit: Links<f64>,
     /// The grip force at the phase's start and end, N.
     pub squeeze: (f64, f64),
-    /// Δ_i and Δ_iu per link (left 1–3, right 1–3), rad/s².
-    pub delta: [f64; 6],
-    pub unmeasured: [f64; 6],
+    /// Δ_i and Δ_iu per link, rad/s².
+    pub delta: Links<f64>,
+    pub unmeasured: Links<f64>,
 }
 
 #[derive(Default)]
@@ -155,27 +155,25 @@ fn work(queue: &(Mutex<Queue>, Condvar), done: &Sender<Planned>) {
 pub fn plan(program: &Program, robot: &Robot) -> (Vec<Finding>, PlanSummary) {
     let planned = crate::plan::plan(program, robot);
     let findings = crate::report::finding::of_plan(program, &planned.issues);
-    let limits = ArmSide::BOTH.map(|s| robot.arm(s).links.map(|l| l.torque_limit));
+    let limits = Links::from_fn(|l| robot.arm(l.arm).links[l.index].torque_limit);
+    let unknown = Links::splat(f64::NAN);
     let plan = &planned.plan;
     let phases = plan
         .phases
         .iter()
         .enumerate()
         .map(|(i, p)| PhaseSummary {
-            name: p.name,
+            kind: p.kind,
             span: p.span,
             start: p.start,
             end: p.end,
             arms: p.arms,
             chain: p.chain,
-            peak_torque: plan
-                .stats
-                .get(i)
-                .map_or([[f64::NAN; 3]; 2], |s| s.peak_torque),
+            peak_torque: plan.stats.get(i).map_or(unknown, |s| s.peak_torque),
             torque_limit: limits,
             squeeze: (p.squeeze.start, p.squeeze.end),
-            delta: plan.delta.get(i).copied().unwrap_or([f64::NAN; 6]),
-            unmeasured: plan.unmeasured.get(i).copied().unwrap_or([f64::NAN; 6]),
+            delta: plan.delta.get(i).copied().unwrap_or(unknown),
+            unmeasured: plan.unmeasured.get(i).copied().unwrap_or(unknown),
         })
         .collect();
     let issues = findings.iter().map(|f| (f.span, f.error.code())).collect();

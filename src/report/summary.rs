@@ -5,11 +5,13 @@
 use std::fmt::Write as _;
 
 use super::SourceFile;
+use crate::lang::diag::Severity;
 use crate::lang::units::Dim;
 use crate::lang::wording::quantity;
 use crate::plan::Plan;
 use crate::program::Program;
 use crate::program::actual::{Origin, RealPlant};
+use crate::program::settings::ControllerChoice;
 use crate::robot::Robot;
 use crate::run::metrics::nan_max;
 use crate::run::{Outcome, Status};
@@ -18,7 +20,7 @@ use crate::run::{Outcome, Status};
 pub struct Summary {
     pub script: String,
     pub status: Status,
-    pub controller: &'static str,
+    pub controller: ControllerChoice,
     pub seed: u64,
     /// Where the simulated plant differs from what the script believes.
     pub plant: Vec<PlantJson>,
@@ -190,7 +192,7 @@ pub struct PhaseJson {
 pub struct EventJson {
     pub kind: &'static str,
     pub code: &'static str,
-    pub severity: &'static str,
+    pub severity: Severity,
     pub time_s: f64,
     pub line: usize,
     pub message: String,
@@ -200,7 +202,7 @@ pub fn summary(
     file: &SourceFile,
     plan: &Plan,
     outcome: &Outcome,
-    controller: &'static str,
+    controller: ControllerChoice,
     seed: u64,
     plant: Vec<PlantJson>,
 ) -> Summary {
@@ -215,7 +217,7 @@ pub fn summary(
         .zip(&outcome.figures)
         .enumerate()
         .map(|(i, (p, f))| PhaseJson {
-            name: p.name,
+            name: p.kind.name(),
             line: line(i),
             start_s: p.start,
             end_s: p.end,
@@ -238,11 +240,7 @@ pub fn summary(
             EventJson {
                 kind: e.kind.name(),
                 code: super::run_wording::code(&e.kind),
-                severity: if e.kind.is_failure() {
-                    "error"
-                } else {
-                    "warning"
-                },
+                severity: super::finding::event_severity(&e.kind),
                 time_s: e.time,
                 line: line(e.phase),
                 message: wording.message,

@@ -8,8 +8,10 @@
 //! [`crate::plant`] never check them again.
 
 mod file;
+mod link;
 
 pub use file::{RobotFileError, RobotProblem};
+pub use link::{LinkId, LinkIndex, Links};
 
 /// Whether an arm (with the gravity of its robot) can start at its home pose:
 /// `Err` says why not.
@@ -20,23 +22,25 @@ use serde::{Deserialize, Serialize};
 
 /// Which of the two arms. In robot files, scripts and JSON it is written
 /// `left` or `right`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum ArmSide {
-    Left,
-    Right,
+    Left = 0,
+    Right = 1,
 }
 
 impl ArmSide {
-    /// Both sides, in index order.
+    /// Both sides, left first: the order of per-arm arrays (`[T; 2]`, which
+    /// an `ArmSide` indexes).
     pub const BOTH: [ArmSide; 2] = [ArmSide::Left, ArmSide::Right];
 
-    /// 0 for the left arm, 1 for the right: the index of per-arm arrays.
-    pub fn index(self) -> usize {
-        match self {
-            ArmSide::Left => 0,
-            ArmSide::Right => 1,
-        }
+    /// What `f` gives each arm, left first: `ArmSide::BOTH.map(f)`, written
+    /// out for the loops that run every tick (an array's `map` is not
+    /// always inlined).
+    #[inline]
+    pub fn each<T>(mut f: impl FnMut(ArmSide) -> T) -> [T; 2] {
+        [f(ArmSide::Left), f(ArmSide::Right)]
     }
 
     /// The name used in files and messages.

@@ -10,9 +10,9 @@ use super::event::{Event, EventKind, Tolerances};
 use crate::coord::Tick;
 use crate::model::ArmModel;
 use crate::plan::phases::Phase;
-use crate::plan::{Chain, Plan};
+use crate::plan::{Chain, PhaseKind, Plan};
 use crate::plant::{FixtureBox, Plant};
-use crate::robot::{ArmSide, Robot};
+use crate::robot::{ArmSide, LinkId, LinkIndex, Links, Robot};
 
 /// The held object's place in the frame of the two tips: its centre, and
 /// the direction from tip to tip with the object's angle (the turn is worked
@@ -61,11 +61,12 @@ pub struct Watch<'a> {
     halves: Vec<Vector2<f64>>,
     hold: Option<Relative>,
     off_contact: [f64; 2],
-    saturated_for: [[f64; 3]; 2],
+    /// How long each actuator has been at its limit, s.
+    saturated_for: Links<f64>,
     /// Per arm, how far its links may still move before the collision
     /// check needs another look, m.
     clear_for: [f64; 2],
-    pub events: Vec<Event>,
+    events: Vec<Event>,
 }
 
 /// How far a segment is from a box (negative inside, by its deepest point),
@@ -104,14 +105,20 @@ impl<'a> Watch<'a> {
             halves,
             hold: None,
             off_contact: [0.0; 2],
-            saturated_for: [[0.0; 3]; 2],
+            saturated_for: Links::default(),
             clear_for: [0.0; 2],
             events: Vec::new(),
         }
     }
 
     fn push(&mut self, phase: usize, time: f64, kind: EventKind) {
-        self.events.push(Event { phase, time, kind });
+        self.report(Event { phase, time, kind });
+    }
+
+    /// Records an event the watchdog did not see itself (the plant's
+    /// failures).
+    pub fn report(&mut self, event: Event) {
+        self.events.push(event);
     }
 
     /// Whether an event so far fails the run.
@@ -119,22 +126,33 @@ impl<'a> Watch<'a> {
         self.events.iter().any(|e| e.kind.is_failure())
     }
 
+    /// Every event, in the order they happened.
+    pub fn into_events(self) -> Vec<Event> {
+        self.events
+    }
+
     /// Looks at the plant after tick `k` set its torques; `joints` are both
-    /// arms' joint and tip positions now.
-    pub fn check(&mut self, k: usize, plant: &Plant, tick: &Tick, joints: &[[Vector2<f64>; 4]; 2]) {
+    /// arms' joint and tip positions now, and `tip_error` each tip's
+    /// distance from its planned position, m.
+    pub fn check(
+        &mut self,
+        k: usize,
+        plant: &Plant,
+        tick: &Tick,
+        joints: &[[Vector2<f64>; 4]; 2],
+        tip_error: &[f64; 2],
+    ) {
         let s = &self.plan.samples;
         let (t, dt) = (s.time[k], s.dt);
         let index = s.phase[k] as usize;
         let phase = &self.plan.phases[index];
         let mut tips = [Vector2::zeros(); 2];
         for side in ArmSide::BOTH {
-            let a = side.index();
             let arm = plant.arm(side);
-            let limits = self.models[a].check_limits(&arm.theta);
-            let joints = joints[a];
-            tips[a] = joints[3];
-            let planned = s.arms[a].tip[k];
-            let error = (joints[3] - Vector2::new(planned[0], planned[1])).norm();
+            let limits = self.models[side].check_limits(&arm.theta);
+            let joints = joints[side];
+            tips[side] = joints[3];
+            let error = tip_error[side];
             if error.is_nan() || error > self.tolerances.tracking {
                 let tolerance = self.tolerances.tracking;
                 self.push(
@@ -164,24 +182,24 @@ impl<'a> Watch<'a> {
             self.saturation(index, t, dt, side, plant);
             self.collisions(index, t, side, &joints, plant, phase);
         }
-        self.grip(index, t, dt, phase, plant, tick, &tips);
+        self.grip(k, plant, tick, &tips);
     }
 
     fn saturation(&mut self, index: usize, t: f64, dt: f64, side: ArmSide, plant: &Plant) {
-        let a = side.index();
-        let limits = self.models[a].torque_limits();
+        let limits = self.models[side].torque_limits();
         let flags = plant.saturated(side);
-        for j in 0..3 {
-            let before = self.saturated_for[a][j];
-            if flags[j] {
-                self.saturated_for[a][j] += dt;
-                let now = self.saturated_for[a][j];
+        for joint in LinkIndex::ALL {
+            let link = LinkId::new(side, joint);
+            let before = self.saturated_for[link];
+            if flags[joint] {
+                self.saturated_for[link] += dt;
+                let now = self.saturated_for[link];
                 if before <= self.tolerances.saturation && now > self.tolerances.saturation {
                     let kind = EventKind::Saturated {
                         side,
-                        joint: j + 1,
+                        joint,
                         duration: now,
-                        limit: limits[j],
+                        limit: limits[joint],
                         failed: true,
                     };
                     self.push(index, t, kind);
@@ -190,14 +208,14 @@ impl<'a> Watch<'a> {
                 if before > 0.0 && before <= self.tolerances.saturation {
                     let kind = EventKind::Saturated {
                         side,
-                        joint: j + 1,
+                        joint,
                         duration: before,
-                        limit: limits[j],
+                        limit: limits[joint],
                         failed: false,
                     };
                     self.push(index, t, kind);
                 }
-                self.saturated_for[a][j] = 0.0;
+                self.saturated_for[link] = 0.0;
             }
         }
     }
@@ -216,26 +234,28 @@ impl<'a> Watch<'a> {
         // r·|ω| (half again for what the velocities may gain within a tick);
         // while all that cannot close the clearance of the last look, no
         // link can be in anything.
-        let a = side.index();
         let omega = plant.arm(side).omega;
-        let lengths = self.models[a].lengths();
-        let mut speed: f64 = (0..3).map(|i| lengths[i] * omega[i].abs()).sum();
+        let lengths = self.models[side].lengths();
+        let mut speed: f64 = LinkIndex::ALL
+            .iter()
+            .map(|&i| lengths[i] * omega[i].abs())
+            .sum();
         for (o, half) in self.halves.iter().enumerate() {
             if let Some(body) = plant.object(o) {
                 speed += body.velocity.norm() + half.norm() * body.omega.abs();
             }
         }
         let moved = 1.5 * speed * self.plan.samples.dt;
-        if self.clear_for[a] > moved {
-            self.clear_for[a] -= moved;
+        if self.clear_for[side] > moved {
+            self.clear_for[side] -= moved;
             return;
         }
         let pad = self.robot.contact.pad_radius;
         let held = phase.object.map(|o| o.object);
         let mut clearance = LOOK;
-        for link in 0..3 {
-            let (p, mut q) = (joints[link], joints[link + 1]);
-            if link == 2 {
+        for link in LinkIndex::ALL {
+            let (p, mut q) = link.ends(joints);
+            if link == LinkIndex::LAST {
                 // The pad at the tip touches things on purpose.
                 let d = q - p;
                 let len = d.norm();
@@ -259,7 +279,7 @@ impl<'a> Watch<'a> {
                 let (Some(body), Some(name)) = (plant.object(o), plant.object_name(o)) else {
                     continue;
                 };
-                if held == Some(o) && link == 2 {
+                if held == Some(o) && link == LinkIndex::LAST {
                     continue;
                 }
                 let half = self.halves.get(o).copied().unwrap_or_default();
@@ -273,7 +293,7 @@ impl<'a> Watch<'a> {
             if let Some((obstacle, depth)) = hit {
                 let kind = EventKind::Collision {
                     side,
-                    link: link + 1,
+                    link,
                     obstacle,
                     depth,
                 };
@@ -281,41 +301,47 @@ impl<'a> Watch<'a> {
             }
         }
         // Skipped ticks could not reach past the tolerance.
-        self.clear_for[a] = clearance + self.tolerances.collision - moved;
+        self.clear_for[side] = clearance + self.tolerances.collision - moved;
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn grip(
-        &mut self,
-        index: usize,
-        t: f64,
-        dt: f64,
-        phase: &Phase,
-        plant: &Plant,
-        tick: &Tick,
-        tips: &[Vector2<f64>; 2],
-    ) {
+    /// The held object at tick `k`: slipping, dropped, jammed, or a tip off
+    /// it for too long.
+    fn grip(&mut self, k: usize, plant: &Plant, tick: &Tick, tips: &[Vector2<f64>; 2]) {
+        let s = &self.plan.samples;
+        let (t, dt, index) = (s.time[k], s.dt, s.phase[k] as usize);
+        let phase = &self.plan.phases[index];
         let Some(motion) = phase.object.filter(|_| phase.chain == Chain::Closed) else {
             self.hold = None;
             self.off_contact = [0.0; 2];
             return;
         };
         let object = motion.object;
-        // The grip is made in `squeeze` and given up in `unsqueeze`.
-        if matches!(phase.name, "squeeze" | "unsqueeze") {
-            if phase.name == "unsqueeze" {
+        // The grip is made in `squeeze` and given up in `unsqueeze`; in an
+        // insertion an object held back is a jam, not a slip.
+        let inserting = match phase.kind {
+            PhaseKind::Squeeze => return,
+            PhaseKind::Unsqueeze => {
                 self.hold = None;
+                return;
             }
-            return;
-        }
+            PhaseKind::Insert => true,
+            PhaseKind::Approach
+            | PhaseKind::Close
+            | PhaseKind::Lift
+            | PhaseKind::Move
+            | PhaseKind::Rotate
+            | PhaseKind::Place
+            | PhaseKind::Align
+            | PhaseKind::Open
+            | PhaseKind::Retreat
+            | PhaseKind::Wait => false,
+        };
         let name = || plant.object_name(object).unwrap_or("").to_string();
         let now = relative(plant, object, tips);
         match (self.hold, now) {
             (None, Some(r)) => self.hold = Some(r),
             (Some(r0), Some(r)) => {
                 let slip = ((r.along - r0.along).powi(2) + (r.across - r0.across).powi(2)).sqrt();
-                // In an insertion, an object held back is a jam, checked below.
-                let inserting = phase.name == "insert";
                 if !inserting && (slip.is_nan() || slip > self.tolerances.slip) {
                     let turn = r.turn() - r0.turn();
                     let tolerance = self.tolerances.slip;
@@ -332,23 +358,18 @@ impl<'a> Watch<'a> {
         }
         let mut lost = 0;
         for side in ArmSide::BOTH {
-            let a = side.index();
-            if tick.sensed[a].object == Some(object) {
-                self.off_contact[a] = 0.0;
+            if tick.sensed[side].object == Some(object) {
+                self.off_contact[side] = 0.0;
             } else {
-                self.off_contact[a] += dt;
-                if self.off_contact[a] > self.tolerances.contact_loss {
+                self.off_contact[side] += dt;
+                if self.off_contact[side] > self.tolerances.contact_loss {
                     lost += 1;
                 }
             }
         }
-        // Where the plan has the object matters only for these two checks.
-        let planned = if lost == 2 || phase.name == "insert" {
-            crate::plan::sample::evaluate(phase, t - phase.start, self.robot).object
-        } else {
-            None
-        };
-        if let (Some((pose, _, _)), Some(body)) = (planned, plant.object(object)) {
+        // Where the plan has the object now, as it keeps it.
+        let planned = s.objects.get(object).and_then(|poses| poses.get(k));
+        if let (Some(pose), Some(body)) = (planned, plant.object(object)) {
             let below = pose[1] - body.position.y;
             if lost == 2 && below > 0.01 {
                 self.push(
@@ -361,7 +382,7 @@ impl<'a> Watch<'a> {
                 );
                 return;
             }
-            if phase.name == "insert" {
+            if inserting {
                 let behind = (Vector2::new(pose[0], pose[1]) - body.position).norm();
                 if behind > self.tolerances.jam {
                     let force = tick.squeeze;
@@ -378,11 +399,10 @@ impl<'a> Watch<'a> {
             }
         }
         for side in ArmSide::BOTH {
-            let a = side.index();
-            if self.off_contact[a] > self.tolerances.contact_loss
-                && self.off_contact[a] - dt <= self.tolerances.contact_loss
+            if self.off_contact[side] > self.tolerances.contact_loss
+                && self.off_contact[side] - dt <= self.tolerances.contact_loss
             {
-                let duration = self.off_contact[a];
+                let duration = self.off_contact[side];
                 let kind = EventKind::ContactLost {
                     side,
                     object: name(),

@@ -6,22 +6,16 @@ use nalgebra::{Vector2, Vector3};
 use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::program::Program;
-use crate::robot::{ArmSide, Robot};
+use crate::program::actual::RealPlant;
+use crate::robot::{ArmSide, LinkId, LinkIndex};
 use crate::run::Trace;
+use crate::run::trace::LinkRow;
 
 /// Buckets a time plot keeps per curve: each holds the smallest and the
 /// largest value of its span of ticks, so chattering keeps its envelope.
 pub const PLOT_BUCKETS: usize = 500;
 /// Most frames the replay embeds.
 pub const REPLAY_FRAMES: usize = 600;
-
-/// Values per link per trace row, in the trace's order.
-const PER_LINK: usize = 7;
-const THETA: usize = 0;
-const MODEL: usize = 2;
-const SIGMA: usize = 4;
-const TORQUE: usize = 6;
-const FORCES: usize = 6 * PER_LINK;
 
 /// One motion as the pages see it, from a run or from a plan.
 pub struct Motion<'a> {
@@ -64,48 +58,56 @@ impl<'a> Motion<'a> {
         matches!(self.source, Source::Run(_))
     }
 
-    /// Link `l`'s (0–5: left 1–3, right 1–3) angle at tick `k`, rad.
-    pub fn theta(&self, k: usize, l: usize) -> f64 {
+    /// What link `l` did at tick `k` in a run (none in a plan).
+    fn run_link(&self, k: usize, l: LinkId) -> Option<LinkRow> {
         match self.source {
-            Source::Run(t) => t.row(k)[PER_LINK * l + THETA],
-            Source::Plan(p) => p.samples.arms[l / 3].theta[k][l % 3],
+            Source::Run(t) => t.rows.get(k).map(|r| r.links[l]),
+            Source::Plan(_) => None,
+        }
+    }
+
+    /// Link `l`'s angle at tick `k`, rad.
+    pub fn theta(&self, k: usize, l: LinkId) -> f64 {
+        match self.source {
+            Source::Run(_) => self.run_link(k, l).map_or(f64::NAN, |r| r.theta),
+            Source::Plan(p) => p.samples.arms[l.arm].theta[k][l.index],
         }
     }
 
     /// The reference model's state x̂ of link `l` (a run's only).
-    pub fn model(&self, k: usize, l: usize) -> f64 {
-        match self.source {
-            Source::Run(t) => t.row(k)[PER_LINK * l + MODEL],
-            Source::Plan(_) => f64::NAN,
-        }
+    pub fn model(&self, k: usize, l: LinkId) -> f64 {
+        self.run_link(k, l).map_or(f64::NAN, |r| r.model)
     }
 
     /// The sliding surface σ of link `l` (a run's only), rad/s.
-    pub fn sigma(&self, k: usize, l: usize) -> f64 {
-        match self.source {
-            Source::Run(t) => t.row(k)[PER_LINK * l + SIGMA],
-            Source::Plan(_) => f64::NAN,
-        }
+    pub fn sigma(&self, k: usize, l: LinkId) -> f64 {
+        self.run_link(k, l).map_or(f64::NAN, |r| r.sigma)
+    }
+
+    /// The width φ of link `l`'s boundary layer as its controller used it
+    /// (a run's only), rad/s.
+    pub fn phi(&self, k: usize, l: LinkId) -> f64 {
+        self.run_link(k, l).map_or(f64::NAN, |r| r.phi)
     }
 
     /// Joint torque of link `l`: applied in a run, needed in a plan, N·m.
-    pub fn torque(&self, k: usize, l: usize) -> f64 {
+    pub fn torque(&self, k: usize, l: LinkId) -> f64 {
         match self.source {
-            Source::Run(t) => t.row(k)[PER_LINK * l + TORQUE],
-            Source::Plan(p) => p.samples.arms[l / 3].torque[k][l % 3],
+            Source::Run(_) => self.run_link(k, l).map_or(f64::NAN, |r| r.torque),
+            Source::Plan(p) => p.samples.arms[l.arm].torque[k][l.index],
         }
     }
 
-    /// The force on tip `a` (0 left, 1 right): measured in a run, planned
+    /// The force on the tip of arm `side`: measured in a run, planned
     /// contact force in a plan, N.
-    pub fn force(&self, k: usize, a: usize) -> Vector2<f64> {
+    pub fn force(&self, k: usize, side: ArmSide) -> Vector2<f64> {
         match self.source {
-            Source::Run(t) => {
-                let r = t.row(k);
-                Vector2::new(r[FORCES + 2 * a], r[FORCES + 2 * a + 1])
-            }
+            Source::Run(t) => t
+                .rows
+                .get(k)
+                .map_or(Vector2::repeat(f64::NAN), |r| r.forces[side]),
             Source::Plan(p) => {
-                let c = p.samples.arms[a].contact[k];
+                let c = p.samples.arms[side].contact[k];
                 Vector2::new(c[0], c[1])
             }
         }
@@ -114,14 +116,48 @@ impl<'a> Motion<'a> {
     /// The pose of the phase's object (x, y, angle), if the run has it.
     pub fn object(&self, k: usize) -> Option<Vector3<f64>> {
         match self.source {
-            Source::Run(t) => {
-                let r = t.row(k);
-                let v = Vector3::new(r[FORCES + 4], r[FORCES + 5], r[FORCES + 6]);
-                (!v.x.is_nan()).then_some(v)
-            }
+            Source::Run(t) => t
+                .rows
+                .get(k)
+                .and_then(|r| r.object)
+                .filter(|v| !v.x.is_nan()),
             Source::Plan(_) => None,
         }
     }
+}
+
+/// The boundary layer ±φ of link `l`, as (t, −φ, φ): the trace's φ, one
+/// point at each end of every stretch of ticks with the same φ (it changes
+/// only where a phase does), so that the band is the controller's φ at every
+/// tick and a straight line between two ticks. Ticks with a φ that is not a
+/// number are left out. `None` when φ is zero at every tick (the literal
+/// law, the baselines, `boundary 0`) and for a plan.
+pub fn boundary_band(motion: &Motion, l: LinkId) -> Option<Vec<(f64, f64, f64)>> {
+    let mut points: Vec<(f64, f64, f64)> = Vec::new();
+    // The stretch being drawn: its φ and the time of its last tick.
+    let mut open: Option<(f64, f64)> = None;
+    let end = |points: &mut Vec<(f64, f64, f64)>, open: Option<(f64, f64)>| {
+        if let Some((phi, last)) = open
+            && points.last().is_none_or(|p| p.0 != last)
+        {
+            points.push((last, -phi, phi));
+        }
+    };
+    for k in 0..motion.len() {
+        let (t, phi) = (motion.time[k], motion.phi(k, l));
+        match open {
+            Some((same, _)) if same == phi => open = Some((phi, t)),
+            _ => {
+                end(&mut points, open);
+                open = (!phi.is_nan()).then_some((phi, t));
+                if !phi.is_nan() {
+                    points.push((t, -phi, phi));
+                }
+            }
+        }
+    }
+    end(&mut points, open);
+    points.iter().any(|p| p.2 != 0.0).then_some(points)
 }
 
 /// The planned squeeze at tick `k` of the plan, N.
@@ -129,18 +165,13 @@ pub fn planned_squeeze(plan: &Plan, k: usize) -> f64 {
     plan.samples.squeeze.get(k).copied().unwrap_or(f64::NAN)
 }
 
-/// The planned pose of the object that phase `index` moves, `time` s into
-/// the plan.
-pub fn planned_object(
-    plan: &Plan,
-    robot: &Robot,
-    index: usize,
-    time: f64,
-) -> Option<(usize, Vector3<f64>)> {
-    let phase = plan.phases.get(index)?;
-    let motion = phase.object?;
-    let snap = crate::plan::sample::evaluate(phase, time - phase.start, robot);
-    snap.object.map(|(p, _, _)| (motion.object, p))
+/// The planned pose of the object that phase `index` moves, at sample `k`
+/// of the plan (a run's tick `k` is the plan's sample `k`), as the plan
+/// keeps it.
+pub fn planned_object(plan: &Plan, index: usize, k: usize) -> Option<(usize, Vector3<f64>)> {
+    let motion = plan.phases.get(index)?.object?;
+    let pose = plan.samples.objects.get(motion.object)?.get(k)?;
+    Some((motion.object, Vector3::from(*pose)))
 }
 
 /// Thins `y` over `time` into (t, y) points: per bucket of ticks the first
@@ -195,13 +226,8 @@ pub fn frame_ticks(n: usize) -> Vec<usize> {
 /// The joints and tips of both arms at tick `k`.
 pub fn arm_points(motion: &Motion, models: &[ArmModel; 2], k: usize) -> [[Vector2<f64>; 4]; 2] {
     ArmSide::BOTH.map(|side| {
-        let a = side.index();
-        let theta = Vector3::new(
-            motion.theta(k, 3 * a),
-            motion.theta(k, 3 * a + 1),
-            motion.theta(k, 3 * a + 2),
-        );
-        models[a].joint_positions(&theta)
+        let theta = Vector3::from(LinkIndex::ALL.map(|i| motion.theta(k, LinkId::new(side, i))));
+        models[side].joint_positions(&theta)
     })
 }
 
@@ -223,14 +249,14 @@ impl Objects {
     }
 
     /// Moves on to tick `k`.
-    pub fn update(&mut self, motion: &Motion, plan: &Plan, robot: &Robot, k: usize) {
+    pub fn update(&mut self, motion: &Motion, plan: &Plan, k: usize) {
         let index = motion.phase[k] as usize;
         let object = plan.phases.get(index).and_then(|p| p.object);
         let Some(o) = object else { return };
         let pose = if motion.is_run() {
             motion.object(k)
         } else {
-            planned_object(plan, robot, index, motion.time[k]).map(|(_, p)| p)
+            planned_object(plan, index, k).map(|(_, p)| p)
         };
         if let (Some(p), Some(slot)) = (pose, self.poses.get_mut(o.object)) {
             *slot = p;
@@ -252,17 +278,37 @@ pub fn corners(width: f64, height: f64, pose: &Vector3<f64>) -> [Vector2<f64>; 4
 
 /// The fixtures as boxes (min, max), holes as their three walls, as the
 /// script says the real plant has them.
-pub fn fixture_boxes(program: &Program) -> Vec<(Vector2<f64>, Vector2<f64>)> {
-    let real = crate::run::scene::RealPlant::of_script(program);
-    crate::run::scene::fixture_boxes(program, &real)
-        .iter()
-        .map(|b| (b.min, b.max))
-        .collect()
+/// The fixtures and the objects' sizes as a page draws them: a run's as
+/// its plant really had them, a dry run's as the script says.
+pub struct Scenery {
+    /// The fixture boxes (min, max), holes as their three walls.
+    pub fixtures: Vec<(Vector2<f64>, Vector2<f64>)>,
+    /// Each object's width and height, m.
+    pub sizes: Vec<Vector2<f64>>,
+}
+
+impl Scenery {
+    pub fn of(program: &Program, real: &RealPlant) -> Scenery {
+        Scenery {
+            fixtures: crate::run::scene::fixture_boxes(program, real)
+                .iter()
+                .map(|b| (b.min, b.max))
+                .collect(),
+            sizes: crate::run::scene::object_sizes(program, real),
+        }
+    }
+
+    /// The corners of object `index` at `pose` (none for an object it does
+    /// not know).
+    pub fn corners(&self, index: usize, pose: &Vector3<f64>) -> Option<[Vector2<f64>; 4]> {
+        let size = self.sizes.get(index)?;
+        Some(corners(size.x, size.y, pose))
+    }
 }
 
 /// A box around everything the pages draw: fixtures, objects, both arms'
 /// reach, with a margin.
-pub fn bounds(program: &Program, models: &[ArmModel; 2]) -> [f64; 4] {
+pub fn bounds(program: &Program, scenery: &Scenery, models: &[ArmModel; 2]) -> [f64; 4] {
     let mut b = [
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -275,13 +321,13 @@ pub fn bounds(program: &Program, models: &[ArmModel; 2]) -> [f64; 4] {
         b[2] = b[2].min(p.y);
         b[3] = b[3].max(p.y);
     };
-    for (lo, hi) in fixture_boxes(program) {
+    for &(lo, hi) in &scenery.fixtures {
         add(lo);
         add(hi);
     }
-    for o in &program.objects {
+    for (i, o) in program.objects.iter().enumerate() {
         let pose = Vector3::new(o.pose.position.x, o.pose.position.y, o.pose.angle);
-        for c in corners(o.width, o.height, &pose) {
+        for c in scenery.corners(i, &pose).into_iter().flatten() {
             add(c);
         }
     }
@@ -311,6 +357,45 @@ mod tests {
         assert!(points.contains(&(4321.0, 100.0)));
         assert!(points.windows(2).all(|w| w[0].0 < w[1].0));
         assert!(thin(&time, |_| f64::NAN).is_empty());
+    }
+
+    fn trace_with_phi(phi: &[f64]) -> Trace {
+        let mut t = Trace::default();
+        for (k, &p) in phi.iter().enumerate() {
+            let link = LinkRow {
+                phi: p,
+                ..LinkRow::default()
+            };
+            let row = crate::run::trace::Row {
+                links: crate::robot::Links::splat(link),
+                forces: [Vector2::zeros(); 2],
+                object: None,
+            };
+            t.push(k as f64, 0, row);
+        }
+        t
+    }
+
+    #[test]
+    fn the_band_has_a_point_at_each_end_of_every_stretch_of_one_width() {
+        let t = trace_with_phi(&[1.0, 1.0, 1.0, 2.0, 3.0, 3.0, f64::NAN, 3.0]);
+        let band = boundary_band(&Motion::of_trace(&t), LinkId::ALL[4]).unwrap();
+        let want = [
+            (0.0, 1.0),
+            (2.0, 1.0),
+            (3.0, 2.0),
+            (4.0, 3.0),
+            (5.0, 3.0),
+            (7.0, 3.0),
+        ];
+        let got: Vec<(f64, f64)> = band.iter().map(|p| (p.0, p.2)).collect();
+        assert_eq!(got, want);
+        assert!(band.iter().all(|p| p.1 == -p.2));
+        let none = trace_with_phi(&[0.0; 5]);
+        assert_eq!(
+            boundary_band(&Motion::of_trace(&none), LinkId::ALL[0]),
+            None
+        );
     }
 
     #[test]

@@ -5,20 +5,22 @@
 use super::data::Motion;
 use super::plots::{self, Band, Curve, Panel, TimeFigure};
 use super::*;
+use crate::robot::{LinkId, LinkIndex, Links};
 
 fn link_panels(
     motion: &Motion,
     unit: &'static str,
-    mut curves: impl FnMut(usize) -> Vec<Curve>,
-    mut band: impl FnMut(usize) -> Option<Band>,
-    mut limit: impl FnMut(usize) -> Option<f64>,
+    mut curves: impl FnMut(LinkId) -> Vec<Curve>,
+    mut band: impl FnMut(LinkId) -> Option<Band>,
+    mut limit: impl FnMut(LinkId) -> Option<f64>,
 ) -> Vec<Panel> {
     let _ = motion;
     // Left arm in the first column, right in the second.
-    [0, 3, 1, 4, 2, 5]
+    LinkIndex::ALL
         .into_iter()
+        .flat_map(|i| ArmSide::BOTH.map(|arm| LinkId::new(arm, i)))
         .map(|l| Panel {
-            title: LINKS[l].to_string(),
+            title: l.to_string(),
             unit,
             curves: curves(l),
             band: band(l),
@@ -27,15 +29,14 @@ fn link_panels(
         .collect()
 }
 
-fn torque_limits(robot: &Robot) -> [f64; 6] {
-    let m = models(robot);
-    let (a, b) = (m[0].torque_limits(), m[1].torque_limits());
-    [a[0], a[1], a[2], b[0], b[1], b[2]]
+fn torque_limits(robot: &Robot) -> Links<f64> {
+    Links::from_arms(models(robot).map(|m| m.torque_limits()))
 }
 
 /// The run's figures, in the order of the page.
 pub(super) fn run_figures(
     page: &RunPage,
+    scenery: &data::Scenery,
     motion: &Motion,
 ) -> Vec<(&'static str, &'static str, String)> {
     let plan = page.plan;
@@ -79,17 +80,6 @@ pub(super) fn run_figures(
         "Link angles against the reference model",
         plots::time_figure(&joints, &phases, end),
     ));
-    // The boundary layer φ_i = κ·δ_i·T_s/M_ii, phase by phase (vss only).
-    let vss = page.summary.controller == "vss";
-    let inertia: Vec<f64> = models(page.robot)
-        .iter()
-        .flat_map(|m| {
-            let c = m.inertia_coefficients();
-            [c[(0, 0)], c[(1, 1)], c[(2, 2)]]
-        })
-        .collect();
-    let kappa = page.program.settings.vss.boundary;
-    let dt = plan.samples.dt;
     let sigma = TimeFigure {
         title: "Sliding surfaces σ_i with the boundary layer ±φ_i".into(),
         cols: 2,
@@ -104,19 +94,12 @@ pub(super) fn run_figures(
                     points: data::thin(t, |k| motion.sigma(k, l)),
                 }]
             },
+            // The layer each controller used, as the trace recorded it.
             |l| {
-                (vss && kappa > 0.0).then(|| Band {
+                data::boundary_band(motion, l).map(|points| Band {
                     label: "boundary layer ±φ",
                     color: plots::ORANGE_,
-                    points: plan
-                        .phases
-                        .iter()
-                        .zip(&plan.switching_gain)
-                        .flat_map(|(p, g)| {
-                            let phi = kappa * g[l] * dt / inertia[l];
-                            [(p.start, -phi, phi), (p.end, -phi, phi)]
-                        })
-                        .collect(),
+                    points,
                 })
             },
             |_| None,
@@ -146,9 +129,9 @@ pub(super) fn run_figures(
     out.push((
         "pose_error.svg",
         "Object pose error",
-        plots::time_figure(&pose_error_figure(motion, plan, page.robot), &phases, end),
+        plots::time_figure(&pose_error_figure(motion, plan), &phases, end),
     ));
-    let scene = workspace_scene(page.program, page.robot, plan, Some(motion));
+    let scene = workspace_scene(page.program, scenery, page.robot, plan, Some(motion));
     out.push((
         "workspace.svg",
         "Workspace",
@@ -192,7 +175,7 @@ fn torque_figure(
                         color: plots::GREY_,
                         dashed: true,
                         points: data::thin(&plan.samples.time, |k| {
-                            plan.samples.arms[l / 3].torque[k][l % 3]
+                            plan.samples.arms[l.arm].torque[k][l.index]
                         }),
                     });
                 }
@@ -222,13 +205,13 @@ fn squeeze_figure(motion: &Motion, plan: &Plan) -> TimeFigure {
                     label: "|F| left tip",
                     color: plots::BLUE_,
                     dashed: false,
-                    points: data::thin(t, |k| motion.force(k, 0).norm()),
+                    points: data::thin(t, |k| motion.force(k, ArmSide::Left).norm()),
                 },
                 Curve {
                     label: "|F| right tip",
                     color: plots::GREEN_,
                     dashed: false,
-                    points: data::thin(t, |k| motion.force(k, 1).norm()),
+                    points: data::thin(t, |k| motion.force(k, ArmSide::Right).norm()),
                 },
                 Curve {
                     label: "profile",
@@ -245,7 +228,7 @@ fn squeeze_figure(motion: &Motion, plan: &Plan) -> TimeFigure {
 
 const RGB_BLACK: plotters::style::RGBColor = plotters::style::RGBColor(0, 0, 0);
 
-fn pose_error_figure(motion: &Motion, plan: &Plan, robot: &Robot) -> TimeFigure {
+fn pose_error_figure(motion: &Motion, plan: &Plan) -> TimeFigure {
     let n = motion.len();
     let mut position = vec![f64::NAN; n];
     let mut angle = vec![f64::NAN; n];
@@ -253,15 +236,11 @@ fn pose_error_figure(motion: &Motion, plan: &Plan, robot: &Robot) -> TimeFigure 
         let Some(actual) = motion.object(k) else {
             continue;
         };
-        let Some((_, want)) =
-            data::planned_object(plan, robot, motion.phase[k] as usize, motion.time[k])
-        else {
+        let Some((_, want)) = data::planned_object(plan, motion.phase[k] as usize, k) else {
             continue;
         };
         position[k] = 1e3 * ((actual.x - want.x).powi(2) + (actual.y - want.y).powi(2)).sqrt();
-        let turn = actual.z - want.z;
-        let turn = turn - (turn / std::f64::consts::TAU).round() * std::f64::consts::TAU;
-        angle[k] = turn.to_degrees();
+        angle[k] = crate::program::geometry::wrap(actual.z - want.z).to_degrees();
     }
     let t = motion.time;
     TimeFigure {
@@ -296,14 +275,17 @@ fn pose_error_figure(motion: &Motion, plan: &Plan, robot: &Robot) -> TimeFigure 
     }
 }
 
-pub(super) fn plan_figures(page: &PlanPage) -> Vec<(&'static str, &'static str, String)> {
+pub(super) fn plan_figures(
+    page: &PlanPage,
+    scenery: &data::Scenery,
+) -> Vec<(&'static str, &'static str, String)> {
     let plan = page.plan;
     let motion = Motion::of_plan(plan);
     let phases = phase_spans(plan);
     let end = plan.duration();
     let t = motion.time;
     let mut out = Vec::new();
-    let scene = workspace_scene(page.program, page.robot, plan, None);
+    let scene = workspace_scene(page.program, scenery, page.robot, plan, None);
     out.push((
         "workspace.svg",
         "Workspace",
@@ -330,7 +312,7 @@ pub(super) fn plan_figures(page: &PlanPage) -> Vec<(&'static str, &'static str, 
                         label: "r reference input",
                         color: plots::ORANGE_,
                         dashed: true,
-                        points: data::thin(t, |k| plan.samples.arms[l / 3].reference[k][l % 3]),
+                        points: data::thin(t, |k| plan.samples.arms[l.arm].reference[k][l.index]),
                     },
                 ]
             },

@@ -19,9 +19,12 @@ use plots::{PhaseSpan, Scene};
 use super::SourceFile;
 use super::finding::Finding;
 use super::summary::Summary;
+use crate::lang::diag::Severity;
 use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::program::Program;
+use crate::program::actual::RealPlant;
+use crate::program::settings::ControllerChoice;
 use crate::robot::{ArmSide, Robot};
 use crate::run::{Status, Trace};
 
@@ -36,6 +39,9 @@ pub struct RunPage<'a> {
     pub summary: &'a Summary,
     /// The run's trace (the plots and the replay need it).
     pub trace: Option<&'a Trace>,
+    /// The plant as the run really had it: the fixtures and the objects
+    /// are drawn so.
+    pub real: &'a RealPlant,
 }
 
 /// A dry run's page.
@@ -76,20 +82,11 @@ pub fn escape(text: &str) -> String {
     out
 }
 
-const LINKS: [&str; 6] = [
-    "left link 1",
-    "left link 2",
-    "left link 3",
-    "right link 1",
-    "right link 2",
-    "right link 3",
-];
-
 fn phase_spans(plan: &Plan) -> Vec<PhaseSpan> {
     plan.phases
         .iter()
         .map(|p| PhaseSpan {
-            name: p.name,
+            name: p.kind.name(),
             start: p.start,
             end: p.end,
         })
@@ -118,7 +115,13 @@ fn boundaries(motion: &Motion) -> Vec<usize> {
     ticks
 }
 
-fn workspace_scene(program: &Program, robot: &Robot, plan: &Plan, run: Option<&Motion>) -> Scene {
+fn workspace_scene(
+    program: &Program,
+    scenery: &data::Scenery,
+    robot: &Robot,
+    plan: &Plan,
+    run: Option<&Motion>,
+) -> Scene {
     let models = models(robot);
     let planned = Motion::of_plan(plan);
     let shown = run.unwrap_or(&planned);
@@ -128,50 +131,49 @@ fn workspace_scene(program: &Program, robot: &Robot, plan: &Plan, run: Option<&M
         .collect();
     let tip_path = |m: &Motion| -> [Vec<(f64, f64)>; 2] {
         let ticks = data::frame_ticks(m.len());
-        [0, 1].map(|a| {
+        ArmSide::BOTH.map(|side| {
             ticks
                 .iter()
-                .map(|&k| xy(data::arm_points(m, &models, k)[a][3]))
+                .map(|&k| xy(data::arm_points(m, &models, k)[side][3]))
                 .collect()
         })
     };
     let mut end = data::Objects::new(program);
-    for p in &plan.phases {
-        if let Some(o) = p.object {
-            let _ = o;
-        }
-    }
     for k in 0..planned.len() {
         if k + 1 == planned.len() || planned.phase[k] != planned.phase[k + 1] {
-            end.update(&planned, plan, robot, k);
+            end.update(&planned, plan, k);
         }
     }
-    let corners = |w: f64, h: f64, pose: &nalgebra::Vector3<f64>| {
-        data::corners(w, h, pose)
-            .iter()
-            .map(|c| xy(*c))
+    let corners = |i: usize, pose: &nalgebra::Vector3<f64>| {
+        scenery
+            .corners(i, pose)
+            .into_iter()
+            .flatten()
+            .map(xy)
             .collect::<Vec<_>>()
     };
     Scene {
-        bounds: data::bounds(program, &models),
-        fixtures: data::fixture_boxes(program)
-            .into_iter()
-            .map(|(lo, hi)| (xy(lo), xy(hi)))
+        bounds: data::bounds(program, scenery, &models),
+        fixtures: scenery
+            .fixtures
+            .iter()
+            .map(|&(lo, hi)| (xy(lo), xy(hi)))
             .collect(),
         objects_start: program
             .objects
             .iter()
-            .map(|o| {
+            .enumerate()
+            .map(|(i, o)| {
                 let pose =
                     nalgebra::Vector3::new(o.pose.position.x, o.pose.position.y, o.pose.angle);
-                corners(o.width, o.height, &pose)
+                corners(i, &pose)
             })
             .collect(),
-        objects_end: program
-            .objects
+        objects_end: end
+            .poses()
             .iter()
-            .zip(end.poses())
-            .map(|(o, pose)| corners(o.width, o.height, pose))
+            .enumerate()
+            .map(|(i, pose)| corners(i, pose))
             .collect(),
         arms,
         planned_tips: tip_path(&planned),
@@ -286,28 +288,23 @@ fn robot_name(program: &Program) -> String {
 }
 
 /// The settings of the controller that ran, as the header shows them.
-fn controller_settings(program: &Program, controller: &str) -> String {
+fn controller_settings(program: &Program, controller: ControllerChoice) -> String {
     let s = &program.settings;
     let body = match controller {
-        "vss" => format!(
+        ControllerChoice::Vss => format!(
             "λ = {} 1/s, κ = {}, reference model {} Hz ζ = {}, margin {}, law {}, compensation {}",
             s.vss.surface,
             s.vss.boundary,
             s.vss.model_frequency,
             s.vss.model_damping,
             s.vss.margin,
-            match s.vss.law {
-                crate::program::settings::LawChoice::Equivalent => "equivalent",
-                crate::program::settings::LawChoice::Literal => "literal",
-            },
-            match s.vss.compensation {
-                crate::program::settings::CompensationChoice::Measured => "measured",
-                crate::program::settings::CompensationChoice::Planned => "planned",
-                crate::program::settings::CompensationChoice::Off => "off",
-            }
+            s.vss.law.name(),
+            s.vss.compensation.name(),
         ),
-        "pd" => format!("bandwidth {} Hz, damping {}", s.pd.bandwidth, s.pd.damping),
-        _ => format!(
+        ControllerChoice::Pd => {
+            format!("bandwidth {} Hz, damping {}", s.pd.bandwidth, s.pd.damping)
+        }
+        ControllerChoice::ComputedTorque => format!(
             "bandwidth {} Hz, damping {}",
             s.computed_torque.bandwidth, s.computed_torque.damping
         ),
@@ -346,7 +343,7 @@ fn phase_table(out: &mut String, s: &Summary) {
         let failed = s
             .events
             .iter()
-            .any(|e| e.severity == "error" && e.time_s >= p.start_s && e.time_s <= p.end_s);
+            .any(|e| e.severity == Severity::Error && e.time_s >= p.start_s && e.time_s <= p.end_s);
         let _ = write!(
             out,
             "<tr{}><td>{}</td><td><a href=\"#L{line}\">{}</a></td><td><a href=\"#L{line}\">{line}</a></td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{:.2}</td><td>{:.0}</td><td>{:.1}</td></tr>",
@@ -387,7 +384,7 @@ fn events_section(out: &mut String, s: &Summary) {
             let _ = write!(
                 out,
                 "<li class=\"{}\"><code>{}</code> at {:.3} s, <a href=\"#L{}\">line {}</a>: ",
-                if e.severity == "error" {
+                if e.severity == Severity::Error {
                     "error"
                 } else {
                     "warning"
@@ -461,18 +458,25 @@ pub fn run_page(page: &RunPage) -> Rendered {
     dl(&mut out, &facts);
     out.push_str("</header><main>");
     let motion = page.trace.map(Motion::of_trace);
+    let scenery = data::Scenery::of(page.program, page.real);
     if let Some(m) = motion.as_ref().filter(|m| !m.is_empty()) {
         let failed = s
             .events
             .iter()
-            .find(|e| e.severity == "error")
+            .find(|e| e.severity == Severity::Error)
             .map(|e| e.time_s);
-        replay::section(&mut out, page.program, page.robot, page.plan, m, failed);
+        let shown = replay::Shown {
+            program: page.program,
+            scenery: &scenery,
+            robot: page.robot,
+            plan: page.plan,
+        };
+        replay::section(&mut out, &shown, m, failed);
     }
     phase_table(&mut out, s);
     events_section(&mut out, s);
     let figures = match motion.as_ref().filter(|m| !m.is_empty()) {
-        Some(m) => run_figures(page, m),
+        Some(m) => run_figures(page, &scenery, m),
         None => Vec::new(),
     };
     figures_section(&mut out, &figures);
@@ -481,7 +485,7 @@ pub fn run_page(page: &RunPage) -> Rendered {
         .iter()
         .map(|e| Mark {
             line: e.line,
-            error: e.severity == "error",
+            error: e.severity == Severity::Error,
             message: format!("{} at {:.3} s: {}", e.code, e.time_s, e.message),
         })
         .collect();
@@ -525,8 +529,16 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
     );
     out.push_str("</header><main>");
     let motion = Motion::of_plan(page.plan);
+    // The plan's scene as the script says it is.
+    let scenery = data::Scenery::of(page.program, &RealPlant::of_script(page.program));
     if !motion.is_empty() {
-        replay::section(&mut out, page.program, page.robot, page.plan, &motion, None);
+        let shown = replay::Shown {
+            program: page.program,
+            scenery: &scenery,
+            robot: page.robot,
+            plan: page.plan,
+        };
+        replay::section(&mut out, &shown, &motion, None);
     }
     out.push_str("<section id=\"phases\"><h2>Phases</h2><table class=\"phases\"><thead><tr><th>#</th><th>phase</th><th>line</th><th>start (s)</th><th>end (s)</th></tr></thead><tbody>");
     for (i, p) in page.plan.phases.iter().enumerate() {
@@ -535,7 +547,7 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
             out,
             "<tr><td>{}</td><td><a href=\"#L{line}\">{}</a></td><td><a href=\"#L{line}\">{line}</a></td><td>{:.3}</td><td>{:.3}</td></tr>",
             i + 1,
-            escape(p.name),
+            escape(p.kind.name()),
             p.start,
             p.end
         );
@@ -544,7 +556,7 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
     let figures = if motion.is_empty() {
         Vec::new()
     } else {
-        plan_figures(page)
+        plan_figures(page, &scenery)
     };
     figures_section(&mut out, &figures);
     let marks: Vec<Mark> = page
