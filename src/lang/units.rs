@@ -37,6 +37,13 @@ impl Dim {
     pub const STIFFNESS: Dim = Dim::new(0, 1, -2, 0);
     pub const SPEED: Dim = Dim::new(1, 0, -1, 0);
     pub const ANGULAR_SPEED: Dim = Dim::new(0, 0, -1, 1);
+    /// N·m: a joint torque (a torque per radian of turn is the same number,
+    /// since a joint's torque does work on its angle in radians).
+    pub const TORQUE: Dim = Dim::new(2, 1, -2, 0);
+    /// N·m·s: a joint's viscous damping, the torque per rad/s of its rate.
+    /// Written as N·m·s, as the robot file and the literature write it,
+    /// although angles are a dimension of their own here.
+    pub const DAMPING: Dim = Dim::new(2, 1, -1, 0);
 
     /// The dimension in words with an article: "a length", "a force".
     pub fn describe(self) -> String {
@@ -56,6 +63,17 @@ impl Dim {
         self.named().map_or("", |n| n.suggested)
     }
 
+    /// The SI unit a value of this dimension is given in, for machine
+    /// output: `kg`, `m`, `N·m`, `Hz`; empty for a plain number. A
+    /// dimension with no name of its own is written in base units
+    /// (`kg·m·s^-1`).
+    pub fn si_unit(self) -> String {
+        match self.named() {
+            Some(n) => n.si.to_string(),
+            None => self.to_string(),
+        }
+    }
+
     fn named(self) -> Option<&'static Named> {
         NAMED.iter().find(|n| n.dim == self)
     }
@@ -66,7 +84,10 @@ struct Named {
     dim: Dim,
     words: &'static str,
     examples: &'static str,
+    /// The unit a help line writes a number with (one the grammar reads).
     suggested: &'static str,
+    /// The SI unit machine output writes.
+    si: &'static str,
 }
 
 const fn named(
@@ -74,30 +95,47 @@ const fn named(
     words: &'static str,
     examples: &'static str,
     suggested: &'static str,
+    si: &'static str,
 ) -> Named {
     Named {
         dim,
         words,
         examples,
         suggested,
+        si,
     }
 }
 
 const NAMED: &[Named] = &[
-    named(Dim::PLAIN, "a plain number", "no unit", ""),
-    named(Dim::LENGTH, "a length", "m, cm or mm", "cm"),
-    named(Dim::MASS, "a mass", "kg or g", "kg"),
-    named(Dim::TIME, "a duration", "s or ms", "s"),
-    named(Dim::ANGLE, "an angle", "deg or rad", "deg"),
-    named(Dim::FORCE, "a force", "N", "N"),
-    named(Dim::FREQUENCY, "a frequency or rate", "Hz, kHz or /s", "Hz"),
-    named(Dim::STIFFNESS, "a stiffness", "N/m", "N/m"),
-    named(Dim::SPEED, "a speed", "m/s", "m/s"),
+    named(Dim::PLAIN, "a plain number", "no unit", "", ""),
+    named(Dim::LENGTH, "a length", "m, cm or mm", "cm", "m"),
+    named(Dim::MASS, "a mass", "kg or g", "kg", "kg"),
+    named(Dim::TIME, "a duration", "s or ms", "s", "s"),
+    named(Dim::ANGLE, "an angle", "deg or rad", "deg", "rad"),
+    named(Dim::FORCE, "a force", "N", "N", "N"),
+    named(
+        Dim::FREQUENCY,
+        "a frequency or rate",
+        "Hz, kHz or /s",
+        "Hz",
+        "Hz",
+    ),
+    named(Dim::STIFFNESS, "a stiffness", "N/m", "N/m", "N/m"),
+    named(Dim::SPEED, "a speed", "m/s", "m/s", "m/s"),
     named(
         Dim::ANGULAR_SPEED,
         "an angular speed",
         "deg/s or rad/s",
         "deg/s",
+        "rad/s",
+    ),
+    named(Dim::TORQUE, "a torque", "Nm (or N·m, N*m)", "Nm", "N·m"),
+    named(
+        Dim::DAMPING,
+        "a joint damping",
+        "Nms (or N·m·s, N*m*s)",
+        "Nms",
+        "N·m·s",
     ),
 ];
 
@@ -201,6 +239,8 @@ pub enum Unit {
     MetrePerSecond,
     DegreePerSecond,
     RadianPerSecond,
+    NewtonMetre,
+    NewtonMetreSecond,
 }
 
 impl Unit {
@@ -224,6 +264,10 @@ impl Unit {
             "m/s" => Unit::MetrePerSecond,
             "deg/s" => Unit::DegreePerSecond,
             "rad/s" => Unit::RadianPerSecond,
+            // A product of units is written run together, with a middle
+            // dot, or with `*`; each spelling is one unit, read whole.
+            "Nm" | "N·m" | "N*m" => Unit::NewtonMetre,
+            "Nms" | "N·m·s" | "N*m*s" => Unit::NewtonMetreSecond,
             _ => return None,
         })
     }
@@ -247,6 +291,8 @@ impl Unit {
             Unit::MetrePerSecond => "m/s",
             Unit::DegreePerSecond => "deg/s",
             Unit::RadianPerSecond => "rad/s",
+            Unit::NewtonMetre => "Nm",
+            Unit::NewtonMetreSecond => "Nms",
         }
     }
 
@@ -261,6 +307,8 @@ impl Unit {
             Unit::NewtonPerMetre => Dim::STIFFNESS,
             Unit::MetrePerSecond => Dim::SPEED,
             Unit::DegreePerSecond | Unit::RadianPerSecond => Dim::ANGULAR_SPEED,
+            Unit::NewtonMetre => Dim::TORQUE,
+            Unit::NewtonMetreSecond => Dim::DAMPING,
         }
     }
 
@@ -281,6 +329,7 @@ impl Unit {
             Unit::Kilohertz => 1e3,
             Unit::NewtonPerMetre => 1.0,
             Unit::MetrePerSecond => 1.0,
+            Unit::NewtonMetre | Unit::NewtonMetreSecond => 1.0,
         }
     }
 
@@ -293,6 +342,8 @@ impl Unit {
             "degree" | "degrees" | "°" => "deg",
             "radian" | "radians" => "rad",
             "newton" | "newtons" | "n" => "N",
+            "Nxm" | "N.m" | "N-m" | "Nmeter" | "Nmetre" => "Nm",
+            "N.m.s" | "N-m-s" => "Nms",
             "kilogram" | "kilograms" | "kgs" | "KG" | "Kg" => "kg",
             "gram" | "grams" => "g",
             "hz" | "HZ" => "Hz",
@@ -307,7 +358,7 @@ impl Unit {
 }
 
 /// All unit symbols, for help lines.
-pub const UNIT_SYMBOLS: &str = "m cm mm deg rad s ms N kg g Hz kHz /s N/m m/s deg/s rad/s";
+pub const UNIT_SYMBOLS: &str = "m cm mm deg rad s ms N kg g Hz kHz /s N/m m/s deg/s rad/s Nm Nms";
 
 #[cfg(test)]
 mod tests {
@@ -328,6 +379,31 @@ mod tests {
         assert_eq!(Dim::FORCE / Dim::LENGTH, Dim::STIFFNESS);
         assert_eq!(Dim::FORCE.describe(), "a force");
         assert_eq!((Dim::FORCE * Dim::TIME).to_string(), "kg·m·s^-1");
+    }
+
+    #[test]
+    fn a_torque_is_a_newton_times_a_metre_in_every_spelling() {
+        assert_eq!(Dim::FORCE * Dim::LENGTH, Dim::TORQUE);
+        assert_eq!(Dim::TORQUE * Dim::TIME, Dim::DAMPING);
+        for (spelling, unit) in [
+            ("Nm", Unit::NewtonMetre),
+            ("N·m", Unit::NewtonMetre),
+            ("N*m", Unit::NewtonMetre),
+            ("Nms", Unit::NewtonMetreSecond),
+            ("N·m·s", Unit::NewtonMetreSecond),
+            ("N*m*s", Unit::NewtonMetreSecond),
+        ] {
+            assert_eq!(Unit::from_symbol(spelling), Some(unit), "{spelling}");
+            assert_eq!(unit.to_si(), 1.0);
+        }
+        // A milli-newton-metre is not a unit of the language.
+        assert_eq!(Unit::from_symbol("mNm"), None);
+        assert_eq!(Dim::TORQUE.si_unit(), "N·m");
+        assert_eq!(Dim::DAMPING.si_unit(), "N·m·s");
+        assert_eq!(Dim::MASS.si_unit(), "kg");
+        assert_eq!(Dim::PLAIN.si_unit(), "");
+        assert_eq!(Dim::FORCE.si_unit(), "N");
+        assert_eq!((Dim::FORCE * Dim::TIME).si_unit(), "kg·m·s^-1");
     }
 
     #[test]

@@ -49,6 +49,8 @@ pub fn quantity(value: f64, dim: Dim) -> String {
         d if d == Dim::STIFFNESS => format!("{} N/m", round(v, 1)),
         d if d == Dim::SPEED => format!("{} m/s", round(v, 3)),
         d if d == Dim::ANGULAR_SPEED => format!("{} deg/s", round(v.to_degrees(), 2)),
+        d if d == Dim::TORQUE => format!("{} Nm", round(v, 3)),
+        d if d == Dim::DAMPING => format!("{} Nms", round(v, 4)),
         d if d == Dim::PLAIN => round(v, 4),
         d => format!("{} {d}", round(v, 4)),
     }
@@ -120,6 +122,8 @@ const EXAMPLES: &[(Dim, &str, f64)] = &[
     (Dim::FREQUENCY, "`1 kHz`", 1000.0),
     (Dim::STIFFNESS, "`2000 N/m`", 2000.0),
     (Dim::SPEED, "`0.25 m/s`", 0.25),
+    (Dim::TORQUE, "`0.5 Nm`", 0.5),
+    (Dim::DAMPING, "`0.1 Nms`", 0.1),
     (Dim::PLAIN, "`0.5`", 0.5),
 ];
 
@@ -677,5 +681,7 @@ mod tests {
         assert_eq!(quantity(0.0001, Dim::TIME), "0.1 ms");
         assert_eq!(quantity(std::f64::consts::FRAC_PI_6, Dim::ANGLE), "30 deg");
         assert_eq!(quantity(2.943, Dim::FORCE), "2.94 N");
+        assert_eq!(quantity(-0.5, Dim::TORQUE), "-0.5 Nm");
+        assert_eq!(quantity(0.02, Dim::DAMPING), "0.02 Nms");
     }
 }
