@@ -6,34 +6,7 @@ use nalgebra::Vector2;
 
 use crate::plant::TipSensor;
 
-/// A small deterministic generator (SplitMix64), enough for sensor noise.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Rng {
-        Rng(seed ^ 0x9E37_79B9_7F4A_7C15)
-    }
-
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in (0, 1].
-    fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 1.0) / (1u64 << 53) as f64
-    }
-
-    /// A standard normal deviate (Box–Muller).
-    pub fn normal(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    }
-}
+pub use crate::program::random::Rng;
 
 /// What the coordinator reads from one tip's sensor.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -98,21 +71,6 @@ impl ForceSensor {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn noise_has_the_given_spread_and_depends_on_the_seed() {
-        let mut rng = Rng::new(7);
-        let n = 20_000;
-        let xs: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
-        let mean = xs.iter().sum::<f64>() / n as f64;
-        let var = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64;
-        assert!(
-            mean.abs() < 0.03 && (var - 1.0).abs() < 0.05,
-            "{mean} {var}"
-        );
-        assert_ne!(Rng::new(7).normal(), Rng::new(8).normal());
-        assert_eq!(Rng::new(7).normal(), Rng::new(7).normal());
-    }
 
     #[test]
     fn a_slow_sensor_holds_its_reading_between_samples() {

@@ -10,6 +10,7 @@ use crate::span::Span;
 
 pub mod actual;
 pub mod geometry;
+pub mod random;
 pub mod settings;
 
 pub use settings::Settings;
