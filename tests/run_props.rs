@@ -83,7 +83,7 @@ proptest! {
             .into_iter()
             .enumerate()
             .map(|(i, (setting, value))| Given {
-                actual: Actual { setting, value },
+                actual: Actual { setting, value, at: None },
                 origin: Origin::CommandLine(i),
             })
             .collect(),

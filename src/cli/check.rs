@@ -24,12 +24,17 @@ pub fn run(ctx: &Context, args: &CheckArgs) -> ExitStatus {
         Err(status) => return status,
     };
     let (file, checked) = (&script.file, &script.checked);
+    let uncertainty = checked
+        .program
+        .as_ref()
+        .map(|p| duet::report::uncertainty::uncertainty(file, p));
     let status = output::emit_with(
         ctx,
         args.format,
         file,
         &script.findings(),
         &script.robot_json,
+        uncertainty,
     );
     if status == ExitStatus::Success && args.format == Format::Human {
         if let Some(p) = &checked.program {

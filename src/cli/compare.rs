@@ -11,7 +11,9 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use duet::coord::ControllerKind;
-use duet::lang::actual::Axis;
+use duet::lang::set::{self as lang_set, Axis};
+use duet::plan::Plan;
+use duet::program::Program;
 use duet::report::compare::{Comparison, Row, Value, chart, table, to_csv};
 use duet::report::{self, Finding};
 use duet::run::config::Choices;
@@ -28,7 +30,8 @@ pub struct CompareArgs {
     /// The controllers to compare, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "vss", value_parser = controller)]
     pub controller: Vec<ControllerKind>,
-    /// A plant value and the values to try, e.g. `--set crate.mass=0.5kg,1.5kg`
+    /// A plant value or a block's setting and the values to try, e.g. `--set
+    /// crate.mass=0.5kg,1.5kg`, `--set computed_torque.bandwidth=8Hz,16Hz`
     /// (repeatable; the names of `duet run --set`). Every combination runs.
     #[arg(long = "set", value_name = "NAME=V1,V2,...")]
     pub set: Vec<String>,
@@ -87,7 +90,7 @@ fn grid(controllers: &[ControllerKind], axes: &[Axis], seeds: u64) -> Vec<Case> 
         combos = combos
             .into_iter()
             .flat_map(|c| {
-                (0..a.values.len()).map(move |i| {
+                (0..a.len()).map(move |i| {
                     let mut c = c.clone();
                     c.push(i);
                     c
@@ -109,6 +112,76 @@ fn grid(controllers: &[ControllerKind], axes: &[Axis], seeds: u64) -> Vec<Case> 
         }
     }
     cases
+}
+
+/// The values of a case's axes of settings blocks: which plan it runs.
+fn settings_key(axes: &[Axis], case: &Case) -> Vec<usize> {
+    axes.iter()
+        .zip(&case.values)
+        .filter(|(a, _)| a.is_settings())
+        .map(|(_, &i)| i)
+        .collect()
+}
+
+/// The program and plan of one combination of the blocks' values, or why
+/// it cannot run (the first error of its plan).
+struct PlanOf {
+    key: Vec<usize>,
+    plan: Result<(Program, Plan), String>,
+}
+
+/// The plans of the combinations of the blocks' values `mine` runs; the
+/// script's own plan (`nominal`) when no axis is a block's.
+fn plans(
+    mine: &[&Case],
+    axes: &[Axis],
+    program: &Program,
+    robot: &duet::robot::Robot,
+    nominal: Plan,
+    file: &report::SourceFile,
+) -> Vec<PlanOf> {
+    let mut keys: Vec<Vec<usize>> = Vec::new();
+    for c in mine {
+        let k = settings_key(axes, c);
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    if keys.iter().all(Vec::is_empty) {
+        return vec![PlanOf {
+            key: Vec::new(),
+            plan: Ok((program.clone(), nominal)),
+        }];
+    }
+    keys.into_iter()
+        .map(|key| {
+            let changes: Vec<_> = axes
+                .iter()
+                .enumerate()
+                .filter(|(_, a)| a.is_settings())
+                .zip(&key)
+                .filter_map(|((index, a), &i)| a.changed(i, index))
+                .collect();
+            let changed = lang_set::changed(program, &changes);
+            let planned = duet::plan::plan(&changed, robot);
+            let findings = report::finding::of_plan(&changed, &planned.issues);
+            let json = report::to_json(file, &findings);
+            let plan = match json
+                .diagnostics
+                .iter()
+                .find(|d| d.severity == duet::lang::diag::Severity::Error)
+            {
+                Some(d) => Err(format!(
+                    "the plan has errors: {} (line {}): {}",
+                    d.code,
+                    d.line.unwrap_or(0),
+                    d.message
+                )),
+                None => Ok((changed, planned.plan)),
+            };
+            PlanOf { key, plan }
+        })
+        .collect()
 }
 
 fn parse_shard(text: &str) -> Result<(usize, usize), String> {
@@ -160,7 +233,6 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
     if findings.iter().any(Finding::is_error) {
         return output::emit(ctx, args.format, &script.file, &findings);
     }
-    let plan = &planned.plan;
     let mut controllers: Vec<ControllerKind> = Vec::new();
     for c in &args.controller {
         let c = *c;
@@ -177,6 +249,15 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         .iter()
         .filter(|c| shard.is_none_or(|(k, n)| c.index % n == k - 1))
         .collect();
+    // Each combination of the blocks' values has its own program and plan.
+    let plans = plans(
+        &mine,
+        &axes,
+        program,
+        &script.robot,
+        planned.plan,
+        &script.file,
+    );
     let progress = Progress::start(
         Some(mine.len() as u64),
         format!("comparing {}", script.file.name),
@@ -189,10 +270,31 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             .zip(&case.values)
             .map(|(a, &i)| Value {
                 name: a.name.clone(),
-                text: a.values[i].0.clone(),
-                value: a.values[i].1,
+                text: a.text(i).to_string(),
+                value: a.si(i),
             })
             .collect();
+        let (program, plan) = match plans.iter().find(|p| p.key == settings_key(&axes, case)) {
+            Some(PlanOf {
+                plan: Ok((program, plan)),
+                ..
+            }) => (program, plan),
+            Some(PlanOf {
+                plan: Err(reason), ..
+            }) => {
+                progress.inc();
+                let reason = reason.clone();
+                return Row::error(
+                    case.index,
+                    of,
+                    case.controller.name(),
+                    values,
+                    case.seed,
+                    reason,
+                );
+            }
+            None => unreachable!("every case's settings were planned"),
+        };
         let choices = Choices {
             controller: Some(case.controller),
             seed: case.seed,

@@ -17,23 +17,25 @@ pub fn emit(
     file: &SourceFile,
     diagnostics: &[Finding],
 ) -> ExitStatus {
-    emit_with(ctx, format, file, diagnostics, &[])
+    emit_with(ctx, format, file, diagnostics, &[], None)
 }
 
 /// Like [`emit`]; in JSON, `extra` (the robot file's own findings) comes
-/// first.
+/// first, and `uncertainty` (`duet check`'s) last.
 pub fn emit_with(
     ctx: &Context,
     format: Format,
     file: &SourceFile,
     diagnostics: &[Finding],
     extra: &[JsonDiagnostic],
+    uncertainty: Option<report::uncertainty::UncertaintyJson>,
 ) -> ExitStatus {
     let counts = Counts::of(diagnostics);
     match format {
         Format::Json => {
             let mut json = report::to_json(file, diagnostics);
             json.prepend(extra);
+            json.uncertainty = uncertainty;
             let mut out = std::io::stdout().lock();
             let _ = serde_json::to_writer_pretty(&mut out, &json);
             let _ = writeln!(out);

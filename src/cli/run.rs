@@ -42,9 +42,10 @@ pub struct RunArgs {
     pub controller: Option<ControllerArg>,
     /// Make the simulated plant differ from what the script believes, as
     /// `sim { actual ... }` does, e.g. `--set crate.mass=1.5kg`, `--set
-    /// left.m2=3.6kg`, `--set crate.friction=0.3` (repeatable, after the
-    /// script's lines, a later value of a name replacing an earlier one; see
-    /// docs/run.md).
+    /// left.j2.friction=0.5Nm`, `--set "left.j2.disturbance=2Nm at 3s"`; or
+    /// change a setting of a block, as the script's block does, e.g. `--set
+    /// vss.surface=40/s` (repeatable, after the script's lines, a later
+    /// value of a name replacing an earlier one; see docs/run.md).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
     /// Write trace.csv and summary.json into this folder.
@@ -81,10 +82,14 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         Ok(p) => p,
         Err(status) => return status,
     };
-    let actual = match set::read(&args.set, program) {
+    let sets = match set::read(&args.set, program) {
         Ok(a) => a,
         Err(rejected) => return rejected.report(ctx, args.format),
     };
+    // The blocks' values of the command line are what the planner and the
+    // controllers use.
+    let changed = sets.apply(program);
+    let program = &changed;
     let planned = duet::plan::plan(program, &script.robot);
     findings.extend(report::finding::of_plan(program, &planned.issues));
     report::sort(&mut findings);
@@ -96,7 +101,7 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
     let choices = Choices {
         controller: args.controller.map(ControllerKind::from),
         seed: args.seed,
-        actual,
+        actual: sets.plant.clone(),
         record: args.out.is_some(),
     };
     let setup = duet::run::config::setup(program, plan, &choices);
@@ -129,6 +134,7 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         &args.set,
     );
     let mut summary = summary(&script.file, plan, &outcome, controller, args.seed, plant);
+    summary.settings = report::summary::settings(&sets.settings, &args.set);
     summary.wall_time_s = started.elapsed().as_secs_f64();
     if let Some(dir) = &args.out {
         summary.wall_time_s = started.elapsed().as_secs_f64();
@@ -160,6 +166,7 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         Format::Human => {
             // Warnings and failures go to standard error, the table to
             // standard output.
+            set::warn_outside(ctx, &args.set, program, &script.robot, &sets);
             let _ = output::emit(ctx, Format::Human, &script.file, &findings);
             if !args.quiet {
                 let _ = std::io::stdout()

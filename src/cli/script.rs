@@ -36,10 +36,9 @@ impl Script {
         format: Format,
         findings: &[Finding],
     ) -> Result<&duet::program::Program, ExitStatus> {
-        self.checked
-            .program
-            .as_ref()
-            .ok_or_else(|| output::emit_with(ctx, format, &self.file, findings, &self.robot_json))
+        self.checked.program.as_ref().ok_or_else(|| {
+            output::emit_with(ctx, format, &self.file, findings, &self.robot_json, None)
+        })
     }
 }
 

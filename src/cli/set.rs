@@ -1,14 +1,14 @@
-//! `--set NAME.PROPERTY=VALUE`: what the simulated plant really is, given on
-//! the command line. The language reads each argument as it reads a
-//! script's `sim { actual ... }` line (`duet::lang::actual`: the same names,
+//! `--set NAME=VALUE`: what the simulated plant really is, or what a
+//! settings block says, given on the command line. The language reads each
+//! argument as it reads the script's line of the name (`duet::lang::set`:
+//! `sim { actual ... }`, or the block's `KEY VALUE`, with the same names,
 //! units, bounds and findings); the findings point into a source named
 //! `--set` that holds the arguments, one a line, and a bad `--set` is a
 //! command-line error (exit 2).
 
-use duet::lang::actual::{self, Axis, CommandLine};
 use duet::lang::diag::Diagnostic;
+use duet::lang::set::{self, Axis, CommandLine, Sets};
 use duet::program::Program;
-use duet::program::actual::Given;
 use duet::report::{self, Finding, SourceFile};
 
 use super::{Context, ExitStatus, Format, output};
@@ -40,13 +40,32 @@ impl Rejected {
 }
 
 /// `duet run`'s `--set` arguments, in order.
-pub fn read(args: &[String], program: &Program) -> Result<Vec<Given>, Rejected> {
+pub fn read(args: &[String], program: &Program) -> Result<Sets, Rejected> {
     let line = CommandLine::new(args);
-    actual::read_sets(&line, program).map_err(|found| Rejected::new(line, &found))
+    set::read_sets(&line, program).map_err(|found| Rejected::new(line, &found))
 }
 
-/// `duet compare`'s `--set NAME.PROPERTY=V1,V2,...` axes, in order.
+/// `duet compare`'s `--set NAME=V1,V2,...` axes, in order.
 pub fn read_axes(args: &[String], program: &Program) -> Result<Vec<Axis>, Rejected> {
     let line = CommandLine::new(args);
-    actual::read_axes(&line, program).map_err(|found| Rejected::new(line, &found))
+    set::read_axes(&line, program).map_err(|found| Rejected::new(line, &found))
+}
+
+/// Prints, as warnings against the `--set` arguments, the values of the
+/// real plant they give that lie outside the script's uncertainty set
+/// (with the script's `actual` lines, which `duet check` warns of).
+pub fn warn_outside(
+    ctx: &Context,
+    args: &[String],
+    program: &Program,
+    robot: &duet::robot::Robot,
+    sets: &Sets,
+) {
+    let line = CommandLine::new(args);
+    let found = set::outside(&line, program, robot, &sets.plant);
+    if found.is_empty() {
+        return;
+    }
+    let file = SourceFile::new(SOURCE, line.text);
+    let _ = output::emit(ctx, Format::Human, &file, &report::finding::of_lang(&found));
 }

@@ -26,6 +26,7 @@ pub enum Item {
     Object(ObjectDecl),
     Fixture(FixtureDecl),
     Settings(SettingsBlock),
+    Uncertainty(UncertaintyBlock),
     Task(TaskDecl),
     /// An item that did not parse. Its syntax error has been reported; the
     /// name (if it could be read) is kept so that uses of it are not reported
@@ -128,6 +129,54 @@ pub struct Setting {
     pub value: Expr,
     /// A second expression: the value of `actual NAME.PROPERTY VALUE`.
     pub then: Option<Expr>,
+    /// `at T` after it: when a step of the real plant happens
+    /// (`actual left.j2.disturbance 2 Nm at 3 s`).
+    pub at: Option<AtTime>,
+    pub span: Span,
+}
+
+/// `at T`, or `@T`: the time a value of the real plant starts to hold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AtTime {
+    /// `at` or `@`.
+    pub keyword: Span,
+    pub time: Expr,
+}
+
+/// A value of the real plant read alone (the command line's `--set
+/// NAME=VALUE`): `1.5kg`, `2Nm at 3s`, `@3s`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlantValue {
+    pub value: Option<Expr>,
+    pub at: Option<AtTime>,
+    pub span: Span,
+}
+
+/// `uncertainty { NAME LO to HI ... }`: what the script does not know of
+/// the real plant, one range a line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UncertaintyBlock {
+    /// The keyword `uncertainty`.
+    pub keyword: Span,
+    pub ranges: Vec<RangeDecl>,
+    pub span: Span,
+}
+
+/// `crate.mass 0.25 kg to 3 kg`, `left.j2.disturbance -1 Nm to 1 Nm at
+/// 2 s`, `sensor.force.dropout at 2 s to 5 s`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RangeDecl {
+    /// The setting's name, as an expression names it (`crate.mass`,
+    /// `left.j2.friction`).
+    pub name: Expr,
+    /// `at` before the range: the range is of a time.
+    pub at: Option<Span>,
+    pub lo: Expr,
+    /// The keyword `to`.
+    pub to: Span,
+    pub hi: Expr,
+    /// `at T` after the range.
+    pub then_at: Option<AtTime>,
     pub span: Span,
 }
 
@@ -342,6 +391,12 @@ pub enum ExprKind {
         base: Ident,
         member: Ident,
     },
+    /// `left.j2.friction`, `sensor.force.noise`: a name with two points,
+    /// which names a setting of the real plant (`sim { actual ... }`,
+    /// `uncertainty`, `--set`) and no value.
+    /// The three parts in order (boxed: the rare case keeps every value
+    /// small).
+    SettingPath(Box<[Ident; 3]>),
     Neg(Box<Expr>),
     Binary(BinOp, Box<Expr>, Box<Expr>),
 }
@@ -388,6 +443,11 @@ pub fn visit_spans(script: &Script, f: &mut dyn FnMut(Span)) {
             ExprKind::Anchor { base, member } => {
                 ident(base, f);
                 ident(member, f);
+            }
+            ExprKind::SettingPath(parts) => {
+                for p in parts.iter() {
+                    ident(p, f);
+                }
             }
             ExprKind::Neg(a) => expr(a, f),
         }
@@ -447,6 +507,31 @@ pub fn visit_spans(script: &Script, f: &mut dyn FnMut(Span)) {
                     f(s.span);
                     ident(&s.key, f);
                     expr(&s.value, f);
+                    if let Some(then) = &s.then {
+                        expr(then, f);
+                    }
+                    if let Some(at) = &s.at {
+                        f(at.keyword);
+                        expr(&at.time, f);
+                    }
+                }
+            }
+            Item::Uncertainty(u) => {
+                f(u.span);
+                f(u.keyword);
+                for r in &u.ranges {
+                    f(r.span);
+                    expr(&r.name, f);
+                    if let Some(at) = r.at {
+                        f(at);
+                    }
+                    expr(&r.lo, f);
+                    f(r.to);
+                    expr(&r.hi, f);
+                    if let Some(at) = &r.then_at {
+                        f(at.keyword);
+                        expr(&at.time, f);
+                    }
                 }
             }
             Item::Task(t) => {

@@ -4,9 +4,11 @@
 use super::defaults::Context;
 use super::diag::{self, Diagnostic};
 use super::lower;
+use super::real;
 use super::resolve;
 use super::syntax;
 use crate::program::Program;
+use crate::program::uncertainty::Uncertainty;
 use crate::span::Span;
 
 /// The outcome of checking a script.
@@ -55,8 +57,6 @@ pub fn check_with(
         Context::default()
     });
     let tasks = lower::lower(&world, ctx, &mut diagnostics);
-    diag::sort(&mut diagnostics);
-    diagnostics.dedup();
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
     let program = ok.then(|| Program {
         robot: world.robot.clone(),
@@ -64,9 +64,19 @@ pub fn check_with(
         fixtures: world.fixtures.iter().flatten().cloned().collect(),
         settings: world.settings.typed(),
         actual: world.actual.clone(),
+        uncertainty: world
+            .uncertainty
+            .clone()
+            .unwrap_or_else(Uncertainty::default_set),
         controller: world.controller,
         tasks,
     });
+    // The real plant against the set is judged on the checked program.
+    if let Some(p) = &program {
+        diagnostics.extend(real::outside(p, &ctx));
+    }
+    diag::sort(&mut diagnostics);
+    diagnostics.dedup();
     Checked {
         program,
         diagnostics,

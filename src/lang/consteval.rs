@@ -193,6 +193,12 @@ impl Eval<'_> {
                 }
             },
             ExprKind::Anchor { base, member } => self.anchor(base, member),
+            ExprKind::SettingPath(parts) => {
+                let [base, middle, member] = &**parts;
+                let name = format!("{}.{}.{}", base.name, middle.name, member.name);
+                self.report(Error::SettingAsValue { name }, e.span);
+                Value::Poison
+            }
             ExprKind::Neg(inner) => match self.value(inner) {
                 Value::Scalar(v, d) => Value::Scalar(-v, d),
                 Value::Point(p) => Value::Point(-p),

@@ -45,7 +45,8 @@ pub const HOLE_RIM: f64 = 0.05;
 pub const HOLE_FLOOR: f64 = 0.02;
 
 /// What the language needs to know of the robot: gravity, the fingertip pad,
-/// and where the tips start.
+/// where the tips start, and the robot itself (its link masses, for the
+/// real plant's settings and the uncertainty set).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Context {
     /// m/s², along −y.
@@ -58,6 +59,7 @@ pub struct Context {
     /// Tip–object friction of a grasp that names none, on an object that
     /// declares none: the robot file's `grip_friction`.
     pub friction: f64,
+    robot: crate::robot::Robot,
 }
 
 impl Context {
@@ -70,7 +72,13 @@ impl Context {
             home_tips: [tip(&robot.left), tip(&robot.right)],
             home_phis: [robot.left.home[2], robot.right.home[2]],
             friction: robot.contact.grip_friction,
+            robot: *robot,
         }
+    }
+
+    /// The robot the context is of.
+    pub fn robot(&self) -> crate::robot::Robot {
+        self.robot
     }
 }
 

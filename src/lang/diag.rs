@@ -108,6 +108,8 @@ pub enum Bound {
     Fraction,
     /// Must lie in [min, max].
     Between(f64, f64),
+    /// Any finite number (a disturbance, of either sign).
+    Any,
 }
 
 impl Bound {
@@ -118,6 +120,7 @@ impl Bound {
             Bound::NonNegative => v >= 0.0,
             Bound::Fraction => v > 0.0 && v <= 1.0,
             Bound::Between(a, b) => v >= a && v <= b,
+            Bound::Any => v.is_finite(),
         }
     }
 }
@@ -250,6 +253,44 @@ pub enum Error {
     /// `duet compare` given two `--set` of one setting.
     SetTwice {
         name: String,
+    },
+    /// A name with two points (`left.j2.friction`) where a value belongs.
+    SettingAsValue {
+        name: String,
+    },
+    /// A time where a setting of the real plant takes none, or a number
+    /// where it takes a time alone.
+    ActualTime {
+        name: String,
+        problem: TimeProblem,
+    },
+    /// A line of `uncertainty` that does not start with a setting's name.
+    RangeForm,
+    /// A setting given two ranges in one `uncertainty` block.
+    RangeTwice {
+        name: String,
+    },
+    /// A range whose low end is above its high end.
+    RangeOrder {
+        name: String,
+        lo: f64,
+        hi: f64,
+        dim: Dim,
+    },
+    /// A value of the real plant (`sim { actual }`) outside the declared
+    /// uncertainty set: the plan does not certify the run (a warning).
+    OutsideSet {
+        name: String,
+        /// The name of the range that bounds it (`links.mass` for a link's
+        /// mass).
+        range: String,
+        value: f64,
+        dim: Dim,
+        /// The set's interval of the setting; `None` when it holds no
+        /// number of it.
+        interval: Option<(f64, f64)>,
+        /// The script declares the set (`false`: the default set).
+        declared: bool,
     },
 
     // ---- units and values
@@ -442,6 +483,19 @@ pub enum Error {
     },
 }
 
+/// How a time is misplaced on a setting of the real plant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TimeProblem {
+    /// `at` after a setting that holds for the whole run.
+    NotTaken,
+    /// A number where the setting's value is a time, given after `at`
+    /// (`sensor.force.dropout`).
+    TimeAlone,
+    /// `at` before the range of a setting that steps: its range is of its
+    /// value, its time comes after the range.
+    BeforeRange,
+}
+
 /// What the parser found where it expected something else.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Found {
@@ -454,6 +508,7 @@ impl Error {
     pub fn severity(&self) -> Severity {
         match self {
             Error::EmptyTask { .. }
+            | Error::OutsideSet { .. }
             | Error::Floating { .. }
             | Error::Unsupported { .. }
             | Error::TiltedPlace { .. } => Severity::Warning,
@@ -493,6 +548,12 @@ impl Error {
             Error::ActualProperty { .. } => "duet::actual::property",
             Error::SetForm { .. } => "duet::set::form",
             Error::SetTwice { .. } => "duet::set::duplicate",
+            Error::SettingAsValue { .. } => "duet::name::setting",
+            Error::ActualTime { .. } => "duet::actual::time",
+            Error::RangeForm => "duet::uncertainty::form",
+            Error::RangeTwice { .. } => "duet::uncertainty::duplicate",
+            Error::RangeOrder { .. } => "duet::uncertainty::order",
+            Error::OutsideSet { .. } => "duet::uncertainty::outside",
             Error::Mismatch { .. } => "duet::unit::mismatch",
             Error::Operands { .. } => "duet::unit::operands",
             Error::OutOfRange { .. } => "duet::value::range",

@@ -4,12 +4,13 @@
 
 use super::actual;
 use super::ast::{
-    BlockKind, Expr, ExprKind, FixtureShape as AstShape, HolePropKind, Item, ObjectPropKind,
-    Script, Setting, SettingsBlock, TaskDecl,
+    BlockKind, FixtureShape as AstShape, HolePropKind, Item, ObjectPropKind, Script, SettingsBlock,
+    TaskDecl,
 };
 use super::consteval::{Binding, Eval, Names, Value, check_bound};
 use super::diag::{Bound, Diagnostic, Error, NameKind, Role};
 use super::geometry::Rect;
+use super::real;
 use super::settings::{self, Given, SettingValue, SpecKind};
 use super::suggest;
 use super::units::Dim;
@@ -28,9 +29,13 @@ pub struct World<'s> {
     pub settings: Given,
     /// `sim { actual ... }`.
     pub actual: Vec<crate::program::actual::Given>,
+    /// The `uncertainty` block, if the script has one.
+    pub uncertainty: Option<crate::program::uncertainty::Uncertainty>,
+    /// Where the first `uncertainty` block is.
+    pub(crate) uncertainty_span: Option<Span>,
     /// The `actual FIXTURE.width` lines: the fixture's name and the span of
     /// `width`, checked to be holes after every fixture is read.
-    hole_widths: Vec<(String, Span)>,
+    pub(crate) hole_widths: Vec<(String, Span)>,
     /// The first `controller` block's controller.
     pub controller: Option<crate::program::settings::ControllerChoice>,
     pub robot: Option<(String, Span)>,
@@ -122,6 +127,7 @@ pub fn resolve<'s>(script: &'s Script, diagnostics: &mut Vec<Diagnostic>) -> Wor
                 }
             }
             Item::Settings(b) => settings_block(&mut world, b, &mut blocks, diagnostics),
+            Item::Uncertainty(u) => real::uncertainty_block(&mut world, u, diagnostics),
             Item::Robot(r) => match &world.robot {
                 Some((_, first)) => diagnostics.push(
                     Diagnostic::new(
@@ -185,6 +191,7 @@ fn item_end(item: &Item) -> u32 {
         Item::Object(x) => x.span.end,
         Item::Fixture(x) => x.span.end,
         Item::Settings(x) => x.span.end,
+        Item::Uncertainty(x) => x.span.end,
         Item::Task(x) => x.span.end,
         Item::Broken(x) => x.span.end,
     }
@@ -268,7 +275,7 @@ fn declare(
 }
 
 /// Runs `f` with an evaluator over the declarations made so far.
-fn eval<T>(
+pub(crate) fn eval<T>(
     world: &World<'_>,
     diagnostics: &mut Vec<Diagnostic>,
     f: impl FnOnce(&mut Eval<'_>) -> T,
@@ -531,7 +538,7 @@ fn settings_block(
     for s in &b.settings {
         if s.key.name == "actual" {
             if b.kind == BlockKind::Sim {
-                actual_setting(world, s, diagnostics);
+                real::actual_setting(world, s, diagnostics);
             } else {
                 let error = Error::ActualOutsideSim {
                     block: label.clone(),
@@ -563,8 +570,14 @@ fn settings_block(
         }
         seen.push((setting.key, s.key.span));
         let value = match setting.kind {
+            SpecKind::Quantity {
+                word: Some((word, v)),
+                ..
+            } if matches!(&s.value.kind, super::ast::ExprKind::Name(i) if i.name == word) => {
+                Some(SettingValue::Number(v))
+            }
             SpecKind::Quantity { dim, bound, .. } => eval(world, diagnostics, |e| {
-                e.bounded(&s.value, dim, bound, setting_context(setting.key))
+                e.bounded(&s.value, dim, bound, settings::context(setting.key))
             })
             .map(SettingValue::Number),
             SpecKind::Choice { choices, .. } => {
@@ -592,56 +605,6 @@ fn settings_block(
             world.settings.set(spec.name, setting.key, v, s.span);
         }
     }
-}
-
-/// `actual OWNER.PROPERTY VALUE` of a `sim` block: how the simulated plant
-/// differs from the script (`program::actual`), read as `--set` is
-/// (`lang::actual`).
-fn actual_setting(world: &mut World<'_>, s: &Setting, diagnostics: &mut Vec<Diagnostic>) {
-    use crate::program::actual::{Actual, Given, Origin, Setting as Plant};
-    // `actual left.m2 -1 kg` reads as a subtraction: take it as the name and
-    // a negative value, so that the value's own check reports it.
-    let negated;
-    let (base, member, value) = match (&s.value.kind, &s.then) {
-        (ExprKind::Anchor { base, member }, Some(value)) => (base, member, value),
-        (ExprKind::Binary(super::ast::BinOp::Sub, a, b), None) => match &a.kind {
-            ExprKind::Anchor { base, member } => {
-                negated = Expr {
-                    kind: ExprKind::Neg(b.clone()),
-                    span: Span::new(a.span.end as usize, b.span.end as usize),
-                };
-                (base, member, &negated)
-            }
-            _ => {
-                diagnostics.push(Diagnostic::new(Error::ActualForm, s.span));
-                return;
-            }
-        },
-        _ => {
-            diagnostics.push(Diagnostic::new(Error::ActualForm, s.span));
-            return;
-        }
-    };
-    let (setting, spec) = match actual::read_name(base, member, &*world) {
-        Ok(found) => found,
-        Err(d) => {
-            diagnostics.push(d);
-            return;
-        }
-    };
-    let Some(value) = eval(world, diagnostics, |e| actual::read_value(e, spec, value)) else {
-        return;
-    };
-    if let Plant::HoleWidth { fixture } = setting
-        && world.fixtures.get(fixture).is_some_and(Option::is_none)
-    {
-        // Whether it is a hole is known once every fixture is read.
-        world.hole_widths.push((base.name.clone(), member.span));
-    }
-    world.actual.push(Given {
-        actual: Actual { setting, value },
-        origin: Origin::Script(s.span),
-    });
 }
 
 impl actual::Owners for World<'_> {
@@ -675,41 +638,13 @@ impl actual::Owners for World<'_> {
     }
 }
 
-/// The phrase used for a setting in "X must be ...".
-fn setting_context(key: &str) -> &'static str {
-    match key {
-        "surface" => "the sliding-surface slope",
-        "boundary" => "the boundary-layer width",
-        "model_frequency" => "the reference model's frequency",
-        "model_damping" => "the reference model's damping ratio",
-        "margin" => "the interaction margin",
-        "bandwidth" => "the bandwidth",
-        "damping" => "the damping ratio",
-        "noise" => "the sensor noise",
-        "rate" => "the sensor rate",
-        "step" => "the simulation step",
-        "control" => "the control rate",
-        _ => "this setting",
-    }
-}
-
 /// The control period must be a whole number of simulation steps.
 fn sim_rates(settings: &Given, diagnostics: &mut Vec<Diagnostic>) {
-    let sim = settings.typed().sim;
-    let step = sim.step;
-    let period = 1.0 / sim.control;
-    let ratio = period / step;
-    if ratio.is_finite() && ((ratio - ratio.round()).abs() > 1e-6 * ratio.max(1.0) || ratio < 0.5) {
+    if let Some(error) = settings::rate_error(&settings.typed()) {
         let span = settings
             .span("", "control")
             .or_else(|| settings.span("", "step"))
             .unwrap_or_default();
-        diagnostics.push(Diagnostic::new(
-            Error::ControlRate {
-                step,
-                control_period: period,
-            },
-            span,
-        ));
+        diagnostics.push(Diagnostic::new(error, span));
     }
 }

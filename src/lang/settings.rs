@@ -2,21 +2,27 @@
 //! `sim { ... }`): which blocks exist, which settings each takes, their
 //! dimension, range and default, and the field of the typed
 //! [`program::Settings`](crate::program::Settings) it fills. The table here is
-//! the one source of truth; docs/language.md lists the same rows.
+//! the one source of truth; docs/language.md lists the same rows. A script
+//! sets them in its blocks, the command line as `--set BLOCK.KEY=VALUE`
+//! (`lang::set`), read by the same rows.
 
 use std::collections::BTreeMap;
 
 use super::ast::BlockKind;
 use super::diag::Bound;
 use super::units::Dim;
-use crate::program::settings::{CompensationChoice, LawChoice};
+use crate::program::settings::{Changed, CompensationChoice, ForceChoice, LawChoice};
 use crate::program::settings::{IntegratorChoice, Settings};
 use crate::span::Span;
+
+pub use crate::program::settings::SettingValue;
 
 /// The field of [`Settings`] a number fills.
 pub type NumberSlot = fn(&mut Settings) -> &mut f64;
 /// Fills the field of [`Settings`] of a choice, given the index of the word.
 pub type ChoiceSlot = fn(&mut Settings, usize);
+/// Reads the field of [`Settings`] of a choice: the index of its word.
+pub type ChoiceRead = fn(&Settings) -> usize;
 
 #[derive(Debug, Clone, Copy)]
 pub enum SpecKind {
@@ -25,11 +31,14 @@ pub enum SpecKind {
         bound: Bound,
         default: f64,
         slot: NumberSlot,
+        /// A word that stands for a number: `filter off` for 0.
+        word: Option<(&'static str, f64)>,
     },
     Choice {
         choices: &'static [&'static str],
         default: &'static str,
         slot: ChoiceSlot,
+        read: ChoiceRead,
     },
 }
 
@@ -61,11 +70,18 @@ const fn q(
             bound,
             default,
             slot,
+            word: None,
         },
     }
 }
 
-pub const BLOCKS: &[BlockSpec] = &[
+/// The cut-off of the force filter by default, Hz: docs/language.md says
+/// why (above the task's force bandwidth, below a 100 Hz sensor's Nyquist
+/// rate, and −16.6 dB at 200 Hz, where most of a noisy reading's torque
+/// lies).
+pub const FORCE_FILTER: f64 = 30.0;
+
+pub static BLOCKS: &[BlockSpec] = &[
     BlockSpec {
         kind: BlockKind::Controller,
         name: "vss",
@@ -109,6 +125,10 @@ pub const BLOCKS: &[BlockSpec] = &[
                             _ => LawChoice::Literal,
                         }
                     },
+                    read: |s| match s.vss.law {
+                        LawChoice::Equivalent => 0,
+                        LawChoice::Literal => 1,
+                    },
                 },
             },
             // Which tip force the links compensate (eq. (16)): the sensor's,
@@ -124,6 +144,11 @@ pub const BLOCKS: &[BlockSpec] = &[
                             1 => CompensationChoice::Planned,
                             _ => CompensationChoice::Off,
                         }
+                    },
+                    read: |s| match s.vss.compensation {
+                        CompensationChoice::Measured => 0,
+                        CompensationChoice::Planned => 1,
+                        CompensationChoice::Off => 2,
                     },
                 },
             },
@@ -151,6 +176,25 @@ pub const BLOCKS: &[BlockSpec] = &[
             q("damping", Dim::PLAIN, Bound::Positive, 1.0, |s| {
                 &mut s.computed_torque.damping
             }),
+            // Which tip force it feeds forward: the sensor's (as vss) or the
+            // plan's.
+            SettingSpec {
+                key: "force",
+                kind: SpecKind::Choice {
+                    choices: &["measured", "planned"],
+                    default: "measured",
+                    slot: |s, i| {
+                        s.computed_torque.force = match i {
+                            0 => ForceChoice::Measured,
+                            _ => ForceChoice::Planned,
+                        }
+                    },
+                    read: |s| match s.computed_torque.force {
+                        ForceChoice::Measured => 0,
+                        ForceChoice::Planned => 1,
+                    },
+                },
+            },
         ],
     },
     BlockSpec {
@@ -163,6 +207,18 @@ pub const BLOCKS: &[BlockSpec] = &[
             q("rate", Dim::FREQUENCY, Bound::Positive, 1000.0, |s| {
                 &mut s.force.rate
             }),
+            // Cut-off of the first-order low-pass on the readings before
+            // they are fed forward; `off` or 0 for none.
+            SettingSpec {
+                key: "filter",
+                kind: SpecKind::Quantity {
+                    dim: Dim::FREQUENCY,
+                    bound: Bound::NonNegative,
+                    default: FORCE_FILTER,
+                    slot: |s| &mut s.force.filter,
+                    word: Some(("off", 0.0)),
+                },
+            },
         ],
     },
     BlockSpec {
@@ -186,6 +242,10 @@ pub const BLOCKS: &[BlockSpec] = &[
                             _ => IntegratorChoice::Euler,
                         }
                     },
+                    read: |s| match s.sim.integrator {
+                        IntegratorChoice::Rk4 => 0,
+                        IntegratorChoice::Euler => 1,
+                    },
                 },
             },
         ],
@@ -204,11 +264,119 @@ pub fn block_names(kind: BlockKind) -> &'static [&'static str] {
     }
 }
 
-/// A value given in a script.
-#[derive(Debug, Clone, PartialEq)]
-pub enum SettingValue {
-    Number(f64),
-    Choice(&'static str),
+impl BlockSpec {
+    /// The block as `--set` names it: `vss`, `computed_torque`,
+    /// `sensor.force`, `sim`.
+    pub fn set_name(&self) -> String {
+        match self.kind {
+            BlockKind::Controller => self.name.to_string(),
+            BlockKind::Sensor => format!("sensor.{}", self.name),
+            BlockKind::Sim => "sim".to_string(),
+        }
+    }
+
+    /// The block as a script's header writes it: `controller vss`,
+    /// `sensor force`, `sim`.
+    pub fn label(&self) -> String {
+        match self.kind {
+            BlockKind::Controller => format!("controller {}", self.name),
+            BlockKind::Sensor => format!("sensor {}", self.name),
+            BlockKind::Sim => "sim".to_string(),
+        }
+    }
+
+    /// The block `--set` names by `words` (`["vss"]`, `["sensor",
+    /// "force"]`, `["sim"]`).
+    pub fn of_set_name(words: &[&str]) -> Option<&'static BlockSpec> {
+        BLOCKS.iter().find(|b| match (b.kind, words) {
+            (BlockKind::Controller, [name]) => *name == b.name,
+            (BlockKind::Sensor, ["sensor", name]) => *name == b.name,
+            (BlockKind::Sim, ["sim"]) => true,
+            _ => false,
+        })
+    }
+}
+
+/// The value of the setting of row `row` in `settings`.
+pub fn value_of(settings: &Settings, row: &SettingSpec) -> SettingValue {
+    match row.kind {
+        SpecKind::Quantity { slot, .. } => {
+            let mut copy = *settings;
+            SettingValue::Number(*slot(&mut copy))
+        }
+        SpecKind::Choice { choices, read, .. } => {
+            SettingValue::Choice(choices.get(read(settings)).copied().unwrap_or(""))
+        }
+    }
+}
+
+/// Sets the setting of row `row` in `settings` to `value` (of the row's
+/// kind: a number of a quantity, a word of a choice).
+pub fn set(settings: &mut Settings, row: &SettingSpec, value: SettingValue) {
+    match (row.kind, value) {
+        (SpecKind::Quantity { slot, .. }, SettingValue::Number(v)) => *slot(settings) = v,
+        (SpecKind::Choice { choices, slot, .. }, SettingValue::Choice(word)) => {
+            if let Some(i) = choices.iter().position(|c| *c == word) {
+                slot(settings, i);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The row `--set` names by `name` (`vss.surface`, `sensor.force.filter`).
+pub fn row_of_set_name(name: &str) -> Option<&'static SettingSpec> {
+    let (block, key) = name.rsplit_once('.')?;
+    let words: Vec<&str> = block.split('.').collect();
+    BlockSpec::of_set_name(&words)?
+        .settings
+        .iter()
+        .find(|r| r.key == key)
+}
+
+/// `settings` with the command line's changes made, in order (a later
+/// value of a setting replacing an earlier one).
+pub fn changed(settings: &Settings, changes: &[Changed]) -> Settings {
+    let mut out = *settings;
+    for c in changes {
+        if let Some(row) = row_of_set_name(&c.name) {
+            set(&mut out, row, c.value);
+        }
+    }
+    out
+}
+
+/// The phrase used for a setting in "X must be ...".
+pub(crate) fn context(key: &str) -> &'static str {
+    match key {
+        "surface" => "the sliding-surface slope",
+        "boundary" => "the boundary-layer width",
+        "model_frequency" => "the reference model's frequency",
+        "model_damping" => "the reference model's damping ratio",
+        "margin" => "the interaction margin",
+        "bandwidth" => "the bandwidth",
+        "damping" => "the damping ratio",
+        "noise" => "the sensor noise",
+        "rate" => "the sensor rate",
+        "filter" => "the force filter's cut-off",
+        "step" => "the simulation step",
+        "control" => "the control rate",
+        _ => "this setting",
+    }
+}
+
+/// The error of settings whose control period is not a whole number of
+/// simulation steps, if they are such.
+pub(crate) fn rate_error(settings: &Settings) -> Option<super::diag::Error> {
+    let sim = settings.sim;
+    let step = sim.step;
+    let period = 1.0 / sim.control;
+    let ratio = period / step;
+    (ratio.is_finite() && ((ratio - ratio.round()).abs() > 1e-6 * ratio.max(1.0) || ratio < 0.5))
+        .then_some(super::diag::Error::ControlRate {
+            step,
+            control_period: period,
+        })
 }
 
 /// The settings a script gave, with the span of each.
@@ -244,6 +412,7 @@ impl Given {
                         choices,
                         default,
                         slot,
+                        ..
                     } => {
                         let word = match given {
                             Some(SettingValue::Choice(c)) => *c,
@@ -294,5 +463,28 @@ mod tests {
             .filter(|r| matches!(r.kind, SpecKind::Quantity { .. }))
             .count();
         assert_eq!(rows, typed.numbers().len());
+    }
+
+    #[test]
+    fn every_row_reads_back_what_it_sets_and_is_found_by_its_set_name() {
+        let mut settings = Given::default().typed();
+        for block in BLOCKS {
+            for row in block.settings {
+                let name = format!("{}.{}", block.set_name(), row.key);
+                let found = row_of_set_name(&name).expect("found by its name");
+                assert!(std::ptr::eq(found, row), "{name}");
+                let value = match row.kind {
+                    SpecKind::Quantity { .. } => SettingValue::Number(0.125),
+                    SpecKind::Choice { choices, .. } => {
+                        SettingValue::Choice(choices[choices.len() - 1])
+                    }
+                };
+                assert_ne!(value_of(&settings, row), value, "{name}");
+                set(&mut settings, row, value);
+                assert_eq!(value_of(&settings, row), value, "{name}");
+            }
+        }
+        assert!(row_of_set_name("vss.surfce").is_none());
+        assert!(row_of_set_name("force.noise").is_none());
     }
 }

@@ -1,20 +1,40 @@
 //! How the simulated plant really is, where it differs from what the script
 //! believes: `sim { actual crate.mass 1.5 kg }` in a script, `--set
 //! crate.mass=1.5kg` on the command line (also a part made off size,
-//! `actual peg.width 5.1 cm`). The planner and the controllers never see
-//! these; only the plant a run drives does.
+//! `actual peg.width 5.1 cm`, joint friction and disturbances, a control
+//! delay, imperfect sensors, an actuator that weakens, a force sensor that
+//! stops). The planner and the controllers never see these; only the plant
+//! a run drives does (and the coordinator's view of the sensors).
 //!
 //! [`RealPlant::resolve`] is the one place where the two are combined: the
 //! script's lines first, then the command line's in order, a later value of
 //! a setting replacing the earlier one (never compounding it). The names,
 //! units and bounds of the settings are the language's
-//! (`lang::actual::PLANT`).
+//! (`lang::actual::PLANT`); what each does is docs/run.md's ("What the real
+//! plant is"), and the few models they need are here, so that the plant,
+//! the coordinator and the planner share them: [`coulomb_torque`],
+//! [`encoder_reading`], [`low_pass_gain`], [`RealPlant::delay_periods`].
 
 use super::{FixtureId, FixtureShape, ObjectId, Program};
 use crate::robot::{ArmSide, Robot};
 use crate::span::Span;
 
+/// The joint rate at which Coulomb friction reaches tanh(1) ≈ 76 % of its
+/// magnitude, rad/s: the friction torque is c·tanh(q̇/v_s), smooth so that
+/// RK4 integrates it. Its slope at rest, c/v_s, acts as a viscous damping:
+/// explicit RK4 with step h stays stable on a joint of inertia I while
+/// c·h/(v_s·I) < 2.78 (docs/run.md gives the figures of the built-in arm).
+pub const FRICTION_SMOOTHING: f64 = 0.1;
+
+/// Cut-off of the low-pass on the estimated joint velocity, Hz: with an
+/// encoder that is noisy or quantized, the velocity the controllers get is
+/// the backward difference of the readings over a control period, through a
+/// first-order low-pass of this cut-off ([`low_pass_gain`]).
+pub const VELOCITY_FILTER: f64 = 100.0;
+
 /// One property of the real plant that can differ from the believed one.
+/// A joint `joint` is 1–3, counted from the base: joint j drives link j
+/// and its rate is the relative rate q̇_j = θ̇_j − θ̇_{j−1}.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Setting {
     /// An object's mass, kg.
@@ -31,26 +51,83 @@ pub enum Setting {
     /// Every link's mass and inertia times a factor, except a link whose
     /// own mass is given.
     LinkMassScale,
+    /// Coulomb friction of a joint, N·m (≥ 0): a torque of magnitude c
+    /// against the joint's relative rate, [`coulomb_torque`]. The model the
+    /// controllers use has none.
+    JointFriction { side: ArmSide, joint: usize },
+    /// Viscous friction of a joint, N·m·s (per rad/s of q̇_j, ≥ 0): the
+    /// real plant's, in place of the robot file's `friction`, which the
+    /// model believes.
+    JointDamping { side: ArmSide, joint: usize },
+    /// A joint torque added to the actuator's, N·m, any sign (after the
+    /// actuator's saturation: its limit does not bound it). With a time
+    /// (`at T`), 0 before T and the value from T on.
+    JointDisturbance { side: ArmSide, joint: usize },
+    /// The share (0 to 1) of the robot file's torque limit the joint's
+    /// actuator can apply; with a time, 1 before it and the share from it
+    /// on.
+    TorqueLimitShare { side: ArmSide, joint: usize },
+    /// How long after it is computed a torque command reaches the
+    /// actuators, s (≥ 0): [`RealPlant::delay_periods`] control periods.
+    ControlDelay,
+    /// Standard deviation of the joint encoders' Gaussian noise, rad (≥ 0),
+    /// drawn for every reading of every joint.
+    JointNoise,
+    /// The joint encoders' resolution, rad (≥ 0): a reading is rounded to a
+    /// whole number of it ([`encoder_reading`]).
+    JointResolution,
+    /// Standard deviation of the force sensors' noise, N: the real sensor's,
+    /// where `sensor force { noise }` is what the planner and the
+    /// controllers believe.
+    ForceNoise,
+    /// How often the force sensors take a reading, Hz: the real sensor's,
+    /// where `sensor force { rate }` is what the planner and the
+    /// controllers believe.
+    ForceRate,
+    /// The time at which both force sensors stop, s: the value is the time.
+    /// From it on each returns its last reading, flagged stale.
+    ForceDropout,
 }
 
-/// What a setting belongs to: the first part of its name.
+/// What a setting belongs to: the first part of its name (`crate`,
+/// `left`, `left.j2`, `sensor.force`, `control`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Owner {
     Object(ObjectId),
     Fixture(FixtureId),
     Arm(ArmSide),
+    /// Joint `1`–`3` of an arm.
+    Joint(ArmSide, usize),
     /// Every link of both arms.
     Links,
+    /// Both tips' force sensors.
+    ForceSensor,
+    /// The joint encoders of both arms.
+    JointSensor,
+    /// The control loop.
+    Control,
 }
 
 impl Owner {
     /// The first part of a setting's name, as a script writes it.
-    pub fn name(self, program: &Program) -> &str {
+    pub fn name(self, program: &Program) -> String {
         match self {
-            Owner::Object(i) => program.objects.get(i).map_or("?", |o| o.name.as_str()),
-            Owner::Fixture(i) => program.fixtures.get(i).map_or("?", |f| f.name.as_str()),
-            Owner::Arm(side) => side.name(),
-            Owner::Links => "links",
+            Owner::Object(i) => program
+                .objects
+                .get(i)
+                .map_or("?", |o| o.name.as_str())
+                .to_string(),
+            Owner::Fixture(i) => program
+                .fixtures
+                .get(i)
+                .map_or("?", |f| f.name.as_str())
+                .to_string(),
+            Owner::Arm(side) => side.name().to_string(),
+            Owner::Joint(side, joint) => format!("{}.j{joint}", side.name()),
+            Owner::Links => "links".to_string(),
+            Owner::ForceSensor => "sensor.force".to_string(),
+            Owner::JointSensor => "sensor.joint".to_string(),
+            Owner::Control => "control".to_string(),
         }
     }
 }
@@ -64,13 +141,21 @@ impl Setting {
             Setting::HoleWidth { fixture } => Owner::Fixture(fixture),
             Setting::LinkMass { side, .. } => Owner::Arm(side),
             Setting::LinkMassScale => Owner::Links,
+            Setting::JointFriction { side, joint }
+            | Setting::JointDamping { side, joint }
+            | Setting::JointDisturbance { side, joint }
+            | Setting::TorqueLimitShare { side, joint } => Owner::Joint(side, joint),
+            Setting::ControlDelay => Owner::Control,
+            Setting::JointNoise | Setting::JointResolution => Owner::JointSensor,
+            Setting::ForceNoise | Setting::ForceRate | Setting::ForceDropout => Owner::ForceSensor,
         }
     }
 
     /// What the script (and the planner and the controllers with it)
-    /// believes, in SI units; `None` for a friction the object does not
-    /// declare (each grasp then has its own).
+    /// believes, in SI units; `None` where it believes no number
+    /// ([`Setting::unbelieved`] says what).
     pub fn believed(self, program: &Program, robot: &Robot) -> Option<f64> {
+        let link = |side: ArmSide, link: usize| robot.arm(side).links.get(link.checked_sub(1)?);
         match self {
             Setting::ObjectMass { object } => program.objects.get(object).map(|o| o.mass),
             Setting::ObjectFriction { object } => program.objects.get(object)?.friction,
@@ -79,12 +164,27 @@ impl Setting {
                 FixtureShape::Hole { width, .. } => Some(width),
                 FixtureShape::Box { .. } => None,
             },
-            Setting::LinkMass { side, link } => robot
-                .arm(side)
-                .links
-                .get(link.checked_sub(1)?)
-                .map(|l| l.mass),
-            Setting::LinkMassScale => Some(1.0),
+            Setting::LinkMass { side, link: l } => link(side, l).map(|l| l.mass),
+            Setting::LinkMassScale | Setting::TorqueLimitShare { .. } => Some(1.0),
+            Setting::JointDamping { side, joint } => link(side, joint).map(|l| l.friction),
+            Setting::JointFriction { .. }
+            | Setting::JointDisturbance { .. }
+            | Setting::ControlDelay
+            | Setting::JointNoise
+            | Setting::JointResolution => Some(0.0),
+            Setting::ForceNoise => Some(program.settings.force.noise),
+            Setting::ForceRate => Some(program.settings.force.rate),
+            Setting::ForceDropout => None,
+        }
+    }
+
+    /// What the script believes of a setting it has no number for, in
+    /// words: a friction the object does not declare is each grasp's own;
+    /// a force sensor never stops.
+    pub fn unbelieved(self) -> &'static str {
+        match self {
+            Setting::ForceDropout => "never",
+            _ => "each grasp's own",
         }
     }
 }
@@ -94,6 +194,11 @@ impl Setting {
 pub struct Actual {
     pub setting: Setting,
     pub value: f64,
+    /// `at T`: the time (s, ≥ 0) from which the value holds, for a setting
+    /// that steps ([`Setting::JointDisturbance`],
+    /// [`Setting::TorqueLimitShare`]); before it the setting is as
+    /// believed. `None`: from the start.
+    pub at: Option<f64>,
 }
 
 /// Where a value of the real plant was given.
@@ -103,6 +208,9 @@ pub enum Origin {
     Script(Span),
     /// The command's `--set` of this index (0-based, in the order given).
     CommandLine(usize),
+    /// Sample `n` (0-based) of the script's `uncertainty` set
+    /// (`Uncertainty::sample`).
+    Sample(u64),
 }
 
 /// A value with where it was given.
@@ -155,12 +263,108 @@ impl RealPlant {
         &self.given
     }
 
-    /// The value of `setting`, if it has one.
+    /// The value of `setting`, if it has one (whatever its time).
     pub fn value(&self, setting: Setting) -> Option<f64> {
+        self.actual(setting).map(|a| a.value)
+    }
+
+    /// The value and time of `setting`, if it has a value.
+    pub fn actual(&self, setting: Setting) -> Option<Actual> {
         self.given
             .iter()
             .find(|g| g.actual.setting == setting)
-            .map(|g| g.actual.value)
+            .map(|g| g.actual)
+    }
+
+    /// The value of `setting` at time `t` (s): its value from its time on
+    /// (from the start when it has none); `None` before then, or when it
+    /// has no value, where the setting is as believed.
+    pub fn value_at(&self, setting: Setting, t: f64) -> Option<f64> {
+        let a = self.actual(setting)?;
+        a.at.is_none_or(|at| t >= at).then_some(a.value)
+    }
+
+    /// Coulomb friction of joint `joint` (1–3) of `side`, N·m (0 unless
+    /// given).
+    pub fn joint_friction(&self, side: ArmSide, joint: usize) -> f64 {
+        let setting = Setting::JointFriction { side, joint };
+        self.value(setting).unwrap_or(0.0)
+    }
+
+    /// Viscous friction of joint `joint` of `side`, N·m·s: the given value,
+    /// else `believed` (the robot file's `friction`).
+    pub fn joint_damping(&self, side: ArmSide, joint: usize, believed: f64) -> f64 {
+        let setting = Setting::JointDamping { side, joint };
+        self.value(setting).unwrap_or(believed)
+    }
+
+    /// The disturbance torque on joint `joint` of `side` at time `t`, N·m:
+    /// 0 before its time, the value from it on.
+    pub fn disturbance(&self, side: ArmSide, joint: usize, t: f64) -> f64 {
+        let setting = Setting::JointDisturbance { side, joint };
+        self.value_at(setting, t).unwrap_or(0.0)
+    }
+
+    /// The share of its torque limit the actuator of joint `joint` of
+    /// `side` can apply at time `t`: 1 before the share's time, the share
+    /// from it on.
+    pub fn torque_limit_share(&self, side: ArmSide, joint: usize, t: f64) -> f64 {
+        let setting = Setting::TorqueLimitShare { side, joint };
+        self.value_at(setting, t).unwrap_or(1.0)
+    }
+
+    /// The control delay, s (0 unless given).
+    pub fn control_delay(&self) -> f64 {
+        self.value(Setting::ControlDelay).unwrap_or(0.0)
+    }
+
+    /// The control delay in control periods of `period` s: the smallest
+    /// whole number of periods not shorter than the delay (to a part in
+    /// 10⁹), since a command is applied at a control tick, so one ready
+    /// between two ticks waits for the next. The torque computed at tick k
+    /// is applied over period k + N; over the first N periods the
+    /// actuators apply the command of tick 0.
+    pub fn delay_periods(&self, period: f64) -> usize {
+        let periods = self.control_delay() / period;
+        if !(periods.is_finite() && periods > 0.0) {
+            return 0;
+        }
+        // The language bounds the delay (1 s), so this is a small number.
+        (periods * (1.0 - 1e-9)).ceil() as usize
+    }
+
+    /// Standard deviation of the encoders' noise, rad (0 unless given).
+    pub fn joint_noise(&self) -> f64 {
+        self.value(Setting::JointNoise).unwrap_or(0.0)
+    }
+
+    /// The encoders' resolution, rad (0, exact, unless given).
+    pub fn joint_resolution(&self) -> f64 {
+        self.value(Setting::JointResolution).unwrap_or(0.0)
+    }
+
+    /// Whether the controllers get an estimated joint velocity (the
+    /// encoders are noisy or quantized) rather than the plant's own
+    /// ([`VELOCITY_FILTER`]).
+    pub fn velocity_estimated(&self) -> bool {
+        self.joint_noise() > 0.0 || self.joint_resolution() > 0.0
+    }
+
+    /// The real force sensors' noise, N: the given value, else `believed`
+    /// (`sensor force { noise }`).
+    pub fn force_noise(&self, believed: f64) -> f64 {
+        self.value(Setting::ForceNoise).unwrap_or(believed)
+    }
+
+    /// The real force sensors' rate, Hz: the given value, else `believed`
+    /// (`sensor force { rate }`).
+    pub fn force_rate(&self, believed: f64) -> f64 {
+        self.value(Setting::ForceRate).unwrap_or(believed)
+    }
+
+    /// When the force sensors stop, s; `None`: never.
+    pub fn force_dropout(&self) -> Option<f64> {
+        self.value(Setting::ForceDropout)
     }
 
     /// The real mass of link `link` (1–3) of `side`, whose robot file says
@@ -200,13 +404,51 @@ impl RealPlant {
     }
 }
 
+/// The Coulomb friction torque of a joint with friction `c` (N·m) turning
+/// at relative rate `rate` (rad/s): c·tanh(rate / [`FRICTION_SMOOTHING`]).
+/// It acts against the motion: the plant subtracts it from the joint's
+/// torque as it does the viscous term b·q̇.
+pub fn coulomb_torque(c: f64, rate: f64) -> f64 {
+    c * (rate / FRICTION_SMOOTHING).tanh()
+}
+
+/// What an encoder reads of a joint at angle `q` (rad) with the noise
+/// sample `noise` (rad, drawn N(0, σ²) for this reading): q + noise,
+/// rounded to the nearest whole number of `resolution` (rad; 0: not
+/// rounded).
+pub fn encoder_reading(q: f64, noise: f64, resolution: f64) -> f64 {
+    let read = q + noise;
+    if resolution > 0.0 {
+        (read / resolution).round() * resolution
+    } else {
+        read
+    }
+}
+
+/// The gain α of a first-order low-pass of cut-off `cutoff` (Hz) updated
+/// every `period` (s): y ← y + α·(x − y), with α = 1 − exp(−2π·cutoff·period)
+/// (the exact discretization of 1/(1 + s/ω_c) for an input held over the
+/// period). 1 (no filtering) for a cut-off of 0 or less, which means
+/// "off".
+pub fn low_pass_gain(cutoff: f64, period: f64) -> f64 {
+    if cutoff > 0.0 {
+        1.0 - (-std::f64::consts::TAU * cutoff * period).exp()
+    } else {
+        1.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn given(setting: Setting, value: f64, origin: Origin) -> Given {
         Given {
-            actual: Actual { setting, value },
+            actual: Actual {
+                setting,
+                value,
+                at: None,
+            },
             origin,
         }
     }
@@ -245,5 +487,112 @@ mod tests {
             assert_eq!(real.link_mass(ArmSide::Left, 1, 4.0), 8.0);
             assert_eq!(real.link_mass(ArmSide::Right, 2, 3.2), 6.4);
         }
+    }
+}
+
+#[cfg(test)]
+mod model_tests {
+    use super::*;
+
+    const LEFT_2: (ArmSide, usize) = (ArmSide::Left, 2);
+
+    fn plant(list: &[(Setting, f64, Option<f64>)]) -> RealPlant {
+        let given: Vec<Given> = list
+            .iter()
+            .enumerate()
+            .map(|(i, &(setting, value, at))| Given {
+                actual: Actual { setting, value, at },
+                origin: Origin::CommandLine(i),
+            })
+            .collect();
+        RealPlant::resolve(&given)
+    }
+
+    #[test]
+    fn a_step_holds_from_its_time_on_and_the_believed_value_before() {
+        let (side, joint) = LEFT_2;
+        let real = plant(&[
+            (Setting::JointDisturbance { side, joint }, -2.0, Some(3.0)),
+            (Setting::TorqueLimitShare { side, joint }, 0.25, Some(1.5)),
+            (Setting::JointFriction { side, joint }, 0.5, None),
+        ]);
+        assert_eq!(real.disturbance(side, joint, 2.999), 0.0);
+        assert_eq!(real.disturbance(side, joint, 3.0), -2.0);
+        assert_eq!(real.disturbance(ArmSide::Right, joint, 5.0), 0.0);
+        assert_eq!(real.torque_limit_share(side, joint, 1.0), 1.0);
+        assert_eq!(real.torque_limit_share(side, joint, 1.5), 0.25);
+        assert_eq!(real.torque_limit_share(side, 1, 9.0), 1.0);
+        // Without a time, from the start.
+        assert_eq!(
+            real.value_at(Setting::JointFriction { side, joint }, 0.0),
+            Some(0.5)
+        );
+        assert_eq!(real.joint_friction(side, 3), 0.0);
+        assert_eq!(real.joint_damping(side, joint, 0.2), 0.2);
+        assert!(!real.velocity_estimated());
+        assert_eq!(real.force_rate(1000.0), 1000.0);
+        assert_eq!(real.force_dropout(), None);
+        let sensors = plant(&[
+            (Setting::JointResolution, 1e-3, None),
+            (Setting::ForceRate, 100.0, None),
+            (Setting::ForceDropout, 4.0, None),
+        ]);
+        assert!(sensors.velocity_estimated());
+        assert_eq!(sensors.force_rate(1000.0), 100.0);
+        assert_eq!(sensors.force_noise(0.05), 0.05);
+        assert_eq!(sensors.force_dropout(), Some(4.0));
+    }
+
+    #[test]
+    fn a_delay_is_the_next_whole_number_of_control_periods() {
+        let delay = |d: f64| plant(&[(Setting::ControlDelay, d, None)]).delay_periods(1e-3);
+        assert_eq!(plant(&[]).delay_periods(1e-3), 0);
+        assert_eq!(delay(0.0), 0);
+        assert_eq!(delay(0.2e-3), 1);
+        assert_eq!(delay(1e-3), 1);
+        // 3 ms in 1 ms periods, whatever the rounding of 0.003 / 0.001.
+        assert_eq!(delay(3e-3), 3);
+        assert_eq!(delay(3.5e-3), 4);
+        assert_eq!(delay(1.0), 1000);
+    }
+
+    #[test]
+    fn friction_is_smooth_odd_and_saturates_at_its_magnitude() {
+        assert_eq!(coulomb_torque(0.5, 0.0), 0.0);
+        assert_eq!(coulomb_torque(0.5, -0.3), -coulomb_torque(0.5, 0.3));
+        let at_vs = coulomb_torque(0.5, FRICTION_SMOOTHING);
+        assert!((at_vs - 0.5 * 1f64.tanh()).abs() < 1e-15, "{at_vs}");
+        assert!((coulomb_torque(0.5, 2.0) - 0.5).abs() < 1e-8);
+        // The slope at rest is c/v_s, by a central difference.
+        let h = 1e-6;
+        let slope = (coulomb_torque(0.5, h) - coulomb_torque(0.5, -h)) / (2.0 * h);
+        assert!((slope - 0.5 / FRICTION_SMOOTHING).abs() < 1e-6, "{slope}");
+    }
+
+    #[test]
+    fn an_encoder_rounds_to_its_resolution_after_its_noise() {
+        assert_eq!(encoder_reading(0.1234, 0.0, 0.0), 0.1234);
+        assert_eq!(encoder_reading(0.1234, 0.001, 0.0), 0.1244);
+        let r = 0.01;
+        let read = encoder_reading(0.1234, 0.0, r);
+        assert!((read - 0.12).abs() < 1e-15, "{read}");
+        let read = encoder_reading(0.1234, 0.002, r);
+        assert!((read - 0.13).abs() < 1e-15, "{read}");
+        let read = encoder_reading(-0.1251, 0.0, r);
+        assert!((read + 0.13).abs() < 1e-15, "{read}");
+    }
+
+    #[test]
+    fn the_low_pass_gain_is_the_exact_step_of_a_first_order_lag() {
+        assert_eq!(low_pass_gain(0.0, 1e-3), 1.0);
+        // A step input: after n updates y = 1 − (1 − α)ⁿ = 1 − e^(−ω_c·n·T).
+        let (fc, period, n) = (30.0, 1e-3, 20);
+        let alpha = low_pass_gain(fc, period);
+        let mut y = 0.0;
+        for _ in 0..n {
+            y += alpha * (1.0 - y);
+        }
+        let exact = 1.0 - (-std::f64::consts::TAU * fc * period * n as f64).exp();
+        assert!((y - exact).abs() < 1e-12, "{y} {exact}");
     }
 }

@@ -12,6 +12,7 @@ pub mod actual;
 pub mod geometry;
 pub mod random;
 pub mod settings;
+pub mod uncertainty;
 
 pub use settings::Settings;
 
@@ -57,6 +58,9 @@ pub struct Program {
     /// `sim { actual ... }`: how the simulated plant differs from the
     /// script, line by line (`actual::RealPlant` combines them).
     pub actual: Vec<actual::Given>,
+    /// The set of real plants the script declares it does not know apart
+    /// (`uncertainty { ... }`), or the default set.
+    pub uncertainty: uncertainty::Uncertainty,
     /// The script's first `controller` block, which `duet run` uses unless
     /// told otherwise.
     pub controller: Option<settings::ControllerChoice>,

@@ -14,7 +14,7 @@ pub struct Settings {
     /// `controller pd { ... }`.
     pub pd: GainSettings,
     /// `controller computed_torque { ... }`.
-    pub computed_torque: GainSettings,
+    pub computed_torque: ComputedTorqueSettings,
     /// `sensor force { ... }`: the fingertip force sensors.
     pub force: ForceSensorSettings,
     /// `sim { ... }`: the simulation.
@@ -64,7 +64,7 @@ pub enum CompensationChoice {
     Off,
 }
 
-/// `controller pd { ... }` and `controller computed_torque { ... }`.
+/// `controller pd { ... }`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GainSettings {
     /// Hz.
@@ -73,13 +73,75 @@ pub struct GainSettings {
     pub damping: f64,
 }
 
-/// `sensor force { ... }`.
+/// `controller computed_torque { ... }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComputedTorqueSettings {
+    /// Closed-loop bandwidth, Hz.
+    pub bandwidth: f64,
+    /// Damping ratio.
+    pub damping: f64,
+    /// Which tip force the law feeds forward through Jᵀ.
+    pub force: ForceChoice,
+}
+
+/// `controller computed_torque { force ... }`: which tip force computed
+/// torque feeds forward (Jᵀ·F, with the nominal model's inverse dynamics).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceChoice {
+    /// The force sensors' readings, filtered as the sliding-mode law's are
+    /// (`sensor force { filter }`): the information vss has.
+    Measured,
+    /// The plan's tip force.
+    Planned,
+}
+
+impl ForceChoice {
+    pub fn name(self) -> &'static str {
+        match self {
+            ForceChoice::Measured => "measured",
+            ForceChoice::Planned => "planned",
+        }
+    }
+}
+
+/// `sensor force { ... }`: the fingertip force sensors as the script, the
+/// planner and the controllers believe them. The real sensors may differ
+/// (`sim { actual sensor.force.noise ... }`, `program::actual`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ForceSensorSettings {
     /// Standard deviation of the measurement noise, N.
     pub noise: f64,
     /// Sampling rate, Hz.
     pub rate: f64,
+    /// Cut-off of the first-order low-pass the coordinator puts on the
+    /// readings before they are fed forward, Hz; 0 (`filter off`): none.
+    /// Updated at every control tick with the gain
+    /// `program::actual::low_pass_gain(filter, control period)`.
+    pub filter: f64,
+}
+
+/// A value of a settings block: a number in SI units, or a choice's word.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SettingValue {
+    Number(f64),
+    Choice(&'static str),
+}
+
+/// A value of a settings block given on the command line (`--set
+/// vss.surface=40/s`): the planner, the coordinator and the controllers use
+/// it in place of the script's. Unlike a setting of the real plant it
+/// changes what they believe.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Changed {
+    /// As `--set` names it: the block (`vss`, `pd`, `computed_torque`,
+    /// `sensor.force`, `sim`) and the key: `vss.surface`.
+    pub name: String,
+    /// The value given, in SI units, or the word of a choice.
+    pub value: SettingValue,
+    /// What the script gave the setting, or its default.
+    pub believed: SettingValue,
+    /// The `--set` of this index (0-based, in the order given).
+    pub index: usize,
 }
 
 /// `sim { ... }`.
@@ -110,6 +172,11 @@ impl Settings {
             bandwidth: f64::NAN,
             damping: f64::NAN,
         };
+        let computed_torque = ComputedTorqueSettings {
+            bandwidth: f64::NAN,
+            damping: f64::NAN,
+            force: ForceChoice::Measured,
+        };
         Settings {
             vss: VssSettings {
                 surface: f64::NAN,
@@ -121,10 +188,11 @@ impl Settings {
                 compensation: CompensationChoice::Measured,
             },
             pd: gains,
-            computed_torque: gains,
+            computed_torque,
             force: ForceSensorSettings {
                 noise: f64::NAN,
                 rate: f64::NAN,
+                filter: f64::NAN,
             },
             sim: SimSettings {
                 step: f64::NAN,
@@ -135,7 +203,7 @@ impl Settings {
     }
 
     /// Every number, for checks that all were filled in.
-    pub fn numbers(&self) -> [f64; 13] {
+    pub fn numbers(&self) -> [f64; 14] {
         [
             self.vss.surface,
             self.vss.boundary,
@@ -148,6 +216,7 @@ impl Settings {
             self.computed_torque.damping,
             self.force.noise,
             self.force.rate,
+            self.force.filter,
             self.sim.step,
             self.sim.control,
         ]

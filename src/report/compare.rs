@@ -13,8 +13,9 @@ pub struct Value {
     pub name: String,
     /// As the command line gave it (`1.5kg`).
     pub text: String,
-    /// In SI units (`1.5`).
-    pub value: f64,
+    /// In SI units (`1.5`); `None` for a word (a choice of a block's
+    /// setting: `computed_torque.force=planned`).
+    pub value: Option<f64>,
 }
 
 /// One case and how it went.
@@ -153,7 +154,15 @@ pub fn to_csv(c: &Comparison) -> String {
     for r in &c.rows {
         csv_field(&mut out, &r.controller);
         for v in &r.set {
-            let _ = write!(out, ",{}", v.value);
+            match v.value {
+                Some(x) => {
+                    let _ = write!(out, ",{x}");
+                }
+                None => {
+                    out.push(',');
+                    csv_field(&mut out, &v.text);
+                }
+            }
         }
         let _ = write!(out, ",{},{}", r.seed, r.status);
         for f in r.figures() {
@@ -295,7 +304,7 @@ mod tests {
             vec![Value {
                 name: "crate.mass".into(),
                 text: "1500 g".into(),
-                value: 1.5,
+                value: Some(1.5),
             }],
             3,
             reason.into(),

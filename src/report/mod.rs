@@ -20,6 +20,7 @@ mod plan_wording;
 pub mod present;
 pub mod run_wording;
 pub mod summary;
+pub mod uncertainty;
 
 #[cfg(feature = "cli")]
 pub use draw::{Style, render};

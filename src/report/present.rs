@@ -225,6 +225,9 @@ pub struct JsonReport {
     pub diagnostics: Vec<JsonDiagnostic>,
     pub errors: usize,
     pub warnings: usize,
+    /// `duet check`'s: the checked program's uncertainty set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<super::uncertainty::UncertaintyJson>,
 }
 
 impl JsonReport {
@@ -241,6 +244,7 @@ impl JsonReport {
 pub fn to_json(file: &SourceFile, diagnostics: &[Finding]) -> JsonReport {
     let counts = Counts::of(diagnostics);
     JsonReport {
+        uncertainty: None,
         diagnostics: diagnostics
             .iter()
             .map(|d| {

@@ -10,6 +10,7 @@ use crate::lang::wording::quantity;
 use crate::plan::Plan;
 use crate::program::Program;
 use crate::program::actual::{Origin, RealPlant};
+use crate::program::settings::{Changed, SettingValue};
 use crate::robot::Robot;
 use crate::run::metrics::nan_max;
 use crate::run::{Outcome, Status};
@@ -22,6 +23,9 @@ pub struct Summary {
     pub seed: u64,
     /// Where the simulated plant differs from what the script believes.
     pub plant: Vec<PlantJson>,
+    /// The settings blocks' values the command line changed (what the
+    /// planner and the controllers used instead of the script's).
+    pub settings: Vec<SettingJson>,
     pub sim_time_s: f64,
     /// The whole command, from reading the script to written outputs; set
     /// by the caller.
@@ -88,9 +92,13 @@ pub struct PlantJson {
     /// What the script believes, in SI units; `None` for a friction the
     /// object does not declare (each grasp has its own).
     pub believed: Option<f64>,
-    /// The SI unit of both: `kg`, `m`, or empty for a plain number.
+    /// The SI unit of both: `kg`, `m`, `N·m`, or empty for a plain number.
     pub unit: String,
-    /// `script` or `--set`.
+    /// The time from which the value holds, s (a step); absent: from the
+    /// start.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub at_s: Option<f64>,
+    /// `script`, `--set` or `sample`.
     pub from: &'static str,
     /// The script's line; `None` for `--set`.
     pub line: Option<usize>,
@@ -98,6 +106,9 @@ pub struct PlantJson {
     pub given: String,
     #[serde(skip)]
     dim: Dim,
+    /// What the script believes, in words, when it believes no number.
+    #[serde(skip)]
+    unbelieved: &'static str,
 }
 
 impl PlantJson {
@@ -106,17 +117,103 @@ impl PlantJson {
     pub fn describe(&self) -> String {
         let believed = self
             .believed
-            .map_or("each grasp's own".to_string(), |b| quantity(b, self.dim));
+            .map_or(self.unbelieved.to_string(), |b| quantity(b, self.dim));
         let from = match self.line {
             Some(line) => format!("line {line}: {}", self.given),
             None => self.given.clone(),
         };
+        let at = self.at_s.map_or(String::new(), |t| {
+            format!(" from {} on", quantity(t, Dim::TIME))
+        });
         format!(
-            "{} {} (the script: {believed}), from {from}",
+            "{} {}{at} (the script: {believed}), from {from}",
             self.setting,
             quantity(self.value, self.dim)
         )
     }
+}
+
+/// A value of a settings block, a number in SI units or a word.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(untagged)]
+pub enum ValueJson {
+    Number(f64),
+    Word(&'static str),
+}
+
+impl From<SettingValue> for ValueJson {
+    fn from(v: SettingValue) -> ValueJson {
+        match v {
+            SettingValue::Number(x) => ValueJson::Number(x),
+            SettingValue::Choice(w) => ValueJson::Word(w),
+        }
+    }
+}
+
+/// A setting of a block the command line changed, and what the script
+/// gave it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SettingJson {
+    /// As `--set` names it: `vss.surface`.
+    pub setting: String,
+    /// The value used, in SI units of `unit`, or a choice's word.
+    pub value: ValueJson,
+    /// The script's value, or the default.
+    pub believed: ValueJson,
+    /// The SI unit (`Hz`, `s`, `N`), or empty for a plain number or a word.
+    pub unit: String,
+    /// As it was written: `--set vss.surface=40/s`.
+    pub given: String,
+    #[serde(skip)]
+    dim: Dim,
+}
+
+impl SettingJson {
+    /// One line of words for the table: `vss.surface 40 Hz (the script:
+    /// 20 Hz), from --set vss.surface=40/s`.
+    pub fn describe(&self) -> String {
+        let words = |v: ValueJson| match v {
+            ValueJson::Number(x) => quantity(x, self.dim),
+            ValueJson::Word(w) => w.to_string(),
+        };
+        format!(
+            "{} {} (the script: {}), from {}",
+            self.setting,
+            words(self.value),
+            words(self.believed),
+            self.given
+        )
+    }
+}
+
+/// The settings blocks' values of `changes` that differ from the script's,
+/// each once (its last value, in the place of its first), with the `--set`
+/// of `sets` that gave it.
+pub fn settings(changes: &[Changed], sets: &[String]) -> Vec<SettingJson> {
+    let mut last: Vec<&Changed> = Vec::new();
+    for c in changes {
+        match last.iter_mut().find(|l| l.name == c.name) {
+            Some(l) => *l = c,
+            None => last.push(c),
+        }
+    }
+    last.into_iter()
+        .filter(|c| c.value != c.believed)
+        .map(|c| {
+            let dim = match crate::lang::settings::row_of_set_name(&c.name).map(|r| r.kind) {
+                Some(crate::lang::settings::SpecKind::Quantity { dim, .. }) => dim,
+                _ => Dim::PLAIN,
+            };
+            SettingJson {
+                setting: c.name.clone(),
+                value: c.value.into(),
+                believed: c.believed.into(),
+                unit: dim.si_unit(),
+                given: format!("--set {}", sets.get(c.index).map_or("", String::as_str)),
+                dim,
+            }
+        })
+        .collect()
 }
 
 /// The settings of `real` whose value differs from what the script
@@ -135,6 +232,7 @@ pub fn plant(
             let setting = d.given.actual.setting;
             let dim = crate::lang::actual::spec(setting).map_or(Dim::PLAIN, |s| s.dim);
             let (from, line, given) = match d.given.origin {
+                Origin::Sample(n) => ("sample", None, format!("sample {n}")),
                 Origin::Script(span) => (
                     "script",
                     Some(file.line(span.start as usize)),
@@ -150,14 +248,13 @@ pub fn plant(
                 setting: crate::lang::actual::name(setting, program),
                 value: d.given.actual.value,
                 believed: d.believed,
-                unit: match dim {
-                    Dim::PLAIN => String::new(),
-                    d => d.to_string(),
-                },
+                unit: dim.si_unit(),
+                at_s: d.given.actual.at,
                 from,
                 line,
                 given,
                 dim,
+                unbelieved: setting.unbelieved(),
             }
         })
         .collect()
@@ -256,6 +353,7 @@ pub fn summary(
         controller,
         seed,
         plant,
+        settings: Vec::new(),
         sim_time_s: outcome.sim_time,
         wall_time_s: 0.0,
         steps: outcome.steps,
@@ -289,6 +387,9 @@ pub fn table(s: &Summary) -> String {
     );
     for p in &s.plant {
         let _ = writeln!(out, "real plant: {}", p.describe());
+    }
+    for c in &s.settings {
+        let _ = writeln!(out, "setting: {}", c.describe());
     }
     let _ = writeln!(
         out,

@@ -7,20 +7,23 @@
 use pest::Parser;
 
 use super::{Builder, Rule, TaskParser, invisible, syntax_error};
-use crate::lang::ast::Expr;
+use crate::lang::ast::{Expr, PlantValue};
 use crate::lang::diag::Diagnostic;
 use crate::lang::limits;
+use crate::span::Span;
 use std::ops::Range;
 
-/// `text[range]` read alone as a name: `crate.mass` (a name with a point)
-/// or `crate`; `None` when it is not one.
+/// `text[range]` read alone as a name: `crate.mass` (a name with a point),
+/// `left.j2.friction` (with two) or `crate`; `None` when it is not one.
 pub fn name_in(text: &str, range: Range<usize>) -> Result<Option<Expr>, Diagnostic> {
-    read(text, range, Rule::name_alone).map(|e| e.ok())
+    let found = read(text, range, Rule::name_alone)?;
+    Ok(found.ok().and_then(|v| v.value))
 }
 
-/// `text[range]` read alone as a value, as the grammar reads a value in a
-/// script, or the finding a script would get for it.
-pub fn value_in(text: &str, range: Range<usize>) -> Result<Expr, Diagnostic> {
+/// `text[range]` read alone as a value of the real plant (a value, with
+/// `at T` or `@T` after it, or the time alone), as the grammar reads one in
+/// a script, or the finding a script would get for it.
+pub fn value_in(text: &str, range: Range<usize>) -> Result<PlantValue, Diagnostic> {
     read(text, range, Rule::value_alone)?
 }
 
@@ -31,7 +34,7 @@ fn read(
     text: &str,
     range: Range<usize>,
     rule: Rule,
-) -> Result<Result<Expr, Diagnostic>, Diagnostic> {
+) -> Result<Result<PlantValue, Diagnostic>, Diagnostic> {
     let start = range.start;
     let piece = &text[range];
     let shifted = |mut d: Diagnostic| {
@@ -44,7 +47,7 @@ fn read(
     if let Some(d) = limits::check_nesting(piece) {
         return Err(shifted(d));
     }
-    let builder = Builder {
+    let mut builder = Builder {
         diagnostics: Vec::new(),
         base: start,
         original: text,
@@ -53,14 +56,37 @@ fn read(
         Ok(pairs) => pairs,
         Err(e) => return Ok(Err(syntax_error(&e, text, start, piece.len()))),
     };
-    let inner = parsed
+    let mut out = PlantValue {
+        value: None,
+        at: None,
+        span: Span::new(start, start + piece.trim_end().len()),
+    };
+    let pieces = parsed
         .flatten()
-        .find(|p| matches!(p.as_rule(), Rule::name | Rule::expr));
-    Ok(match inner {
-        Some(p) if p.as_rule() == Rule::name => builder.primary(p),
-        Some(p) => builder.build_expr(p),
-        None => unreachable!("grammar: {rule:?} holds a name or a value"),
-    })
+        .next()
+        .into_iter()
+        .flat_map(|p| p.into_inner());
+    for p in pieces {
+        match p.as_rule() {
+            Rule::name => match builder.primary(p) {
+                Ok(e) => out.value = Some(e),
+                Err(d) => return Ok(Err(d)),
+            },
+            Rule::expr => match builder.build_expr(p) {
+                Ok(e) => out.value = Some(e),
+                Err(d) => return Ok(Err(d)),
+            },
+            Rule::at_time => match builder.at_time(p) {
+                Some(at) => out.at = Some(at),
+                None => match builder.diagnostics.pop() {
+                    Some(d) => return Ok(Err(d)),
+                    None => unreachable!("grammar: `at` has a time"),
+                },
+            },
+            _ => {}
+        }
+    }
+    Ok(Ok(out))
 }
 
 #[cfg(test)]
@@ -69,7 +95,6 @@ mod tests {
     use super::*;
     use crate::lang::ast::ExprKind;
     use crate::lang::diag::Error;
-    use crate::span::Span;
 
     #[test]
     fn a_piece_is_read_where_it_stands_in_the_text() {
@@ -85,9 +110,36 @@ mod tests {
             (member.name.as_str(), member.span),
             ("mass", Span::new(6, 10))
         );
-        let value = value_in(text, 11..17).expect("a value");
+        let read = value_in(text, 11..17).expect("a value");
+        let value = read.value.expect("a number");
         assert_eq!(value.span, Span::new(11, 17));
         assert!(matches!(value.kind, ExprKind::Number { value, .. } if value == 1.5));
+        assert_eq!(read.at, None);
+        // A time after the value, or the time alone, with `at` or `@`.
+        let text = "left.j2.disturbance=2Nm at 3s\n";
+        let Ok(Some(name)) = name_in(text, 0..19) else {
+            panic!("a name")
+        };
+        let ExprKind::SettingPath(parts) = &name.kind else {
+            panic!("{name:?}")
+        };
+        let middle = &parts[1];
+        assert_eq!((middle.name.as_str(), middle.span), ("j2", Span::new(5, 7)));
+        let read = value_in(text, 20..29).expect("a value and a time");
+        assert_eq!(read.value.expect("a value").span, Span::new(20, 23));
+        let at = read.at.expect("a time");
+        assert_eq!(
+            (at.keyword, at.time.span),
+            (Span::new(24, 26), Span::new(27, 29))
+        );
+        let text = "sensor.force.dropout=@3s\n";
+        let read = value_in(text, 21..24).expect("a time");
+        assert_eq!(read.value, None);
+        let at = read.at.expect("a time");
+        assert_eq!(
+            (at.keyword, at.time.span),
+            (Span::new(21, 22), Span::new(22, 24))
+        );
     }
 
     #[test]

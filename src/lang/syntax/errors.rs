@@ -33,6 +33,9 @@ pub(super) fn token_name(rule: Rule) -> Option<&'static str> {
         Rule::width_prop => "`width`",
         Rule::depth_prop => "`depth`",
         Rule::setting => "a setting",
+        Rule::at_time | Rule::at_word => "`at`",
+        Rule::range_line => "a range `NAME LO to HI`",
+        Rule::uncertainty_item => "`uncertainty`",
         Rule::in_clause => "`in`",
         Rule::rotate_clause => "`rotate`",
         Rule::path_clause => "`path`",
@@ -73,6 +76,7 @@ pub(super) const KEYWORD_NAMES: &[(&str, &str)] = &[
     ("controller", "`controller`"),
     ("sensor", "`sensor`"),
     ("sim", "`sim`"),
+    ("uncertainty", "`uncertainty`"),
     ("task", "`task`"),
     ("approach", "`approach`"),
     ("grasp", "`grasp`"),
@@ -135,6 +139,7 @@ pub const ITEM_KEYWORDS: &[&str] = &[
     "controller",
     "sensor",
     "sim",
+    "uncertainty",
     "task",
 ];
 
@@ -376,6 +381,9 @@ pub(super) fn form_of(text: &str) -> Option<&'static str> {
         "controller" => "controller vss|pd|computed_torque { SETTING VALUE ... }",
         "sensor" => "sensor force { noise F  rate HZ }",
         "sim" => "sim { step T  control HZ  integrator rk4|euler }",
+        "uncertainty" => {
+            "uncertainty { NAME LO to HI ... }, e.g. uncertainty { crate.mass 0.25 kg to 3 kg }"
+        }
         "task" => "task NAME { one step per line }",
         _ => return None,
     })

@@ -63,24 +63,25 @@ impl Builder<'_> {
             Rule::name => {
                 let text = &self.original[span.range()];
                 let start = span.start as usize;
-                let (base, member) = match text.split_once('.') {
-                    Some((b, m)) => (b, Some(m)),
-                    None => (text, None),
-                };
-                let at = start + base.len() + 1;
-                let base = Ident {
-                    name: self.name_at(Span::new(start, start + base.len())),
-                    span: Span::new(start, start + base.len()),
-                };
-                match member {
-                    Some(m) => ExprKind::Anchor {
-                        base,
-                        member: Ident {
-                            name: self.name_at(Span::new(at, at + m.len())),
-                            span: Span::new(at, at + m.len()),
-                        },
-                    },
-                    None => ExprKind::Name(base),
+                // Up to three words joined by points (the grammar's `name`).
+                let mut parts = Vec::with_capacity(3);
+                let mut at = start;
+                for word in text.split('.') {
+                    let word_span = Span::new(at, at + word.len());
+                    parts.push(Ident {
+                        name: self.name_at(word_span),
+                        span: word_span,
+                    });
+                    at += word.len() + 1;
+                }
+                let mut parts = parts.into_iter();
+                match (parts.next(), parts.next(), parts.next()) {
+                    (Some(base), None, _) => ExprKind::Name(base),
+                    (Some(base), Some(member), None) => ExprKind::Anchor { base, member },
+                    (Some(base), Some(middle), Some(member)) => {
+                        ExprKind::SettingPath(Box::new([base, middle, member]))
+                    }
+                    (None, ..) => unreachable!("grammar: a name has a word"),
                 }
             }
             Rule::neg => {

@@ -265,14 +265,18 @@ impl Builder<'_> {
                             let mut kv = p.into_inner();
                             let key = self.name(kv.next()?);
                             let value = self.expr(kv.next()?)?;
-                            let then = match kv.next() {
-                                Some(p) => Some(self.expr(p)?),
-                                None => None,
-                            };
+                            let (mut then, mut at) = (None, None);
+                            for p in kv {
+                                match p.as_rule() {
+                                    Rule::at_time => at = Some(self.at_time(p)?),
+                                    _ => then = Some(self.expr(p)?),
+                                }
+                            }
                             settings.push(Setting {
                                 key,
                                 value,
                                 then,
+                                at,
                                 span,
                             });
                         }
@@ -286,6 +290,18 @@ impl Builder<'_> {
                     span,
                 })
             }
+            Rule::uncertainty_item => {
+                let keyword = self.leaf_span(&inner.next()?);
+                let mut ranges = Vec::new();
+                for p in inner.filter(|p| p.as_rule() == Rule::range_line) {
+                    ranges.push(self.range_line(p)?);
+                }
+                Item::Uncertainty(UncertaintyBlock {
+                    keyword,
+                    ranges,
+                    span,
+                })
+            }
             Rule::task_item => {
                 let name = self.name(next_node(&mut inner)?);
                 let body = next_node(&mut inner)?;
@@ -295,6 +311,52 @@ impl Builder<'_> {
             }
             _ => unreachable!("grammar: not an item: {rule:?}"),
         })
+    }
+
+    /// `at T` or `@T`.
+    fn at_time(&mut self, pair: Pair<'_, Rule>) -> Option<AtTime> {
+        let mut inner = pair.into_inner();
+        let keyword = self.leaf_span(&inner.next()?);
+        let time = self.expr(inner.next()?)?;
+        Some(AtTime { keyword, time })
+    }
+
+    /// `NAME [at] LO to HI [at T]` of an `uncertainty` block.
+    fn range_line(&mut self, pair: Pair<'_, Rule>) -> Option<RangeDecl> {
+        let span = self.span_of(&pair);
+        let mut inner = pair.into_inner().peekable();
+        let name = self.build_expr_or_report(inner.next()?)?;
+        let at = match inner.peek().map(Pair::as_rule) {
+            Some(Rule::at_word) => Some(self.leaf_span(&inner.next()?)),
+            _ => None,
+        };
+        let lo = self.expr(inner.next()?)?;
+        let to = self.leaf_span(&inner.next()?);
+        let hi = self.expr(inner.next()?)?;
+        let then_at = match inner.next() {
+            Some(p) => Some(self.at_time(p)?),
+            None => None,
+        };
+        Some(RangeDecl {
+            name,
+            at,
+            lo,
+            to,
+            hi,
+            then_at,
+            span,
+        })
+    }
+
+    /// A primary (a name) built alone; reported like an expression.
+    fn build_expr_or_report(&mut self, pair: Pair<'_, Rule>) -> Option<Expr> {
+        match self.primary(pair) {
+            Ok(e) => Some(e),
+            Err(d) => {
+                self.diagnostics.push(d);
+                None
+            }
+        }
     }
 
     fn object_prop(&mut self, pair: Pair<'_, Rule>) -> Option<ObjectProp> {

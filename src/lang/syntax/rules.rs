@@ -47,6 +47,7 @@ fn is_keyword_rule(rule: Rule) -> bool {
                 | Rule::kw_controller
                 | Rule::kw_sensor
                 | Rule::kw_sim
+                | Rule::kw_uncertainty
                 | Rule::kw_task
                 | Rule::kw_to
                 | Rule::kw_in

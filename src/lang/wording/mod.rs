@@ -2,6 +2,7 @@
 //! line that says what to write instead. Kept apart from the error data in
 //! `diag.rs` so that the data can be tested and serialized without prose.
 
+mod plant;
 mod scene;
 mod syntax;
 
@@ -218,6 +219,12 @@ pub fn describe(error: &Error) -> Wording {
         | Error::ActualProperty { .. }
         | Error::SetForm { .. }
         | Error::SetTwice { .. } => names(error),
+        Error::SettingAsValue { .. }
+        | Error::ActualTime { .. }
+        | Error::RangeForm
+        | Error::RangeTwice { .. }
+        | Error::RangeOrder { .. }
+        | Error::OutsideSet { .. } => plant::plant(error),
         Error::Mismatch { .. }
         | Error::Operands { .. }
         | Error::Negate { .. }
@@ -390,11 +397,13 @@ fn names(error: &Error) -> Wording {
             Some("write e.g. `actual crate.mass 1.5 kg`, `actual left.m2 3.6 kg` or `actual crate.friction 0.3`".into()),
         ),
         Error::ActualOwner { name, suggestion } => w(
-            format!("`{name}` is not an object of the script, nor `left`, `right` or `links`"),
+            format!(
+                "`{name}` is not an object of the script, nor `left`, `right`, `links`, `sensor` or `control`"
+            ),
             "unknown name",
             Some(match suggestion {
                 Some(s) => format!("did you mean `{s}`?"),
-                None => "name an object (`crate.mass`), an arm's link (`left.m2`) or every link (`links.mass_scale`)".into(),
+                None => "name an object (`crate.mass`), a link or joint of an arm (`left.m2`, `left.j2.friction`), every link (`links.mass_scale`), a sensor (`sensor.force.noise`) or the control (`control.delay`)".into(),
             }),
         ),
         Error::ActualProperty {
@@ -521,6 +530,7 @@ fn units_and_values(error: &Error) -> Wording {
                 Bound::Between(a, b) => {
                     format!("between {} and {}", quantity(*a, *dim), quantity(*b, *dim))
                 }
+                Bound::Any => "a finite number".to_string(),
             };
             w(
                 format!(

@@ -431,6 +431,9 @@ pub fn run_page(page: &RunPage) -> Rendered {
     for p in &s.plant {
         facts.push(("real plant", p.describe()));
     }
+    for c in &s.settings {
+        facts.push(("setting", c.describe()));
+    }
     facts.extend([
         ("status", status.to_string()),
         (
