@@ -165,6 +165,10 @@ impl<'s> Printer<'s> {
         if self.glue || matches!(prev.kind, K::LParen | K::Minus | K::Dot) {
             return false;
         }
+        // `@3s`, the short `at` of a time.
+        if prev.kind == K::Keyword && self.text(prev) == "@" {
+            return false;
+        }
         if matches!(t.kind, K::RParen | K::Comma | K::Dot) {
             return false;
         }

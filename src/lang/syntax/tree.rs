@@ -84,14 +84,15 @@ pub enum NodeKind {
     Script,
     /// `let NAME = VALUE` or `robot "FILE"`: an item of one line.
     Line,
-    /// `object`, `fixture`, `controller`, `sensor`, `sim` or `task`: a
-    /// header, `{`, its entries, `}`.
+    /// `object`, `fixture`, `controller`, `sensor`, `sim`, `uncertainty` or
+    /// `task`: a header, `{`, its entries, `}`.
     Block,
-    /// One property, shape, setting or step of a block.
+    /// One property, shape, setting, range or step of a block.
     Entry,
     /// `width W` or `depth D` of a hole, after its `at`.
     Part,
-    /// A clause of a step: `in 2 s`, `with force ramp ...`.
+    /// A clause of a step: `in 2 s`, `with force ramp ...`; and the time of
+    /// a value of the real plant, `at 3 s`.
     Clause,
     Expr,
     /// `(x, y)` or `(e)`.
@@ -214,6 +215,7 @@ fn shape(rule: Rule) -> Shape {
         | Rule::controller_item
         | Rule::sensor_item
         | Rule::sim_item
+        | Rule::uncertainty_item
         | Rule::task_item => Shape::Node(N::Block),
         Rule::size_prop
         | Rule::mass_prop
@@ -222,6 +224,7 @@ fn shape(rule: Rule) -> Shape {
         | Rule::box_shape
         | Rule::hole_shape
         | Rule::setting
+        | Rule::range_line
         | Rule::approach
         | Rule::grasp
         | Rule::lift
@@ -240,7 +243,8 @@ fn shape(rule: Rule) -> Shape {
         | Rule::rotate_clause
         | Rule::path_clause
         | Rule::force_clause
-        | Rule::friction_clause => Shape::Node(N::Clause),
+        | Rule::friction_clause
+        | Rule::at_time => Shape::Node(N::Clause),
         Rule::expr => Shape::Node(N::Expr),
         Rule::group => Shape::Node(N::Group),
         Rule::neg => Shape::Node(N::Neg),
@@ -311,15 +315,18 @@ impl Builder<'_> {
                     self.token(TokenKind::Unit, start + at, start + at + unit.len(), out);
                 }
             }
-            Shape::Name => match pair.as_str().split_once('.') {
-                Some((base, member)) => {
-                    let dot = start + base.len();
-                    self.token(TokenKind::Name, start, dot, out);
-                    self.token(TokenKind::Dot, dot, dot + 1, out);
-                    self.token(TokenKind::Name, dot + 1, dot + 1 + member.len(), out);
+            Shape::Name => {
+                // Up to three words joined by points: `left.j2.friction`.
+                let mut at = start;
+                for (i, word) in pair.as_str().split('.').enumerate() {
+                    if i > 0 {
+                        self.token(TokenKind::Dot, at, at + 1, out);
+                        at += 1;
+                    }
+                    self.token(TokenKind::Name, at, at + word.len(), out);
+                    at += word.len();
                 }
-                None => self.token(TokenKind::Name, start, end, out),
-            },
+            }
             Shape::Body => self.body(pair.as_str(), start, out),
             Shape::Node(kind) => {
                 // What lies before the node separates it from its siblings.
