@@ -287,8 +287,9 @@ pub enum Error {
         value: f64,
         dim: Dim,
         /// The set's interval of the setting; `None` when it holds no
-        /// number of it.
+        /// number of it, but what the script believes (`unbelieved`).
         interval: Option<(f64, f64)>,
+        unbelieved: &'static str,
         /// The script declares the set (`false`: the default set).
         declared: bool,
     },

@@ -244,6 +244,7 @@ pub(crate) fn outside_error(o: &crate::program::uncertainty::Outside, program: &
         value: o.value,
         dim,
         interval: o.interval.map(|i| (i.lo, i.hi)),
+        unbelieved: o.setting.unbelieved(),
         declared: !set.is_default(),
     }
 }

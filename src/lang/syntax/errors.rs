@@ -381,9 +381,7 @@ pub(super) fn form_of(text: &str) -> Option<&'static str> {
         "controller" => "controller vss|pd|computed_torque { SETTING VALUE ... }",
         "sensor" => "sensor force { noise F  rate HZ }",
         "sim" => "sim { step T  control HZ  integrator rk4|euler }",
-        "uncertainty" => {
-            "uncertainty { NAME LO to HI ... }, e.g. uncertainty { crate.mass 0.25 kg to 3 kg }"
-        }
+        "uncertainty" => "uncertainty { NAME LO to HI ... }",
         "task" => "task NAME { one step per line }",
         _ => return None,
     })

@@ -69,6 +69,7 @@ pub(super) fn plant(error: &Error) -> Wording {
             value,
             dim,
             interval,
+            unbelieved,
             declared,
         } => {
             let set = match interval {
@@ -80,7 +81,7 @@ pub(super) fn plant(error: &Error) -> Wording {
                     quantity(*lo, *dim),
                     quantity(*hi, *dim)
                 ),
-                None => "which holds no value of it".to_string(),
+                None => format!("which holds only what the script believes ({unbelieved})"),
             };
             let help = match (declared, interval) {
                 (true, Some((lo, hi))) if lo != hi => {
@@ -93,7 +94,7 @@ pub(super) fn plant(error: &Error) -> Wording {
             };
             w(
                 format!(
-                    "the real plant's `{name}` of {} lies outside the uncertainty set, {set}: the plan does not certify this run",
+                    "the real plant's `{name}` of {} lies outside the uncertainty set, {set}; the plan does not certify this run",
                     quantity(*value, *dim)
                 ),
                 "outside the uncertainty set",
