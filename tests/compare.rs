@@ -131,3 +131,61 @@ fn a_bad_value_is_a_usage_error() {
     assert_eq!(code, 2);
     assert!(err.contains("crate.mass"), "{err}");
 }
+
+#[test]
+fn a_block_setting_is_swept_each_value_with_its_own_plan_as_duet_run_plans_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = dir.path().join("short.task");
+    std::fs::write(&script, SHORT).unwrap();
+    let script = path_str(&script);
+    let out = dir.path().join("out");
+    let (code, _, err) = duet(&[
+        "compare",
+        script,
+        "--controller",
+        "vss",
+        "--set",
+        "vss.surface=20/s,40/s",
+        "--set",
+        "vss.law=equivalent,literal",
+        "--out",
+        path_str(&out),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = csv(&out);
+    let lines: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(lines.len(), 5, "{text}");
+    assert_eq!(lines[0][1..3], ["vss.surface", "vss.law"]);
+    // A word is written as the word; a number in SI units.
+    let cells: Vec<(&str, &str)> = lines[1..].iter().map(|l| (l[1], l[2])).collect();
+    assert_eq!(
+        cells,
+        [
+            ("20", "equivalent"),
+            ("20", "literal"),
+            ("40", "equivalent"),
+            ("40", "literal")
+        ]
+    );
+    // Each case is `duet run` with the same `--set`: the surface enters the
+    // plan (the switching gains), so each value has its own.
+    let names = lines[0].clone();
+    for (row, sets) in lines[1..].iter().zip([
+        ["vss.surface=20/s", "vss.law=equivalent"],
+        ["vss.surface=20/s", "vss.law=literal"],
+        ["vss.surface=40/s", "vss.law=equivalent"],
+        ["vss.surface=40/s", "vss.law=literal"],
+    ]) {
+        let (_, json, err) = duet(&[
+            "run", script, "--set", sets[0], "--set", sets[1], "--format", "json",
+        ]);
+        assert!(json.starts_with('{'), "{err}");
+        for (i, name) in names.iter().enumerate().take(10).skip(5) {
+            let run: f64 = number_text(&json, name).parse().unwrap();
+            let compared: f64 = row[i].parse().unwrap();
+            assert_eq!(compared.to_bits(), run.to_bits(), "{sets:?} {name}");
+        }
+    }
+    assert_ne!(lines[1][5..10], lines[3][5..10], "the surface changed nothing");
+}

@@ -4,7 +4,8 @@
 //! command-line error pointing into the `--set` argument, the script's
 //! values come first and a later value of a setting replaces an earlier
 //! one, and what differs is recorded in summary.json, the table and
-//! report.html.
+//! report.html. A settings block's `--set BLOCK.KEY=VALUE` is read as the
+//! block's line, runs as the block does, and is recorded apart.
 
 mod common;
 
@@ -44,6 +45,20 @@ const BAD: &[(&str, &str, &str)] = &[
     ("crate.mass", "-1 kg", "duet::value::range"),
     ("crate.friction", "NaN", "duet::syntax::number"),
     ("crate.mass", "1e999 kg", "duet::syntax::number"),
+    // The joints, the sensors and the control, and the times of steps.
+    ("left.j2.friction", "0.5 kg", "duet::unit::mismatch"),
+    ("left.j2.friction", "-0.5 Nm", "duet::value::range"),
+    ("right.j3.damping", "0.5 Nm", "duet::unit::mismatch"),
+    ("left.j4.friction", "1 Nm", "duet::actual::property"),
+    ("left.friction", "1 Nm", "duet::actual::property"),
+    ("sensor.forc.noise", "1 N", "duet::actual::property"),
+    ("sensor.force.rate", "0 Hz", "duet::value::range"),
+    ("control.delay", "2 s", "duet::value::range"),
+    ("right.j1.torque_limit", "1.5", "duet::value::range"),
+    ("crate.mass", "1 kg at 2 s", "duet::actual::time"),
+    ("sensor.force.dropout", "3 s", "duet::actual::time"),
+    ("left.j2.disturbance", "1 Nm at 2 N", "duet::unit::mismatch"),
+    ("left.j2.disturbance", "1 Nm at -1 s", "duet::value::range"),
 ];
 
 #[test]
@@ -287,4 +302,150 @@ fn the_table_and_the_page_say_where_the_plant_differs() {
         );
         assert!(header.contains(&dd), "no {dd} in {header}");
     }
+}
+
+/// Settings of blocks, written as a script's block writes them (BLOCK,
+/// KEY VALUE) and as `--set BLOCK.KEY=VALUE`.
+const BAD_BLOCK: &[(&str, &str, &str, &str, &str)] = &[
+    ("controller vss", "vss", "surface", "40", "duet::unit::mismatch"),
+    ("controller vss", "vss", "margin", "-1", "duet::value::range"),
+    ("controller vss", "vss", "law", "exact", "duet::setting::choice"),
+    (
+        "controller computed_torque",
+        "computed_torque",
+        "force",
+        "sensed",
+        "duet::setting::choice",
+    ),
+    ("sensor force", "sensor.force", "filter", "30", "duet::unit::mismatch"),
+    ("sensor force", "sensor.force", "filter", "fast", "duet::name::unknown"),
+    ("sim", "sim", "step", "0 s", "duet::value::range"),
+];
+
+#[test]
+fn a_bad_block_setting_gets_the_same_finding_from_the_script_and_from_set() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let task = dir.path().join("task.task");
+    let task = task.to_string_lossy();
+    let base = pick_and_place();
+    for &(block, name, key, value, code) in BAD_BLOCK {
+        let script = format!("{base}\n{block} {{\n  {key} {value}\n}}\n");
+        std::fs::write(&*task, &script).expect("write");
+        let check = duet(&["check", &task, "--format", "json"]);
+        assert_eq!(check.code, 1, "{block} {key} {value}: {}", check.stdout);
+        let by_script = only(&json(&check.stdout_bytes, key), key);
+        let set = format!("{name}.{key}={value}");
+        let run = duet(&["run", "tasks/pick_and_place.task", "--set", &set, "--format", "json"]);
+        assert_eq!(run.code, 2, "{set}: {}", run.stdout);
+        let by_set = only(&json(&run.stdout_bytes, &set), &set);
+        assert_eq!(by_script["code"], code, "{set}: {by_script:#}");
+        for key in ["code", "severity", "message", "label", "help"] {
+            assert_eq!(by_set[key], by_script[key], "{set}: {key}");
+        }
+        // The label stands under the value, after the `=`.
+        let column = |d: &Value| d["column"].as_i64().expect("column");
+        assert_eq!(column(&by_set), (name.len() + key.len() + 3) as i64, "{set}");
+    }
+}
+
+#[test]
+fn a_misspelt_block_setting_is_suggested_from_its_block() {
+    let r = duet(&[
+        "--color",
+        "never",
+        "run",
+        "tasks/pick_and_place.task",
+        "--set",
+        "vs.surface=40/s",
+        "--set",
+        "sensor.force.filtr=off",
+        "--set",
+        "computed_torque.bandwith=16Hz",
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    for help in [
+        "did you mean `vss`?",
+        "did you mean `filter`?",
+        "did you mean `bandwidth`?",
+    ] {
+        assert!(r.stderr.contains(help), "no {help}: {}", r.stderr);
+    }
+    // A control rate whose period is no whole number of steps, as in a
+    // script.
+    let r = duet(&["run", "tasks/pick_and_place.task", "--set", "sim.control=333Hz"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("duet::sim::rate"), "{}", r.stderr);
+}
+
+#[test]
+fn a_block_setting_on_the_command_line_is_the_scripts_block_and_is_recorded_apart() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let base = pick_and_place();
+    std::fs::write(dir.path().join("plain.task"), &base).expect("write");
+    let faster = format!("controller vss {{\n  surface 40 /s\n}}\n{base}");
+    std::fs::write(dir.path().join("faster.task"), &faster).expect("write");
+    let (_, _, plain) = run_out(dir.path(), "plain.task", &[], "plain");
+    let (_, _, block) = run_out(dir.path(), "faster.task", &[], "block");
+    let set = ["--set", "vss.surface=40/s"];
+    let (code, summary, by_set) = run_out(dir.path(), "plain.task", &set, "set");
+    assert_eq!(code, 0, "{summary:#}");
+    assert!(block != plain, "the surface changed nothing");
+    assert!(by_set == block, "--set and the block differ");
+    assert_eq!(summary["plant"], serde_json::json!([]));
+    assert_eq!(
+        summary["settings"],
+        serde_json::json!([{
+            "setting": "vss.surface", "value": 40.0, "believed": 20.0, "unit": "Hz",
+            "given": "--set vss.surface=40/s"
+        }])
+    );
+    // The script's own value is no change; a word is given as a word.
+    let same = ["--set", "vss.surface=20/s", "--set", "computed_torque.force=planned"];
+    let (_, summary, _) = run_out(dir.path(), "plain.task", &same, "same");
+    assert_eq!(
+        summary["settings"],
+        serde_json::json!([{
+            "setting": "computed_torque.force", "value": "planned", "believed": "measured",
+            "unit": "", "given": "--set computed_torque.force=planned"
+        }])
+    );
+    let r = duet_in(dir.path(), &["run", "plain.task", "--set", "vss.surface=40/s"], None);
+    let line = "setting: vss.surface 40 Hz (the script: 20 Hz), from --set vss.surface=40/s";
+    assert_eq!(r.stdout.lines().nth(1), Some(line), "{}", r.stdout);
+}
+
+#[test]
+fn a_step_of_the_real_plant_is_recorded_with_its_time() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(dir.path().join("t.task"), pick_and_place()).expect("write");
+    let set = [
+        "--set",
+        "left.j2.disturbance=0.25Nm@3s",
+        "--set",
+        "sensor.force.dropout=at 8.5 s",
+    ];
+    let (_, summary, _) = run_out(dir.path(), "t.task", &set, "out");
+    assert_eq!(
+        summary["plant"],
+        serde_json::json!([
+            {
+                "setting": "left.j2.disturbance", "value": 0.25, "believed": 0.0,
+                "unit": "N·m", "at_s": 3.0, "from": "--set", "line": null,
+                "given": "--set left.j2.disturbance=0.25Nm@3s"
+            },
+            {
+                "setting": "sensor.force.dropout", "value": 8.5, "believed": null,
+                "unit": "s", "from": "--set", "line": null,
+                "given": "--set sensor.force.dropout=at 8.5 s"
+            }
+        ])
+    );
+    let r = duet_in(dir.path(), &["--color", "never", "run", "t.task", "--set", set[1]], None);
+    let line = "real plant: left.j2.disturbance 0.25 Nm from 3 s on (the script: 0 Nm), from --set left.j2.disturbance=0.25Nm@3s";
+    assert_eq!(r.stdout.lines().nth(1), Some(line), "{}", r.stdout);
+    // Outside the script's uncertainty set (the default holds no
+    // disturbance): a warning under the `--set`, and the run goes on.
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stderr.contains("duet::uncertainty::outside"), "{}", r.stderr);
+    assert!(r.stderr.contains("--set:1:1"), "{}", r.stderr);
 }
