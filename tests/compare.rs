@@ -187,5 +187,9 @@ fn a_block_setting_is_swept_each_value_with_its_own_plan_as_duet_run_plans_it() 
             assert_eq!(compared.to_bits(), run.to_bits(), "{sets:?} {name}");
         }
     }
-    assert_ne!(lines[1][5..10], lines[3][5..10], "the surface changed nothing");
+    assert_ne!(
+        lines[1][5..10],
+        lines[3][5..10],
+        "the surface changed nothing"
+    );
 }

@@ -307,9 +307,27 @@ fn the_table_and_the_page_say_where_the_plant_differs() {
 /// Settings of blocks, written as a script's block writes them (BLOCK,
 /// KEY VALUE) and as `--set BLOCK.KEY=VALUE`.
 const BAD_BLOCK: &[(&str, &str, &str, &str, &str)] = &[
-    ("controller vss", "vss", "surface", "40", "duet::unit::mismatch"),
-    ("controller vss", "vss", "margin", "-1", "duet::value::range"),
-    ("controller vss", "vss", "law", "exact", "duet::setting::choice"),
+    (
+        "controller vss",
+        "vss",
+        "surface",
+        "40",
+        "duet::unit::mismatch",
+    ),
+    (
+        "controller vss",
+        "vss",
+        "margin",
+        "-1",
+        "duet::value::range",
+    ),
+    (
+        "controller vss",
+        "vss",
+        "law",
+        "exact",
+        "duet::setting::choice",
+    ),
     (
         "controller computed_torque",
         "computed_torque",
@@ -317,8 +335,20 @@ const BAD_BLOCK: &[(&str, &str, &str, &str, &str)] = &[
         "sensed",
         "duet::setting::choice",
     ),
-    ("sensor force", "sensor.force", "filter", "30", "duet::unit::mismatch"),
-    ("sensor force", "sensor.force", "filter", "fast", "duet::name::unknown"),
+    (
+        "sensor force",
+        "sensor.force",
+        "filter",
+        "30",
+        "duet::unit::mismatch",
+    ),
+    (
+        "sensor force",
+        "sensor.force",
+        "filter",
+        "fast",
+        "duet::name::unknown",
+    ),
     ("sim", "sim", "step", "0 s", "duet::value::range"),
 ];
 
@@ -335,7 +365,14 @@ fn a_bad_block_setting_gets_the_same_finding_from_the_script_and_from_set() {
         assert_eq!(check.code, 1, "{block} {key} {value}: {}", check.stdout);
         let by_script = only(&json(&check.stdout_bytes, key), key);
         let set = format!("{name}.{key}={value}");
-        let run = duet(&["run", "tasks/pick_and_place.task", "--set", &set, "--format", "json"]);
+        let run = duet(&[
+            "run",
+            "tasks/pick_and_place.task",
+            "--set",
+            &set,
+            "--format",
+            "json",
+        ]);
         assert_eq!(run.code, 2, "{set}: {}", run.stdout);
         let by_set = only(&json(&run.stdout_bytes, &set), &set);
         assert_eq!(by_script["code"], code, "{set}: {by_script:#}");
@@ -344,7 +381,11 @@ fn a_bad_block_setting_gets_the_same_finding_from_the_script_and_from_set() {
         }
         // The label stands under the value, after the `=`.
         let column = |d: &Value| d["column"].as_i64().expect("column");
-        assert_eq!(column(&by_set), (name.len() + key.len() + 3) as i64, "{set}");
+        assert_eq!(
+            column(&by_set),
+            (name.len() + key.len() + 3) as i64,
+            "{set}"
+        );
     }
 }
 
@@ -372,7 +413,12 @@ fn a_misspelt_block_setting_is_suggested_from_its_block() {
     }
     // A control rate whose period is no whole number of steps, as in a
     // script.
-    let r = duet(&["run", "tasks/pick_and_place.task", "--set", "sim.control=333Hz"]);
+    let r = duet(&[
+        "run",
+        "tasks/pick_and_place.task",
+        "--set",
+        "sim.control=333Hz",
+    ]);
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(r.stderr.contains("duet::sim::rate"), "{}", r.stderr);
 }
@@ -400,7 +446,12 @@ fn a_block_setting_on_the_command_line_is_the_scripts_block_and_is_recorded_apar
         }])
     );
     // The script's own value is no change; a word is given as a word.
-    let same = ["--set", "vss.surface=20/s", "--set", "computed_torque.force=planned"];
+    let same = [
+        "--set",
+        "vss.surface=20/s",
+        "--set",
+        "computed_torque.force=planned",
+    ];
     let (_, summary, _) = run_out(dir.path(), "plain.task", &same, "same");
     assert_eq!(
         summary["settings"],
@@ -409,7 +460,11 @@ fn a_block_setting_on_the_command_line_is_the_scripts_block_and_is_recorded_apar
             "unit": "", "given": "--set computed_torque.force=planned"
         }])
     );
-    let r = duet_in(dir.path(), &["run", "plain.task", "--set", "vss.surface=40/s"], None);
+    let r = duet_in(
+        dir.path(),
+        &["run", "plain.task", "--set", "vss.surface=40/s"],
+        None,
+    );
     let line = "setting: vss.surface 40 Hz (the script: 20 Hz), from --set vss.surface=40/s";
     assert_eq!(r.stdout.lines().nth(1), Some(line), "{}", r.stdout);
 }
@@ -440,12 +495,20 @@ fn a_step_of_the_real_plant_is_recorded_with_its_time() {
             }
         ])
     );
-    let r = duet_in(dir.path(), &["--color", "never", "run", "t.task", "--set", set[1]], None);
+    let r = duet_in(
+        dir.path(),
+        &["--color", "never", "run", "t.task", "--set", set[1]],
+        None,
+    );
     let line = "real plant: left.j2.disturbance 0.25 Nm from 3 s on (the script: 0 Nm), from --set left.j2.disturbance=0.25Nm@3s";
     assert_eq!(r.stdout.lines().nth(1), Some(line), "{}", r.stdout);
     // Outside the script's uncertainty set (the default holds no
     // disturbance): a warning under the `--set`, and the run goes on.
     assert_eq!(r.code, 0, "{}", r.stderr);
-    assert!(r.stderr.contains("duet::uncertainty::outside"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("duet::uncertainty::outside"),
+        "{}",
+        r.stderr
+    );
     assert!(r.stderr.contains("--set:1:1"), "{}", r.stderr);
 }

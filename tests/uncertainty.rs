@@ -31,8 +31,8 @@ fn a_script_without_a_block_has_the_default_set_marked_as_the_default() {
 #[test]
 fn a_declared_block_is_given_range_by_range_in_si_units() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let text = std::fs::read_to_string(common::root().join("tasks/pick_and_place.task"))
-        .expect("read");
+    let text =
+        std::fs::read_to_string(common::root().join("tasks/pick_and_place.task")).expect("read");
     let block = "uncertainty {\n  links.mass 0.4 to 1.6\n  crate.mass 250 g to 3 kg\n  left.j2.disturbance -1 N·m to 1 Nm at 2 s\n  sensor.force.dropout at 2 s to 5000 ms\n}\n";
     std::fs::write(dir.path().join("t.task"), format!("{block}{text}")).expect("write");
     let report = check_json(dir.path(), "t.task");
@@ -53,13 +53,43 @@ fn a_declared_block_is_given_range_by_range_in_si_units() {
     };
     assert_eq!(ranges.len(), 4);
     let s = String::from;
-    assert_eq!(row(0), (s("links.mass"), Some(0.4), Some(1.6), s(""), None, Some(2)));
-    assert_eq!(row(1), (s("crate.mass"), Some(0.25), Some(3.0), s("kg"), None, Some(3)));
+    assert_eq!(
+        row(0),
+        (s("links.mass"), Some(0.4), Some(1.6), s(""), None, Some(2))
+    );
+    assert_eq!(
+        row(1),
+        (
+            s("crate.mass"),
+            Some(0.25),
+            Some(3.0),
+            s("kg"),
+            None,
+            Some(3)
+        )
+    );
     assert_eq!(
         row(2),
-        (s("left.j2.disturbance"), Some(-1.0), Some(1.0), s("N·m"), Some(2.0), Some(4))
+        (
+            s("left.j2.disturbance"),
+            Some(-1.0),
+            Some(1.0),
+            s("N·m"),
+            Some(2.0),
+            Some(4)
+        )
     );
-    assert_eq!(row(3), (s("sensor.force.dropout"), Some(2.0), Some(5.0), s("s"), None, Some(5)));
+    assert_eq!(
+        row(3),
+        (
+            s("sensor.force.dropout"),
+            Some(2.0),
+            Some(5.0),
+            s("s"),
+            None,
+            Some(5)
+        )
+    );
 }
 
 #[test]

@@ -480,8 +480,10 @@ mod tests {
             assert_eq!(*plant, backward[19 - i], "plant {i}");
             assert_eq!(plant[0].origin, Origin::Sample(i as u64));
         }
-        assert_ne!(forward[0], forward[1]);
-        assert_ne!(set.sample(8, 0, &robot), forward[0]);
+        // Another index or another seed draws other values.
+        let values = |p: &[Given]| p.iter().map(|g| g.actual.value).collect::<Vec<f64>>();
+        assert_ne!(values(&forward[0]), values(&forward[1]));
+        assert_ne!(values(&set.sample(8, 0, &robot)), values(&forward[0]));
         // Six link masses, then the other settings, in the order written.
         let settings: Vec<Setting> = forward[0].iter().map(|g| g.actual.setting).collect();
         let mut expected: Vec<Setting> = LINKS
