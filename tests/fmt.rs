@@ -93,6 +93,17 @@ fn program_without_spans(p: &Program) -> Program {
             op.span = none;
         }
     }
+    for g in &mut p.actual {
+        if let duet::program::actual::Origin::Script(s) = &mut g.origin {
+            *s = none;
+        }
+    }
+    for r in &mut p.uncertainty.ranges {
+        r.span = none;
+    }
+    if let duet::program::uncertainty::Declared::Script(s) = &mut p.uncertainty.declared {
+        *s = none;
+    }
     p
 }
 
