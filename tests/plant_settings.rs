@@ -512,3 +512,40 @@ fn a_step_of_the_real_plant_is_recorded_with_its_time() {
     );
     assert!(r.stderr.contains("--set:1:1"), "{}", r.stderr);
 }
+
+#[test]
+fn the_real_force_sensor_is_the_blocks_unless_the_real_plant_says_otherwise() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let base = pick_and_place();
+    std::fs::write(dir.path().join("plain.task"), &base).expect("write");
+    let block = format!("sensor force {{\n  noise 0.5 N\n  rate 250 Hz\n}}\n{base}");
+    std::fs::write(dir.path().join("block.task"), &block).expect("write");
+    let real = format!(
+        "sim {{\n  actual sensor.force.noise 0.5 N\n  actual sensor.force.rate 250 Hz\n}}\n{base}"
+    );
+    std::fs::write(dir.path().join("real.task"), &real).expect("write");
+    let seed = ["--seed", "3"];
+    let (_, _, plain) = run_out(dir.path(), "plain.task", &seed, "plain");
+    let (_, _, by_block) = run_out(dir.path(), "block.task", &seed, "block");
+    let (_, summary, by_actual) = run_out(dir.path(), "real.task", &seed, "actual");
+    let sets = [
+        "--seed",
+        "3",
+        "--set",
+        "sensor.force.noise=0.5N",
+        "--set",
+        "sensor.force.rate=250Hz",
+    ];
+    let (_, _, by_set) = run_out(dir.path(), "plain.task", &sets, "set");
+    assert!(by_block != plain, "the sensor block changed nothing");
+    // The same sensor, whether the block says it or the real plant does.
+    assert!(by_actual == by_block, "`actual` and the block differ");
+    assert!(by_set == by_block, "`--set` and the block differ");
+    let names: Vec<&str> = summary["plant"]
+        .as_array()
+        .expect("plant")
+        .iter()
+        .filter_map(|p| p["setting"].as_str())
+        .collect();
+    assert_eq!(names, ["sensor.force.noise", "sensor.force.rate"]);
+}

@@ -41,6 +41,8 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
         },
         compensate: s.vss.compensation != CompensationChoice::Off,
     };
+    // The script's `sim { actual ... }`, then `--set` (later ones win).
+    let actual = RealPlant::resolve(program.actual.iter().chain(&choices.actual));
     let bounds = if vss.compensate && vss.law == Law::Equivalent {
         plan.unmeasured.clone()
     } else {
@@ -63,8 +65,9 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
                 zeta: s.computed_torque.damping,
             },
             grip: Some(GripGains::default()),
-            sensor_period: 1.0 / s.force.rate,
-            sensor_noise: s.force.noise,
+            // The real force sensors, which may differ from the block's.
+            sensor_period: 1.0 / actual.force_rate(s.force.rate),
+            sensor_noise: actual.force_noise(s.force.noise),
             seed: choices.seed,
             bounds,
         },
@@ -73,8 +76,7 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
             IntegratorChoice::Rk4 => Integrator::Rk4,
             IntegratorChoice::Euler => Integrator::SemiImplicitEuler,
         },
-        // The script's `sim { actual ... }`, then `--set` (later ones win).
-        actual: RealPlant::resolve(program.actual.iter().chain(&choices.actual)),
+        actual,
         tolerances: Tolerances::default(),
         record: choices.record,
     }
