@@ -225,6 +225,7 @@ fn setting(block: crate::lang::ast::BlockKind, block_name: &str, key: &str) -> O
                 crate::lang::diag::Bound::Positive => "> 0".to_string(),
                 crate::lang::diag::Bound::NonNegative => "≥ 0".to_string(),
                 crate::lang::diag::Bound::Fraction => "in (0, 1]".to_string(),
+                crate::lang::diag::Bound::Any => "any finite number".to_string(),
                 crate::lang::diag::Bound::Between(lo, hi) => {
                     format!("between {} and {}", round(lo, 6), round(hi, 6))
                 }

@@ -229,6 +229,22 @@ impl Index {
                 }
             }
             Item::Settings(b) => self.block(b),
+            Item::Uncertainty(u) => {
+                self.push(u.keyword, Token::Keyword);
+                for r in &u.ranges {
+                    self.expr(&r.name);
+                    if let Some(at) = r.at {
+                        self.push(at, Token::Keyword);
+                    }
+                    self.expr(&r.lo);
+                    self.push(r.to, Token::Keyword);
+                    self.expr(&r.hi);
+                    if let Some(at) = &r.then_at {
+                        self.push(at.keyword, Token::Keyword);
+                        self.expr(&at.time);
+                    }
+                }
+            }
             Item::Task(t) => {
                 self.declare(&t.name, NameKind::Task, t.span);
                 for s in &t.steps {
@@ -419,6 +435,12 @@ impl Index {
             }
             ExprKind::Neg(a) => self.expr(a),
             ExprKind::Name(i) => self.name(i, None),
+            // `left.j2.friction`: the name of a setting, not of a value.
+            ExprKind::SettingPath(parts) => {
+                for part in parts.iter() {
+                    self.push(part.span, Token::Keyword);
+                }
+            }
             ExprKind::Anchor { base, member } => {
                 self.name(base, None);
                 self.push(

@@ -136,6 +136,7 @@ fn completion_in_each_place() {
             "controller",
             "sensor",
             "sim",
+            "uncertainty",
             "task"
         ]
     );

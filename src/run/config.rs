@@ -36,6 +36,8 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
         law: s.vss.law,
         compensation: s.vss.compensation,
     };
+    // The script's `sim { actual ... }`, then `--set` (later ones win).
+    let actual = RealPlant::resolve(program.actual.iter().chain(&choices.actual));
     // What the compensation leaves out, when the law compensates; all of
     // the interaction otherwise.
     let bounds = match (vss.law, vss.compensation) {
@@ -59,15 +61,15 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
                 zeta: s.computed_torque.damping,
             },
             grip: Some(GripGains::default()),
-            sensor_period: 1.0 / s.force.rate,
-            sensor_noise: s.force.noise,
+            // The real force sensors, which may differ from the block's.
+            sensor_period: 1.0 / actual.force_rate(s.force.rate),
+            sensor_noise: actual.force_noise(s.force.noise),
             seed: choices.seed,
             bounds,
         },
         step: s.sim.step,
         integrator: s.sim.integrator,
-        // The script's `sim { actual ... }`, then `--set` (later ones win).
-        actual: RealPlant::resolve(program.actual.iter().chain(&choices.actual)),
+        actual,
         tolerances: Tolerances::default(),
         record: choices.record,
     }

@@ -31,6 +31,7 @@ mod alone;
 mod errors;
 mod expr;
 mod invisible;
+mod plant;
 mod rules;
 pub mod tree;
 
@@ -292,14 +293,18 @@ impl Builder<'_> {
                             let mut kv = p.into_inner();
                             let key = self.name(kv.next()?);
                             let value = self.expr(kv.next()?)?;
-                            let then = match kv.next() {
-                                Some(p) => Some(self.expr(p)?),
-                                None => None,
-                            };
+                            let (mut then, mut at) = (None, None);
+                            for p in kv {
+                                match p.as_rule() {
+                                    Rule::at_time => at = Some(self.at_time(p)?),
+                                    _ => then = Some(self.expr(p)?),
+                                }
+                            }
                             settings.push(Setting {
                                 key,
                                 value,
                                 then,
+                                at,
                                 span,
                             });
                         }
@@ -310,6 +315,18 @@ impl Builder<'_> {
                     keyword,
                     name,
                     settings,
+                    span,
+                })
+            }
+            Rule::uncertainty_item => {
+                let keyword = self.leaf_span(&inner.next()?);
+                let mut ranges = Vec::new();
+                for p in inner.filter(|p| p.as_rule() == Rule::range_line) {
+                    ranges.push(self.range_line(p)?);
+                }
+                Item::Uncertainty(UncertaintyBlock {
+                    keyword,
+                    ranges,
                     span,
                 })
             }

@@ -2,6 +2,7 @@
 //! line that says what to write instead. Kept apart from the error data in
 //! `diag.rs` so that the data can be tested and serialized without prose.
 
+mod plant;
 mod scene;
 mod syntax;
 
@@ -49,6 +50,8 @@ pub fn quantity(value: f64, dim: Dim) -> String {
         d if d == Dim::STIFFNESS => format!("{} N/m", round(v, 1)),
         d if d == Dim::SPEED => format!("{} m/s", round(v, 3)),
         d if d == Dim::ANGULAR_SPEED => format!("{} deg/s", round(v.to_degrees(), 2)),
+        d if d == Dim::TORQUE => format!("{} Nm", round(v, 3)),
+        d if d == Dim::DAMPING => format!("{} Nms", round(v, 4)),
         d if d == Dim::PLAIN => round(v, 4),
         d => format!("{} {d}", round(v, 4)),
     }
@@ -120,6 +123,8 @@ const EXAMPLES: &[(Dim, &str, f64)] = &[
     (Dim::FREQUENCY, "`1 kHz`", 1000.0),
     (Dim::STIFFNESS, "`2000 N/m`", 2000.0),
     (Dim::SPEED, "`0.25 m/s`", 0.25),
+    (Dim::TORQUE, "`0.5 Nm`", 0.5),
+    (Dim::DAMPING, "`0.1 Nms`", 0.1),
     (Dim::PLAIN, "`0.5`", 0.5),
 ];
 
@@ -214,6 +219,12 @@ pub fn describe(error: &Error) -> Wording {
         | Error::ActualProperty { .. }
         | Error::SetForm { .. }
         | Error::SetTwice { .. } => names(error),
+        Error::SettingAsValue { .. }
+        | Error::ActualTime { .. }
+        | Error::RangeForm
+        | Error::RangeTwice { .. }
+        | Error::RangeOrder { .. }
+        | Error::OutsideSet { .. } => plant::plant(error),
         Error::Mismatch { .. }
         | Error::Operands { .. }
         | Error::Negate { .. }
@@ -386,11 +397,13 @@ fn names(error: &Error) -> Wording {
             Some("write e.g. `actual crate.mass 1.5 kg`, `actual left.m2 3.6 kg` or `actual crate.friction 0.3`".into()),
         ),
         Error::ActualOwner { name, suggestion } => w(
-            format!("`{name}` is not an object of the script, nor `left`, `right` or `links`"),
+            format!(
+                "`{name}` is not an object of the script, nor `left`, `right`, `links`, `sensor` or `control`"
+            ),
             "unknown name",
             Some(match suggestion {
                 Some(s) => format!("did you mean `{s}`?"),
-                None => "name an object (`crate.mass`), an arm's link (`left.m2`) or every link (`links.mass_scale`)".into(),
+                None => "name an object (`crate.mass`), a link or joint of an arm (`left.m2`, `left.j2.friction`), every link (`links.mass_scale`), a sensor (`sensor.force.noise`) or the control (`control.delay`)".into(),
             }),
         ),
         Error::ActualProperty {
@@ -517,6 +530,7 @@ fn units_and_values(error: &Error) -> Wording {
                 Bound::Between(a, b) => {
                     format!("between {} and {}", quantity(*a, *dim), quantity(*b, *dim))
                 }
+                Bound::Any => "a finite number".to_string(),
             };
             w(
                 format!(
@@ -677,5 +691,7 @@ mod tests {
         assert_eq!(quantity(0.0001, Dim::TIME), "0.1 ms");
         assert_eq!(quantity(std::f64::consts::FRAC_PI_6, Dim::ANGLE), "30 deg");
         assert_eq!(quantity(2.943, Dim::FORCE), "2.94 N");
+        assert_eq!(quantity(-0.5, Dim::TORQUE), "-0.5 Nm");
+        assert_eq!(quantity(0.02, Dim::DAMPING), "0.02 Nms");
     }
 }
