@@ -24,8 +24,6 @@ use crate::program::{FixtureId, FixtureShape, ObjectId, Program};
 use crate::robot::{ArmSide, LinkId, LinkIndex};
 use crate::span::Span;
 
-pub use super::set::{Axis, AxisValues, CommandLine, Sets, read_axes, read_sets};
-
 /// How a row makes its setting from the setting's owner; also the kind of
 /// owner the row belongs to.
 #[derive(Debug, Clone, Copy)]
@@ -535,6 +533,7 @@ pub(crate) fn read_value(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lang::set::{CommandLine, read_sets};
     use crate::lang::{Context, check};
     use crate::program::actual::{Actual, Difference, Given, Origin, RealPlant};
     use crate::robot::Robot;

@@ -6,10 +6,9 @@
 
 use pest::Parser;
 
-use super::{Builder, Rule, TaskParser, invisible, syntax_error};
+use super::{Builder, Rule, TaskParser, invisible, nesting, syntax_error};
 use crate::lang::ast::{Expr, PlantValue};
 use crate::lang::diag::Diagnostic;
-use crate::lang::limits;
 use crate::span::Span;
 use std::ops::Range;
 
@@ -44,7 +43,7 @@ fn read(
     if let Some(d) = invisible::scan(piece).into_iter().next() {
         return Err(shifted(d));
     }
-    if let Some(d) = limits::check_nesting(piece) {
+    if let Some(d) = nesting::check_nesting(piece) {
         return Err(shifted(d));
     }
     let mut builder = Builder {

@@ -129,7 +129,7 @@ pub(super) fn split_quantity(text: &str) -> (&str, Option<(usize, &str)>) {
 impl Builder<'_> {
     /// Orders the flat list `primary (op primary)*` of an `expr` pair by
     /// precedence: `*` and `/` before `+` and `-`, each left to right. Nesting
-    /// depth is bounded by `limits::check_nesting`, which runs before pest.
+    /// depth is bounded by `nesting::check_nesting`, which runs before pest.
     pub(super) fn build_expr(&self, pair: Pair<'_, Rule>) -> Result<Expr, Diagnostic> {
         fn join(op: BinOp, l: Expr, r: Expr) -> Expr {
             Expr {

@@ -23,7 +23,6 @@ use pest::iterators::{Pair, Pairs};
 
 use super::ast::*;
 use super::diag::{Diagnostic, Error, Found};
-use super::limits;
 use super::suggest;
 use crate::span::{Span, Spanned};
 
@@ -31,6 +30,7 @@ mod alone;
 mod errors;
 mod expr;
 mod invisible;
+mod nesting;
 mod plant;
 mod rules;
 pub mod tree;
@@ -78,7 +78,7 @@ pub struct Parsed {
 
 /// Parses a whole script. Never panics on any input.
 pub fn parse(source: &str) -> Parsed {
-    if let Some(d) = limits::check_nesting(source) {
+    if let Some(d) = nesting::check_nesting(source) {
         return Parsed {
             script: Script::default(),
             diagnostics: vec![d],

@@ -19,7 +19,7 @@ use pest::iterators::Pair;
 
 use super::expr::split_quantity;
 use super::grammar::{Rule, TaskParser};
-use super::{body_split, invisible, limits};
+use super::{body_split, invisible, nesting};
 use crate::lang::ast::BinOp;
 use crate::span::Span;
 
@@ -165,7 +165,7 @@ pub fn tree(source: &str) -> Tree {
         }
         Tree { root }
     };
-    if limits::check_nesting(source).is_some() {
+    if nesting::check_nesting(source).is_some() {
         return whole();
     }
     // The grammar reads invisible characters masked, at the same offsets.
