@@ -16,4 +16,4 @@ pub mod vss;
 
 pub use baseline::{ArmInput, Bandwidth, ComputedTorque, JointPd};
 pub use reference::{Discrete, ModelState};
-pub use vss::{Angle, Gains, LinkConstants, LinkController, LinkInput, LinkOutput};
+pub use vss::{Angle, Gains, Law, LinkConstants, LinkController, LinkInput, LinkOutput};

@@ -22,7 +22,6 @@
 use nalgebra::Vector2;
 
 use super::reference::{Discrete, ModelState};
-use crate::program::settings::{CompensationChoice, LawChoice};
 
 /// What a link knows about itself, fixed for the run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,6 +34,17 @@ pub struct LinkConstants {
     pub length: f64,
 }
 
+/// Which law a link controller applies (Level III picks it from the
+/// script's `controller vss { law }`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Law {
+    /// u = M(ẍ̂ + λė) + ŵ + δ·sat(σ/φ).
+    Equivalent,
+    /// Eq. (9) with the gains of eq. (11)–(13) and δ of eq. (15), sgn()
+    /// switching, the bracketed sums of (11)–(12) taken in absolute value.
+    Literal,
+}
+
 /// The tuning of a link controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gains {
@@ -42,10 +52,10 @@ pub struct Gains {
     pub surface: f64,
     /// κ of the layer width φ_i = κ·δ_i·T_s/M_ii; 0 is pure switching.
     pub boundary: f64,
-    pub law: LawChoice,
-    /// Whether ŵ_i (gravity, tip force, feedforward) is cancelled, and
-    /// which tip force Level III routes to it.
-    pub compensation: CompensationChoice,
+    pub law: Law,
+    /// Whether ŵ_i (gravity, tip force, feedforward) is cancelled; which
+    /// tip force it cancels is Level III's to route.
+    pub compensate: bool,
 }
 
 /// A measured angle with its sine and cosine, read together: gravity and
@@ -162,15 +172,14 @@ impl LinkController {
         let sigma = e_dot + g.surface * e;
         let delta = c.inertia * input.bound;
         let (u, phi) = match g.law {
-            LawChoice::Equivalent => {
+            Law::Equivalent => {
                 let (s, c_th) = (input.theta.sin, input.theta.cos);
-                let compensation = match g.compensation {
-                    CompensationChoice::Measured | CompensationChoice::Planned => {
-                        c.gravity_moment * s
-                            - c.length * (input.tip_force.x * c_th + input.tip_force.y * s)
-                            + input.feedforward
-                    }
-                    CompensationChoice::Off => 0.0,
+                let compensation = if g.compensate {
+                    c.gravity_moment * s
+                        - c.length * (input.tip_force.x * c_th + input.tip_force.y * s)
+                        + input.feedforward
+                } else {
+                    0.0
                 };
                 let phi = g.boundary * delta * self.model.period / c.inertia;
                 let switch = if phi > 0.0 {
@@ -184,7 +193,7 @@ impl LinkController {
                     phi,
                 )
             }
-            LawChoice::Literal => (self.literal(input, e, e_dot, sigma), 0.0),
+            Law::Literal => (self.literal(input, e, e_dot, sigma), 0.0),
         };
         self.state = self
             .model
@@ -231,7 +240,7 @@ mod tests {
 
     /// A single link M·θ̈ = u + w(t) under the controller at 1 kHz, the
     /// plant integrated finely with the input held.
-    fn single_link(law: LawChoice, boundary: f64, theta0: f64) -> (Vec<f64>, Vec<f64>, f64, f64) {
+    fn single_link(law: Law, boundary: f64, theta0: f64) -> (Vec<f64>, Vec<f64>, f64, f64) {
         let (m, period, substeps) = (0.05, 1e-3, 50);
         let constants = LinkConstants {
             inertia: m,
@@ -242,7 +251,7 @@ mod tests {
             surface: 20.0,
             boundary,
             law,
-            compensation: CompensationChoice::Measured,
+            compensate: true,
         };
         let model = Discrete::new(31.4, 1.0, period);
         let mut c = LinkController::new(constants, gains, model, 0.0, 0.0);
@@ -276,7 +285,7 @@ mod tests {
 
     #[test]
     fn sigma_reaches_the_layer_in_finite_time_and_stays() {
-        let (sigmas, layers, m, bound) = single_link(LawChoice::Equivalent, 1.5, 0.5);
+        let (sigmas, layers, m, bound) = single_link(Law::Equivalent, 1.5, 0.5);
         let sigma0 = sigmas[0].abs();
         assert!(sigma0 > 5.0, "the run starts off the surface: {sigma0}");
         // |σ| falls at least at (δ − |w|)/M = 0.4·Δ outside the layer.
@@ -301,7 +310,7 @@ mod tests {
 
     #[test]
     fn pure_switching_has_no_layer_and_still_reaches() {
-        let (sigmas, layers, _, _) = single_link(LawChoice::Equivalent, 0.0, 0.5);
+        let (sigmas, layers, _, _) = single_link(Law::Equivalent, 0.0, 0.5);
         assert!(layers.iter().all(|&phi| phi == 0.0));
         // Chattering about σ = 0 within what one tick of δ/M can move it.
         let late = sigmas[500..].iter().fold(0.0f64, |a, b| a.max(b.abs()));
@@ -318,8 +327,8 @@ mod tests {
         let gains = Gains {
             surface: 10.0,
             boundary: 1.0,
-            law: LawChoice::Equivalent,
-            compensation: CompensationChoice::Measured,
+            law: Law::Equivalent,
+            compensate: true,
         };
         let model = Discrete::new(10.0, 1.0, 1e-3);
         let theta = 0.7;
@@ -327,7 +336,7 @@ mod tests {
         let mut off = LinkController::new(
             constants,
             Gains {
-                compensation: CompensationChoice::Off,
+                compensate: false,
                 ..gains
             },
             model,

@@ -36,6 +36,9 @@ pub struct Config {
     pub controller: ControllerChoice,
     /// The local controllers' gains, with the tip force they compensate.
     pub vss: Gains,
+    /// Which tip force the local controllers compensate: the sensor's or
+    /// the plan's (Level III routes it; `Off` routes the sensor's, unused).
+    pub compensation: CompensationChoice,
     pub pd: Bandwidth,
     pub computed_torque: Bandwidth,
     /// The grip loop's gains; `None` leaves the references as planned.
@@ -248,7 +251,7 @@ impl<'p> Coordinator<'p> {
             ControllerChoice::Vss => {
                 let next = (k + 1).min(s.time.len() - 1);
                 let bounds = &self.config.bounds[phase_index];
-                let tip_force = ArmSide::each(|side| match self.config.vss.compensation {
+                let tip_force = ArmSide::each(|side| match self.config.compensation {
                     // Without compensation the force is not used.
                     CompensationChoice::Measured | CompensationChoice::Off => sensed[side].force,
                     CompensationChoice::Planned => Vector2::from(s.arms[side].contact[k]),

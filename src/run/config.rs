@@ -3,7 +3,7 @@
 //! the interaction bound each controller is handed.
 
 use super::{Setup, Tolerances};
-use crate::control::{Bandwidth, Gains};
+use crate::control::{Bandwidth, Gains, Law};
 use crate::coord::{Config, GripGains};
 use crate::plan::Plan;
 use crate::program::Program;
@@ -33,14 +33,17 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
     let vss = Gains {
         surface: s.vss.surface,
         boundary: s.vss.boundary,
-        law: s.vss.law,
-        compensation: s.vss.compensation,
+        law: match s.vss.law {
+            LawChoice::Equivalent => Law::Equivalent,
+            LawChoice::Literal => Law::Literal,
+        },
+        compensate: s.vss.compensation != CompensationChoice::Off,
     };
     // The script's `sim { actual ... }`, then `--set` (later ones win).
     let actual = RealPlant::resolve(program.actual.iter().chain(&choices.actual));
     // What the compensation leaves out, when the law compensates; all of
     // the interaction otherwise.
-    let bounds = match (vss.law, vss.compensation) {
+    let bounds = match (s.vss.law, s.vss.compensation) {
         (LawChoice::Equivalent, CompensationChoice::Measured | CompensationChoice::Planned) => {
             plan.unmeasured.clone()
         }
@@ -52,6 +55,7 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
         coord: Config {
             controller,
             vss,
+            compensation: s.vss.compensation,
             pd: Bandwidth {
                 omega: tau * s.pd.bandwidth,
                 zeta: s.pd.damping,
