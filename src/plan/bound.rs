@@ -11,7 +11,6 @@
 //! where g·γ_i is the largest gravity moment link i can carry (at 90°) and
 //! c_i the planned coupling input. docs/planning.md gives the derivation.
 
-use super::sample::PhaseStats;
 use crate::model::{ArmModel, Trig};
 use crate::robot::Links;
 
@@ -40,17 +39,12 @@ pub fn load(model: &ArmModel, alpha: &[f64; 3], coupling: &[f64; 3]) -> [f64; 3]
     std::array::from_fn(|i| mii[(i, i)] * alpha[i].abs() + coupling[i].abs())
 }
 
-/// Δ_iu per phase and link, rad/s², from each phase's largest load
-/// ([`PhaseStats::peak_load`], NaN if any is).
-pub fn unmeasured(stats: &[PhaseStats], models: &[ArmModel; 2], margin: f64) -> Vec<Links<f64>> {
-    stats
-        .iter()
-        .map(|p| {
-            Links::from_fn(|l| {
-                let model = &models[l.arm];
-                let gravity = model.gravity() * model.gravity_moments()[l.index];
-                margin * (gravity + p.peak_load[l]) / model.link_inertias()[l.index]
-            })
-        })
-        .collect()
+/// Δ_iu of one phase, per link, rad/s², from the phase's largest load on
+/// each link (the sampler's `PhaseStats::peak_load`, NaN if any is).
+pub fn unmeasured(peak_load: &Links<f64>, models: &[ArmModel; 2], margin: f64) -> Links<f64> {
+    Links::from_fn(|l| {
+        let model = &models[l.arm];
+        let gravity = model.gravity() * model.gravity_moments()[l.index];
+        margin * (gravity + peak_load[l]) / model.link_inertias()[l.index]
+    })
 }

@@ -19,8 +19,8 @@ use super::phases::{Phase, PhaseKind};
 use super::sample::{Findings, Samples};
 use super::shape::{self, Turned};
 use crate::model::{ArmModel, Trig};
-use crate::plant::FixtureBox;
 use crate::program::Program;
+use crate::program::geometry::FixtureBox;
 use crate::robot::{ArmSide, LinkId, LinkIndex, Robot};
 
 /// Half the width of a link: the radius of its capsule, m.

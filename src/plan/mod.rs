@@ -205,7 +205,11 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         reference,
         samples,
     };
-    plan.unmeasured = bound::unmeasured(&plan.stats, &models, margin);
+    plan.unmeasured = plan
+        .stats
+        .iter()
+        .map(|p| bound::unmeasured(&p.peak_load, &models, margin))
+        .collect();
     Planned { plan, issues }
 }
 
