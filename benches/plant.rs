@@ -22,7 +22,8 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use duet::model::{ArmModel, Elbow, TipPose};
-use duet::plant::{ArmState, FixtureBox, Integrator, ObjectSpec, Plant};
+use duet::plant::{ArmState, Integrator, ObjectSpec, Plant};
+use duet::program::geometry::FixtureBox;
 use duet::robot::{ArmSide, Robot};
 
 const TABLE_TOP: f64 = -0.7495;

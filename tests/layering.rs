@@ -1,5 +1,5 @@
 //! The frame stays put: no room of `src/` imports a room it is not allowed
-//! to. The allowed imports are the table of docs/architecture.md (between
+//! to. The imports are the table of docs/architecture.md (between
 //! `<!-- layering:begin -->` and `<!-- layering:end -->`); this test reads
 //! every `crate::` path of every file of every room and checks it there.
 
@@ -161,28 +161,100 @@ fn every_room_of_src_is_in_the_documented_order() {
     }
 }
 
-#[test]
-fn no_room_imports_a_room_above_it() {
-    let table = documented();
-    let mut wrong = Vec::new();
+/// Every room each room imports: room → (imported room → the first file
+/// that imports it).
+fn used() -> BTreeMap<String, BTreeMap<String, String>> {
+    let names: BTreeSet<String> = rooms().keys().cloned().collect();
+    let mut out = BTreeMap::new();
     for (room, files) in rooms() {
-        let Some(allowed) = table.get(&room) else {
-            continue; // the test above names it
-        };
+        let mut uses = BTreeMap::new();
         for file in files {
             let source = std::fs::read_to_string(&file).expect("read source");
+            let shown = file
+                .strip_prefix(root())
+                .unwrap_or(&file)
+                .display()
+                .to_string();
             for import in imports(&source) {
-                if import != room && table.contains_key(&import) && !allowed.contains(&import) {
-                    let shown = file.strip_prefix(root()).unwrap_or(&file).display();
-                    wrong.push(format!("{shown} ({room}) imports crate::{import}"));
+                if import != room && names.contains(&import) {
+                    uses.entry(import).or_insert_with(|| shown.clone());
                 }
             }
         }
+        out.insert(room, uses);
     }
+    out
+}
+
+/// The imports against the table: each as "FILE (ROOM) imports crate::X".
+fn violations(
+    table: &BTreeMap<String, BTreeSet<String>>,
+    used: &BTreeMap<String, BTreeMap<String, String>>,
+) -> Vec<String> {
+    let mut wrong = Vec::new();
+    for (room, uses) in used {
+        let Some(allowed) = table.get(room) else {
+            continue; // every_room_of_src_is_in_the_documented_order names it
+        };
+        for (import, file) in uses {
+            if table.contains_key(import) && !allowed.contains(import) {
+                wrong.push(format!("{file} ({room}) imports crate::{import}"));
+            }
+        }
+    }
+    wrong
+}
+
+#[test]
+fn no_room_imports_a_room_above_it() {
+    let wrong = violations(&documented(), &used());
     assert!(
         wrong.is_empty(),
         "imports against docs/architecture.md:\n{}",
         wrong.join("\n")
+    );
+}
+
+#[test]
+fn the_check_catches_the_planner_importing_the_plant() {
+    // The planner and the plant stand side by side; a planner file that
+    // reaches into the plant must be named.
+    let table = documented();
+    let mut used = used();
+    used.get_mut("plan")
+        .expect("src/plan is a room")
+        .insert("plant".into(), "src/plan/collide.rs".into());
+    assert_eq!(
+        violations(&table, &used),
+        ["src/plan/collide.rs (plan) imports crate::plant"]
+    );
+    // And the same through the scanner, from source text.
+    assert!(imports("use crate::plant::FixtureBox;").contains("plant"));
+}
+
+#[test]
+fn every_listed_import_is_used() {
+    // The table is what the code does: a row that names a room its room no
+    // longer imports would let a new arrow in unnoticed.
+    let used = used();
+    let mut stale = Vec::new();
+    for (room, allowed) in documented() {
+        if room == "cli" {
+            continue; // the binary may use every room, through `duet::`
+        }
+        let uses = used.get(&room).cloned().unwrap_or_default();
+        for name in allowed {
+            if !uses.contains_key(&name) {
+                stale.push(format!(
+                    "`{room}` is listed as importing `{name}`, and does not"
+                ));
+            }
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "rows of docs/architecture.md the code no longer bears out:\n{}",
+        stale.join("\n")
     );
 }
 

@@ -7,7 +7,8 @@ use std::cell::Cell;
 
 use nalgebra::{Vector2, Vector3};
 
-use duet::plant::{ArmState, FixtureBox, Integrator, ObjectSpec, Plant};
+use duet::plant::{ArmState, Integrator, ObjectSpec, Plant};
+use duet::program::geometry::FixtureBox;
 use duet::robot::{ArmSide, Robot};
 
 struct Counting;

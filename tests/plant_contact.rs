@@ -5,7 +5,8 @@
 use nalgebra::{Vector2, Vector3};
 
 use duet::model::{ArmModel, Elbow, TipPose};
-use duet::plant::{ArmState, FixtureBox, ObjectSpec, Plant, TipSensor};
+use duet::plant::{ArmState, ObjectSpec, Plant, TipSensor};
+use duet::program::geometry::FixtureBox;
 use duet::robot::{ArmSide, Robot};
 
 const BLOCK_CENTRE: Vector2<f64> = Vector2::new(0.3, -0.7);

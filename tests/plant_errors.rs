@@ -4,9 +4,9 @@
 use nalgebra::{Vector2, Vector3};
 
 use duet::plant::{
-    ArmState, BodyState, FixtureBox, MAX_OBJECTS, ObjectSpec, Plant, PlantError, Quantity,
-    SimError, Subject,
+    ArmState, BodyState, MAX_OBJECTS, ObjectSpec, Plant, PlantError, Quantity, SimError, Subject,
 };
+use duet::program::geometry::FixtureBox;
 use duet::robot::{ArmSide, LinkIndex, Robot};
 
 fn plant() -> Plant {

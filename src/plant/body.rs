@@ -1,14 +1,7 @@
-//! What the arms act on: rigid rectangular objects and the fixed boxes
-//! (tables, the blocks of a hole) they can rest on and slide into.
+//! What the arms act on: rigid rectangular objects. The fixed boxes they
+//! rest on and slide into are the scene's (`program::geometry::FixtureBox`).
 
 use nalgebra::Vector2;
-
-use crate::program::FixtureShape;
-
-/// Rim width of each side block of a hole, m.
-pub const HOLE_RIM_WIDTH: f64 = 0.05;
-/// Thickness of the floor block under a hole's opening, m.
-pub const HOLE_FLOOR_THICKNESS: f64 = 0.02;
 
 /// A rigid rectangle in the plane, as the script declares it.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,115 +60,9 @@ pub struct BodyState {
     pub omega: f64,
 }
 
-/// An axis-aligned solid box fixed in the world.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FixtureBox {
-    pub min: Vector2<f64>,
-    pub max: Vector2<f64>,
-}
-
-impl FixtureBox {
-    /// The box between two corners (in any order).
-    pub fn new(a: Vector2<f64>, b: Vector2<f64>) -> FixtureBox {
-        FixtureBox {
-            min: a.inf(&b),
-            max: a.sup(&b),
-        }
-    }
-
-    /// A table top: `width` wide, `thickness` thick, its top surface centred at
-    /// `top_centre`.
-    pub fn slab(top_centre: Vector2<f64>, width: f64, thickness: f64) -> FixtureBox {
-        FixtureBox::new(
-            Vector2::new(top_centre.x - width / 2.0, top_centre.y - thickness),
-            Vector2::new(top_centre.x + width / 2.0, top_centre.y),
-        )
-    }
-
-    /// The three blocks of a hole `width` wide and `depth` deep whose opening
-    /// is centred at `top_centre`: left wall, right wall (each
-    /// [`HOLE_RIM_WIDTH`] wide, from the floor's bottom up to the opening) and
-    /// the floor ([`HOLE_FLOOR_THICKNESS`] thick) under the opening.
-    pub fn hole(top_centre: Vector2<f64>, width: f64, depth: f64) -> [FixtureBox; 3] {
-        let left_x = top_centre.x - width / 2.0;
-        let right_x = top_centre.x + width / 2.0;
-        let floor_top = top_centre.y - depth;
-        let bottom = floor_top - HOLE_FLOOR_THICKNESS;
-        [
-            FixtureBox::new(
-                Vector2::new(left_x - HOLE_RIM_WIDTH, bottom),
-                Vector2::new(left_x, top_centre.y),
-            ),
-            FixtureBox::new(
-                Vector2::new(right_x, bottom),
-                Vector2::new(right_x + HOLE_RIM_WIDTH, top_centre.y),
-            ),
-            FixtureBox::new(
-                Vector2::new(left_x, bottom),
-                Vector2::new(right_x, floor_top),
-            ),
-        ]
-    }
-
-    /// The boxes of a script's fixture: a box is one, a hole its three
-    /// ([`FixtureBox::hole`]), `width` wide if given (what the plant really
-    /// has), else as the script says.
-    pub fn of_shape(shape: &FixtureShape, width: Option<f64>) -> Vec<FixtureBox> {
-        match *shape {
-            FixtureShape::Box { min, max } => {
-                vec![FixtureBox::new(
-                    Vector2::new(min.x, min.y),
-                    Vector2::new(max.x, max.y),
-                )]
-            }
-            FixtureShape::Hole {
-                top_center,
-                width: written,
-                depth,
-            } => FixtureBox::hole(
-                Vector2::new(top_center.x, top_center.y),
-                width.unwrap_or(written),
-                depth,
-            )
-            .to_vec(),
-        }
-    }
-
-    /// The four corners, counterclockwise from `min`.
-    pub fn corners(&self) -> [Vector2<f64>; 4] {
-        [
-            self.min,
-            Vector2::new(self.max.x, self.min.y),
-            self.max,
-            Vector2::new(self.min.x, self.max.y),
-        ]
-    }
-
-    pub(crate) fn is_valid(&self) -> bool {
-        self.min
-            .iter()
-            .chain(self.max.iter())
-            .all(|v| v.is_finite())
-            && self.min.x < self.max.x
-            && self.min.y < self.max.y
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn hole_blocks_frame_the_opening() {
-        let [left, right, floor] = FixtureBox::hole(Vector2::new(0.3, -0.7), 0.06, 0.05);
-        assert!((left.max.x - 0.27).abs() < 1e-15 && (right.min.x - 0.33).abs() < 1e-15);
-        assert!((left.min.x - (0.27 - HOLE_RIM_WIDTH)).abs() < 1e-15);
-        assert!((left.max.y + 0.7).abs() < 1e-15 && (right.max.y + 0.7).abs() < 1e-15);
-        assert!((floor.max.y + 0.75).abs() < 1e-15);
-        assert!((floor.min.y + 0.75 + HOLE_FLOOR_THICKNESS).abs() < 1e-15);
-        assert!((left.min.y - floor.min.y).abs() < 1e-15);
-        assert!((floor.max.x - floor.min.x - 0.06).abs() < 1e-15);
-    }
 
     #[test]
     fn object_inertia_is_that_of_a_plate() {

@@ -6,10 +6,11 @@
 
 use nalgebra::{Vector2, Vector3};
 
-use super::body::{BodyState, FixtureBox};
+use super::body::BodyState;
 use super::contact::{self, Anchors, ContactForce, Frame, Law};
 use super::{MAX_FIXTURES, MAX_OBJECTS, TipSensor};
 use crate::model::{ArmModel, Terms, Trig, sin_cos};
+use crate::program::geometry::FixtureBox;
 use crate::robot::{ArmSide, ContactParams};
 
 /// Angles and angular velocities of one arm (absolute angles, see

@@ -18,7 +18,7 @@ mod eval;
 mod integrate;
 mod readout;
 
-pub use body::{BodyState, FixtureBox, HOLE_FLOOR_THICKNESS, HOLE_RIM_WIDTH, ObjectSpec};
+pub use body::{BodyState, ObjectSpec};
 pub use error::{PlantError, Quantity, STATE_LIMIT, SimError, Subject};
 pub use eval::ArmState;
 pub use integrate::Integrator;
@@ -27,6 +27,7 @@ pub use readout::{Energy, Power, TipSensor};
 use nalgebra::{Vector2, Vector3};
 
 use crate::model::{ArmModel, Trig};
+use crate::program::geometry::FixtureBox;
 use crate::robot::{ArmSide, ContactParams, LinkIndex, Robot};
 use contact::Anchors;
 use eval::{BodyParams, Forces, Scene, State};

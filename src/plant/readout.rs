@@ -177,7 +177,8 @@ impl Plant {
 mod tests {
     use super::*;
     use crate::model::{Elbow, TipPose};
-    use crate::plant::{ArmState, FixtureBox, ObjectSpec};
+    use crate::plant::{ArmState, ObjectSpec};
+    use crate::program::geometry::FixtureBox;
     use crate::robot::Robot;
 
     /// The left arm with its pad `depth` deep into the left face of an

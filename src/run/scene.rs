@@ -4,8 +4,9 @@
 
 use nalgebra::Vector2;
 
-use crate::plant::{FixtureBox, ObjectSpec, Plant, PlantError};
+use crate::plant::{ObjectSpec, Plant, PlantError};
 use crate::program::Program;
+use crate::program::geometry::FixtureBox;
 use crate::robot::{ArmSide, LinkId, LinkIndex, Robot};
 
 pub use crate::program::actual::{Actual, RealPlant, Setting};

@@ -11,7 +11,8 @@ use crate::coord::Tick;
 use crate::model::ArmModel;
 use crate::plan::phases::Phase;
 use crate::plan::{Chain, PhaseKind, Plan};
-use crate::plant::{FixtureBox, Plant};
+use crate::plant::Plant;
+use crate::program::geometry::FixtureBox;
 use crate::robot::{ArmSide, LinkId, LinkIndex, Links, Robot};
 
 /// The held object's place in the frame of the two tips: its centre, and
