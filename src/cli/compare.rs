@@ -6,7 +6,7 @@
 //! hands them to Slurm (slurm.rs). See docs/compare.md.
 
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use rayon::prelude::*;
 
@@ -18,7 +18,7 @@ use duet::report::compare::{Comparison, Row, Value, chart, table, to_csv};
 use duet::report::{self, Finding};
 use duet::run::config::Choices;
 
-use super::page::write_atomic;
+use super::outdir::{Access, OutDir};
 use super::progress::Progress;
 use super::{Context, ExitStatus, Format, output, script, set, slurm};
 
@@ -241,6 +241,17 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
     if args.slurm.slurm.is_some() {
         return slurm::submit(args, of);
     }
+    // The folder is found writable and taken before the runs. The shards
+    // of a sweep share theirs.
+    let access = if shard.is_some() {
+        Access::Shared
+    } else {
+        Access::Alone
+    };
+    let out = match open_out(args, access) {
+        Ok(out) => out,
+        Err(status) => return status,
+    };
     let mine: Vec<&Case> = cases
         .iter()
         .filter(|c| shard.is_none_or(|(k, n)| c.index % n == k - 1))
@@ -362,13 +373,13 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         rows,
     };
     if let Some((k, n)) = shard {
-        return write_shard(&comparison, args.out.as_deref(), k, n);
+        return write_shard(&comparison, out.as_ref(), k, n);
     }
-    finish(ctx, args, &comparison)
+    finish(ctx, args, out.as_ref(), &comparison)
 }
 
 /// A shard's rows, one JSON object a line.
-fn write_shard(c: &Comparison, out: Option<&Path>, k: usize, n: usize) -> ExitStatus {
+fn write_shard(c: &Comparison, out: Option<&OutDir>, k: usize, n: usize) -> ExitStatus {
     let mut text = String::new();
     for r in &c.rows {
         let line = serde_json::json!({ "script": c.script, "names": c.names, "row": r });
@@ -376,21 +387,24 @@ fn write_shard(c: &Comparison, out: Option<&Path>, k: usize, n: usize) -> ExitSt
         text.push('\n');
     }
     let result = match out {
-        Some(dir) => std::fs::create_dir_all(dir)
-            .and_then(|_| write_atomic(&dir.join(format!("shard-{k}-of-{n}.jsonl")), &text)),
+        Some(out) => out.write_text(&format!("shard-{k}-of-{n}.jsonl"), &text),
         None => std::io::stdout().lock().write_all(text.as_bytes()),
     };
     match result {
         Ok(()) => ExitStatus::Success,
         Err(e) => {
             eprintln!("error: cannot write the shard: {e}");
-            ExitStatus::Failure
+            ExitStatus::Error
         }
     }
 }
 
 /// The shards' rows, checked to make the whole grid once.
 fn merge(ctx: &Context, args: &CompareArgs) -> ExitStatus {
+    let out = match open_out(args, Access::Alone) {
+        Ok(out) => out,
+        Err(status) => return status,
+    };
     let mut files = Vec::new();
     for p in &args.merge {
         if p.is_dir() {
@@ -486,22 +500,29 @@ fn merge(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         names: names.unwrap_or_default(),
         rows,
     };
-    finish(ctx, args, &comparison)
+    finish(ctx, args, out.as_ref(), &comparison)
 }
 
-/// Prints the table (or the JSON) and writes the files.
-fn finish(_ctx: &Context, args: &CompareArgs, c: &Comparison) -> ExitStatus {
-    if let Some(dir) = &args.out {
+/// Takes `--out`'s folder, if given, found writable.
+fn open_out(args: &CompareArgs, access: Access) -> Result<Option<OutDir>, ExitStatus> {
+    args.out
+        .as_deref()
+        .map(|dir| OutDir::open(dir, access, &OUTPUTS).map_err(|e| e.report()))
+        .transpose()
+}
+
+/// The files `--out` writes (without `--shard`).
+const OUTPUTS: [&str; 3] = ["compare.csv", "compare.json", "compare.svg"];
+
+/// Writes the files, then prints the table (or the JSON).
+fn finish(_ctx: &Context, args: &CompareArgs, out: Option<&OutDir>, c: &Comparison) -> ExitStatus {
+    let written = out.map(|out| {
         let json = serde_json::to_string_pretty(c).unwrap_or_default() + "\n";
-        let written = std::fs::create_dir_all(dir)
-            .and_then(|_| write_atomic(&dir.join("compare.csv"), &to_csv(c)))
-            .and_then(|_| write_atomic(&dir.join("compare.json"), &json))
-            .and_then(|_| write_atomic(&dir.join("compare.svg"), &chart(c)));
-        if let Err(e) = written {
-            eprintln!("error: cannot write into `{}`: {e}", dir.display());
-            return ExitStatus::Failure;
-        }
-    }
+        out.write_text("compare.csv", &to_csv(c))
+            .and_then(|_| out.write_text("compare.json", &json))
+            .and_then(|_| out.write_text("compare.svg", &chart(c)))
+            .map_err(|e| (out.path(), e))
+    });
     match args.format {
         Format::Json => {
             let mut out = std::io::stdout().lock();
@@ -511,6 +532,10 @@ fn finish(_ctx: &Context, args: &CompareArgs, c: &Comparison) -> ExitStatus {
         Format::Human => {
             let _ = std::io::stdout().lock().write_all(table(c).as_bytes());
         }
+    }
+    if let Some(Err((dir, e))) = written {
+        eprintln!("error: cannot write into `{}`: {e}", dir.display());
+        return ExitStatus::Error;
     }
     // A failed case is a result, not an error of the command.
     ExitStatus::Success

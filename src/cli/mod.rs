@@ -1,22 +1,25 @@
 //! The `duet` command: the arguments, and the dispatch to one module per
 //! subcommand (`check`, `plan`, `run`, `compare`, `model`); beside them
 //! what the subcommands share: reading and checking a script with its robot
-//! (`script`), printing findings (`output`), writing pages whole (`page`),
-//! the progress bar (`progress`) and `--set` (`set`). The levels below are
-//! the library's (`duet::...`), which the command calls.
+//! (`script`), printing findings (`output`), the output folder and writing
+//! files whole (`outdir`), the progress bar (`progress`) and `--set`
+//! (`set`). The levels below are the library's (`duet::...`), which the
+//! command calls.
 //!
 //! Exit codes (documented in README.md and `duet --help`): 0 success
 //! (warnings allowed); 1 the input (script, robot file, numbers) has errors;
-//! 2 bad command line (clap's own code, a bad `--set`) or a failure of duet
-//! itself; 3 the task failed while running (`duet run`).
+//! 2 bad command line (clap's own code, a bad `--set`, an `--out` folder
+//! that cannot be written or that another duet is writing), a failure of
+//! duet itself, or of writing the outputs; 3 the task failed while running
+//! (`duet run`); 130 and 143 stopped by SIGINT and SIGTERM.
 
 mod check;
 mod compare;
 mod fmt;
 mod lsp;
 mod model;
+mod outdir;
 mod output;
-mod page;
 mod plan;
 mod progress;
 mod run;
@@ -123,6 +126,8 @@ impl From<ExitStatus> for ExitCode {
 pub struct Context {
     /// Colour diagnostics on standard error.
     pub color: bool,
+    /// When the command started: a run's `wall_time_s` counts from here.
+    pub started: std::time::Instant,
 }
 
 impl Context {
@@ -150,13 +155,15 @@ fn auto_color() -> bool {
 }
 
 pub fn main() -> ExitCode {
+    let started = std::time::Instant::now();
+    outdir::remove_temporaries_on_signals();
     let args = Args::parse();
     let color = match args.color {
         ColorChoice::Always => true,
         ColorChoice::Never => false,
         ColorChoice::Auto => auto_color(),
     };
-    let ctx = Context { color };
+    let ctx = Context { color, started };
     let run = std::panic::AssertUnwindSafe(|| match &args.command {
         Command::Check(a) => check::run(&ctx, a),
         Command::Plan(a) => plan::run(&ctx, a),

@@ -9,6 +9,7 @@ use duet::plan::{Chain, Plan};
 use duet::report::{self, Finding, SourceFile};
 use duet::robot::{ArmSide, LinkId, LinkIndex, Links, Robot};
 
+use super::outdir::{Access, OutDir};
 use super::{Context, ExitStatus, Format, output, script};
 
 #[derive(Debug, clap::Args)]
@@ -39,10 +40,20 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
         Ok(p) => p,
         Err(status) => return status,
     };
+    // The folder is found writable and taken before planning.
+    let out = match args
+        .out
+        .as_deref()
+        .map(|dir| OutDir::open(dir, Access::Alone, &["plan.html"]))
+    {
+        Some(Err(e)) => return e.report(),
+        Some(Ok(out)) => Some(out),
+        None => None,
+    };
     let planned = duet::plan::plan(program, &script.robot);
     diagnostics.extend(report::finding::of_plan(program, &planned.issues));
     report::sort(&mut diagnostics);
-    if let Some(dir) = &args.out {
+    let written = out.as_ref().map(|out| {
         let page = report::html::PlanPage {
             file: &script.file,
             program,
@@ -50,32 +61,56 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
             plan: &planned.plan,
             findings: &diagnostics,
         };
-        if let Err(e) = super::page::write(dir, "plan.html", &report::html::plan_page(&page)) {
+        out.write_page("plan.html", &report::html::plan_page(&page))
+            .map_err(|e| (out.path(), e))
+    });
+    let status = print(
+        ctx,
+        args,
+        &script.file,
+        program,
+        &script.robot,
+        &planned.plan,
+        &diagnostics,
+    );
+    match written {
+        Some(Err((dir, e))) => {
             eprintln!("error: cannot write into `{}`: {e}", dir.display());
-            return ExitStatus::Failure;
+            // The plan's own errors are the news; else the file is.
+            if status == ExitStatus::Success {
+                ExitStatus::Error
+            } else {
+                status
+            }
         }
+        _ => status,
     }
+}
+
+/// Prints the plan as `--format` asks, with its findings.
+fn print(
+    ctx: &Context,
+    args: &PlanArgs,
+    file: &SourceFile,
+    program: &duet::program::Program,
+    robot: &Robot,
+    plan: &Plan,
+    diagnostics: &[Finding],
+) -> ExitStatus {
     match args.format {
         Format::Human => {
-            let status = output::emit(ctx, Format::Human, &script.file, &diagnostics);
+            let status = output::emit(ctx, Format::Human, file, diagnostics);
             if status == ExitStatus::Success {
-                let table = table(&script.file, &planned.plan, &script.robot);
+                let table = table(file, plan, robot);
                 let _ = std::io::stdout().lock().write_all(table.as_bytes());
             }
             status
         }
         Format::Json => {
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-            let _ = write_json(
-                &mut out,
-                &script.file,
-                program,
-                &script.robot,
-                &planned.plan,
-                &diagnostics,
-            );
+            let _ = write_json(&mut out, file, program, robot, plan, diagnostics);
             let _ = writeln!(out);
-            ExitStatus::of(&diagnostics)
+            ExitStatus::of(diagnostics)
         }
     }
 }

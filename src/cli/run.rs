@@ -1,17 +1,19 @@
 //! `duet run`: checks and plans the script, runs the plan on the simulated
 //! dual arm under the chosen controller, and reports how it went: a table
 //! per phase, the final pose, and every event as a diagnostic on the step
-//! that was running. `--out DIR` writes `trace.csv` and `summary.json`.
+//! that was running. `--out DIR` writes `trace.csv`, `report.html` (with
+//! its figures) and `summary.json`.
 
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::path::PathBuf;
 
 use duet::program::settings::ControllerChoice;
+use duet::report::html::{Rendered, RunPage};
 use duet::report::summary::{Summary, summary, table};
 use duet::report::{self, Finding};
 use duet::run::{Outcome, Status, config::Choices};
 
+use super::outdir::{Access, OutDir};
 use super::{Context, ExitStatus, Format, output, script, set};
 
 #[derive(Debug, clap::Args)]
@@ -54,7 +56,6 @@ pub struct RunArgs {
 pub const RUN_FAILED: u8 = 3;
 
 pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
-    let started = Instant::now();
     let script = match script::load_in(ctx, &args.file, args.format, args.root.as_deref()) {
         Ok(s) => s,
         Err(status) => return status,
@@ -87,6 +88,16 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         record: args.out.is_some(),
     };
     let setup = duet::run::config::setup(program, plan, &choices);
+    // The folder is found writable and taken before the run, not after it.
+    let out = match args
+        .out
+        .as_deref()
+        .map(|dir| OutDir::open(dir, Access::Alone, &OUTPUTS))
+    {
+        Some(Err(e)) => return e.report(),
+        Some(Ok(out)) => Some(out),
+        None => None,
+    };
     let progress = super::progress::Progress::start(
         None,
         format!("running {}", script.file.name),
@@ -117,29 +128,21 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
     let controller = setup.coord.controller;
     let mut summary = summary(&script.file, plan, &outcome, controller, args.seed, plant);
     summary.settings = report::summary::settings(&sets.settings, &args.set);
-    summary.wall_time_s = started.elapsed().as_secs_f64();
-    if let Some(dir) = &args.out {
-        summary.wall_time_s = started.elapsed().as_secs_f64();
-        if let Err(e) = write_outputs(dir, &outcome, &summary) {
-            eprintln!("error: cannot write into `{}`: {e}", dir.display());
-            return ExitStatus::Failure;
-        }
-        let page = duet::report::html::RunPage {
+    let page = |summary: &Summary| {
+        duet::report::html::run_page(&RunPage {
             file: &script.file,
             program,
             robot: &script.robot,
             plan,
-            summary: &summary,
+            summary,
             trace: outcome.trace.as_ref(),
             real: &setup.actual,
-        };
-        if let Err(e) = super::page::write(dir, "report.html", &duet::report::html::run_page(&page))
-        {
-            eprintln!("error: cannot write into `{}`: {e}", dir.display());
-            return ExitStatus::Failure;
-        }
-    }
-    summary.wall_time_s = started.elapsed().as_secs_f64();
+        })
+    };
+    let written = out
+        .as_ref()
+        .map(|out| write_outputs(ctx, out, &outcome, &mut summary, page));
+    summary.wall_time_s = ctx.started.elapsed().as_secs_f64();
     match args.format {
         Format::Json => {
             let mut out = std::io::stdout().lock();
@@ -158,25 +161,42 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
             }
         }
     }
-    match outcome.status {
+    let status = match outcome.status {
         Status::Ok => ExitStatus::Success,
         Status::Failed => ExitStatus::RunFailed,
+    };
+    match (written, out) {
+        (Some(Err(e)), Some(out)) => {
+            eprintln!("error: cannot write into `{}`: {e}", out.path().display());
+            // The run's own failure is the news; else the files are.
+            if status == ExitStatus::RunFailed {
+                status
+            } else {
+                ExitStatus::Error
+            }
+        }
+        _ => status,
     }
 }
 
-/// Writes `text` to `path` whole or not at all: a temporary file in the same
-/// folder, then a rename.
-fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, path)
-}
+/// The files `--out` writes (beside report.html's figures).
+const OUTPUTS: [&str; 3] = ["trace.csv", "report.html", "summary.json"];
 
-fn write_outputs(dir: &Path, outcome: &Outcome, summary: &Summary) -> std::io::Result<()> {
-    std::fs::create_dir_all(dir)?;
+/// Writes trace.csv, report.html and, last, summary.json with the wall time
+/// up to then (the page shows the time before it was written).
+fn write_outputs(
+    ctx: &Context,
+    out: &OutDir,
+    outcome: &Outcome,
+    summary: &mut Summary,
+    page: impl FnOnce(&Summary) -> Rendered,
+) -> std::io::Result<()> {
     if let Some(trace) = &outcome.trace {
-        write_atomic(&dir.join("trace.csv"), &trace.to_csv())?;
+        out.write("trace.csv", |w| trace.write_csv(w))?;
     }
+    summary.wall_time_s = ctx.started.elapsed().as_secs_f64();
+    out.write_page("report.html", &page(summary))?;
+    summary.wall_time_s = ctx.started.elapsed().as_secs_f64();
     let json = serde_json::to_string_pretty(summary).map_err(std::io::Error::other)?;
-    write_atomic(&dir.join("summary.json"), &(json + "\n"))
+    out.write_text("summary.json", &(json + "\n"))
 }

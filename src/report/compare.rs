@@ -8,6 +8,7 @@ use super::summary::Summary;
 use crate::lang::diag::Severity;
 use crate::program::settings::ControllerChoice;
 use crate::run::Status;
+use crate::run::trace::write_number;
 
 /// One `--set` value of a case, in SI units.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -179,7 +180,8 @@ pub fn to_csv(c: &Comparison) -> String {
         for v in &r.set {
             match v.value {
                 Some(x) => {
-                    let _ = write!(out, ",{x}");
+                    out.push(',');
+                    write_number(&mut out, x);
                 }
                 None => {
                     out.push(',');
@@ -191,7 +193,8 @@ pub fn to_csv(c: &Comparison) -> String {
         for f in r.figures() {
             match f {
                 Some(v) => {
-                    let _ = write!(out, ",{v}");
+                    out.push(',');
+                    write_number(&mut out, v);
                 }
                 None => out.push(','),
             }

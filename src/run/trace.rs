@@ -4,8 +4,8 @@
 //! boundary layer the controller used), `u`, `torque`, then
 //! the measured force on each tip (`force_left_x`, ...) and the pose of the
 //! phase's object (`object_x`, `object_y`, `object_angle`; empty when the
-//! phase has none). Numbers are printed shortest-round-trip, so the same
-//! run gives the same bytes. This module alone knows the columns: the pages
+//! phase has none). Numbers are printed shortest-round-trip (in exponent
+//! form when that is shorter), so the same run gives the same bytes. This module alone knows the columns: the pages
 //! read a row's fields.
 
 use std::fmt::Write as _;
@@ -127,23 +127,49 @@ impl Trace {
         self.rows.push(row);
     }
 
-    /// The whole trace as CSV text.
-    pub fn to_csv(&self) -> String {
-        let mut out = Trace::header();
-        out.push('\n');
+    /// Writes the trace as CSV into `out`, a row at a time (`out` needs no
+    /// buffer of its own: the CSV writer has one).
+    pub fn write_csv(&self, out: impl std::io::Write) -> std::io::Result<()> {
+        let mut csv = csv::Writer::from_writer(out);
+        csv.write_record(Trace::header().split(','))?;
+        let mut field = String::new();
         for ((time, phase), row) in self.time.iter().zip(&self.phase).zip(&self.rows) {
-            let name = self.phases.get(*phase as usize).map_or("", |p| p.name());
-            let _ = write!(out, "{time},{name}");
+            field.clear();
+            write_number(&mut field, *time);
+            csv.write_field(&field)?;
+            csv.write_field(self.phases.get(*phase as usize).map_or("", |p| p.name()))?;
             for v in row.values() {
-                if v.is_nan() {
-                    out.push(',');
-                } else {
-                    let _ = write!(out, ",{v}");
+                field.clear();
+                if !v.is_nan() {
+                    write_number(&mut field, v);
                 }
+                csv.write_field(&field)?;
             }
-            out.push('\n');
+            csv.write_record(None::<&[u8]>)?;
         }
-        out
+        csv.flush()
+    }
+}
+
+/// Appends `v` shortest-round-trip, in exponent form when that is shorter
+/// (`1e308`, not 309 digits; `1e-7`, not `0.0000001`), so that a CSV
+/// number reads back as the same `f64` and takes the fewest characters.
+pub fn write_number(out: &mut String, v: f64) {
+    let start = out.len();
+    let _ = write!(out, "{v}");
+    let plain = out.len() - start;
+    // Only two shapes can be longer than their exponent form: a fraction
+    // with two zeros or more after the point (`0.005`, `5e-3`), and a
+    // whole number ending in two zeros or more (`1000`, `1e3`).
+    let digits = out[start..].trim_start_matches('-');
+    let candidate = digits.starts_with("0.00") || !digits.contains('.') && digits.ends_with("00");
+    if candidate {
+        let _ = write!(out, "{v:e}");
+        if out.len() - start - plain < plain {
+            out.replace_range(start..start + plain, "");
+        } else {
+            out.truncate(start + plain);
+        }
     }
 }
 
@@ -195,7 +221,9 @@ mod tests {
             object: None,
         };
         t.push(0.001, 0, row);
-        let csv = t.to_csv();
+        let mut bytes = Vec::new();
+        assert!(t.write_csv(&mut bytes).is_ok());
+        let csv = String::from_utf8_lossy(&bytes);
         let lines: Vec<&str> = csv.lines().collect();
         let fields = |l: &str| l.split(',').count();
         assert_eq!(lines.len(), 2);
@@ -208,6 +236,37 @@ mod tests {
             "time_s,phase,l1_theta,l1_omega,l1_model,l1_ref,l1_sigma,l1_phi,l1_u,l1_torque,l2_theta,"
         ));
         assert!(lines[0].ends_with(",r3_torque,force_left_x,force_left_y,force_right_x,force_right_y,object_x,object_y,object_angle"));
-        assert!(lines[1].starts_with("0.001,approach,0.5,0,") && lines[1].ends_with("1.5,2,,,"));
+        assert!(lines[1].starts_with("1e-3,approach,0.5,0,") && lines[1].ends_with("1.5,2,,,"));
+    }
+
+    #[test]
+    fn numbers_are_shortest_round_trip_in_exponent_form_when_shorter() {
+        let text = |v: f64| {
+            let mut s = String::new();
+            write_number(&mut s, v);
+            s
+        };
+        for (v, want) in [
+            (1e308, "1e308"),
+            (f64::MAX, "1.7976931348623157e308"),
+            (1e-7, "1e-7"),
+            (5e-324, "5e-324"),
+            (1000.0, "1e3"),
+            (100.0, "100"),
+            (0.5, "0.5"),
+            (-0.0, "-0"),
+            (123.456, "123.456"),
+            (-2.5e-5, "-2.5e-5"),
+        ] {
+            assert_eq!(text(v), want);
+        }
+        for v in [1e308, 1e-7, 0.1 + 0.2, -1.0 / 3.0, 6.02214076e23, 5e-324] {
+            let s = text(v);
+            assert_eq!(s.parse::<f64>().map(f64::to_bits), Ok(v.to_bits()), "{s}");
+            assert!(s.len() <= format!("{v}").len().min(format!("{v:e}").len()));
+        }
+        let mut after = String::from("x,");
+        write_number(&mut after, 1e300);
+        assert_eq!(after, "x,1e300");
     }
 }
