@@ -36,7 +36,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 #[derive(Debug, Parser)]
 #[command(name = "duet", version, about, long_about = None)]
 #[command(
-    after_help = "Exit codes: 0 success, 1 the input has errors, 2 bad command line or a failure of duet itself, 3 the task failed while running (duet run)."
+    after_help = "Exit codes: 0 success, 1 the input has errors, 2 bad command line (an --out folder that cannot be written or is another duet's) or a failure of duet itself, 3 the task failed while running (duet run), 130/143 stopped by SIGINT/SIGTERM."
 )]
 pub struct Args {
     /// When to colour the output.
