@@ -238,7 +238,13 @@ fn signal(child: &std::process::Child, name: &str) {
 fn sigint_while_writing_removes_the_temporary_file_and_exits_130() {
     let tmp = tempfile::tempdir().expect("temp dir");
     let (mut child, out) = start_long(tmp.path());
-    wait_for("began writing", || !temporaries(&out).is_empty());
+    // The check of the folder before the run makes an empty one too.
+    let writing = || {
+        temporaries(&out)
+            .iter()
+            .any(|n| std::fs::metadata(out.join(n)).is_ok_and(|m| m.len() > 0))
+    };
+    wait_for("began writing", writing);
     signal(&child, "INT");
     let status = child.wait().expect("wait");
     assert_eq!(status.code(), Some(130), "{status:?}");

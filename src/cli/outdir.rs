@@ -126,15 +126,9 @@ impl OutDir {
         fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
     ) -> io::Result<()> {
         let mut file = temporary(&self.dir)?;
-        let written = (|| {
-            let mut out = io::BufWriter::new(file.as_file_mut());
-            fill(&mut out)?;
-            out.flush()?;
-            drop(out);
-            file.as_file().sync_all()
-        })();
         let path = file.path().to_path_buf();
-        let persisted = written.and_then(|()| {
+        // On an error the temporary file is dropped, which removes it.
+        let persisted = fill_and_sync(file.as_file_mut(), fill).and_then(|()| {
             file.persist(self.dir.join(name))
                 .map(drop)
                 .map_err(|e| e.error)
@@ -155,6 +149,19 @@ impl OutDir {
         }
         self.write_text(name, &page.html)
     }
+}
+
+/// Writes what `fill` gives into `file` through a buffer, and waits until
+/// it is on the disk.
+fn fill_and_sync(
+    file: &mut File,
+    fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> io::Result<()> {
+    let mut out = io::BufWriter::new(&mut *file);
+    fill(&mut out)?;
+    out.flush()?;
+    drop(out);
+    file.sync_all()
 }
 
 /// Opens (or makes) the lock file, never through a link.
