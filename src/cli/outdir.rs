@@ -101,7 +101,10 @@ impl OutDir {
         }
         // The lock file may be left from an earlier run in a folder that can
         // no longer be written: try a temporary file too.
-        drop(temporary(dir).map_err(unwritable)?);
+        let probe = temporary(dir).map_err(unwritable)?;
+        let path = probe.path().to_path_buf();
+        drop(probe);
+        forget(&path);
         if let Some(name) = names.iter().find(|n| dir.join(n).is_dir()) {
             return Err(OutError::Folder {
                 path: dir.join(name),
