@@ -116,8 +116,262 @@ fn a_missing_shard_is_reported() {
     let shards = dir.path().join("shards");
     sweep(path_str(&script), &shards, &["--shard", "1/3"]);
     let (code, _, err) = duet(&["compare", "--merge", path_str(&shards)]);
-    assert_eq!(code, 1);
+    assert_eq!(code, 2);
     assert!(err.contains("2 of 6 cases"), "{err}");
+    assert!(err.contains("missing cases 2, 3, 5, 6"), "{err}");
+    assert!(err.contains("shard-1-of-3.jsonl"), "{err}");
+}
+
+/// SHORT in `dir`, and the two shards of its 6-case sweep in `dir/shards`.
+fn two_shards(dir: &std::path::Path, extra: &[&str]) -> (String, std::path::PathBuf) {
+    let script = dir.join("short.task");
+    std::fs::write(&script, SHORT).unwrap();
+    let shards = dir.join("shards");
+    for k in ["1/2", "2/2"] {
+        let mut args = vec!["--shard", k, "--quiet"];
+        args.extend_from_slice(extra);
+        sweep(path_str(&script), &shards, &args);
+    }
+    (path_str(&script).to_string(), shards)
+}
+
+fn merge(args: &[&str]) -> (i32, String) {
+    let mut all = vec!["compare"];
+    all.extend_from_slice(args);
+    let (code, _, err) = duet(&all);
+    (code, err)
+}
+
+#[test]
+fn shards_of_different_grids_are_not_merged() {
+    let dir = tempfile::tempdir().unwrap();
+    let (script, shards) = two_shards(dir.path(), &[]);
+    // The second slice of another grid: the same names, the same size.
+    let other = dir.path().join("other");
+    let (code, _, err) = duet(&[
+        "compare",
+        &script,
+        "--controller",
+        "vss,pd,computed_torque",
+        "--set",
+        "crate.mass=0.5kg,2kg",
+        "--shard",
+        "2/2",
+        "--out",
+        path_str(&other),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let first = shards.join("shard-1-of-2.jsonl");
+    let second = other.join("shard-2-of-2.jsonl");
+    let (code, err) = merge(&["--merge", path_str(&first), path_str(&second)]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("different grids"), "{err}");
+    assert!(
+        err.contains("shard-1-of-2.jsonl") && err.contains("other"),
+        "{err}"
+    );
+    assert!(err.contains("crate.mass=0.5kg,2kg"), "{err}");
+
+    // Nor shards of the same grid cut into a different number of slices.
+    let thirds = dir.path().join("thirds");
+    sweep(&script, &thirds, &["--shard", "2/3", "--quiet"]);
+    let (code, err) = merge(&[
+        "--merge",
+        path_str(&first),
+        path_str(&thirds.join("shard-2-of-3.jsonl")),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("the number of slices (2 against 3)"), "{err}");
+}
+
+#[test]
+fn a_shard_given_twice_with_different_rows_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, shards) = two_shards(dir.path(), &[]);
+    let first = std::fs::read_to_string(shards.join("shard-1-of-2.jsonl")).unwrap();
+    let again = dir.path().join("again.jsonl");
+    // The same shard twice is the same rows: it merges.
+    std::fs::write(&again, &first).unwrap();
+    let (code, err) = merge(&["--merge", path_str(&shards), path_str(&again)]);
+    assert_eq!(code, 0, "{err}");
+    // A row changed is another run's.
+    let changed = first.replacen("\"seed\":0", "\"seed\":7", 1);
+    assert_ne!(changed, first);
+    std::fs::write(&again, changed).unwrap();
+    let (code, err) = merge(&["--merge", path_str(&shards), path_str(&again)]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("case 1 is at"), "{err}");
+    assert!(err.contains("different rows"), "{err}");
+    assert!(err.contains("again.jsonl` line 1"), "{err}");
+}
+
+#[test]
+fn a_case_outside_the_grid_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, shards) = two_shards(dir.path(), &[]);
+    let path = shards.join("shard-2-of-2.jsonl");
+    let text = std::fs::read_to_string(&path).unwrap();
+    // The last row (case 6) numbered 9.
+    let changed = text.replace("\"case\":5,", "\"case\":8,");
+    assert_ne!(changed, text);
+    std::fs::write(&path, changed).unwrap();
+    let (code, err) = merge(&["--merge", path_str(&shards)]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("case 9 is outside the grid of 6 cases"),
+        "{err}"
+    );
+    assert!(err.contains("shard-2-of-2.jsonl` line 3"), "{err}");
+}
+
+#[test]
+fn a_script_that_is_not_the_grids_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (script, shards) = two_shards(dir.path(), &[]);
+    let out = dir.path().join("out");
+    let (code, err) = merge(&[
+        &script,
+        "--merge",
+        path_str(&shards),
+        "--out",
+        path_str(&out),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.join("compare.csv").is_file());
+    // One character more is another script.
+    let other = dir.path().join("other.task");
+    std::fs::write(&other, format!("{SHORT}\n")).unwrap();
+    let out = dir.path().join("out2");
+    let (code, err) = merge(&[
+        path_str(&other),
+        "--merge",
+        path_str(&shards),
+        "--out",
+        path_str(&out),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("is not the script of the shards' grid"),
+        "{err}"
+    );
+    assert!(
+        err.contains("other.task") && err.contains("shard-1-of-2.jsonl"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn an_empty_folder_holds_no_shards() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, err) = merge(&["--merge", path_str(dir.path())]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("holds no shards"), "{err}");
+}
+
+#[test]
+fn a_grid_too_large_is_refused_up_front_with_its_size() {
+    let (code, _, err) = duet(&[
+        "compare",
+        "tasks/pick_and_place.task",
+        "--controller",
+        "vss,pd",
+        "--seeds",
+        "18446744073709551615",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("2 controllers × 18446744073709551615 seeds"),
+        "{err}"
+    );
+    assert!(err.contains("more than duet can number"), "{err}");
+    let (code, _, err) = duet(&[
+        "compare",
+        "tasks/pick_and_place.task",
+        "--set",
+        "crate.mass=1kg,2kg,3kg",
+        "--seeds",
+        "400000",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("= 1200000 cases"), "{err}");
+}
+
+#[test]
+fn jobs_are_capped_and_zero_is_every_core() {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let many = (4 * cores + 1).to_string();
+    let (code, _, err) = duet(&["compare", "tasks/pick_and_place.task", "--jobs", &many]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("more than 4 threads per core"), "{err}");
+    let dir = tempfile::tempdir().unwrap();
+    let script = dir.path().join("short.task");
+    std::fs::write(&script, SHORT).unwrap();
+    let zero = dir.path().join("zero");
+    sweep(path_str(&script), &zero, &["--jobs", "0", "--quiet"]);
+    let one = dir.path().join("one");
+    sweep(path_str(&script), &one, &["--jobs", "1", "--quiet"]);
+    assert_eq!(csv(&zero), csv(&one));
+}
+
+#[test]
+fn root_lets_a_script_read_a_robot_file_beside_its_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let robots = dir.path().join("robots");
+    std::fs::create_dir_all(&robots).unwrap();
+    let robot = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/robots/dual_planar.toml"
+    ));
+    std::fs::write(robots.join("arm.toml"), robot.unwrap()).unwrap();
+    let tasks = dir.path().join("tasks");
+    std::fs::create_dir_all(&tasks).unwrap();
+    let script = tasks.join("short.task");
+    std::fs::write(&script, format!("robot \"../robots/arm.toml\"\n{SHORT}")).unwrap();
+    let (code, _, err) = duet(&["compare", path_str(&script), "--quiet"]);
+    assert_eq!(code, 1, "outside the script's folder: {err}");
+    assert!(err.contains("--root"), "{err}");
+    let (code, out, err) = duet(&[
+        "compare",
+        path_str(&script),
+        "--root",
+        path_str(dir.path()),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("vss"), "{out}");
+}
+
+#[test]
+fn seeds_without_sensor_noise_are_warned_of() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = dir.path().join("short.task");
+    std::fs::write(&script, SHORT).unwrap();
+    let script = path_str(&script);
+    let run = |extra: &[&str]| {
+        let mut args = vec!["compare", script, "--seeds", "2", "--quiet"];
+        args.extend_from_slice(extra);
+        let (code, _, err) = duet(&args);
+        assert_eq!(code, 0, "{err}");
+        err
+    };
+    let err = run(&[]);
+    assert!(err.contains("identical"), "{err}");
+    let err = run(&["--set", "sensor.force.noise=0N,0.5N"]);
+    assert!(!err.contains("identical"), "{err}");
+    let err = run(&["--set", "sensor.force.noise=0N"]);
+    assert!(err.contains("identical"), "{err}");
+    // Noise the script's sensor block believes in is the real sensor's too.
+    let noisy = dir.path().join("noisy.task");
+    std::fs::write(
+        &noisy,
+        format!("{SHORT}sensor force {{\n  noise 0.3 N\n}}\n"),
+    )
+    .unwrap();
+    let (code, _, err) = duet(&["compare", path_str(&noisy), "--seeds", "2", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("identical"), "{err}");
 }
 
 #[test]

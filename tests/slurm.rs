@@ -534,7 +534,7 @@ fn a_cancelled_slice_leaves_the_merge_unstarted() {
         ],
         None,
     );
-    assert_eq!(code, 1, "{err}");
+    assert_eq!(code, 2, "{err}");
     assert!(err.contains("the shards hold 9 of 12 cases"), "{err}");
     assert!(err.contains("missing cases 2, 6, 10"), "{err}");
 }

@@ -1,26 +1,34 @@
 //! `duet compare`: runs a script over a grid of controllers × plant values
 //! (`--set NAME=V1,V2`) × seeds, in parallel, and prints one row per case;
 //! `--out DIR` writes compare.csv, compare.json and compare.svg. `--shard
-//! K/N` runs one interleaved slice of the grid as JSON lines, and `--merge
-//! DIR...` joins the slices into the same table and files; `--slurm N`
-//! hands them to Slurm (slurm.rs). See docs/compare.md.
+//! K/N` runs one interleaved slice of the grid as JSON lines, each with the
+//! grid's fingerprint (grid.rs), and `--merge DIR...` joins the slices of
+//! one grid into the same table and files (merge.rs); `--slurm N` hands
+//! them to Slurm (slurm.rs). See docs/compare.md.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use duet::lang::set::{self as lang_set, Axis};
+use duet::lang::robot_line;
+use duet::lang::set::{self as lang_set, Axis, AxisValues};
 use duet::plan::Plan;
 use duet::program::Program;
+use duet::program::actual::{RealPlant, Setting};
 use duet::program::settings::ControllerChoice;
 use duet::report::compare::{Comparison, Row, Value, chart, table, to_csv};
 use duet::report::{self, Finding};
 use duet::run::config::Choices;
 
+use super::grid::{self, Case, Fingerprint, Grid};
 use super::page::write_atomic;
 use super::progress::Progress;
 use super::{Context, ExitStatus, Format, output, script, set, slurm};
+
+mod merge;
+#[cfg(test)]
+mod tests;
 
 #[derive(Debug, clap::Args)]
 pub struct CompareArgs {
@@ -52,12 +60,18 @@ pub struct CompareArgs {
     /// Join the JSON lines of shards found in these folders (or files).
     #[arg(long, value_name = "DIR", num_args = 1..)]
     pub merge: Vec<PathBuf>,
-    /// Worker threads (default: one per core).
+    /// Worker threads (default, and 0: one per core; at most 4 per core).
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    #[arg(
+        long,
+        value_name = "DIR",
+        help = "Read robot files only from inside this folder (default: the script's folder)"
+    )]
+    pub root: Option<PathBuf>,
     #[command(flatten)]
     pub slurm: slurm::SlurmArgs,
 }
@@ -68,46 +82,6 @@ fn controller(text: &str) -> Result<ControllerChoice, String> {
     let text = text.trim();
     <ControllerChoice as clap::ValueEnum>::from_str(text, false)
         .map_err(|_| format!("`{text}` is not a controller: use vss, pd or computed_torque"))
-}
-
-/// One case of the grid.
-struct Case {
-    index: usize,
-    controller: ControllerChoice,
-    values: Vec<usize>,
-    seed: u64,
-}
-
-/// The grid in its fixed order: controller, then each `--set` in the order
-/// given (the last varying fastest), then seed.
-fn grid(controllers: &[ControllerChoice], axes: &[Axis], seeds: u64) -> Vec<Case> {
-    let mut combos: Vec<Vec<usize>> = vec![Vec::new()];
-    for a in axes {
-        combos = combos
-            .into_iter()
-            .flat_map(|c| {
-                (0..a.len()).map(move |i| {
-                    let mut c = c.clone();
-                    c.push(i);
-                    c
-                })
-            })
-            .collect();
-    }
-    let mut cases = Vec::new();
-    for &controller in controllers {
-        for c in &combos {
-            for seed in 0..seeds {
-                cases.push(Case {
-                    index: cases.len(),
-                    controller,
-                    values: c.clone(),
-                    seed,
-                });
-            }
-        }
-    }
-    cases
 }
 
 /// The values of a case's axes of settings blocks: which plan it runs.
@@ -129,7 +103,7 @@ struct PlanOf {
 /// The plans of the combinations of the blocks' values `mine` runs; the
 /// script's own plan (`nominal`) when no axis is a block's.
 fn plans(
-    mine: &[&Case],
+    mine: &[Case],
     axes: &[Axis],
     program: &Program,
     robot: &duet::robot::Robot,
@@ -193,13 +167,13 @@ fn parse_shard(text: &str) -> Result<(usize, usize), String> {
 
 pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
     if !args.merge.is_empty() {
-        return merge(ctx, args);
+        return merge::merge(ctx, args);
     }
     let Some(file) = &args.file else {
         eprintln!("error: `duet compare` needs a script, or `--merge DIR...`");
         return ExitStatus::Usage;
     };
-    let script = match script::load(ctx, file, args.format) {
+    let script = match script::load_in(ctx, file, args.format, args.root.as_deref()) {
         Ok(s) => s,
         Err(status) => return status,
     };
@@ -214,15 +188,15 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
     };
     let shard = match args.shard.as_deref().map(parse_shard).transpose() {
         Ok(s) => s,
-        Err(message) => {
-            eprintln!("error: {message}");
-            return ExitStatus::Usage;
-        }
+        Err(message) => return usage(&message, None),
     };
     if args.seeds == 0 {
-        eprintln!("error: `--seeds` must be at least 1");
-        return ExitStatus::Usage;
+        return usage("`--seeds` must be at least 1", None);
     }
+    let jobs = match threads(args.jobs) {
+        Ok(n) => n,
+        Err(message) => return usage(&message, Some("`--jobs 0` runs one thread per core")),
+    };
     let planned = duet::plan::plan(program, &script.robot);
     findings.extend(report::finding::of_plan(program, &planned.issues));
     report::sort(&mut findings);
@@ -236,15 +210,38 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             controllers.push(c);
         }
     }
-    let cases = grid(&controllers, &axes, args.seeds);
-    let of = cases.len();
-    if args.slurm.slurm.is_some() {
-        return slurm::submit(args, of);
+    let grid = Grid {
+        controllers: &controllers,
+        axes: &axes,
+        samples: None,
+        seeds: args.seeds,
+    };
+    // The command holds the rows of its slice, or (unsharded, merged, or
+    // submitted to Slurm with its merge) of the whole grid.
+    let slices = shard.map_or(1, |(_, n)| n as u64);
+    let of = match grid.size(slices) {
+        Ok(n) => n,
+        Err(e) => {
+            return usage(
+                &e.to_string(),
+                Some("fewer values, or more slices with `--shard K/N`"),
+            );
+        }
+    };
+    if args.seeds > 1 && !noisy(program, &axes) {
+        eprintln!(
+            "warning: `--seeds {}` runs each case once per seed of the sensor noise, but no \
+             sensor of this grid has noise: the rows of the seeds will be identical\n  \
+             help: give the sensors noise (`--set sensor.force.noise=0.5N`), or leave out \
+             `--seeds`",
+            args.seeds
+        );
     }
-    let mine: Vec<&Case> = cases
-        .iter()
-        .filter(|c| shard.is_none_or(|(k, n)| c.index % n == k - 1))
-        .collect();
+    if let Some(slices) = args.slurm.slurm {
+        return slurm::submit(&submission(args, slices), of as usize);
+    }
+    let (first, step) = shard.map_or((0, 1), |(k, n)| (k as u64 - 1, n));
+    let mine: Vec<Case> = (first..of).step_by(step).map(|i| grid.case(i)).collect();
     // Each combination of the blocks' values has its own program and plan.
     let plans = plans(
         &mine,
@@ -260,7 +257,9 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         !args.quiet && args.format == Format::Human,
         ctx.color,
     );
+    let of = of as usize;
     let one = |case: &Case| -> Row {
+        let index = case.index as usize;
         let values: Vec<Value> = axes
             .iter()
             .zip(&case.values)
@@ -280,7 +279,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             }) => {
                 progress.inc();
                 let reason = reason.clone();
-                return Row::error(case.index, of, case.controller, values, case.seed, reason);
+                return Row::error(index, of, case.controller, values, case.seed, reason);
             }
             None => unreachable!("every case's settings were planned"),
         };
@@ -320,10 +319,10 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
                     case.seed,
                     plant,
                 );
-                Row::of_summary(case.index, of, values, &s)
+                Row::of_summary(index, of, values, &s)
             }
             Ok(Err(e)) => Row::error(
-                case.index,
+                index,
                 of,
                 case.controller,
                 values,
@@ -331,7 +330,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
                 format!("the run could not start: {e}"),
             ),
             Err(_) => Row::error(
-                case.index,
+                index,
                 of,
                 case.controller,
                 values,
@@ -342,18 +341,12 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         progress.inc();
         row
     };
-    let rows: Vec<Row> = match args.jobs {
-        Some(n) => match rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
-            .build()
-        {
-            Ok(pool) => pool.install(|| mine.par_iter().map(|c| one(c)).collect()),
-            Err(e) => {
-                eprintln!("error: cannot start {n} threads: {e}");
-                return ExitStatus::Error;
-            }
-        },
-        None => mine.par_iter().map(|c| one(c)).collect(),
+    let rows: Vec<Row> = match rayon::ThreadPoolBuilder::new().num_threads(jobs).build() {
+        Ok(pool) => pool.install(|| mine.par_iter().map(one).collect()),
+        Err(e) => {
+            eprintln!("error: cannot start {jobs} threads: {e}");
+            return ExitStatus::Error;
+        }
     };
     progress.finish();
     let comparison = Comparison {
@@ -362,16 +355,163 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         rows,
     };
     if let Some((k, n)) = shard {
-        return write_shard(&comparison, args.out.as_deref(), k, n);
+        let print = Fingerprint {
+            script: script.file.name.clone(),
+            script_hash: grid::hash(script.file.text.as_bytes()),
+            robot_hash: robot_hash(file, args.root.as_deref(), program),
+            duet: env!("CARGO_PKG_VERSION").to_string(),
+            controllers: controllers.iter().map(|c| c.name().to_string()).collect(),
+            axes: axes
+                .iter()
+                .map(|a| (a.name.clone(), a.texts.clone()))
+                .collect(),
+            samples: None,
+            seeds: args.seeds,
+            slices: n as u64,
+            cases: of as u64,
+        };
+        return write_shard(&comparison, &print, args.out.as_deref(), k, n);
     }
     finish(ctx, args, &comparison)
 }
 
-/// A shard's rows, one JSON object a line.
-fn write_shard(c: &Comparison, out: Option<&Path>, k: usize, n: usize) -> ExitStatus {
+/// A command-line error (exit 2), with its help.
+fn usage(message: &str, help: Option<&str>) -> ExitStatus {
+    eprintln!("error: {message}");
+    if let Some(help) = help {
+        eprintln!("  help: {help}");
+    }
+    ExitStatus::Usage
+}
+
+/// `--jobs`: 0 or absent is one thread per core; more than 4 per core is
+/// refused (a typo, not a plan: each thread runs a whole simulation).
+fn threads(jobs: Option<usize>) -> Result<usize, String> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match jobs {
+        None | Some(0) => Ok(cores),
+        Some(n) if n > 4 * cores => Err(format!(
+            "`--jobs {n}` asks for more than 4 threads per core: this machine has {cores} \
+             (at most `--jobs {}`)",
+            4 * cores
+        )),
+        Some(n) => Ok(n),
+    }
+}
+
+/// Whether a case of the grid can read sensor noise (so that its seeds
+/// differ): the script's real plant, or a value of an axis, gives a force
+/// sensor or the joint encoders noise.
+fn noisy(program: &Program, axes: &[Axis]) -> bool {
+    let of_plant = |setting: Setting| {
+        axes.iter().find_map(|a| match &a.values {
+            AxisValues::Plant { setting: s, values } if *s == setting => {
+                Some(values.iter().any(|(v, _)| *v > 0.0))
+            }
+            _ => None,
+        })
+    };
+    let real = RealPlant::of_script(program);
+    // What the force sensors believe, over every value of a block's axis.
+    let mut believed = vec![program.settings.force.noise];
+    for (index, a) in axes.iter().enumerate() {
+        for i in 0..a.len() {
+            if let Some(c) = a.changed(i, index) {
+                believed.push(lang_set::changed(program, &[c]).settings.force.noise);
+            }
+        }
+    }
+    let force = of_plant(Setting::ForceNoise)
+        .unwrap_or_else(|| believed.iter().any(|&b| real.force_noise(b) > 0.0));
+    let joint = of_plant(Setting::JointNoise).unwrap_or(real.joint_noise() > 0.0);
+    force || joint
+}
+
+/// [`grid::hash`] of the robot file of the script's `robot` line, as
+/// `duet compare` read it; `built-in` without one.
+fn robot_hash(file: &Path, root: Option<&Path>, program: &Program) -> String {
+    let Some((path, _)) = &program.robot else {
+        return "built-in".to_string();
+    };
+    let (dir, _) = robot_line::folders(file, root);
+    match std::fs::read(dir.join(path)) {
+        Ok(bytes) => grid::hash(&bytes),
+        Err(e) => format!("unreadable: {e}"),
+    }
+}
+
+/// What `--slurm` submits: the places and the options every slice repeats.
+fn submission(args: &CompareArgs, slices: usize) -> slurm::Submission {
+    slurm::Submission {
+        file: args.file.clone().unwrap_or_else(|| PathBuf::from("-")),
+        out: args.out.clone().unwrap_or_else(|| PathBuf::from(".")),
+        grid: grid_words(args),
+        slices,
+        extra: args.slurm.slurm_arg.clone(),
+        dry_run: args.slurm.slurm_dry_run,
+        format: args.format,
+    }
+}
+
+/// The options of `args` that make the grid, which every slice must be
+/// given the same. Every field is named, so that a new option of `duet
+/// compare` cannot be left out of the slices unnoticed: it must be placed
+/// here, on the grid or off it.
+fn grid_words(args: &CompareArgs) -> Vec<String> {
+    let CompareArgs {
+        file: _,
+        controller,
+        set,
+        seeds,
+        out: _,
+        format: _,
+        shard: _,
+        merge: _,
+        jobs: _,
+        quiet: _,
+        root,
+        slurm: _,
+    } = args;
+    let mut words = vec![
+        "--controller".to_string(),
+        controller
+            .iter()
+            .map(|c| c.name())
+            .collect::<Vec<_>>()
+            .join(","),
+    ];
+    for s in set {
+        words.push("--set".into());
+        words.push(s.clone());
+    }
+    words.push("--seeds".into());
+    words.push(seeds.to_string());
+    if let Some(root) = root {
+        // The nodes read the robot file from the same folder.
+        words.push("--root".into());
+        let absolute = std::path::absolute(root).unwrap_or_else(|_| root.clone());
+        words.push(absolute.display().to_string());
+    }
+    words
+}
+
+/// A shard's rows, one JSON object a line, each with the grid's
+/// fingerprint.
+fn write_shard(
+    c: &Comparison,
+    print: &Fingerprint,
+    out: Option<&Path>,
+    k: usize,
+    n: usize,
+) -> ExitStatus {
     let mut text = String::new();
     for r in &c.rows {
-        let line = serde_json::json!({ "script": c.script, "names": c.names, "row": r });
+        let line = serde_json::json!({
+            "script": c.script,
+            "names": c.names,
+            "grid": print,
+            "row": r,
+        });
         text.push_str(&line.to_string());
         text.push('\n');
     }
@@ -389,108 +529,8 @@ fn write_shard(c: &Comparison, out: Option<&Path>, k: usize, n: usize) -> ExitSt
     }
 }
 
-/// The shards' rows, checked to make the whole grid once.
-fn merge(ctx: &Context, args: &CompareArgs) -> ExitStatus {
-    let mut files = Vec::new();
-    for p in &args.merge {
-        if p.is_dir() {
-            match std::fs::read_dir(p) {
-                Ok(entries) => {
-                    let mut found: Vec<PathBuf> = entries
-                        .filter_map(|e| e.ok().map(|e| e.path()))
-                        .filter(|f| f.extension().is_some_and(|x| x == "jsonl"))
-                        .collect();
-                    found.sort();
-                    files.extend(found);
-                }
-                Err(e) => {
-                    eprintln!("error: cannot read `{}`: {e}", p.display());
-                    return ExitStatus::Failure;
-                }
-            }
-        } else {
-            files.push(p.clone());
-        }
-    }
-    let mut script = None;
-    let mut names: Option<Vec<String>> = None;
-    let mut rows: Vec<Row> = Vec::new();
-    for f in &files {
-        let text = match std::fs::read_to_string(f) {
-            Ok(t) => t,
-            Err(e) => {
-                eprintln!("error: cannot read `{}`: {e}", f.display());
-                return ExitStatus::Failure;
-            }
-        };
-        for (i, line) in text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty())
-        {
-            #[derive(serde::Deserialize)]
-            struct Line {
-                script: String,
-                names: Vec<String>,
-                row: Row,
-            }
-            let l: Line = match serde_json::from_str(line) {
-                Ok(l) => l,
-                Err(e) => {
-                    eprintln!(
-                        "error: `{}` line {}: not a shard's row: {e}",
-                        f.display(),
-                        i + 1
-                    );
-                    return ExitStatus::Failure;
-                }
-            };
-            if names.as_ref().is_some_and(|n| *n != l.names)
-                || rows.first().is_some_and(|r| r.of != l.row.of)
-            {
-                eprintln!(
-                    "error: `{}` line {}: the shards are of different grids",
-                    f.display(),
-                    i + 1
-                );
-                return ExitStatus::Failure;
-            }
-            names = Some(l.names);
-            script.get_or_insert(l.script);
-            rows.push(l.row);
-        }
-    }
-    rows.sort_by_key(|r| r.case);
-    rows.dedup_by_key(|r| r.case);
-    let of = rows.first().map_or(0, |r| r.of);
-    if rows.is_empty() || rows.len() != of {
-        let missing: Vec<String> = (0..of)
-            .filter(|i| rows.binary_search_by_key(i, |r| r.case).is_err())
-            .take(10)
-            .map(|i| (i + 1).to_string())
-            .collect();
-        eprintln!(
-            "error: the shards hold {} of {} cases{}",
-            rows.len(),
-            of,
-            if missing.is_empty() {
-                String::new()
-            } else {
-                format!("; missing cases {} (numbered from 1)", missing.join(", "))
-            }
-        );
-        return ExitStatus::Failure;
-    }
-    let comparison = Comparison {
-        script: script.unwrap_or_default(),
-        names: names.unwrap_or_default(),
-        rows,
-    };
-    finish(ctx, args, &comparison)
-}
-
 /// Prints the table (or the JSON) and writes the files.
-fn finish(_ctx: &Context, args: &CompareArgs, c: &Comparison) -> ExitStatus {
+pub(super) fn finish(_ctx: &Context, args: &CompareArgs, c: &Comparison) -> ExitStatus {
     if let Some(dir) = &args.out {
         let json = serde_json::to_string_pretty(c).unwrap_or_default() + "\n";
         let written = std::fs::create_dir_all(dir)

@@ -2,8 +2,9 @@
 //! subcommand (`check`, `plan`, `run`, `compare`, `model`); beside them
 //! what the subcommands share: reading and checking a script with its robot
 //! (`script`), printing findings (`output`), writing pages whole (`page`),
-//! the progress bar (`progress`) and `--set` (`set`). The levels below are
-//! the library's (`duet::...`), which the command calls.
+//! the progress bar (`progress`), `--set` (`set`) and the grid of
+//! `compare` (`grid`). The levels below are the library's (`duet::...`),
+//! which the command calls.
 //!
 //! Exit codes (documented in README.md and `duet --help`): 0 success
 //! (warnings allowed); 1 the input (script, robot file, numbers) has errors;
@@ -13,6 +14,7 @@
 mod check;
 mod compare;
 mod fmt;
+mod grid;
 mod lsp;
 mod model;
 mod output;

@@ -40,12 +40,6 @@ impl Script {
     }
 }
 
-/// Reads `path` and checks it, reading robot files only from the script's
-/// folder ([`load_in`]).
-pub fn load(ctx: &Context, path: &Path, format: Format) -> Result<Script, ExitStatus> {
-    load_in(ctx, path, format, None)
-}
-
 /// Reads `path` and checks it. A script that cannot be read is reported here
 /// and gives `Err`; a robot file that cannot be loaded is reported here and
 /// becomes an error of the script at its `robot` line. Robot files are read

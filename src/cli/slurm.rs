@@ -10,7 +10,6 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use super::compare::CompareArgs;
 use super::{ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
@@ -48,6 +47,25 @@ fn slices(text: &str) -> Result<usize, String> {
             "`{text}` is not a number of slices, e.g. `--slurm 8`"
         )),
     }
+}
+
+/// What to submit, as `duet compare` read its command line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Submission {
+    /// The script (`-` for standard input, which is refused).
+    pub file: PathBuf,
+    /// `--out`.
+    pub out: PathBuf,
+    /// The options that make the grid, as words of a command line, which
+    /// every slice is given the same.
+    pub grid: Vec<String>,
+    /// `--slurm N`.
+    pub slices: usize,
+    /// `--slurm-arg`, for both `sbatch` calls.
+    pub extra: Vec<String>,
+    /// `--slurm-dry-run`.
+    pub dry_run: bool,
+    pub format: Format,
 }
 
 /// The places the two jobs run from: absolute, and the same on every node.
@@ -260,10 +278,10 @@ impl Refusal {
     }
 }
 
-/// Submits the sweep of `cases` cases that `args` describe, or prints it
-/// with `--slurm-dry-run`.
-pub fn submit(args: &CompareArgs, cases: usize) -> ExitStatus {
-    match submit_or_refuse(args, cases) {
+/// Submits the sweep of `cases` cases that `what` describes, or prints
+/// it with `--slurm-dry-run`.
+pub fn submit(what: &Submission, cases: usize) -> ExitStatus {
+    match submit_or_refuse(what, cases) {
         Ok(status) => status,
         Err(refusal) => {
             eprintln!("error: {}", refusal.message());
@@ -275,18 +293,18 @@ pub fn submit(args: &CompareArgs, cases: usize) -> ExitStatus {
     }
 }
 
-fn submit_or_refuse(args: &CompareArgs, cases: usize) -> Result<ExitStatus, Refusal> {
-    let slices = args.slurm.slurm.unwrap_or(1);
+fn submit_or_refuse(what: &Submission, cases: usize) -> Result<ExitStatus, Refusal> {
+    let slices = what.slices;
     if slices > cases {
         return Err(Refusal::TooManySlices { slices, cases });
     }
-    if let Some(arg) = args.slurm.slurm_arg.iter().find(|a| reserved(a)) {
+    if let Some(arg) = what.extra.iter().find(|a| reserved(a)) {
         return Err(Refusal::Reserved(arg.clone()));
     }
-    let sweep = sweep(args, slices)?;
+    let sweep = sweep(what)?;
     let (array, merge) = jobs(&sweep);
-    if args.slurm.slurm_dry_run {
-        print!("{}", dry_run(&sweep, &array, &merge, &args.slurm.slurm_arg));
+    if what.dry_run {
+        print!("{}", dry_run(&sweep, &array, &merge, &what.extra));
         return Ok(ExitStatus::Success);
     }
     let sbatch = on_path("sbatch").ok_or(Refusal::NoSbatch)?;
@@ -299,13 +317,13 @@ fn submit_or_refuse(args: &CompareArgs, cases: usize) -> Result<ExitStatus, Refu
             error,
         })?;
     }
-    let extra = &args.slurm.slurm_arg;
+    let extra = &what.extra;
     let array_id =
         sbatch_job(&sbatch, &array, extra, None).map_err(|e| e.of(Role::Slices, None))?;
     let merge_id = sbatch_job(&sbatch, &merge, extra, Some(&array_id))
         .map_err(|e| e.of(Role::Merge, Some(array_id.clone())))?;
     let logs = sweep.logs();
-    match args.format {
+    match what.format {
         Format::Json => {
             let json = serde_json::json!({
                 "array_job": array_id,
@@ -351,8 +369,8 @@ fn has_shards(dir: &Path) -> bool {
 }
 
 /// The sweep's places, resolved and checked against node-local folders.
-fn sweep(args: &CompareArgs, slices: usize) -> Result<Sweep, Refusal> {
-    let file = args.file.as_deref().unwrap_or(Path::new("-"));
+fn sweep(what: &Submission) -> Result<Sweep, Refusal> {
+    let file = what.file.as_path();
     if file.as_os_str() == "-" {
         return Err(Refusal::Stdin);
     }
@@ -361,7 +379,7 @@ fn sweep(args: &CompareArgs, slices: usize) -> Result<Sweep, Refusal> {
         path: PathBuf::from("duet"),
         error,
     })?;
-    let out = args.out.as_deref().unwrap_or(Path::new("."));
+    let out = what.out.as_path();
     let mounts = std::fs::read_to_string("/proc/mounts").unwrap_or_default();
     let tmpdir = std::env::var_os("TMPDIR").map(PathBuf::from);
     let place = |what: Place, path: &Path| -> Result<String, Refusal> {
@@ -387,44 +405,9 @@ fn sweep(args: &CompareArgs, slices: usize) -> Result<Sweep, Refusal> {
         program: place(Place::Program, &program)?,
         script: place(Place::Script, file)?,
         out: place(Place::Out, out)?,
-        grid: grid_words(args),
-        slices,
+        grid: what.grid.clone(),
+        slices: what.slices,
     })
-}
-
-/// The options of `args` that make the grid, which every slice must be
-/// given the same. Every field is named, so that a new option of `duet
-/// compare` cannot be left out of the slices unnoticed: it must be placed
-/// here, on the grid or off it.
-fn grid_words(args: &CompareArgs) -> Vec<String> {
-    let CompareArgs {
-        file: _,
-        controller,
-        set,
-        seeds,
-        out: _,
-        format: _,
-        shard: _,
-        merge: _,
-        jobs: _,
-        quiet: _,
-        slurm: _,
-    } = args;
-    let mut words = vec![
-        "--controller".to_string(),
-        controller
-            .iter()
-            .map(|c| c.name())
-            .collect::<Vec<_>>()
-            .join(","),
-    ];
-    for s in set {
-        words.push("--set".into());
-        words.push(s.clone());
-    }
-    words.push("--seeds".into());
-    words.push(seeds.to_string());
-    words
 }
 
 /// `path` made absolute with every link resolved; the part that does not

@@ -5,8 +5,6 @@
 use std::path::Path;
 use std::process::Command;
 
-use clap::Parser as _;
-
 use super::*;
 
 /// Words no shell should take apart or change.
@@ -47,51 +45,6 @@ fn quoted_words_come_back_from_bash_as_they_were() {
     assert_eq!(quote("crate.mass=0.5kg,1.5kg"), "crate.mass=0.5kg,1.5kg");
     assert_eq!(quote("it's"), r"'it'\''s'");
     assert!(!quote("new\nline").contains('\n'));
-}
-
-/// The parsed arguments of `duet compare ARGS`.
-fn compare_args(args: &[&str]) -> CompareArgs {
-    let all = ["duet", "compare"].iter().chain(args);
-    match crate::cli::Args::try_parse_from(all)
-        .expect("parses")
-        .command
-    {
-        crate::cli::Command::Compare(a) => a,
-        other => panic!("not compare: {other:?}"),
-    }
-}
-
-#[test]
-fn every_grid_option_is_repeated() {
-    let args = compare_args(&[
-        "f.task",
-        "--set",
-        "crate.mass=0.5kg, 1.5kg",
-        "--controller",
-        "pd,computed-torque",
-        "--set",
-        "left.m2=3kg,3.9kg",
-        "--seeds",
-        "3",
-        "--out",
-        "sweep",
-        "--slurm",
-        "4",
-        "--quiet",
-    ]);
-    assert_eq!(
-        grid_words(&args),
-        [
-            "--controller",
-            "pd,computed_torque",
-            "--set",
-            "crate.mass=0.5kg, 1.5kg",
-            "--set",
-            "left.m2=3kg,3.9kg",
-            "--seeds",
-            "3"
-        ]
-    );
 }
 
 /// A sweep whose every path has a space and a quote in it.
