@@ -17,7 +17,8 @@ use duet::plan::Plan;
 use duet::program::Program;
 use duet::program::actual::{RealPlant, Setting};
 use duet::program::settings::ControllerChoice;
-use duet::report::compare::{Comparison, Row, Value, chart, table, to_csv};
+use duet::program::uncertainty::Parameter;
+use duet::report::compare::{Comparison, Row, Value, chart, summarize, table, to_csv};
 use duet::report::{self, Finding};
 use duet::run::config::Choices;
 
@@ -46,6 +47,13 @@ pub struct CompareArgs {
     /// Run every case with seeds 0 to N−1 of the sensor noise.
     #[arg(long, default_value_t = 1, value_name = "N")]
     pub seeds: u64,
+    /// Run every case on N plants drawn uniformly from the script's
+    /// `uncertainty` block (or the default set), one row per plant.
+    #[arg(long, value_name = "N")]
+    pub samples: Option<u64>,
+    /// The seed of the plants `--samples` draws (default 0).
+    #[arg(long, value_name = "S", requires = "samples")]
+    pub seed: Option<u64>,
     /// Write compare.csv, compare.json and compare.svg (or, with `--shard`,
     /// the slice's JSON lines) into this folder.
     #[arg(long, value_name = "DIR")]
@@ -210,10 +218,35 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             controllers.push(c);
         }
     }
+    if args.samples == Some(0) {
+        return usage("`--samples` must be at least 1", None);
+    }
+    let draw_seed = args.seed.unwrap_or(0);
+    let drawn_names: Vec<String> = match args.samples {
+        Some(_) => program
+            .uncertainty
+            .sample(draw_seed, 0, &script.robot)
+            .iter()
+            .map(|g| duet::lang::actual::name(g.actual.setting, program))
+            .collect(),
+        None => Vec::new(),
+    };
+    if args.samples.is_some()
+        && let Some(a) = axes.iter().find(|a| drawn_twice(a, program, &script.robot))
+    {
+        return usage(
+            &format!(
+                "`--set {}` gives a value that `--samples` draws from the script's \
+                 uncertainty set",
+                a.name
+            ),
+            Some("vary it in one of them: leave out the `--set`, or its range in `uncertainty`"),
+        );
+    }
     let grid = Grid {
         controllers: &controllers,
         axes: &axes,
-        samples: None,
+        samples: args.samples,
         seeds: args.seeds,
     };
     // The command holds the rows of its slice, or (unsharded, merged, or
@@ -228,7 +261,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             );
         }
     };
-    if args.seeds > 1 && !noisy(program, &axes) {
+    if args.seeds > 1 && !noisy(program, &axes, args.samples.is_some()) {
         eprintln!(
             "warning: `--seeds {}` runs each case once per seed of the sensor noise, but no \
              sensor of this grid has noise: the rows of the seeds will be identical\n  \
@@ -269,6 +302,24 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
                 value: a.si(i),
             })
             .collect();
+        // The plant drawn for the case, given before the `--set` values.
+        let draws = case.sample.map_or(Vec::new(), |k| {
+            program.uncertainty.sample(draw_seed, k, &script.robot)
+        });
+        let drawn: Vec<Value> = draws
+            .iter()
+            .zip(&drawn_names)
+            .map(|(g, name)| Value {
+                name: name.clone(),
+                text: significant(g.actual.value),
+                value: Some(g.actual.value),
+            })
+            .collect();
+        let sampled = |row: Row| Row {
+            sample: case.sample,
+            drawn: drawn.clone(),
+            ..row
+        };
         let (program, plan) = match plans.iter().find(|p| p.key == settings_key(&axes, case)) {
             Some(PlanOf {
                 plan: Ok((program, plan)),
@@ -279,18 +330,29 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             }) => {
                 progress.inc();
                 let reason = reason.clone();
-                return Row::error(index, of, case.controller, values, case.seed, reason);
+                return sampled(Row::error(
+                    index,
+                    of,
+                    case.controller,
+                    values,
+                    case.seed,
+                    reason,
+                ));
             }
             None => unreachable!("every case's settings were planned"),
         };
         let choices = Choices {
             controller: Some(case.controller),
             seed: case.seed,
-            actual: axes
+            actual: draws
                 .iter()
-                .zip(&case.values)
-                .enumerate()
-                .filter_map(|(index, (a, &i))| a.given(i, index))
+                .copied()
+                .chain(
+                    axes.iter()
+                        .zip(&case.values)
+                        .enumerate()
+                        .filter_map(|(index, (a, &i))| a.given(i, index)),
+                )
                 .collect(),
             record: false,
         };
@@ -339,7 +401,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             ),
         };
         progress.inc();
-        row
+        sampled(row)
     };
     let rows: Vec<Row> = match rayon::ThreadPoolBuilder::new().num_threads(jobs).build() {
         Ok(pool) => pool.install(|| mine.par_iter().map(one).collect()),
@@ -352,6 +414,8 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
     let comparison = Comparison {
         script: script.file.name.clone(),
         names: axes.iter().map(|a| a.name.clone()).collect(),
+        drawn: drawn_names.clone(),
+        summary: Vec::new(),
         rows,
     };
     if let Some((k, n)) = shard {
@@ -365,14 +429,40 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
                 .iter()
                 .map(|a| (a.name.clone(), a.texts.clone()))
                 .collect(),
-            samples: None,
+            samples: args.samples.map(|n| (n, draw_seed)),
             seeds: args.seeds,
             slices: n as u64,
             cases: of as u64,
         };
         return write_shard(&comparison, &print, args.out.as_deref(), k, n);
     }
-    finish(ctx, args, &comparison)
+    finish(ctx, args, comparison)
+}
+
+/// `v` to four significant digits, as the table shows a drawn value.
+fn significant(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    format!("{v:.digits$}")
+}
+
+/// Whether the plant axis `a` gives a setting that a sample of the
+/// uncertainty set gives too (a link's own mass wins over the scale, so
+/// the two cannot both vary the links).
+fn drawn_twice(a: &Axis, program: &Program, robot: &duet::robot::Robot) -> bool {
+    let AxisValues::Plant { setting, .. } = &a.values else {
+        return false;
+    };
+    let drawn: Vec<Setting> = program
+        .uncertainty
+        .sample(0, 0, robot)
+        .iter()
+        .map(|g| g.actual.setting)
+        .collect();
+    let links = |s: &Setting| matches!(s, Setting::LinkMass { .. } | Setting::LinkMassScale);
+    drawn.contains(setting) || (links(setting) && drawn.iter().any(links))
 }
 
 /// A command-line error (exit 2), with its help.
@@ -400,9 +490,9 @@ fn threads(jobs: Option<usize>) -> Result<usize, String> {
 }
 
 /// Whether a case of the grid can read sensor noise (so that its seeds
-/// differ): the script's real plant, or a value of an axis, gives a force
-/// sensor or the joint encoders noise.
-fn noisy(program: &Program, axes: &[Axis]) -> bool {
+/// differ): the script's real plant, a value of an axis, or (`sampled`)
+/// the uncertainty set gives a force sensor or the joint encoders noise.
+fn noisy(program: &Program, axes: &[Axis], sampled: bool) -> bool {
     let of_plant = |setting: Setting| {
         axes.iter().find_map(|a| match &a.values {
             AxisValues::Plant { setting: s, values } if *s == setting => {
@@ -424,7 +514,12 @@ fn noisy(program: &Program, axes: &[Axis]) -> bool {
     let force = of_plant(Setting::ForceNoise)
         .unwrap_or_else(|| believed.iter().any(|&b| real.force_noise(b) > 0.0));
     let joint = of_plant(Setting::JointNoise).unwrap_or(real.joint_noise() > 0.0);
-    force || joint
+    let drawn = sampled
+        && program.uncertainty.ranges.iter().any(|r| {
+            let noise = [Setting::ForceNoise, Setting::JointNoise].map(Parameter::Setting);
+            noise.contains(&r.parameter) && r.hi > 0.0
+        });
+    force || joint || drawn
 }
 
 /// [`grid::hash`] of the robot file of the script's `robot` line, as
@@ -463,6 +558,8 @@ fn grid_words(args: &CompareArgs) -> Vec<String> {
         controller,
         set,
         seeds,
+        samples,
+        seed,
         out: _,
         format: _,
         shard: _,
@@ -486,6 +583,12 @@ fn grid_words(args: &CompareArgs) -> Vec<String> {
     }
     words.push("--seeds".into());
     words.push(seeds.to_string());
+    if let Some(n) = samples {
+        words.push("--samples".into());
+        words.push(n.to_string());
+        words.push("--seed".into());
+        words.push(seed.unwrap_or(0).to_string());
+    }
     if let Some(root) = root {
         // The nodes read the robot file from the same folder.
         words.push("--root".into());
@@ -509,6 +612,7 @@ fn write_shard(
         let line = serde_json::json!({
             "script": c.script,
             "names": c.names,
+            "drawn": c.drawn,
             "grid": print,
             "row": r,
         });
@@ -529,8 +633,13 @@ fn write_shard(
     }
 }
 
-/// Prints the table (or the JSON) and writes the files.
-pub(super) fn finish(_ctx: &Context, args: &CompareArgs, c: &Comparison) -> ExitStatus {
+/// Prints the table (or the JSON) and writes the files; a Monte Carlo
+/// sweep's with each controller's summary.
+pub(super) fn finish(_ctx: &Context, args: &CompareArgs, mut c: Comparison) -> ExitStatus {
+    if c.rows.iter().any(|r| r.sample.is_some()) {
+        c.summary = summarize(&c.rows);
+    }
+    let c = &c;
     if let Some(dir) = &args.out {
         let json = serde_json::to_string_pretty(c).unwrap_or_default() + "\n";
         let written = std::fs::create_dir_all(dir)

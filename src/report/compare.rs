@@ -30,6 +30,14 @@ pub struct Row {
     pub controller: ControllerChoice,
     pub set: Vec<Value>,
     pub seed: u64,
+    /// The plant drawn from the script's uncertainty set (`--samples`):
+    /// its index, from 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample: Option<u64>,
+    /// The values drawn for it, in SI units, in the order of
+    /// [`Comparison::drawn`].
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub drawn: Vec<Value>,
     pub status: RowStatus,
     pub final_object_error_m: Option<f64>,
     pub max_tracking_error_rad: Option<f64>,
@@ -86,6 +94,8 @@ impl Row {
             controller: s.controller,
             set,
             seed: s.seed,
+            sample: None,
+            drawn: Vec::new(),
             status: match s.status {
                 Status::Ok => RowStatus::Ok,
                 Status::Failed => RowStatus::Failed,
@@ -114,6 +124,8 @@ impl Row {
             controller,
             set,
             seed,
+            sample: None,
+            drawn: Vec::new(),
             status: RowStatus::Error,
             final_object_error_m: None,
             max_tracking_error_rad: None,
@@ -141,7 +153,128 @@ pub struct Comparison {
     pub script: String,
     /// The `--set` names, in the order of the columns.
     pub names: Vec<String>,
+    /// With `--samples`: the names of the drawn settings, in the order of
+    /// the columns.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub drawn: Vec<String>,
     pub rows: Vec<Row>,
+    /// With `--samples`: each controller's cases summed up ([`summarize`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub summary: Vec<ControllerSummary>,
+}
+
+/// One controller's cases of a Monte Carlo sweep.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ControllerSummary {
+    pub controller: ControllerChoice,
+    pub cases: usize,
+    /// Cases whose task was done.
+    pub ok: usize,
+    /// `ok / cases`.
+    pub success_rate: f64,
+    /// Each figure over the cases that measured it.
+    pub figures: Vec<FigureSummary>,
+    /// The first case that is not ok, else the one with the largest final
+    /// object error.
+    pub worst: Option<WorstCase>,
+}
+
+/// One figure's median and worst (largest) over a controller's cases.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FigureSummary {
+    pub figure: String,
+    /// The cases that measured it.
+    pub cases: usize,
+    pub median: Option<f64>,
+    pub worst: Option<f64>,
+}
+
+/// The worst case of a controller, with its plant.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WorstCase {
+    /// Its place in the grid, from 0.
+    pub case: usize,
+    pub sample: Option<u64>,
+    pub seed: u64,
+    pub status: RowStatus,
+    pub reason: String,
+    pub set: Vec<Value>,
+    pub drawn: Vec<Value>,
+}
+
+/// The median of `values` (the mean of the middle two of an even count).
+fn median(values: &mut [f64]) -> Option<f64> {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(values[n / 2]),
+        _ => Some(0.5 * (values[n / 2 - 1] + values[n / 2])),
+    }
+}
+
+/// Each controller's cases of `rows`, in the order the controllers come.
+pub fn summarize(rows: &[Row]) -> Vec<ControllerSummary> {
+    let mut controllers: Vec<ControllerChoice> = Vec::new();
+    for r in rows {
+        if !controllers.contains(&r.controller) {
+            controllers.push(r.controller);
+        }
+    }
+    controllers
+        .into_iter()
+        .map(|controller| {
+            let mine: Vec<&Row> = rows.iter().filter(|r| r.controller == controller).collect();
+            let ok = mine.iter().filter(|r| r.status == RowStatus::Ok).count();
+            let figures = FIGURES
+                .iter()
+                .enumerate()
+                .map(|(i, name)| {
+                    let mut values: Vec<f64> = mine.iter().filter_map(|r| r.figures()[i]).collect();
+                    let worst = values.iter().copied().max_by(f64::total_cmp);
+                    FigureSummary {
+                        figure: (*name).to_string(),
+                        cases: values.len(),
+                        median: median(&mut values),
+                        worst,
+                    }
+                })
+                .collect();
+            let worst = mine
+                .iter()
+                .find(|r| r.status != RowStatus::Ok)
+                .or_else(|| {
+                    mine.iter()
+                        .filter(|r| r.final_object_error_m.is_some())
+                        .rev()
+                        .max_by(|a, b| {
+                            let e = |r: &Row| r.final_object_error_m.unwrap_or(0.0);
+                            e(a).total_cmp(&e(b))
+                        })
+                })
+                .map(|r| WorstCase {
+                    case: r.case,
+                    sample: r.sample,
+                    seed: r.seed,
+                    status: r.status,
+                    reason: r.reason.clone(),
+                    set: r.set.clone(),
+                    drawn: r.drawn.clone(),
+                });
+            ControllerSummary {
+                controller,
+                cases: mine.len(),
+                ok,
+                success_rate: if mine.is_empty() {
+                    0.0
+                } else {
+                    ok as f64 / mine.len() as f64
+                },
+                figures,
+                worst,
+            }
+        })
+        .collect()
 }
 
 const FIGURES: [&str; 5] = [
@@ -169,6 +302,14 @@ pub fn to_csv(c: &Comparison) -> String {
         out.push(',');
         csv_field(&mut out, n);
     }
+    let sampled = c.rows.iter().any(|r| r.sample.is_some());
+    if sampled {
+        out.push_str(",sample");
+        for n in &c.drawn {
+            out.push(',');
+            csv_field(&mut out, n);
+        }
+    }
     out.push_str(",seed,status");
     for f in FIGURES {
         let _ = write!(out, ",{f}");
@@ -184,6 +325,22 @@ pub fn to_csv(c: &Comparison) -> String {
                 None => {
                     out.push(',');
                     csv_field(&mut out, &v.text);
+                }
+            }
+        }
+        if sampled {
+            match r.sample {
+                Some(k) => {
+                    let _ = write!(out, ",{k}");
+                }
+                None => out.push(','),
+            }
+            for v in &r.drawn {
+                match v.value {
+                    Some(x) => {
+                        let _ = write!(out, ",{x}");
+                    }
+                    None => out.push(','),
                 }
             }
         }
@@ -208,6 +365,11 @@ pub fn table(c: &Comparison) -> String {
     let mut out = String::new();
     let mut head = vec!["controller".to_string()];
     head.extend(c.names.iter().cloned());
+    let sampled = c.rows.iter().any(|r| r.sample.is_some());
+    if sampled {
+        head.push("sample".to_string());
+        head.extend(c.drawn.iter().cloned());
+    }
     head.extend(
         [
             "seed",
@@ -229,6 +391,10 @@ pub fn table(c: &Comparison) -> String {
         .map(|r| {
             let mut cells = vec![r.controller.name().to_string()];
             cells.extend(r.set.iter().map(|v| v.text.clone()));
+            if sampled {
+                cells.push(r.sample.map_or("-".to_string(), |k| k.to_string()));
+                cells.extend(r.drawn.iter().map(|v| v.text.clone()));
+            }
             cells.push(r.seed.to_string());
             cells.push(r.status.name().to_string());
             cells.push(cell(r.final_object_error_m, 1e3, 3));
@@ -249,6 +415,8 @@ pub fn table(c: &Comparison) -> String {
         })
         .collect();
     let names = c.names.len();
+    // The status column, after the drawn values and the seed.
+    let status = names + 2 + if sampled { 1 + c.drawn.len() } else { 0 };
     let line = |out: &mut String, cells: &[String], reason: &str| {
         for (i, (c, w)) in cells.iter().zip(&widths).enumerate() {
             let pad = w - c.chars().count();
@@ -256,7 +424,7 @@ pub fn table(c: &Comparison) -> String {
                 out.push_str("  ");
             }
             // Names and words left, numbers right.
-            if i <= names || i == names + 2 {
+            if i <= names || i == status {
                 let _ = write!(out, "{c}{}", " ".repeat(pad));
             } else {
                 let _ = write!(out, "{}{c}", " ".repeat(pad));
@@ -273,7 +441,56 @@ pub fn table(c: &Comparison) -> String {
     }
     let failed = c.rows.iter().filter(|r| r.status != RowStatus::Ok).count();
     let _ = writeln!(out, "{} cases, {} not ok", c.rows.len(), failed);
+    for s in &c.summary {
+        summary_lines(&mut out, s);
+    }
     out
+}
+
+/// A controller's summary as the table ends with it.
+fn summary_lines(out: &mut String, s: &ControllerSummary) {
+    let _ = writeln!(
+        out,
+        "\n{}: {} of {} ok ({:.1} %)",
+        s.controller.name(),
+        s.ok,
+        s.cases,
+        100.0 * s.success_rate
+    );
+    let units = [
+        ("final err mm", 1e3, 3),
+        ("θ err max mrad", 1e3, 3),
+        ("F err rms N", 1.0, 3),
+        ("chatter N·m/s", 1.0, 1),
+        ("peak τ N·m", 1.0, 2),
+    ];
+    for (f, (label, scale, digits)) in s.figures.iter().zip(units) {
+        let cell =
+            |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.*}", digits, v * scale));
+        let _ = writeln!(
+            out,
+            "  {label:<15} median {:>10}  worst {:>10}",
+            cell(f.median),
+            cell(f.worst)
+        );
+    }
+    if let Some(w) = &s.worst {
+        let values: Vec<String> = w
+            .set
+            .iter()
+            .chain(&w.drawn)
+            .map(|v| format!("{}={}", v.name, v.text))
+            .collect();
+        let sample = w.sample.map_or(String::new(), |k| format!(", sample {k}"));
+        let _ = writeln!(
+            out,
+            "  worst case {} ({}{sample}, seed {}): {}",
+            w.case + 1,
+            w.status.name(),
+            w.seed,
+            values.join(" ")
+        );
+    }
 }
 
 /// The chart of final error and chattering per case (SVG).
@@ -339,7 +556,9 @@ mod tests {
         let c = Comparison {
             script: "t.task".into(),
             names: vec!["crate.mass".into()],
+            drawn: Vec::new(),
             rows: vec![row("it said \"no\", twice")],
+            summary: Vec::new(),
         };
         let csv = to_csv(&c);
         let lines: Vec<&str> = csv.lines().collect();
@@ -349,5 +568,30 @@ mod tests {
             "pd,1.5,3,error,,,,,,\"it said \"\"no\"\", twice\""
         );
         assert!(table(&c).contains("1 cases, 1 not ok"));
+    }
+
+    #[test]
+    fn the_worst_case_is_the_first_not_ok_else_the_largest_final_error() {
+        let ok = |case: usize, error: f64| Row {
+            case,
+            sample: Some(case as u64),
+            status: RowStatus::Ok,
+            final_object_error_m: Some(error),
+            ..row("")
+        };
+        let rows = vec![ok(0, 2e-3), ok(1, 5e-3), ok(2, 1e-3), ok(3, 5e-3)];
+        let s = &summarize(&rows)[0];
+        assert_eq!((s.cases, s.ok, s.success_rate), (4, 4, 1.0));
+        assert_eq!(s.worst.as_ref().map(|w| w.case), Some(1));
+        let error = &s.figures[0];
+        assert_eq!((error.median, error.worst), (Some(3.5e-3), Some(5e-3)));
+        // An unmeasured figure is left out, not counted as 0.
+        assert_eq!((s.figures[1].cases, s.figures[1].median), (0, None));
+        let mut rows = rows;
+        rows[2].status = RowStatus::Failed;
+        rows[3].status = RowStatus::Error;
+        let s = &summarize(&rows)[0];
+        assert_eq!((s.ok, s.success_rate), (2, 0.5));
+        assert_eq!(s.worst.as_ref().map(|w| w.case), Some(2));
     }
 }

@@ -17,6 +17,8 @@ use super::{CompareArgs, finish};
 #[derive(serde::Deserialize)]
 struct Line {
     names: Vec<String>,
+    #[serde(default)]
+    drawn: Vec<String>,
     grid: Fingerprint,
     row: Row,
 }
@@ -32,6 +34,14 @@ impl std::fmt::Display for Place<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "`{}` line {}", self.file.display(), self.line)
     }
+}
+
+/// The first line's grid and columns, and where it was read.
+struct First<'a> {
+    grid: Fingerprint,
+    names: Vec<String>,
+    drawn: Vec<String>,
+    at: Place<'a>,
 }
 
 /// The refusal of a merge.
@@ -108,8 +118,7 @@ pub fn merge(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             );
         }
     };
-    // The first line's grid, and where it was read.
-    let mut first: Option<(Fingerprint, Vec<String>, Place)> = None;
+    let mut first: Option<First> = None;
     let mut rows: Vec<(Row, Place)> = Vec::new();
     for (f, text) in files.iter().zip(&texts) {
         let lines = text.lines().enumerate();
@@ -138,8 +147,15 @@ pub fn merge(ctx: &Context, args: &CompareArgs) -> ExitStatus {
                         None,
                     );
                 }
-                None => first = Some((l.grid.clone(), l.names.clone(), here)),
-                Some((grid, _, at)) => {
+                None => {
+                    first = Some(First {
+                        grid: l.grid.clone(),
+                        names: l.names,
+                        drawn: l.drawn,
+                        at: here,
+                    })
+                }
+                Some(First { grid, at, .. }) => {
                     let differ = grid.differences(&l.grid);
                     if !differ.is_empty() {
                         return refuse(
@@ -158,7 +174,10 @@ pub fn merge(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             rows.push((l.row, here));
         }
     }
-    let Some((grid, names, _)) = first else {
+    let Some(First {
+        grid, names, drawn, ..
+    }) = first
+    else {
         return refuse(format!("the shards {} hold no rows", named(&files)), None);
     };
     if let Some(file) = &args.file {
@@ -228,7 +247,9 @@ pub fn merge(ctx: &Context, args: &CompareArgs) -> ExitStatus {
     let comparison = Comparison {
         script: grid.script,
         names,
+        drawn,
         rows,
+        summary: Vec::new(),
     };
-    finish(ctx, args, &comparison)
+    finish(ctx, args, comparison)
 }
