@@ -222,27 +222,10 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         return usage("`--samples` must be at least 1", None);
     }
     let draw_seed = args.seed.unwrap_or(0);
-    let drawn_names: Vec<String> = match args.samples {
-        Some(_) => program
-            .uncertainty
-            .sample(draw_seed, 0, &script.robot)
-            .iter()
-            .map(|g| duet::lang::actual::name(g.actual.setting, program))
-            .collect(),
-        None => Vec::new(),
+    let drawn_names = match drawn(args.samples, draw_seed, program, &script.robot, &axes) {
+        Ok(names) => names,
+        Err(status) => return status,
     };
-    if args.samples.is_some()
-        && let Some(a) = axes.iter().find(|a| drawn_twice(a, program, &script.robot))
-    {
-        return usage(
-            &format!(
-                "`--set {}` gives a value that `--samples` draws from the script's \
-                 uncertainty set",
-                a.name
-            ),
-            Some("vary it in one of them: leave out the `--set`, or its range in `uncertainty`"),
-        );
-    }
     let grid = Grid {
         controllers: &controllers,
         axes: &axes,
@@ -290,118 +273,19 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         !args.quiet && args.format == Format::Human,
         ctx.color,
     );
-    let of = of as usize;
+    let cases = Cases {
+        script: &script,
+        program,
+        axes: &axes,
+        plans: &plans,
+        draw_seed,
+        drawn_names: &drawn_names,
+        of: of as usize,
+    };
     let one = |case: &Case| -> Row {
-        let index = case.index as usize;
-        let values: Vec<Value> = axes
-            .iter()
-            .zip(&case.values)
-            .map(|(a, &i)| Value {
-                name: a.name.clone(),
-                text: a.text(i).to_string(),
-                value: a.si(i),
-            })
-            .collect();
-        // The plant drawn for the case, given before the `--set` values.
-        let draws = case.sample.map_or(Vec::new(), |k| {
-            program.uncertainty.sample(draw_seed, k, &script.robot)
-        });
-        let drawn: Vec<Value> = draws
-            .iter()
-            .zip(&drawn_names)
-            .map(|(g, name)| Value {
-                name: name.clone(),
-                text: significant(g.actual.value),
-                value: Some(g.actual.value),
-            })
-            .collect();
-        let sampled = |row: Row| Row {
-            sample: case.sample,
-            drawn: drawn.clone(),
-            ..row
-        };
-        let (program, plan) = match plans.iter().find(|p| p.key == settings_key(&axes, case)) {
-            Some(PlanOf {
-                plan: Ok((program, plan)),
-                ..
-            }) => (program, plan),
-            Some(PlanOf {
-                plan: Err(reason), ..
-            }) => {
-                progress.inc();
-                let reason = reason.clone();
-                return sampled(Row::error(
-                    index,
-                    of,
-                    case.controller,
-                    values,
-                    case.seed,
-                    reason,
-                ));
-            }
-            None => unreachable!("every case's settings were planned"),
-        };
-        let choices = Choices {
-            controller: Some(case.controller),
-            seed: case.seed,
-            actual: draws
-                .iter()
-                .copied()
-                .chain(
-                    axes.iter()
-                        .zip(&case.values)
-                        .enumerate()
-                        .filter_map(|(index, (a, &i))| a.given(i, index)),
-                )
-                .collect(),
-            record: false,
-        };
-        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            let setup = duet::run::config::setup(program, plan, &choices);
-            duet::run::run(program, &script.robot, plan, &setup).map(|o| (o, setup))
-        }));
-        let row = match result {
-            Ok(Ok((outcome, setup))) => {
-                let sets: Vec<String> = values
-                    .iter()
-                    .map(|v| format!("{}={}", v.name, v.text))
-                    .collect();
-                let plant = report::summary::plant(
-                    &script.file,
-                    program,
-                    &script.robot,
-                    &setup.actual,
-                    &sets,
-                );
-                let s = report::summary::summary(
-                    &script.file,
-                    plan,
-                    &outcome,
-                    setup.coord.controller,
-                    case.seed,
-                    plant,
-                );
-                Row::of_summary(index, of, values, &s)
-            }
-            Ok(Err(e)) => Row::error(
-                index,
-                of,
-                case.controller,
-                values,
-                case.seed,
-                format!("the run could not start: {e}"),
-            ),
-            Err(_) => Row::error(
-                index,
-                of,
-                case.controller,
-                values,
-                case.seed,
-                "duet stopped on an unexpected condition (a bug in duet)".into(),
-            ),
-        };
+        let row = one_case(&cases, case);
         progress.inc();
-        sampled(row)
+        row
     };
     let rows: Vec<Row> = match rayon::ThreadPoolBuilder::new().num_threads(jobs).build() {
         Ok(pool) => pool.install(|| mine.par_iter().map(one).collect()),
@@ -432,7 +316,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
             samples: args.samples.map(|n| (n, draw_seed)),
             seeds: args.seeds,
             slices: n as u64,
-            cases: of as u64,
+            cases: of,
         };
         return write_shard(&comparison, &print, args.out.as_deref(), k, n);
     }
@@ -446,6 +330,36 @@ fn significant(v: f64) -> String {
     }
     let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
     format!("{v:.digits$}")
+}
+
+/// With `--samples`, the names of the settings each sample draws (in the
+/// order of its columns), or the refusal of a `--set` of one of them.
+fn drawn(
+    samples: Option<u64>,
+    draw_seed: u64,
+    program: &Program,
+    robot: &duet::robot::Robot,
+    axes: &[Axis],
+) -> Result<Vec<String>, ExitStatus> {
+    if samples.is_none() {
+        return Ok(Vec::new());
+    }
+    if let Some(a) = axes.iter().find(|a| drawn_twice(a, program, robot)) {
+        return Err(usage(
+            &format!(
+                "`--set {}` gives a value that `--samples` draws from the script's \
+                 uncertainty set",
+                a.name
+            ),
+            Some("vary it in one of them: leave out the `--set`, or its range in `uncertainty`"),
+        ));
+    }
+    Ok(program
+        .uncertainty
+        .sample(draw_seed, 0, robot)
+        .iter()
+        .map(|g| duet::lang::actual::name(g.actual.setting, program))
+        .collect())
 }
 
 /// Whether the plant axis `a` gives a setting that a sample of the
@@ -463,6 +377,137 @@ fn drawn_twice(a: &Axis, program: &Program, robot: &duet::robot::Robot) -> bool 
         .collect();
     let links = |s: &Setting| matches!(s, Setting::LinkMass { .. } | Setting::LinkMassScale);
     drawn.contains(setting) || (links(setting) && drawn.iter().any(links))
+}
+
+/// What every case of a sweep shares.
+struct Cases<'a> {
+    script: &'a script::Script,
+    /// The script's program, whose uncertainty set the samples are drawn from.
+    program: &'a Program,
+    axes: &'a [Axis],
+    plans: &'a [PlanOf],
+    /// `--seed` of `--samples`.
+    draw_seed: u64,
+    /// The names of the drawn settings.
+    drawn_names: &'a [String],
+    /// Cases in the whole grid.
+    of: usize,
+}
+
+/// One case run, and its row.
+fn one_case(cases: &Cases, case: &Case) -> Row {
+    let Cases {
+        script,
+        program,
+        axes,
+        plans,
+        draw_seed,
+        drawn_names,
+        of,
+    } = *cases;
+    let index = case.index as usize;
+    let values: Vec<Value> = axes
+        .iter()
+        .zip(&case.values)
+        .map(|(a, &i)| Value {
+            name: a.name.clone(),
+            text: a.text(i).to_string(),
+            value: a.si(i),
+        })
+        .collect();
+    // The plant drawn for the case, given before the `--set` values.
+    let draws = case.sample.map_or(Vec::new(), |k| {
+        program.uncertainty.sample(draw_seed, k, &script.robot)
+    });
+    let drawn: Vec<Value> = draws
+        .iter()
+        .zip(drawn_names)
+        .map(|(g, name)| Value {
+            name: name.clone(),
+            text: significant(g.actual.value),
+            value: Some(g.actual.value),
+        })
+        .collect();
+    let sampled = |row: Row| Row {
+        sample: case.sample,
+        drawn: drawn.clone(),
+        ..row
+    };
+    let (program, plan) = match plans.iter().find(|p| p.key == settings_key(axes, case)) {
+        Some(PlanOf {
+            plan: Ok((program, plan)),
+            ..
+        }) => (program, plan),
+        Some(PlanOf {
+            plan: Err(reason), ..
+        }) => {
+            let reason = reason.clone();
+            return sampled(Row::error(
+                index,
+                of,
+                case.controller,
+                values,
+                case.seed,
+                reason,
+            ));
+        }
+        None => unreachable!("every case's settings were planned"),
+    };
+    let choices = Choices {
+        controller: Some(case.controller),
+        seed: case.seed,
+        actual: draws
+            .iter()
+            .copied()
+            .chain(
+                axes.iter()
+                    .zip(&case.values)
+                    .enumerate()
+                    .filter_map(|(index, (a, &i))| a.given(i, index)),
+            )
+            .collect(),
+        record: false,
+    };
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let setup = duet::run::config::setup(program, plan, &choices);
+        duet::run::run(program, &script.robot, plan, &setup).map(|o| (o, setup))
+    }));
+    let row = match result {
+        Ok(Ok((outcome, setup))) => {
+            let sets: Vec<String> = values
+                .iter()
+                .map(|v| format!("{}={}", v.name, v.text))
+                .collect();
+            let plant =
+                report::summary::plant(&script.file, program, &script.robot, &setup.actual, &sets);
+            let s = report::summary::summary(
+                &script.file,
+                plan,
+                &outcome,
+                setup.coord.controller,
+                case.seed,
+                plant,
+            );
+            Row::of_summary(index, of, values, &s)
+        }
+        Ok(Err(e)) => Row::error(
+            index,
+            of,
+            case.controller,
+            values,
+            case.seed,
+            format!("the run could not start: {e}"),
+        ),
+        Err(_) => Row::error(
+            index,
+            of,
+            case.controller,
+            values,
+            case.seed,
+            "duet stopped on an unexpected condition (a bug in duet)".into(),
+        ),
+    };
+    sampled(row)
 }
 
 /// A command-line error (exit 2), with its help.
