@@ -186,6 +186,36 @@ fn shards_of_different_grids_are_not_merged() {
 }
 
 #[test]
+fn shards_read_with_another_robot_file_are_not_merged() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/robots/dual_planar.toml"
+    ))
+    .unwrap();
+    std::fs::write(dir.path().join("arm.toml"), &robot).unwrap();
+    let script = dir.path().join("short.task");
+    std::fs::write(&script, format!("robot \"arm.toml\"\n{SHORT}")).unwrap();
+    let shards = dir.path().join("shards");
+    sweep(path_str(&script), &shards, &["--shard", "1/2", "--quiet"]);
+    // The same script, its robot file changed between the slices.
+    let changed = robot.replace("surface_friction = 0.4", "surface_friction = 0.5");
+    assert_ne!(changed, robot);
+    std::fs::write(dir.path().join("arm.toml"), changed).unwrap();
+    sweep(path_str(&script), &shards, &["--shard", "2/2", "--quiet"]);
+    let (code, err) = merge(&["--merge", path_str(&shards)]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("different grids: they differ in the robot file"),
+        "{err}"
+    );
+    assert!(
+        err.contains("shard-1-of-2.jsonl") && err.contains("shard-2-of-2.jsonl"),
+        "{err}"
+    );
+}
+
+#[test]
 fn a_shard_given_twice_with_different_rows_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let (_, shards) = two_shards(dir.path(), &[]);

@@ -371,3 +371,31 @@ fn a_controller_setting_is_swept_over_the_same_plants() {
         .unwrap();
     assert_ne!(rows[0][tracking], rows[2][tracking]);
 }
+
+#[test]
+fn seeds_over_drawn_sensor_noise_are_not_warned_of() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("noisy.task");
+    let text = UNCERTAIN.replace(
+        "  crate.mass 0.25 kg to 1 kg\n",
+        "  crate.mass 0.25 kg to 1 kg\n  sensor.force.noise 0 N to 0.5 N\n",
+    );
+    assert_ne!(text, UNCERTAIN);
+    std::fs::write(&path, text).unwrap();
+    let script = path_str(&path);
+    let (code, _, err) = duet(&[
+        "compare",
+        script,
+        "--samples",
+        "2",
+        "--seeds",
+        "2",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("identical"), "{err}");
+    // Without the samples the script's sensors have none.
+    let (code, _, err) = duet(&["compare", script, "--seeds", "2", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("identical"), "{err}");
+}
