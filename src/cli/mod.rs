@@ -1,10 +1,11 @@
 //! The `duet` command: the arguments, and the dispatch to one module per
-//! subcommand (`check`, `plan`, `run`, `compare`, `model`); beside them
+//! subcommand (`check`, `plan`, `run`, `compare`, `model`, `fmt`, `lsp`;
+//! `compare --slurm` in `slurm`); beside them
 //! what the subcommands share: reading and checking a script with its robot
 //! (`script`), printing findings (`output`), the output folder and writing
-//! files whole (`outdir`), the progress bar (`progress`) and `--set`
-//! (`set`). The levels below are the library's (`duet::...`), which the
-//! command calls.
+//! files whole (`outdir`), the progress bar (`progress`), `--set` (`set`)
+//! and the grid of `compare` (`grid`). The levels below are the library's
+//! (`duet::...`), which the command calls.
 //!
 //! Exit codes (documented in README.md and `duet --help`): 0 success
 //! (warnings allowed); 1 the input (script, robot file, numbers) has errors;
@@ -16,6 +17,7 @@
 mod check;
 mod compare;
 mod fmt;
+mod grid;
 mod lsp;
 mod model;
 mod outdir;
