@@ -169,6 +169,21 @@ pub enum PlanError {
         mass_fits: f64,
         set_by: SqueezeSetBy,
     },
+    /// The worst plant of the declared set (`uncertainty { }`) needs more
+    /// torque of a joint than it has, with the switching gain that covers
+    /// the set on top: the reaching condition is certified only on a
+    /// narrower set. A warning: the plan runs.
+    Uncovered {
+        joint: LinkId,
+        /// The phase of the step where the share that fits is least.
+        phase: super::PhaseKind,
+        /// The worst plant's torque with the whole set, N·m.
+        torque: f64,
+        limit: f64,
+        /// The largest share of the set's widths that fits (0: none of
+        /// those looked at, the smallest being 1/16).
+        fits: f64,
+    },
     /// The plan would need more samples than duet keeps.
     TooLong {
         duration: f64,
@@ -226,6 +241,7 @@ impl PlanError {
             PlanError::TooShort { .. } => "duet::plan::too_short",
             PlanError::NotFinite { .. } => "duet::plan::finite",
             PlanError::Collision { .. } => "duet::plan::collision",
+            PlanError::Uncovered { .. } => "duet::plan::uncovered",
         }
     }
 
@@ -242,6 +258,7 @@ impl PlanError {
             | PlanError::NotFinite { arm, .. } => (d, Some(arm), 0),
             PlanError::JointLimit { arm, joint, .. }
             | PlanError::TorqueLimit { arm, joint, .. } => (d, Some(arm), joint.number()),
+            PlanError::Uncovered { joint, .. } => (d, Some(joint.arm), joint.index.number()),
             PlanError::FacesNotOpposed { .. }
             | PlanError::TooLong { .. }
             | PlanError::SqueezeTooHard { .. }
@@ -291,6 +308,18 @@ impl PlanError {
             PlanError::TooShort { duration, .. } => -duration,
             PlanError::NotFinite { time, .. } => -time,
             PlanError::Collision { depth, .. } => depth,
+            // The least share that fits, then the most torque over the limit.
+            PlanError::Uncovered {
+                fits,
+                torque,
+                limit,
+                ..
+            } => (1.0 - fits) * 1e3 + torque / limit.max(f64::MIN_POSITIVE),
         }
+    }
+
+    /// Whether the plan can run with it: the finding is a warning.
+    pub fn is_warning(&self) -> bool {
+        matches!(self, PlanError::Uncovered { .. })
     }
 }

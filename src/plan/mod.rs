@@ -54,8 +54,17 @@ pub struct Plan {
     /// sliding surface and B_i = (0, 1/M_ii) the link's input.
     pub switching_gain: Vec<Links<f64>>,
     /// Δ_iu per phase and link, rad/s²: the bound of what interaction
-    /// compensation leaves out ([`bound`]).
+    /// compensation leaves out, over every plant of the declared set
+    /// ([`bound`]).
     pub unmeasured: Vec<Links<f64>>,
+    /// κ_i of each link's boundary layer for the run: the script's κ,
+    /// raised where the lightest plant of the set needs it
+    /// ([`bound::layers`]).
+    pub layers: Links<f64>,
+    /// The share of the declared set's widths (about what the script
+    /// believes) over which the reaching condition holds at every sample
+    /// within the torque limits: 1 is the whole set.
+    pub certified: f64,
     pub reference: ReferenceModel,
     pub samples: Samples,
 }
@@ -155,6 +164,8 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
                 delta: vec![Links::default(); phases.len()],
                 switching_gain: vec![Links::default(); phases.len()],
                 unmeasured: vec![Links::default(); phases.len()],
+                layers: Links::from_fn(|_| settings.vss.boundary),
+                certified: 0.0,
                 phases,
                 margin,
                 reference,
@@ -172,6 +183,10 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         models: ArmSide::BOTH.map(|s| ArmModel::of(robot, s)),
         reference,
         phases: &phases,
+        bound: Some((
+            bound::Spread::of(program, robot),
+            ArmSide::BOTH.map(|s| bound::Parts::of(robot, s)),
+        )),
     };
     let (samples, stats) = sampler.run(dt, &mut findings);
     collide::check(program, robot, &phases, &samples, &mut findings);
@@ -189,14 +204,21 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
     let issues = root_causes(findings.issues);
     let issues = once_at_boundaries(issues, &phases, dt);
     let mut issues = squeeze::squeeze_causes(program, robot, reference, &phases, dt, issues);
+    let peaks: Vec<Links<bound::Peak>> = stats.iter().map(|p| p.bound).collect();
+    let certified = uncovered(&phases, &peaks, &models, &mut issues);
     // By operation, then arm (those of neither first) and joint: the same
     // every run.
     issues.sort_by_key(|i| {
         let (_, arm, joint) = i.error.key();
         (i.op, arm, joint)
     });
-    let mut plan = Plan {
-        unmeasured: vec![Links::default(); phases.len()],
+    let plan = Plan {
+        unmeasured: peaks
+            .iter()
+            .map(|p| bound::unmeasured(p, &models))
+            .collect(),
+        layers: bound::layers(&peaks, &models, settings.vss.boundary),
+        certified,
         phases,
         stats,
         delta,
@@ -205,12 +227,51 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
         reference,
         samples,
     };
-    plan.unmeasured = plan
-        .stats
-        .iter()
-        .map(|p| bound::unmeasured(&p.peak_load, &models, margin))
-        .collect();
     Planned { plan, issues }
+}
+
+/// The torque budget over the declared set: one finding on each step
+/// whose worst plant of the set does not fit a joint's limit, at the joint
+/// and phase where the share that fits is least (not on a step that has
+/// errors of its own: the nominal plan does not hold there either).
+/// Returns the share of the set's widths that fits everywhere.
+fn uncovered(
+    phases: &[Phase],
+    peaks: &[Links<bound::Peak>],
+    models: &[ArmModel; 2],
+    issues: &mut Vec<PlanIssue>,
+) -> f64 {
+    let limits = Links::from_arms(models.map(|m| m.torque_limits()));
+    let mut certified: f64 = 1.0;
+    let mut found: Vec<PlanIssue> = Vec::new();
+    for (phase, peak) in phases.iter().zip(peaks) {
+        for short in bound::budget(peak, &limits) {
+            certified = certified.min(short.fits);
+            if issues.iter().any(|i| i.op == phase.op) {
+                continue;
+            }
+            let error = PlanError::Uncovered {
+                joint: short.joint,
+                phase: phase.kind,
+                torque: short.torque,
+                limit: short.limit,
+                fits: short.fits,
+            };
+            match found.iter_mut().find(|i| i.op == phase.op) {
+                Some(i) => {
+                    if error.severity() > i.error.severity() {
+                        i.error = error;
+                    }
+                }
+                None => found.push(PlanIssue {
+                    op: phase.op,
+                    error,
+                }),
+            }
+        }
+    }
+    issues.extend(found);
+    certified
 }
 
 /// Drops findings that follow from another one of the same operation and

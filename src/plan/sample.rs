@@ -7,6 +7,7 @@
 
 use nalgebra::{Vector2, Vector3};
 
+use super::bound::{Parts, Peak, Spread, State};
 use super::error::{PlanError, PlanIssue};
 use super::path::Profile;
 use super::phases::{self, Grasp, Phase, TipMotion};
@@ -79,9 +80,9 @@ pub struct PhaseStats {
     pub peak_speed: [f64; 2],
     /// Largest |e_i| per link, rad/s².
     pub peak_interaction: Links<f64>,
-    /// Largest M_ii·|θ̈_i| + |c_i| per link over the kept samples (NaN once
-    /// any is), N·m ([`super::bound::load`]).
-    pub peak_load: Links<f64>,
+    /// What the interaction bound keeps of each link over the phase
+    /// ([`super::bound::fold`]).
+    pub bound: Links<Peak>,
 }
 
 /// A tip's pose (x, y, φ) with its first two time derivatives.
@@ -338,6 +339,9 @@ pub(super) struct Sampler<'a> {
     pub models: [ArmModel; 2],
     pub reference: ReferenceModel,
     pub phases: &'a [Phase],
+    /// The declared set the interaction bound is taken over, with each
+    /// arm's model split by link; `None` for a look that needs no bound.
+    pub bound: Option<(Spread, [Parts; 2])>,
 }
 
 impl Sampler<'_> {
@@ -365,10 +369,10 @@ impl Sampler<'_> {
                         for table in [
                             (&mut s.peak_torque, &r.peak_torque),
                             (&mut s.peak_interaction, &r.peak_interaction),
-                            (&mut s.peak_load, &r.peak_load),
                         ] {
                             *table.0.arm_mut(right) = *table.1.arm(right);
                         }
+                        *s.bound.arm_mut(right) = *r.bound.arm(right);
                     }
                     for issue in r_f.issues {
                         f.add(issue.op, issue.error);
@@ -535,6 +539,16 @@ impl Sampler<'_> {
             // The actuators' share of the generalized forces: joint friction
             // is part of the interaction, not of the link's input.
             let interaction = interaction_of(model, &alpha, &torque);
+            if let Some((spread, parts)) = &self.bound {
+                let state = State {
+                    trig: &trig,
+                    omega: &omega,
+                    alpha: &alpha,
+                    torque: &torque,
+                };
+                let peaks = stats.bound.arm_mut(side);
+                super::bound::fold(peaks, &parts[side], model.lengths(), spread, side, &state);
+            }
             for index in LinkIndex::ALL {
                 let link = LinkId::new(side, index);
                 let e = &mut stats.peak_interaction[link];
@@ -575,15 +589,6 @@ impl Sampler<'_> {
             let (alpha, f) = (alpha.into(), [-f.x, -f.y]);
             let c = super::bound::coupling(model, &trig, &alpha, &u.into(), &f);
             track.coupling.push(c);
-            let loads = super::bound::load(model, &alpha, &c);
-            for (load, p) in loads.into_iter().zip(stats.peak_load.arm_mut(side)) {
-                // NaN must survive the max, once in and after.
-                *p = if load.is_nan() || p.is_nan() {
-                    f64::NAN
-                } else {
-                    p.max(load)
-                };
-            }
         }
     }
 

@@ -142,6 +142,7 @@ impl Probe<'_> {
             models: ArmSide::BOTH.map(|s| ArmModel::of(self.robot, s)),
             reference: self.reference,
             phases: &phases,
+            bound: None,
         };
         let mut findings = Findings::default();
         let (samples, _) = sampler.run(self.dt, &mut findings);
