@@ -13,6 +13,7 @@ use duet::plan::{
     Chain, PhaseKind, Plan,
     phases::{TipMotion, support_force},
 };
+use duet::program::uncertainty::Uncertainty;
 use duet::robot::{ArmSide, LinkId, LinkIndex, Robot};
 use nalgebra::{Vector2, Vector3};
 
@@ -541,13 +542,16 @@ fn a_release_in_the_air_stays_in_the_friction_cone_and_ends_at_rest() {
 }
 
 #[test]
-fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_gravity_error() {
+fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_the_sets_corners() {
     let robot = Robot::dual_planar();
     let mut worst: f64 = 0.0;
     let mut checked = 0;
+    let mut covered = 0;
     for name in scripts() {
         let (program, plan) = plan_of(&name);
-        let margin = program.settings.vss.margin;
+        if !program.uncertainty.is_default() {
+            continue;
+        }
         for side in ArmSide::BOTH {
             let m = ArmModel::of(&robot, side);
             let (mii, gm, len, g) = (
@@ -575,19 +579,44 @@ fn the_coupling_input_rebuilds_the_planned_torques_and_bounds_cover_gravity_erro
                     checked += 1;
                 }
             }
-            for bound in &plan.unmeasured {
-                for i in LinkIndex::ALL {
-                    let gravity = margin * g * gm[i] / m.link_inertias()[i];
-                    let b = bound[LinkId::new(side, i)];
-                    assert!(
-                        b.is_finite() && b >= gravity * (1.0 - 1e-12),
-                        "{name}: Δu {b} < {gravity}"
-                    );
+            // Every plant of the default set at its uniform corners (all
+            // links ×0.5, all ×1.5): what the nominal model leaves out of
+            // the planned generalized forces, by the scaled arm's own
+            // inverse dynamics, is within M_ii·Δu of the phase.
+            let lo_hi = Uncertainty::DEFAULT_LINK_MASS;
+            for s in [lo_hi.0, lo_hi.1] {
+                let mut arm = *robot.arm(side);
+                for link in arm.links.iter_mut() {
+                    link.mass *= s;
+                    link.inertia *= s;
+                }
+                let real = ArmModel::new(&arm, robot.gravity);
+                for k in (0..plan.samples.time.len()).step_by(7) {
+                    let theta = Vector3::from(track.theta[k]);
+                    let omega = Vector3::from(track.omega[k]);
+                    let alpha = Vector3::from(track.alpha[k]);
+                    let q = |a: &ArmModel| {
+                        a.mass_matrix(&theta) * alpha + a.bias(&theta, &omega).total()
+                    };
+                    let left_out = q(&real) - q(&m);
+                    let phase = plan.samples.phase[k] as usize;
+                    for i in LinkIndex::ALL {
+                        let cover =
+                            plan.unmeasured[phase][LinkId::new(side, i)] * m.link_inertias()[i];
+                        assert!(
+                            left_out[i.position()].abs() <= cover * (1.0 + 1e-9),
+                            "{name}: links ×{s}, {side} link {i} at {}: {} N·m left out, Δu covers {cover}",
+                            plan.samples.time[k],
+                            left_out[i.position()]
+                        );
+                        covered += 1;
+                    }
                 }
             }
         }
     }
     assert!(checked > 10_000, "{checked}");
+    assert!(covered > 1_000, "{covered}");
     assert!(worst < 1e-9, "coupling off by {worst} N·m");
 }
 

@@ -538,9 +538,16 @@ fn the_real_force_sensor_is_the_blocks_unless_the_real_plant_says_otherwise() {
     ];
     let (_, _, by_set) = run_out(dir.path(), "plain.task", &sets, "set");
     assert!(by_block != plain, "the sensor block changed nothing");
-    // The same sensor, whether the block says it or the real plant does.
-    assert!(by_actual == by_block, "`actual` and the block differ");
-    assert!(by_set == by_block, "`--set` and the block differ");
+    assert!(by_actual != plain, "the real sensor changed nothing");
+    // The same real sensor, whether `actual` says it or `--set` does. The
+    // block's differs: what the script believes of its sensor the planner
+    // covers in the interaction bound, what only the real plant has it
+    // does not.
+    assert!(by_set == by_actual, "`--set` and `actual` differ");
+    assert!(
+        by_block != by_actual,
+        "the believed noise is not in the bound"
+    );
     let names: Vec<&str> = summary["plant"]
         .as_array()
         .expect("plant")

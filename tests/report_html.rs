@@ -168,7 +168,7 @@ fn the_drawn_boundary_layer_is_the_controllers_at_every_tick() {
             let trace = outcome.trace.expect("a trace");
             let motion = Motion::of_trace(&trace);
             assert!(trace.len() > 1000, "{name}");
-            let (kappa, dt) = (program.settings.vss.boundary, plan.samples.dt);
+            let dt = plan.samples.dt;
             for link in LinkId::ALL {
                 let band = boundary_band(&motion, link);
                 let Some(band) = band else {
@@ -179,7 +179,7 @@ fn the_drawn_boundary_layer_is_the_controllers_at_every_tick() {
                 for k in 0..trace.len() {
                     let phi = trace.rows[k].links[link].phi;
                     let bound = setup.coord.bounds[trace.phase[k] as usize][link];
-                    let expected = kappa * bound * dt;
+                    let expected = setup.coord.vss[link].boundary * bound * dt;
                     assert!(
                         phi > 0.0 && (phi - expected).abs() <= 1e-12 * expected,
                         "{name} {link} at {}: φ {phi}, κ·Δ·T_s {expected}",

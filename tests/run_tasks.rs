@@ -337,7 +337,10 @@ fn both_arms_report_a_torque_that_is_not_a_number() {
     let robot = Robot::dual_planar();
     let planned = duet::plan::plan(&program, &robot);
     let mut setup = duet::run::config::setup(&program, &planned.plan, &Default::default());
-    setup.coord.vss.surface = f64::NAN;
+    setup.coord.vss = setup.coord.vss.map(|g| duet::control::Gains {
+        surface: f64::NAN,
+        ..g
+    });
     let outcome = duet::run::run(&program, &robot, &planned.plan, &setup).expect("runs");
     assert_eq!(outcome.status, duet::run::Status::Failed);
     let sides: Vec<ArmSide> = outcome

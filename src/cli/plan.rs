@@ -6,6 +6,7 @@ use std::io::Write as _;
 use std::path::PathBuf;
 
 use duet::plan::{Chain, Plan};
+use duet::program::Program;
 use duet::report::{self, Finding, SourceFile};
 use duet::robot::{ArmSide, LinkId, LinkIndex, Links, Robot};
 
@@ -59,7 +60,7 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
         Format::Human => {
             let status = output::emit(ctx, Format::Human, &script.file, &diagnostics);
             if status == ExitStatus::Success {
-                let table = table(&script.file, &planned.plan, &script.robot);
+                let table = table(&script.file, program, &planned.plan, &script.robot);
                 let _ = std::io::stdout().lock().write_all(table.as_bytes());
             }
             status
@@ -98,7 +99,7 @@ fn squeeze_range(phase: &duet::plan::Phase) -> (f64, f64) {
 }
 
 /// The phase table of `duet plan`.
-pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
+pub fn table(file: &SourceFile, program: &Program, plan: &Plan, robot: &Robot) -> String {
     let limits = ArmSide::BOTH.map(|s| robot.arm(s).links.map(|l| l.torque_limit));
     let mut out = String::new();
     let _ = writeln!(
@@ -180,7 +181,40 @@ pub fn table(file: &SourceFile, plan: &Plan, robot: &Robot) -> String {
             squeeze
         );
     }
+    let _ = writeln!(out, "{}", certification(file, program, plan, robot));
     out
+}
+
+/// What the plan certifies: the set of plants over which the reaching
+/// condition holds at every sample within the torque limits, and the
+/// layers sized for it.
+fn certification(file: &SourceFile, program: &Program, plan: &Plan, robot: &Robot) -> String {
+    let declared = report::uncertainty::uncertainty(file, program);
+    let set = report::uncertainty::certified(file, program, robot, plan.certified);
+    let whose = if program.uncertainty.is_default() {
+        "the default set"
+    } else {
+        "the declared set"
+    };
+    let kappa = |side: ArmSide| {
+        let [a, b, c] = *plan.layers.arm(side);
+        format!("{a:.2} {b:.2} {c:.2}")
+    };
+    let over = if plan.certified >= 1.0 {
+        format!("{whose}, {}", report::uncertainty::words(&set, program))
+    } else {
+        format!(
+            "{:.0} % of the widths of {whose}, {} (declared {})",
+            100.0 * plan.certified,
+            report::uncertainty::words(&set, program),
+            report::uncertainty::words(&declared, program)
+        )
+    };
+    format!(
+        "certified: the reaching condition holds at every sample within the torque limits over {over}; layer κ left {} right {}",
+        kappa(ArmSide::Left),
+        kappa(ArmSide::Right)
+    )
 }
 
 /// The plan as JSON, serialized straight from the plan's own arrays (no
@@ -192,11 +226,24 @@ struct PlanJson<'a> {
     duration: f64,
     reference_model: ReferenceJson,
     delta_margin: f64,
+    /// The set over which the reaching condition holds at every sample
+    /// within the torque limits, and the share of the declared set's
+    /// widths it is.
+    certified: CertifiedJson,
+    /// κ_i of each link's boundary layer for the run.
+    layers: Links<f64>,
     phases: Vec<PhaseJson<'a>>,
     samples: SamplesJson<'a>,
     diagnostics: Vec<report::JsonDiagnostic>,
     errors: usize,
     warnings: usize,
+}
+
+#[derive(serde::Serialize)]
+struct CertifiedJson {
+    share: f64,
+    #[serde(flatten)]
+    set: report::uncertainty::UncertaintyJson,
 }
 
 #[derive(serde::Serialize)]
@@ -338,6 +385,11 @@ fn write_json(
             zeta: plan.reference.zeta,
         },
         delta_margin: plan.margin,
+        certified: CertifiedJson {
+            share: plan.certified,
+            set: report::uncertainty::certified(file, program, robot, plan.certified),
+        },
+        layers: plan.layers,
         phases,
         samples: SamplesJson {
             dt: s.dt,

@@ -34,8 +34,9 @@ use crate::robot::{ArmSide, LinkId, Links};
 #[derive(Debug, Clone, PartialEq)]
 pub struct Config {
     pub controller: ControllerChoice,
-    /// The local controllers' gains, with the tip force they compensate.
-    pub vss: Gains,
+    /// Each local controller's gains (κ_i of its layer is its own, sized
+    /// by the plan over the declared set).
+    pub vss: Links<Gains>,
     /// Which tip force the local controllers compensate: the sensor's or
     /// the plan's (Level III routes it; `Off` routes the sensor's, unused).
     pub compensation: CompensationChoice,
@@ -151,7 +152,13 @@ impl<'p> Coordinator<'p> {
             };
             let track = &s.arms[arm];
             let (theta, omega) = (track.theta[0][i], track.omega[0][i]);
-            LinkController::new(constants, config.vss, model, theta, omega)
+            LinkController::new(
+                constants,
+                config.vss[LinkId { arm, index: i }],
+                model,
+                theta,
+                omega,
+            )
         });
         let pd = ArmSide::each(|side| {
             let start = Vector3::from(s.arms[side].theta[0]);

@@ -41,6 +41,7 @@ impl Error {
     pub fn severity(&self) -> Severity {
         match self {
             Error::Lang(e) => e.severity(),
+            Error::Plan(e) if e.is_warning() => Severity::Warning,
             Error::Plan(_) | Error::Internal(_) => Severity::Error,
             Error::Run(e) => event_severity(&e.kind),
         }

@@ -44,8 +44,46 @@ pub fn describe(e: &PlanError) -> Wording {
         | PlanError::TooLong { .. }
         | PlanError::AbruptStart { .. } => timing(e),
         PlanError::Collision { .. } => collision(e),
+        PlanError::Uncovered { .. } => uncovered(e),
         PlanError::SqueezeTooHard { .. } | PlanError::FrictionTooLow { .. } => squeeze(e),
     }
+}
+
+/// The declared set's worst plant over a joint's torque limit.
+fn uncovered(e: &PlanError) -> Wording {
+    let PlanError::Uncovered {
+        joint,
+        phase,
+        torque,
+        limit,
+        fits,
+    } = *e
+    else {
+        return w(String::new(), String::new(), None);
+    };
+    let share = if fits > 0.0 {
+        format!(
+            "certified on {} % of the set's widths",
+            round(100.0 * fits, 0)
+        )
+    } else {
+        "certified on no share of the set looked at (1/16 and up)".to_string()
+    };
+    w(
+        format!(
+            "the declared uncertainty does not fit the torque limit of joint {} of the {} arm during `{}`: its worst plant, with the switching gain that covers it, needs {} N·m of {} N·m",
+            joint.index,
+            joint.arm,
+            phase.name(),
+            round(torque, 1),
+            round(limit, 1)
+        ),
+        share,
+        Some(
+            "narrow the `uncertainty` block, give the step more time with `in`, or carry less"
+                .into(),
+        ),
+    )
 }
 
 /// A squeeze the arms cannot hold, on the step that sets it.

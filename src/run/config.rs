@@ -30,7 +30,7 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
         .or(program.controller)
         .unwrap_or(ControllerChoice::Vss);
     let tau = std::f64::consts::TAU;
-    let vss = Gains {
+    let gains = Gains {
         surface: s.vss.surface,
         boundary: s.vss.boundary,
         law: match s.vss.law {
@@ -39,6 +39,15 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
         },
         compensate: s.vss.compensation != CompensationChoice::Off,
     };
+    // κ_i of each link as the plan sized it over the declared set; the
+    // literal law switches without a layer.
+    let vss = plan.layers.map(|kappa| match gains.law {
+        Law::Equivalent => Gains {
+            boundary: kappa,
+            ..gains
+        },
+        Law::Literal => gains,
+    });
     // The script's `sim { actual ... }`, then `--set` (later ones win).
     let actual = RealPlant::resolve(program.actual.iter().chain(&choices.actual));
     // What the compensation leaves out, when the law compensates; all of
