@@ -15,7 +15,7 @@ pub mod grip;
 pub mod sensor;
 
 pub use grip::{GripGains, GripLoop};
-pub use sensor::{ForceSensor, Reading, Rng};
+pub use sensor::{EncoderSpec, Encoders, ForceFilter, ForceSensor, Reading, Rng};
 
 use nalgebra::{Vector2, Vector3};
 
@@ -27,7 +27,7 @@ use crate::model::{ArmModel, Trig};
 use crate::plan::phases::TipMotion;
 use crate::plan::{Chain, PhaseKind, Plan};
 use crate::plant::{ArmState, TipSensor};
-use crate::program::settings::{CompensationChoice, ControllerChoice};
+use crate::program::settings::{CompensationChoice, ControllerChoice, ForceChoice};
 use crate::robot::{ArmSide, LinkId, Links};
 
 /// How the coordinator and the controllers are set up.
@@ -46,6 +46,16 @@ pub struct Config {
     /// Force sensor period (s) and noise (N, standard deviation).
     pub sensor_period: f64,
     pub sensor_noise: f64,
+    /// Cut-off of the low-pass on the force readings fed forward, Hz; 0:
+    /// none.
+    pub force_filter: f64,
+    /// When the force sensors stop, s; `None`: never.
+    pub force_dropout: Option<f64>,
+    /// Which tip force computed torque feeds forward.
+    pub computed_torque_force: ForceChoice,
+    /// The joint encoders, when they are not exact (the controllers then
+    /// get the estimated rates); `None`: the plant's state as it is.
+    pub encoders: Option<EncoderSpec>,
     pub seed: u64,
     /// Δ_i per phase and link, rad/s².
     pub bounds: Vec<Links<f64>>,
@@ -71,11 +81,19 @@ impl Readings {
     }
 }
 
+/// How long a stopped force sensor's last reading is still fed forward, s:
+/// past it Level III takes the plan's force instead and holds the grip
+/// loop's shift (docs/control.md, "A force sensor that stops").
+pub const STALE_TIMEOUT: f64 = 0.02;
+
 /// What Level III hands the controllers at one tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Handed {
     /// The force sensors' readings.
     pub sensed: [Reading; 2],
+    /// Whether each arm's reading had been stale past [`STALE_TIMEOUT`], so
+    /// that the plan's force was fed forward in its place.
+    pub fallback: [bool; 2],
     /// Mean normal force of the two tips on the held object, N.
     pub squeeze: f64,
     /// The grip loop's shift of both tips into the object, m.
@@ -109,6 +127,9 @@ pub struct Tick {
     pub reference: Links<f64>,
     /// The force sensors' readings.
     pub sensed: [Reading; 2],
+    /// Whether each arm fed the plan's force forward in place of a stale
+    /// reading.
+    pub fallback: [bool; 2],
     /// Mean normal force of the two tips on the held object, N.
     pub squeeze: f64,
     /// The grip loop's shift of both tips into the object, m.
@@ -125,6 +146,10 @@ pub struct Coordinator<'p> {
     pd: [JointPd; 2],
     computed_torque: ComputedTorque,
     sensors: [ForceSensor; 2],
+    filters: [ForceFilter; 2],
+    /// Since when each sensor's reading has been stale, s.
+    stale_since: [Option<f64>; 2],
+    encoders: Option<Encoders>,
     grip: GripLoop,
     /// The inward grasp normals of the last hold, for the opening.
     normals: [Vector2<f64>; 2],
@@ -165,7 +190,12 @@ impl<'p> Coordinator<'p> {
             };
             let seed = config.seed.wrapping_mul(2).wrapping_add(stream);
             ForceSensor::new(config.sensor_period, config.sensor_noise, seed)
+                .with_dropout(config.force_dropout)
         });
+        let filters = [ForceFilter::new(config.force_filter, period); 2];
+        let encoders = config
+            .encoders
+            .map(|spec| Encoders::new(spec, period, config.seed));
         Coordinator {
             plan,
             computed_torque: ComputedTorque::new(config.computed_torque),
@@ -175,6 +205,9 @@ impl<'p> Coordinator<'p> {
             links,
             pd,
             sensors,
+            filters,
+            stale_since: [None; 2],
+            encoders,
             normals: [Vector2::zeros(); 2],
         }
     }
@@ -192,12 +225,41 @@ impl<'p> Coordinator<'p> {
 
     /// Level III at sample `k`: reads the force sensors, runs the grip
     /// loop, and works out what each controller is handed.
-    pub fn coordinate(&mut self, k: usize, readings: &Readings) -> Handed {
+    pub fn coordinate(&mut self, k: usize, truth: &Readings) -> Handed {
         let s = &self.plan.samples;
         let t = s.time[k];
         let phase_index = s.phase[k] as usize;
         let phase = &self.plan.phases[phase_index];
+        let measured;
+        let readings = match self.encoders.as_mut() {
+            Some(encoders) => {
+                measured = Readings::new(encoders.read(&truth.arms), truth.tips);
+                &measured
+            }
+            None => truth,
+        };
         let sensed = ArmSide::each(|side| self.sensors[side].read(t, &readings.tips[side]));
+        // A stale reading is fed forward for STALE_TIMEOUT, then the plan's.
+        let fallback = ArmSide::each(|side| {
+            let since = &mut self.stale_since[side];
+            if !sensed[side].stale {
+                *since = None;
+                return false;
+            }
+            t - *since.get_or_insert(t) > STALE_TIMEOUT
+        });
+        // The force fed forward: each reading through its low-pass, or the
+        // plan's where the reading went stale.
+        let fed = ArmSide::each(|side| {
+            let filter = &mut self.filters[side];
+            if fallback[side] {
+                let planned = Vector2::from(s.arms[side].contact[k]);
+                filter.set(planned);
+                planned
+            } else {
+                filter.update(sensed[side].force)
+            }
+        });
         let held = phase.object.map(|o| o.object);
         let on_held = |r: &Reading| match (held, r.object) {
             (Some(h), Some(o)) if h == o => r.normal.max(0.0),
@@ -230,7 +292,12 @@ impl<'p> Coordinator<'p> {
                         let angle = s.arms[side].tip[k][2] - g.phi_offset;
                         self.normals[side] = -rotate(g.local_normal, angle);
                     }
-                    self.grip.hold(s.squeeze[k], squeeze, s.dt)
+                    if fallback.iter().any(|&f| f) {
+                        // No squeeze to regulate: hold the shift.
+                        self.grip.shift()
+                    } else {
+                        self.grip.hold(s.squeeze[k], squeeze, s.dt)
+                    }
                 }
                 None => {
                     self.grip.idle();
@@ -253,7 +320,7 @@ impl<'p> Coordinator<'p> {
                 let bounds = &self.config.bounds[phase_index];
                 let tip_force = ArmSide::each(|side| match self.config.compensation {
                     // Without compensation the force is not used.
-                    CompensationChoice::Measured | CompensationChoice::Off => sensed[side].force,
+                    CompensationChoice::Measured | CompensationChoice::Off => fed[side],
                     CompensationChoice::Planned => Vector2::from(s.arms[side].contact[k]),
                 });
                 Inputs::Vss(Links::from_fn(|link| {
@@ -279,13 +346,21 @@ impl<'p> Coordinator<'p> {
                     }
                 }))
             }
-            ControllerChoice::Pd => Inputs::Pd(self.baseline_inputs(k, readings, &offsets)),
+            ControllerChoice::Pd => {
+                let planned = ArmSide::each(|side| s.arms[side].contact[k]);
+                Inputs::Pd(self.baseline_inputs(k, readings, &offsets, planned))
+            }
             ControllerChoice::ComputedTorque => {
-                Inputs::ComputedTorque(self.baseline_inputs(k, readings, &offsets))
+                let force = ArmSide::each(|side| match self.config.computed_torque_force {
+                    ForceChoice::Measured => [fed[side].x, fed[side].y],
+                    ForceChoice::Planned => s.arms[side].contact[k],
+                });
+                Inputs::ComputedTorque(self.baseline_inputs(k, readings, &offsets, force))
             }
         };
         Handed {
             sensed,
+            fallback,
             squeeze,
             shift,
             inputs,
@@ -297,6 +372,7 @@ impl<'p> Coordinator<'p> {
     pub fn control(&mut self, handed: &Handed) -> Tick {
         let mut tick = Tick {
             sensed: handed.sensed,
+            fallback: handed.fallback,
             squeeze: handed.squeeze,
             shift: handed.shift,
             ..Tick::default()
@@ -330,13 +406,15 @@ impl<'p> Coordinator<'p> {
         tick
     }
 
-    /// What the baseline of each arm is handed at sample `k`: its state, and
-    /// the planned motion with the angles shifted by `offsets`.
+    /// What the baseline of each arm is handed at sample `k`: its state, the
+    /// planned motion with the angles shifted by `offsets`, and the tip force
+    /// `force` to feed forward.
     fn baseline_inputs(
         &self,
         k: usize,
         readings: &Readings,
         offsets: &[Vector3<f64>; 2],
+        force: [[f64; 2]; 2],
     ) -> [ArmInput; 2] {
         ArmSide::each(|side| {
             let (track, arm) = (&self.plan.samples.arms[side], &readings.arms[side]);
@@ -346,7 +424,7 @@ impl<'p> Coordinator<'p> {
                 theta_ref: Vector3::from(track.theta[k]) + offsets[side],
                 omega_ref: Vector3::from(track.omega[k]),
                 alpha_ref: Vector3::from(track.alpha[k]),
-                tip_force: track.contact[k],
+                tip_force: force[side],
             }
         })
     }

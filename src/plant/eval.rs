@@ -10,6 +10,7 @@ use super::body::BodyState;
 use super::contact::{self, Anchors, ContactForce, Frame, Law};
 use super::{MAX_FIXTURES, MAX_OBJECTS, TipSensor};
 use crate::model::{ArmModel, Terms, Trig, sin_cos};
+use crate::program::actual::coulomb_torque;
 use crate::program::geometry::FixtureBox;
 use crate::robot::{ArmSide, ContactParams};
 
@@ -116,6 +117,9 @@ pub(crate) struct Scene {
     pub gravity: f64,
     /// μ of each tip against each object.
     pub grip: [[f64; MAX_OBJECTS]; 2],
+    /// Coulomb friction c of each joint of each arm, N·m
+    /// ([`crate::program::actual::coulomb_torque`]); 0 for none.
+    pub coulomb: [[f64; 3]; 2],
 }
 
 /// Who takes a contact's force: body A gets it at the contact point, B the
@@ -311,6 +315,23 @@ fn tip_motion(tip: Vector2<f64>, j: &nalgebra::Matrix3<f64>, omega: &Vector3<f64
 }
 
 impl Scene {
+    /// The Coulomb friction torques of arm `a`'s joints turning at `omega`
+    /// (absolute rates), N·m: −c_j·tanh(q̇_j / v_s), against each joint's
+    /// relative rate. A joint without friction costs nothing.
+    #[inline(always)]
+    pub fn coulomb_torque(&self, a: usize, omega: &Vector3<f64>) -> Vector3<f64> {
+        let c = &self.coulomb[a];
+        let mut t = Vector3::zeros();
+        let mut before = 0.0;
+        for j in 0..3 {
+            if c[j] != 0.0 {
+                t[j] = -coulomb_torque(c[j], omega[j] - before);
+            }
+            before = omega[j];
+        }
+        t
+    }
+
     fn tip_law(&self) -> Law {
         Law {
             stiffness: self.contact.tip_stiffness,
@@ -481,8 +502,8 @@ impl Scene {
             let omega = &state.arms[a].omega;
             let j = &terms.jacobian;
             let f = &loads.tip[a];
-            let mut q =
-                ArmModel::torque_to_generalized(&(torques[a] + model.friction_torque(omega)));
+            let friction = model.friction_torque(omega) + self.coulomb_torque(a, omega);
+            let mut q = ArmModel::torque_to_generalized(&(torques[a] + friction));
             q += Vector3::new(
                 j[(0, 0)] * f.x + j[(1, 0)] * f.y,
                 j[(0, 1)] * f.x + j[(1, 1)] * f.y,

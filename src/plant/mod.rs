@@ -51,7 +51,12 @@ pub struct Plant {
     /// first evaluation (which then skips the anchor update it did).
     sensed: Option<Forces>,
     time: f64,
+    /// The actuators' torques, after their saturation.
     torques: [Vector3<f64>; 2],
+    /// Joint torques added to the actuators' (after their saturation).
+    disturbance: [Vector3<f64>; 2],
+    /// The share of each actuator's torque limit it can apply now.
+    limit_share: [[f64; 3]; 2],
     saturated: [[bool; 3]; 2],
     integrator: Integrator,
     /// Whether `state` has passed [`Plant::check`] since it last changed.
@@ -160,6 +165,7 @@ impl Plant {
             contact: robot.contact,
             gravity: robot.gravity,
             grip: [[robot.contact.grip_friction; MAX_OBJECTS]; 2],
+            coulomb: [[0.0; 3]; 2],
         };
         Ok(Plant {
             scene,
@@ -169,6 +175,8 @@ impl Plant {
             state,
             time: 0.0,
             torques: [Vector3::zeros(); 2],
+            disturbance: [Vector3::zeros(); 2],
+            limit_share: [[1.0; 3]; 2],
             saturated: [[false; 3]; 2],
             integrator: Integrator::Rk4,
             checked: false,
@@ -286,9 +294,57 @@ impl Plant {
         (object < self.scene.n_bodies).then(|| self.scene.grip[side][object])
     }
 
+    /// Coulomb friction of an arm's joints, N·m (each ≥ 0 and finite): a
+    /// torque c_j·tanh(q̇_j / v_s) against each joint's relative rate
+    /// ([`crate::program::actual::coulomb_torque`]), beside the robot file's
+    /// viscous friction. None unless set.
+    pub fn set_joint_friction(
+        &mut self,
+        side: ArmSide,
+        coulomb: [f64; 3],
+    ) -> Result<(), PlantError> {
+        for c in coulomb {
+            check_friction(c)?;
+        }
+        self.scene.coulomb[side] = coulomb;
+        self.sensed = None;
+        Ok(())
+    }
+
+    /// Joint torques added to the actuators' for the following steps, N·m,
+    /// after their saturation (the limits do not bound them). Not checked
+    /// here: a non-finite one shows in the next step's state.
+    pub fn set_disturbance(&mut self, side: ArmSide, torque: Vector3<f64>) {
+        self.disturbance[side] = torque;
+    }
+
+    /// The share (0 to 1) of its torque limit an arm's actuator of `joint`
+    /// can apply from the next [`Plant::set_torques`] on.
+    pub fn set_limit_share(&mut self, side: ArmSide, joint: LinkIndex, share: f64) {
+        self.limit_share[side][joint] = share;
+    }
+
+    /// The torque limits of an arm's actuators now, N·m: the robot file's
+    /// times the share each can still apply.
+    pub fn torque_limits(&self, side: ArmSide) -> [f64; 3] {
+        let file = self.scene.models[side].torque_limits();
+        let share = self.limit_share[side];
+        [file[0] * share[0], file[1] * share[1], file[2] * share[2]]
+    }
+
+    /// The joint torques that drive the arms: the actuators' and the
+    /// disturbances.
+    fn drive(&self) -> [Vector3<f64>; 2] {
+        [
+            self.torques[0] + self.disturbance[0],
+            self.torques[1] + self.disturbance[1],
+        ]
+    }
+
     /// Commands joint torques for the following steps. Each is clamped to its
-    /// actuator's limit, as the physical actuator would; the result says which
-    /// were. A non-finite torque is an error and leaves the command unchanged.
+    /// actuator's limit ([`Plant::torque_limits`]), as the physical actuator
+    /// would; the result says which were. A non-finite torque is an error and
+    /// leaves the command unchanged.
     pub fn set_torques(
         &mut self,
         side: ArmSide,
@@ -302,7 +358,7 @@ impl Plant {
                 value: torque[link],
             });
         }
-        let limits = self.scene.models[side].torque_limits();
+        let limits = self.torque_limits(side);
         let mut saturated = [false; 3];
         for j in LinkIndex::ALL {
             saturated[j] = torque[j].abs() > limits[j];
@@ -312,7 +368,8 @@ impl Plant {
         Ok(saturated)
     }
 
-    /// The torques the actuators apply (after saturation).
+    /// The torques the actuators apply (after saturation; without the
+    /// disturbances).
     pub fn applied_torques(&self, side: ArmSide) -> Vector3<f64> {
         self.torques[side]
     }
@@ -333,6 +390,7 @@ impl Plant {
         if !self.checked {
             self.check(&self.state, self.time)?;
         }
+        let drive = self.drive();
         let start = integrate::Start {
             state: &self.state,
             trig: &self.trig,
@@ -343,7 +401,7 @@ impl Plant {
             self.integrator,
             &self.scene,
             start,
-            &self.torques,
+            &drive,
             dt,
             &mut self.scratch,
         );

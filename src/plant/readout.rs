@@ -45,14 +45,19 @@ impl Energy {
     }
 }
 
-/// Power flows, W: d(energy)/dt = actuator − dissipated within a step.
+/// Power flows, W: d(energy)/dt = actuator + disturbance − dissipated
+/// within a step.
 /// The friction anchors' updates between steps dissipate besides, in jumps
 /// that [`Plant::slip_dissipation`] adds up.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Power {
     /// Σ T_j·q̇_j over both arms, with the saturated torques.
     pub actuator: f64,
-    /// Joint friction, contact damping and tangential damping (≥ 0 while
+    /// Σ d_j·q̇_j over both arms, of the joint disturbances
+    /// ([`Plant::set_disturbance`]).
+    pub disturbance: f64,
+    /// Joint friction (viscous and Coulomb), contact damping and tangential
+    /// damping (≥ 0 while
     /// every contact sticks). A sliding contact's anchor spring stretches
     /// past the friction cone within a step, storing k·s·v_t more than the
     /// capped force takes: that counts here as negative, and comes back as
@@ -69,7 +74,7 @@ impl Plant {
         self.scene.rates::<true>(
             &self.state,
             &self.trig,
-            &self.torques,
+            &self.drive(),
             &mut preview,
             &mut extras,
             &mut State::default(),
@@ -110,7 +115,7 @@ impl Plant {
         self.scene.rates::<false>(
             &self.state,
             &self.trig,
-            &self.torques,
+            &self.drive(),
             &mut Preview::new(&self.anchors),
             &mut Extras::default(),
             &mut rate,
@@ -164,9 +169,11 @@ impl Plant {
         };
         for (a, (model, arm)) in self.scene.models.iter().zip(&self.state.arms).enumerate() {
             power.actuator += ArmModel::joint_power(&self.torques[a], &arm.omega);
+            power.disturbance += ArmModel::joint_power(&self.disturbance[a], &arm.omega);
             // Friction torque times joint rate is the (negative) friction power.
-            power.dissipated -=
-                ArmModel::joint_power(&model.friction_torque(&arm.omega), &arm.omega);
+            let friction =
+                model.friction_torque(&arm.omega) + self.scene.coulomb_torque(a, &arm.omega);
+            power.dissipated -= ArmModel::joint_power(&friction, &arm.omega);
         }
         power
     }

@@ -21,6 +21,7 @@ pub fn code(kind: &EventKind) -> &'static str {
         EventKind::ContactLost { .. } => "duet::run::contact_lost",
         EventKind::Dropped { .. } => "duet::run::dropped",
         EventKind::Saturated { .. } => "duet::run::saturated",
+        EventKind::LimitCycle { .. } => "duet::run::limit_cycle",
         EventKind::JointLimit { .. } => "duet::run::joint_limit",
         EventKind::TrackingLost { .. } => "duet::run::tracking",
         EventKind::Jammed { .. } => "duet::run::jammed",
@@ -98,6 +99,22 @@ pub fn describe(kind: &EventKind, time: f64) -> Wording {
             },
             format!("saturated at {}", at(time)),
             Some("give the step more time, carry less, or lower the controller's gains".into()),
+        ),
+        EventKind::LimitCycle {
+            side,
+            joint,
+            duration,
+            hits,
+            limit,
+        } => w(
+            format!(
+                "joint {joint} of the {side} arm is in a bang-bang limit cycle: it hit its torque limit ({} N·m) {} times in {}, swinging the other way between hits",
+                round(*limit, 1),
+                hits + 1,
+                quantity(*duration, Dim::TIME)
+            ),
+            format!("limit cycle from {}", at(time - duration)),
+            Some("lower the controller's gains (its bandwidth), or give the step more time".into()),
         ),
         EventKind::JointLimit {
             side,

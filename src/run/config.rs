@@ -4,7 +4,7 @@
 
 use super::{Setup, Tolerances};
 use crate::control::{Bandwidth, Gains, Law};
-use crate::coord::{Config, GripGains};
+use crate::coord::{Config, EncoderSpec, GripGains};
 use crate::plan::Plan;
 use crate::program::Program;
 use crate::program::actual::{Given, RealPlant};
@@ -68,6 +68,13 @@ pub fn setup(program: &Program, plan: &Plan, choices: &Choices) -> Setup {
             // The real force sensors, which may differ from the block's.
             sensor_period: 1.0 / actual.force_rate(s.force.rate),
             sensor_noise: actual.force_noise(s.force.noise),
+            force_filter: s.force.filter,
+            force_dropout: actual.force_dropout(),
+            computed_torque_force: s.computed_torque.force,
+            encoders: actual.velocity_estimated().then(|| EncoderSpec {
+                noise: actual.joint_noise(),
+                resolution: actual.joint_resolution(),
+            }),
             seed: choices.seed,
             bounds,
         },

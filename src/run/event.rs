@@ -43,6 +43,16 @@ pub enum EventKind {
         /// Whether it lasted past the tolerance (a failure) or not.
         failed: bool,
     },
+    /// An actuator hit its limit again and again, its torque swinging the
+    /// other way between hits, for `duration` s (`hits` hits after the
+    /// first): a bang-bang limit cycle (`run::cycle`).
+    LimitCycle {
+        side: ArmSide,
+        joint: LinkIndex,
+        duration: f64,
+        hits: u32,
+        limit: f64,
+    },
     /// A relative joint angle left its range.
     JointLimit {
         side: ArmSide,
@@ -88,6 +98,7 @@ impl EventKind {
             EventKind::ContactLost { .. } => "contact_lost",
             EventKind::Dropped { .. } => "dropped",
             EventKind::Saturated { .. } => "saturated",
+            EventKind::LimitCycle { .. } => "limit_cycle",
             EventKind::JointLimit { .. } => "joint_limit",
             EventKind::TrackingLost { .. } => "tracking",
             EventKind::Jammed { .. } => "jammed",
@@ -108,6 +119,8 @@ pub struct Tolerances {
     pub contact_loss: f64,
     /// Time an actuator may stay saturated, s.
     pub saturation: f64,
+    /// Time an actuator may keep hitting its limit in a cycle, s.
+    pub limit_cycle: f64,
     /// Shortfall of an insertion, m.
     pub jam: f64,
     /// Depth of a link inside an obstacle, m.
@@ -121,6 +134,7 @@ impl Default for Tolerances {
             tracking: 0.02,
             contact_loss: 0.02,
             saturation: 0.1,
+            limit_cycle: 0.1,
             jam: 5e-3,
             collision: 2e-3,
         }

@@ -11,6 +11,7 @@
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 pub mod config;
+pub mod cycle;
 pub mod event;
 pub mod metrics;
 pub mod scene;

@@ -12,16 +12,19 @@ use crate::robot::{ArmSide, LinkId, LinkIndex, Robot};
 pub use crate::program::actual::{Actual, RealPlant, Setting};
 
 /// The robot as it really is: each link's mass as [`RealPlant::link_mass`]
-/// says, its inertia about its centre scaled with it.
+/// says, its inertia about its centre scaled with it, and each joint's
+/// viscous friction as [`RealPlant::joint_damping`] says.
 pub fn actual_robot(robot: &Robot, real: &RealPlant) -> Robot {
     let mut out = *robot;
     for side in ArmSide::BOTH {
         for (l, index) in out.arm_mut(side).links.iter_mut().zip(LinkIndex::ALL) {
-            let mass = real.link_mass(LinkId::new(side, index), l.mass);
+            let link = LinkId::new(side, index);
+            let mass = real.link_mass(link, l.mass);
             if mass != l.mass {
                 l.inertia *= mass / l.mass;
                 l.mass = mass;
             }
+            l.friction = real.joint_damping(link, l.friction);
         }
     }
     out
@@ -87,9 +90,14 @@ pub fn build(program: &Program, robot: &Robot, real: &RealPlant) -> Result<Plant
             )
         })
         .collect();
-    Plant::new(
+    let mut plant = Plant::new(
         &actual_robot(robot, real),
         &objects,
         &fixture_boxes(program, real),
-    )
+    )?;
+    for side in ArmSide::BOTH {
+        let coulomb = LinkIndex::ALL.map(|index| real.joint_friction(LinkId::new(side, index)));
+        plant.set_joint_friction(side, coulomb)?;
+    }
+    Ok(plant)
 }

@@ -3,12 +3,15 @@
 //! ([`TickContext`]). [`super::run`] calls the stages in order:
 //!
 //! 1. [`Runner::begin`]: a phase that starts sets the grip's real friction;
+//!    the joints' disturbances and the actuators' limits are set for the
+//!    tick's time;
 //! 2. [`Runner::sense`]: the arms' state, the tip sensors, where the joints
 //!    and the tips are and how far each tip is from its plan;
 //! 3. [`Runner::coordinate`]: Level III, what each controller is handed;
 //! 4. [`Runner::control`]: Level IV, the controllers' torques;
-//! 5. [`Runner::actuate`]: the actuators saturate them (a non-finite torque
-//!    of either arm is kept, to report);
+//! 5. [`Runner::actuate`]: the actuators take the command of N ticks
+//!    before (`control.delay`; tick 0's over the first N) and saturate it
+//!    (a non-finite torque of either arm is kept, to report);
 //! 6. [`Runner::measure`]: the per-phase meter;
 //! 7. [`Runner::record`]: the trace row;
 //! 8. [`Runner::watch`]: the watchdog's events, and the actuators' errors;
@@ -16,6 +19,8 @@
 //!
 //! Measuring, recording and watching look at the state the tick's torques
 //! were worked out from, before it moves on.
+
+use std::collections::VecDeque;
 
 use nalgebra::{Vector2, Vector3};
 
@@ -29,7 +34,8 @@ use crate::model::ArmModel;
 use crate::plan::{Chain, Plan};
 use crate::plant::{ArmState, Plant, SimError};
 use crate::program::Program;
-use crate::robot::{ArmSide, Links, Robot};
+use crate::program::actual::Setting;
+use crate::robot::{ArmSide, LinkId, LinkIndex, Links, Robot};
 
 /// What a run keeps from tick to tick.
 pub(super) struct Runner<'a> {
@@ -45,6 +51,13 @@ pub(super) struct Runner<'a> {
     pub trace: Option<Trace>,
     /// Whether each phase has set the grip's friction.
     grip_set: Vec<bool>,
+    /// Whether the real plant has joint disturbances or weakened actuators,
+    /// set at every tick.
+    joint_faults: bool,
+    /// The commands on their way to the actuators, the oldest first, and
+    /// how many ticks each waits (`control.delay`).
+    commands: VecDeque<[Vector3<f64>; 2]>,
+    delay: usize,
     /// Plant steps per control period, and their length, s.
     substeps: u64,
     step: f64,
@@ -99,6 +112,7 @@ impl<'a> Runner<'a> {
             .map(|size| size / 2.0)
             .collect();
         let substeps = (s.dt / setup.step).round().max(1.0);
+        let delay = setup.actual.delay_periods(s.dt);
         Ok(Runner {
             plan,
             setup,
@@ -113,6 +127,15 @@ impl<'a> Runner<'a> {
                 ..Trace::default()
             }),
             grip_set: vec![false; plan.phases.len()],
+            joint_faults: setup.actual.given().iter().any(|g| {
+                matches!(
+                    g.actual.setting,
+                    Setting::JointDisturbance { .. } | Setting::TorqueLimitShare { .. }
+                )
+            }),
+            // Room for every command on its way, so that no tick allocates.
+            commands: VecDeque::with_capacity(delay + 2),
+            delay,
             step: s.dt / substeps,
             substeps: substeps as u64,
             steps: 0,
@@ -122,6 +145,18 @@ impl<'a> Runner<'a> {
     /// The first tick of a phase that holds an object sets the grip's
     /// friction: the grasp's, or what the plant really has.
     pub fn begin(&mut self, k: usize) -> Result<(), SetupError> {
+        if self.joint_faults {
+            let (t, real) = (self.plan.samples.time[k], &self.setup.actual);
+            for side in ArmSide::BOTH {
+                let joints = LinkIndex::ALL.map(|index| LinkId::new(side, index));
+                let d = joints.map(|joint| real.disturbance(joint, t));
+                self.plant.set_disturbance(side, Vector3::from(d));
+                for (joint, index) in joints.into_iter().zip(LinkIndex::ALL) {
+                    let share = real.torque_limit_share(joint, t);
+                    self.plant.set_limit_share(side, index, share);
+                }
+            }
+        }
         let index = self.plan.samples.phase[k] as usize;
         let phase = &self.plan.phases[index];
         if let Some(o) = phase.object
@@ -175,10 +210,20 @@ impl<'a> Runner<'a> {
         c.tick = self.coord.control(handed);
     }
 
-    /// The actuators take the torques and saturate them.
+    /// The actuators take the command of `delay` ticks before (tick 0's
+    /// until there is one) and saturate it.
     pub fn actuate(&mut self, c: &mut TickContext) {
+        let command = if self.delay == 0 {
+            c.tick.torques
+        } else {
+            self.commands.push_back(c.tick.torques);
+            if self.commands.len() > self.delay + 1 {
+                self.commands.pop_front();
+            }
+            self.commands.front().copied().unwrap_or(c.tick.torques)
+        };
         for side in ArmSide::BOTH {
-            c.actuator[side] = self.plant.set_torques(side, c.tick.torques[side]).err();
+            c.actuator[side] = self.plant.set_torques(side, command[side]).err();
             c.applied[side] = self.plant.applied_torques(side);
         }
     }

@@ -6,6 +6,7 @@
 
 use nalgebra::Vector2;
 
+use super::cycle::Cycle;
 use super::event::{Event, EventKind, Tolerances};
 use crate::coord::Tick;
 use crate::model::ArmModel;
@@ -64,6 +65,8 @@ pub struct Watch<'a> {
     off_contact: [f64; 2],
     /// How long each actuator has been at its limit, s.
     saturated_for: Links<f64>,
+    /// Each actuator's hits of its limit.
+    cycles: Links<Cycle>,
     /// Per arm, how far its links may still move before the collision
     /// check needs another look, m.
     clear_for: [f64; 2],
@@ -107,6 +110,7 @@ impl<'a> Watch<'a> {
             hold: None,
             off_contact: [0.0; 2],
             saturated_for: Links::default(),
+            cycles: Links::default(),
             clear_for: [0.0; 2],
             events: Vec::new(),
         }
@@ -187,10 +191,26 @@ impl<'a> Watch<'a> {
     }
 
     fn saturation(&mut self, index: usize, t: f64, dt: f64, side: ArmSide, plant: &Plant) {
-        let limits = self.models[side].torque_limits();
+        // The limits as they are now (an actuator may have weakened).
+        let limits = plant.torque_limits(side);
         let flags = plant.saturated(side);
+        let applied = plant.applied_torques(side);
         for joint in LinkIndex::ALL {
             let link = LinkId::new(side, joint);
+            let tolerance = self.tolerances.limit_cycle;
+            let cycle = &mut self.cycles[link];
+            if let Some(found) = cycle.look(t, applied[joint], flags[joint], tolerance) {
+                let kind = EventKind::LimitCycle {
+                    side,
+                    joint,
+                    duration: found.duration,
+                    hits: found.hits,
+                    limit: limits[joint],
+                };
+                self.push(index, t, kind);
+            }
+            // A hit of a cycle is the cycle's, not a warning of its own.
+            let cycling = self.cycles[link].cycling();
             let before = self.saturated_for[link];
             if flags[joint] {
                 self.saturated_for[link] += dt;
@@ -206,7 +226,7 @@ impl<'a> Watch<'a> {
                     self.push(index, t, kind);
                 }
             } else {
-                if before > 0.0 && before <= self.tolerances.saturation {
+                if before > 0.0 && before <= self.tolerances.saturation && !cycling {
                     let kind = EventKind::Saturated {
                         side,
                         joint,
