@@ -57,6 +57,10 @@ fn stepping_a_stack_on_a_table_and_reading_sensors_does_not_allocate() {
             },
         );
     }
+    // Coulomb friction and a disturbance on, a weakened actuator.
+    plant
+        .set_joint_friction(ArmSide::Right, [0.5, 0.5, 0.5])
+        .unwrap_or_else(|e| panic!("{e}"));
     let mut steps = 0;
     // The counter itself works: a Vec allocates.
     let probe = allocations();
@@ -67,6 +71,8 @@ fn stepping_a_stack_on_a_table_and_reading_sensors_does_not_allocate() {
     for integrator in [Integrator::Rk4, Integrator::Euler] {
         plant.set_integrator(integrator);
         for _ in 0..1000 {
+            plant.set_disturbance(ArmSide::Right, Vector3::new(0.5, -0.2, 0.1));
+            plant.set_limit_share(ArmSide::Left, duet::robot::LinkIndex::SECOND, 0.5);
             if plant
                 .set_torques(ArmSide::Left, Vector3::new(1.0, 2.0, 3.0))
                 .is_ok()

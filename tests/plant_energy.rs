@@ -177,3 +177,57 @@ fn energy_rate_is_actuator_power_minus_friction_at_every_instant() {
         "dE/dt − P off by {worst} W of {scale} W"
     );
 }
+
+#[test]
+fn coulomb_friction_dissipates_and_a_disturbance_does_work_at_every_instant() {
+    let mut plant = Plant::new(&Robot::dual_planar(), &[], &[]).unwrap_or_else(|e| panic!("{e}"));
+    plant.set_arm(ArmSide::Left, state([1.0, -0.5, 2.0], [0.0, 1.0, -2.0]));
+    plant.set_arm(ArmSide::Right, state([0.3, 0.8, 1.2], [0.5, -0.2, 0.05]));
+    plant
+        .set_joint_friction(ArmSide::Left, [0.8, 0.0, 0.3])
+        .unwrap_or_else(|e| panic!("{e}"));
+    plant
+        .set_joint_friction(ArmSide::Right, [0.5, 0.5, 0.5])
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        plant
+            .set_joint_friction(ArmSide::Left, [0.1, -0.2, 0.0])
+            .is_err()
+    );
+    assert!(
+        plant
+            .set_joint_friction(ArmSide::Left, [f64::NAN, 0.0, 0.0])
+            .is_err()
+    );
+    for side in ArmSide::BOTH {
+        plant
+            .set_torques(side, Vector3::new(8.0, -4.0, 1.0))
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+    plant.set_disturbance(ArmSide::Right, Vector3::new(-3.0, 2.0, 0.4));
+    let dt = 1e-4;
+    let (mut worst, mut scale) = (0.0f64, 0.0f64);
+    let mut energies = vec![plant.energy().total()];
+    let mut rates = vec![plant.power()];
+    for _ in 0..2000 {
+        plant.step(dt).unwrap_or_else(|e| panic!("{e}"));
+        energies.push(plant.energy().total());
+        rates.push(plant.power());
+    }
+    let mut disturbance = 0.0f64;
+    for k in 1..energies.len() - 1 {
+        let de_dt = (energies[k + 1] - energies[k - 1]) / (2.0 * dt);
+        let r = rates[k];
+        let p = r.actuator + r.disturbance - r.dissipated;
+        worst = worst.finite_max((de_dt - p).abs());
+        scale = scale.finite_max(r.actuator.abs() + r.disturbance.abs() + r.dissipated);
+        disturbance = disturbance.finite_max(r.disturbance.abs());
+        // Coulomb friction only ever takes energy (no viscous friction here).
+        assert!(r.dissipated >= 0.0, "{r:?}");
+    }
+    assert!(disturbance > 0.1, "the disturbance did no work");
+    assert!(
+        worst < 1e-5 * scale,
+        "dE/dt − P off by {worst} W of {scale} W"
+    );
+}
