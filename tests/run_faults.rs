@@ -229,8 +229,8 @@ fn a_delayed_command_reaches_the_actuators_whole_periods_later() {
                 }
                 // Until a command has come through, tick 0's.
                 let first: f64 = (j..3).map(|i| u[i][0]).sum();
-                for k in 0..n {
-                    worst = (tau[k] - first).abs().finite_max(worst);
+                for applied in &tau[..n] {
+                    worst = (applied - first).abs().finite_max(worst);
                 }
             }
         }

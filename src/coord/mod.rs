@@ -86,6 +86,18 @@ impl Readings {
 /// loop's shift (docs/control.md, "A force sensor that stops").
 pub const STALE_TIMEOUT: f64 = 0.02;
 
+/// What Level III read at one tick.
+#[derive(Debug, Clone, Copy)]
+struct Read {
+    /// The arms as the encoders read them.
+    readings: Readings,
+    sensed: [Reading; 2],
+    /// Whether each arm's force fed forward is the plan's.
+    fallback: [bool; 2],
+    /// The force fed forward of each arm, N.
+    fed: [Vector2<f64>; 2],
+}
+
 /// What Level III hands the controllers at one tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Handed {
@@ -127,9 +139,6 @@ pub struct Tick {
     pub reference: Links<f64>,
     /// The force sensors' readings.
     pub sensed: [Reading; 2],
-    /// Whether each arm fed the plan's force forward in place of a stale
-    /// reading.
-    pub fallback: [bool; 2],
     /// Mean normal force of the two tips on the held object, N.
     pub squeeze: f64,
     /// The grip loop's shift of both tips into the object, m.
@@ -223,23 +232,19 @@ impl<'p> Coordinator<'p> {
         self.control(&handed)
     }
 
-    /// Level III at sample `k`: reads the force sensors, runs the grip
-    /// loop, and works out what each controller is handed.
-    pub fn coordinate(&mut self, k: usize, truth: &Readings) -> Handed {
+    /// What Level III reads at sample `k` of the plant whose state is
+    /// `truth`: the encoders (or the state as it is, when they are exact),
+    /// the force sensors, and the force to feed forward of each arm: its
+    /// reading through the filter, or the plan's where the reading has
+    /// been stale for longer than [`STALE_TIMEOUT`].
+    fn read(&mut self, k: usize, truth: &Readings) -> Read {
         let s = &self.plan.samples;
         let t = s.time[k];
-        let phase_index = s.phase[k] as usize;
-        let phase = &self.plan.phases[phase_index];
-        let measured;
         let readings = match self.encoders.as_mut() {
-            Some(encoders) => {
-                measured = Readings::new(encoders.read(&truth.arms), truth.tips);
-                &measured
-            }
-            None => truth,
+            Some(encoders) => Readings::new(encoders.read(&truth.arms), truth.tips),
+            None => *truth,
         };
         let sensed = ArmSide::each(|side| self.sensors[side].read(t, &readings.tips[side]));
-        // A stale reading is fed forward for STALE_TIMEOUT, then the plan's.
         let fallback = ArmSide::each(|side| {
             let since = &mut self.stale_since[side];
             if !sensed[side].stale {
@@ -248,18 +253,39 @@ impl<'p> Coordinator<'p> {
             }
             t - *since.get_or_insert(t) > STALE_TIMEOUT
         });
-        // The force fed forward: each reading through its low-pass, or the
-        // plan's where the reading went stale.
         let fed = ArmSide::each(|side| {
             let filter = &mut self.filters[side];
             if fallback[side] {
                 let planned = Vector2::from(s.arms[side].contact[k]);
+                // So that the filter resumes from what was fed.
                 filter.set(planned);
                 planned
             } else {
                 filter.update(sensed[side].force)
             }
         });
+        Read {
+            readings,
+            sensed,
+            fallback,
+            fed,
+        }
+    }
+
+    /// Level III at sample `k`: reads the sensors, runs the grip loop, and
+    /// works out what each controller is handed.
+    pub fn coordinate(&mut self, k: usize, truth: &Readings) -> Handed {
+        let s = &self.plan.samples;
+        let t = s.time[k];
+        let phase_index = s.phase[k] as usize;
+        let phase = &self.plan.phases[phase_index];
+        let Read {
+            readings,
+            sensed,
+            fallback,
+            fed,
+        } = self.read(k, truth);
+        let readings = &readings;
         let held = phase.object.map(|o| o.object);
         let on_held = |r: &Reading| match (held, r.object) {
             (Some(h), Some(o)) if h == o => r.normal.max(0.0),
@@ -372,7 +398,6 @@ impl<'p> Coordinator<'p> {
     pub fn control(&mut self, handed: &Handed) -> Tick {
         let mut tick = Tick {
             sensed: handed.sensed,
-            fallback: handed.fallback,
             squeeze: handed.squeeze,
             shift: handed.shift,
             ..Tick::default()

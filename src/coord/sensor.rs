@@ -153,7 +153,7 @@ pub struct Encoders {
 /// The stream of the encoders' noise, apart from the force sensors'
 /// (`Rng::new(2s)`, `Rng::new(2s + 1)`): `Rng::stream(seed, ENCODER_STREAM
 /// + arm)`.
-const ENCODER_STREAM: u64 = 0x656e_636f_6465_72;
+const ENCODER_STREAM: u64 = 0x0065_6e63_6f64_6572;
 
 impl Encoders {
     /// Encoders read every control `period` s, their noise seeded by `seed`.

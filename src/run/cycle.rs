@@ -102,10 +102,14 @@ mod tests {
     fn a_torque_that_swings_between_hits_of_its_limit_is_a_cycle_past_the_tolerance() {
         // +limit, −28 N·m, +limit, ... (a joint PD tuned too fast).
         let period_two = |k: usize| if k % 2 == 0 { 60.0 } else { -28.0 };
-        let (k, found) = feed(period_two, 1000, 50.0).expect("a cycle");
-        assert_eq!(k, 102, "{found:?}");
-        assert!((found.duration - 0.102).abs() < 1e-12, "{found:?}");
-        assert_eq!(found.hits, 51);
+        let found = feed(period_two, 1000, 50.0);
+        assert_eq!(
+            found.map(|(k, f)| (k, f.hits)),
+            Some((102, 51)),
+            "{found:?}"
+        );
+        let duration = found.map_or(f64::NAN, |(_, f)| f.duration);
+        assert!((duration - 0.102).abs() < 1e-12, "{duration}");
         // Bang-bang between both limits at 20 Hz.
         let square = |k: usize| if (k / 25) % 2 == 0 { 60.0 } else { -60.0 };
         assert!(feed(square, 1000, 50.0).is_some());
