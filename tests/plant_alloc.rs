@@ -94,3 +94,60 @@ fn stepping_a_stack_on_a_table_and_reading_sensors_does_not_allocate() {
         after - before
     );
 }
+
+#[test]
+fn a_control_tick_with_imperfect_sensors_does_not_allocate() {
+    use duet::coord::{Coordinator, Readings};
+    use duet::model::ArmModel;
+    use duet::program::actual::{Actual, Given, Origin, Setting};
+    use duet::run::config::{Choices, setup};
+
+    let robot = Robot::dual_planar();
+    let path = format!("{}/tasks/pick_and_place.task", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(path).expect("read script");
+    let program = duet::lang::check(&text, duet::lang::Context::default())
+        .program
+        .expect("checks clean");
+    let plan = duet::plan::plan(&program, &robot).plan;
+    // Noisy, quantized encoders, a noisy force sensor that stops at 5 s.
+    let real = [
+        (Setting::JointNoise, 1e-4, None),
+        (Setting::JointResolution, 1e-4, None),
+        (Setting::ForceNoise, 0.5, None),
+        (Setting::ForceDropout, 5.0, None),
+    ];
+    let choices = Choices {
+        actual: real
+            .iter()
+            .enumerate()
+            .map(|(i, &(setting, value, at))| Given {
+                actual: Actual { setting, value, at },
+                origin: Origin::CommandLine(i),
+            })
+            .collect(),
+        ..Choices::default()
+    };
+    let run_setup = setup(&program, &plan, &choices);
+    let models = ArmSide::BOTH.map(|s| ArmModel::of(&robot, s));
+    let mut coord = Coordinator::new(&plan, models, run_setup.coord.clone());
+    let s = &plan.samples;
+    let before = allocations();
+    // Through the carry and past the dropout's 20 ms.
+    for k in 4000..5100 {
+        let readings = Readings::new(
+            [0, 1].map(|a| ArmState {
+                theta: s.arms[a].theta[k].into(),
+                omega: s.arms[a].omega[k].into(),
+            }),
+            Default::default(),
+        );
+        std::hint::black_box(coord.tick(k, &readings));
+    }
+    let after = allocations();
+    assert_eq!(
+        after - before,
+        0,
+        "{} allocations in 1100 ticks",
+        after - before
+    );
+}
