@@ -89,8 +89,9 @@ pub const STALE_TIMEOUT: f64 = 0.02;
 /// What Level III read at one tick.
 #[derive(Debug, Clone, Copy)]
 struct Read {
-    /// The arms as the encoders read them.
-    readings: Readings,
+    /// The arms as the encoders read them; `None`: as they are (exact
+    /// encoders), not copied.
+    measured: Option<Readings>,
     sensed: [Reading; 2],
     /// Whether each arm's force fed forward is the plan's.
     fallback: [bool; 2],
@@ -240,11 +241,11 @@ impl<'p> Coordinator<'p> {
     fn read(&mut self, k: usize, truth: &Readings) -> Read {
         let s = &self.plan.samples;
         let t = s.time[k];
-        let readings = match self.encoders.as_mut() {
-            Some(encoders) => Readings::new(encoders.read(&truth.arms), truth.tips),
-            None => *truth,
-        };
-        let sensed = ArmSide::each(|side| self.sensors[side].read(t, &readings.tips[side]));
+        let measured = self
+            .encoders
+            .as_mut()
+            .map(|encoders| Readings::new(encoders.read(&truth.arms), truth.tips));
+        let sensed = ArmSide::each(|side| self.sensors[side].read(t, &truth.tips[side]));
         let fallback = ArmSide::each(|side| {
             let since = &mut self.stale_since[side];
             if !sensed[side].stale {
@@ -265,7 +266,7 @@ impl<'p> Coordinator<'p> {
             }
         });
         Read {
-            readings,
+            measured,
             sensed,
             fallback,
             fed,
@@ -280,12 +281,12 @@ impl<'p> Coordinator<'p> {
         let phase_index = s.phase[k] as usize;
         let phase = &self.plan.phases[phase_index];
         let Read {
-            readings,
+            measured,
             sensed,
             fallback,
             fed,
         } = self.read(k, truth);
-        let readings = &readings;
+        let readings = measured.as_ref().unwrap_or(truth);
         let held = phase.object.map(|o| o.object);
         let on_held = |r: &Reading| match (held, r.object) {
             (Some(h), Some(o)) if h == o => r.normal.max(0.0),
