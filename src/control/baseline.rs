@@ -1,8 +1,9 @@
 //! The two baselines the sliding-mode law is measured against, in the same
 //! framework: independent joint PD with gravity compensation (each joint
 //! sees its own relative angle; gravity from the arm's measured pose), and
-//! centralized computed torque (the whole arm's nominal model and the
-//! planned tip force). Both act on one arm and return joint torques.
+//! centralized computed torque (the whole arm's nominal model and the tip
+//! force Level III hands it: the sensor's or the plan's). Both act on one
+//! arm and return joint torques.
 
 use nalgebra::Vector3;
 
@@ -18,7 +19,8 @@ pub struct ArmInput {
     pub theta_ref: Vector3<f64>,
     pub omega_ref: Vector3<f64>,
     pub alpha_ref: Vector3<f64>,
-    /// The planned force on the tip, N (computed torque only).
+    /// The force on the tip to feed forward, N (computed torque only): the
+    /// filtered reading or the plan's, as Level III chooses.
     pub tip_force: [f64; 2],
 }
 
@@ -71,7 +73,7 @@ impl JointPd {
 }
 
 /// Computed torque: T = inverse dynamics of θ̈_ref + K_d·ė + K_p·e with the
-/// nominal model, the measured state and the planned tip force.
+/// nominal model, the measured state and the tip force it is handed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ComputedTorque {
     kp: f64,
