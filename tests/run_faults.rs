@@ -376,17 +376,28 @@ fn a_joint_pd_tuned_too_fast_fails_in_a_limit_cycle() {
 
 #[test]
 fn vss_carries_the_crate_against_unmodelled_friction_on_every_joint() {
+    // Declared, the friction is in the interaction bound: the switching
+    // gain covers it on every link.
+    let mut ranges = vec!["links.mass 0.5 to 1.5".to_string()];
     let mut args = Vec::new();
     for arm in ["left", "right"] {
         for j in 1..=3 {
+            ranges.push(format!("{arm}.j{j}.friction 0 Nm to 0.5 Nm"));
             args.push("--set".to_string());
             args.push(format!("{arm}.j{j}.friction=0.5Nm"));
         }
     }
-    args.extend(["--set".into(), "vss.margin=1".into()]);
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let r = run(&[], &args);
-    assert_eq!(status(&r), "ok", "{:#}", r.summary);
-    let error = r.summary["final_object_error_m"].as_f64().expect("error");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let base = std::fs::read_to_string(root().join("tasks/pick_and_place.task")).expect("read");
+    let block: String = ranges.iter().map(|l| format!("  {l}\n")).collect();
+    let script = format!("uncertainty {{\n{block}}}\n{base}");
+    std::fs::write(dir.path().join("p.task"), script).expect("write");
+    let mut all = vec!["run", "p.task", "--format", "json"];
+    all.extend(args.iter().map(String::as_str));
+    let r = duet_in(dir.path(), &all, None);
+    let summary: Value = serde_json::from_slice(&r.stdout_bytes)
+        .unwrap_or_else(|e| panic!("no JSON ({e}): {}", r.stderr));
+    assert_eq!(summary["status"], "ok", "{summary:#}");
+    let error = summary["final_object_error_m"].as_f64().expect("error");
     assert!(error < 1e-3, "{error} m");
 }

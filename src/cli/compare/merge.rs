@@ -10,9 +10,9 @@ use std::path::{Path, PathBuf};
 use duet::report::compare::{Comparison, Row};
 
 use super::super::grid::{self, Fingerprint, MAX_CASES};
+use super::super::outdir::Access;
 use super::super::{Context, ExitStatus, output};
 use super::{CompareArgs, finish, open_out};
-use super::super::outdir::Access;
 
 /// One line of a shard file, as `--shard` writes it.
 #[derive(serde::Deserialize)]
@@ -102,10 +102,6 @@ fn named(files: &[PathBuf]) -> String {
 }
 
 pub fn merge(ctx: &Context, args: &CompareArgs) -> ExitStatus {
-    let out = match open_out(args, Access::Alone) {
-        Ok(out) => out,
-        Err(status) => return status,
-    };
     let files = match shard_files(&args.merge) {
         Ok(f) => f,
         Err(status) => return status,
@@ -255,6 +251,12 @@ pub fn merge(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         drawn,
         rows,
         summary: Vec::new(),
+    };
+    // Taken once the shards are found to make one grid: a refused merge
+    // touches nothing.
+    let out = match open_out(args, Access::Alone) {
+        Ok(out) => out,
+        Err(status) => return status,
     };
     finish(ctx, args, out.as_ref(), comparison)
 }
