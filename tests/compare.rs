@@ -182,7 +182,13 @@ fn a_block_setting_is_swept_each_value_with_its_own_plan_as_duet_run_plans_it() 
         ]);
         assert!(json.starts_with('{'), "{err}");
         for (i, name) in names.iter().enumerate().take(10).skip(5) {
-            let run: f64 = number_text(&json, name).parse().unwrap();
+            // A figure the run never measured is null there and empty here.
+            let text = number_text(&json, name);
+            if text == "null" {
+                assert_eq!(row[i], "", "{sets:?} {name}");
+                continue;
+            }
+            let run: f64 = text.parse().unwrap();
             let compared: f64 = row[i].parse().unwrap();
             assert_eq!(compared.to_bits(), run.to_bits(), "{sets:?} {name}");
         }

@@ -32,13 +32,18 @@ fn phases(summary: &Value) -> &Vec<Value> {
     summary["phases"].as_array().expect("phases")
 }
 
-/// The worst tip error over the phases that carry the object.
+/// The worst tip error over the phases that carry the object; infinite
+/// when the run failed before it carried the object the whole way (a phase
+/// never reached has no figures).
 fn carry_error(summary: &Value) -> f64 {
-    let carried: Vec<f64> = phases(summary)
+    let carried: Option<Vec<f64>> = phases(summary)
         .iter()
         .filter(|p| matches!(p["name"].as_str(), Some("lift" | "move" | "place")))
-        .map(|p| num(p, "max_tip_error_m"))
+        .map(|p| p["max_tip_error_m"].as_f64())
         .collect();
+    let Some(carried) = carried else {
+        return f64::INFINITY;
+    };
     assert!(!carried.is_empty(), "no carrying phase");
     carried.iter().fold(0.0, |a, &b| a.finite_max(b))
 }

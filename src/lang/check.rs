@@ -6,6 +6,7 @@ use super::diag::{self, Diagnostic};
 use super::lower;
 use super::real;
 use super::resolve;
+use super::steps;
 use super::syntax;
 use crate::program::Program;
 use crate::program::uncertainty::Uncertainty;
@@ -58,7 +59,7 @@ pub fn check_with(
     });
     let tasks = lower::lower(&world, ctx, &mut diagnostics);
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
-    let program = ok.then(|| Program {
+    let mut program = ok.then(|| Program {
         robot: world.robot.clone(),
         objects: world.objects.iter().flatten().cloned().collect(),
         fixtures: world.fixtures.iter().flatten().cloned().collect(),
@@ -74,6 +75,12 @@ pub fn check_with(
     // The real plant against the set is judged on the checked program.
     if let Some(p) = &program {
         diagnostics.extend(real::outside(p, &ctx));
+        // The step is judged against the plant the program describes.
+        let step = steps::check(p, &ctx.robot(), world.settings.span("", "step"));
+        if !step.is_empty() {
+            diagnostics.extend(step);
+            program = None;
+        }
     }
     diag::sort(&mut diagnostics);
     diagnostics.dedup();

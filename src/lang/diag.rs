@@ -373,6 +373,20 @@ pub enum Error {
         step: f64,
         control_period: f64,
     },
+    /// The step is larger than the lightest object's contacts take stably
+    /// (`largest`, s).
+    UnstableStep {
+        step: f64,
+        object: String,
+        mass: f64,
+        largest: f64,
+    },
+    /// The run would take more than `limit` plant steps.
+    TooManySteps {
+        step: f64,
+        duration: f64,
+        limit: f64,
+    },
     BothArmsOnePoint,
     NoTask,
     EmptyTask {
@@ -573,6 +587,8 @@ impl Error {
             Error::DuplicateClause { .. } => "duet::clause::duplicate",
             Error::DuplicateBlock { .. } => "duet::block::duplicate",
             Error::ControlRate { .. } => "duet::sim::rate",
+            Error::UnstableStep { .. } => "duet::sim::unstable",
+            Error::TooManySteps { .. } => "duet::sim::steps",
             Error::BothArmsOnePoint => "duet::approach::one_point",
             Error::NoTask => "duet::task::none",
             Error::EmptyTask { .. } => "duet::task::empty",

@@ -24,6 +24,7 @@ pub mod robot_line;
 pub mod set;
 pub(crate) mod settings;
 pub mod source;
+pub(crate) mod steps;
 pub(crate) mod suggest;
 pub mod syntax;
 pub(crate) mod units;

@@ -336,10 +336,18 @@ pub fn read_sets(line: &CommandLine, program: &Program) -> Result<Sets, Vec<Diag
     }
     if let Some(span) = rates
         && found.is_empty()
-        && let Some(error) =
-            settings::rate_error(&settings::changed(&program.settings, &out.settings))
     {
-        found.push(Diagnostic::new(error, span));
+        let changed = settings::changed(&program.settings, &out.settings);
+        let errors = [
+            settings::rate_error(&changed),
+            super::steps::count_error(program, &changed.sim),
+        ];
+        found.extend(
+            errors
+                .into_iter()
+                .flatten()
+                .map(|e| Diagnostic::new(e, span)),
+        );
     }
     finish(out, found)
 }

@@ -27,7 +27,7 @@ pub use reference::ReferenceModel;
 pub use sample::{ArmTrack, PhaseStats, Samples};
 
 use crate::model::ArmModel;
-use crate::program::{PathKind, Program};
+use crate::program::{ObjectId, PathKind, Pose, Program};
 use crate::robot::{ArmSide, LinkIndex, Links, Robot};
 use path::{Profile, SETTLE};
 
@@ -37,7 +37,7 @@ pub const MAX_SAMPLES: usize = 600_000;
 /// Longest a plan may last, s: ten minutes, whatever the control rate (the
 /// checks look every [`sample::CHECK_PERIOD`], so as many checks as the
 /// samples of [`MAX_SAMPLES`] at 1 kHz).
-pub const MAX_DURATION: f64 = 600.0;
+pub const MAX_DURATION: f64 = crate::program::settings::LONGEST_PLAN;
 
 /// A plan: its phases with their figures, and its samples.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,6 +63,28 @@ pub struct Plan {
 impl Plan {
     pub fn duration(&self) -> f64 {
         self.phases.last().map_or(0.0, |p| p.end)
+    }
+
+    /// The last object the plan moves, the last phase that holds it, and
+    /// where the plan leaves it: where it comes to rest once let go (a
+    /// release above a support or inside a hole above its floor is planned
+    /// as the fall to where it lands, sunk into its support), or where the
+    /// last phase holds it if it is never let go. The run is judged against
+    /// this pose, and the report prints it.
+    pub fn final_object(&self) -> Option<FinalObject> {
+        let (phase, motion) = self
+            .phases
+            .iter()
+            .enumerate()
+            .rev()
+            .find_map(|(i, p)| p.object.map(|o| (i, o)))?;
+        let last = self.phases.last()?;
+        let pose = last.scene.get(motion.object).copied().unwrap_or(motion.to);
+        Some(FinalObject {
+            object: motion.object,
+            phase,
+            pose,
+        })
     }
 
     /// What the sampler works out for arm `arm` but does not keep, at every
@@ -97,6 +119,15 @@ pub fn closest_to_limit(peaks: &[f64; 3], limits: &[f64; 3]) -> (LinkIndex, f64)
         .fold((LinkIndex::FIRST, f64::NEG_INFINITY), |a, b| {
             if b.1 > a.1 { b } else { a }
         })
+}
+
+/// See [`Plan::final_object`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FinalObject {
+    pub object: ObjectId,
+    /// The index of the last phase that holds it.
+    pub phase: usize,
+    pub pose: Pose,
 }
 
 /// See [`Plan::unkept`].

@@ -224,6 +224,31 @@ pub struct SimSettings {
     pub integrator: IntegratorChoice,
 }
 
+/// Longest a plan may last, s: ten minutes (the planner's limit,
+/// `plan::MAX_DURATION`).
+pub const LONGEST_PLAN: f64 = 600.0;
+
+/// Most plant integration steps a run may take: ten minutes (the longest
+/// plan) at a step of 10 µs. About 4.5·10¹¹ instructions, minutes of work;
+/// a smaller step over a long plan is rejected by the check.
+pub const MAX_PLANT_STEPS: f64 = 6e7;
+
+impl SimSettings {
+    /// The largest step at which the plant integrates a body of `mass` (kg)
+    /// in a contact of `stiffness` (N/m) stably: a spring on an effective
+    /// mass m_eff needs h < c·√(m_eff / k), c = 2.785 for RK4 (where its
+    /// stability region meets the imaginary axis) and 2 for semi-implicit
+    /// Euler; m_eff = m / 4 is a rectangle's smallest effective mass, at a
+    /// corner, 1 / (1/m + r²/I) (docs/dynamics.md, "The step").
+    pub fn stable_step(&self, mass: f64, stiffness: f64) -> f64 {
+        let c = match self.integrator {
+            IntegratorChoice::Rk4 => 2.785,
+            IntegratorChoice::Euler => 2.0,
+        };
+        c * (mass / 4.0 / stiffness).sqrt()
+    }
+}
+
 /// `sim { integrator: ... }`: how the plant advances its state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum IntegratorChoice {

@@ -91,10 +91,10 @@ impl Row {
                 Status::Failed => RowStatus::Failed,
             },
             final_object_error_m: s.final_object_error_m,
-            max_tracking_error_rad: Some(s.overall.max_tracking_error_rad),
-            rms_force_error_n: Some(s.overall.rms_force_error_n),
-            chattering_nm_per_s: Some(s.overall.chattering_nm_per_s),
-            peak_torque_nm: Some(s.overall.peak_torque_nm),
+            max_tracking_error_rad: s.overall.max_tracking_error_rad,
+            rms_force_error_n: s.overall.rms_force_error_n,
+            chattering_nm_per_s: s.overall.chattering_nm_per_s,
+            peak_torque_nm: s.overall.peak_torque_nm,
             reason,
         }
     }

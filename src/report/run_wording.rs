@@ -25,7 +25,8 @@ pub fn code(kind: &EventKind) -> &'static str {
         EventKind::TrackingLost { .. } => "duet::run::tracking",
         EventKind::Jammed { .. } => "duet::run::jammed",
         EventKind::Collision { .. } => "duet::run::collision",
-        EventKind::Diverged(_) => "duet::run::diverged",
+        EventKind::Diverged(_) | EventKind::Runaway { .. } => "duet::run::diverged",
+        EventKind::OffTarget { .. } => "duet::run::off_target",
     }
 }
 
@@ -158,6 +159,44 @@ pub fn describe(kind: &EventKind, time: f64) -> Wording {
             format!("the simulation failed: {}", sim_error(e)),
             format!("diverged at {}", at(time)),
             Some("use a smaller `sim { step }`, or lower the controller's gains".into()),
+        ),
+        EventKind::Runaway {
+            object,
+            speed,
+            limit,
+            above,
+        } => w(
+            if *above > 0.0 {
+                format!(
+                    "the simulation diverged: `{object}` rose to {} above the highest an arm can lift it",
+                    mm(*above)
+                )
+            } else {
+                format!(
+                    "the simulation diverged: `{object}` moved at {} m/s, faster than anything in the cell moves it ({} m/s)",
+                    round(*speed, 1),
+                    round(*limit, 1)
+                )
+            },
+            format!("diverged at {}", at(time)),
+            Some("the step is too large for the object's contacts: use a smaller `sim { step }` (docs/dynamics.md, \"The step\"), or a heavier object".into()),
+        ),
+        EventKind::OffTarget {
+            object,
+            error_m,
+            error_rad,
+            tolerance_m,
+            tolerance_rad,
+        } => w(
+            format!(
+                "`{object}` ended {} and {}° from where the plan leaves it (the tolerance is {} and {}°)",
+                mm(*error_m),
+                round(error_rad.to_degrees(), 2),
+                mm(*tolerance_m),
+                round(tolerance_rad.to_degrees(), 1)
+            ),
+            format!("off target at {}", at(time)),
+            Some("the object did not come to rest where the plan puts it: check where it is let go (over a support, level, and not over an edge), and the real plant's sizes and masses".into()),
         ),
     }
 }

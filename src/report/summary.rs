@@ -46,37 +46,46 @@ pub struct Summary {
 /// The figures of a whole run, from its phases' figures: the largest
 /// tracking error and torque of any phase; the RMS force error and the
 /// chattering over the time the run spent in each phase (the RMS over the
-/// phases that hold an object).
+/// phases that hold an object). A figure no phase measured is `None`
+/// (`null`), never 0.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Overall {
-    pub max_tracking_error_rad: f64,
-    pub rms_force_error_n: f64,
-    pub chattering_nm_per_s: f64,
-    pub peak_torque_nm: f64,
+    pub max_tracking_error_rad: Option<f64>,
+    pub rms_force_error_n: Option<f64>,
+    pub chattering_nm_per_s: Option<f64>,
+    pub peak_torque_nm: Option<f64>,
 }
 
 impl Overall {
-    /// The figures of phases run until `sim_time`.
+    /// The figures of the phases the run measured until `sim_time`.
     pub fn of(phases: &[PhaseJson], sim_time: f64) -> Overall {
         let mut o = Overall::default();
         let (mut force, mut held, mut variation, mut time) = (0.0, 0.0, 0.0, 0.0);
+        // A NaN must show, not vanish behind a max.
+        let max = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) => Some(nan_max(a, b)),
+            (a, b) => a.or(b),
+        };
         for p in phases {
-            // A NaN must show, not vanish behind a max.
-            o.max_tracking_error_rad = nan_max(o.max_tracking_error_rad, p.max_tracking_error_rad);
-            o.peak_torque_nm = nan_max(o.peak_torque_nm, p.peak_torque_nm);
+            o.max_tracking_error_rad = max(o.max_tracking_error_rad, p.max_tracking_error_rad);
+            o.peak_torque_nm = max(o.peak_torque_nm, p.peak_torque_nm);
             let w = (p.end_s.min(sim_time) - p.start_s).max(0.0);
-            variation += p.chattering_nm_per_s * w;
-            time += w;
-            if p.rms_force_n > 0.0 {
-                force += p.rms_force_error_n * p.rms_force_error_n * w;
+            if let Some(c) = p.chattering_nm_per_s {
+                variation += c * w;
+                time += w;
+            }
+            if let (Some(e), Some(want)) = (p.rms_force_error_n, p.rms_force_n)
+                && want > 0.0
+            {
+                force += e * e * w;
                 held += w;
             }
         }
         if time > 0.0 {
-            o.chattering_nm_per_s = variation / time;
+            o.chattering_nm_per_s = Some(variation / time);
         }
         if held > 0.0 {
-            o.rms_force_error_n = (force / held).sqrt();
+            o.rms_force_error_n = Some((force / held).sqrt());
         }
         o
     }
@@ -274,14 +283,16 @@ pub struct PhaseJson {
     pub line: usize,
     pub start_s: f64,
     pub end_s: f64,
-    pub max_tracking_error_rad: f64,
-    pub rms_tracking_error_rad: f64,
-    pub max_tip_error_m: f64,
-    pub rms_force_error_n: f64,
-    pub rms_force_n: f64,
-    pub chattering_nm_per_s: f64,
-    pub peak_torque_nm: f64,
-    pub peak_torque_ratio: f64,
+    /// The figures, each `None` (`null`) in a phase the run never measured
+    /// (it failed before, or at t = 0).
+    pub max_tracking_error_rad: Option<f64>,
+    pub rms_tracking_error_rad: Option<f64>,
+    pub max_tip_error_m: Option<f64>,
+    pub rms_force_error_n: Option<f64>,
+    pub rms_force_n: Option<f64>,
+    pub chattering_nm_per_s: Option<f64>,
+    pub peak_torque_nm: Option<f64>,
+    pub peak_torque_ratio: Option<f64>,
 }
 
 #[derive(Debug, Clone, serde::Serialize)]
@@ -312,19 +323,24 @@ pub fn summary(
         .iter()
         .zip(&outcome.figures)
         .enumerate()
-        .map(|(i, (p, f))| PhaseJson {
-            name: p.kind.name(),
-            line: line(i),
-            start_s: p.start,
-            end_s: p.end,
-            max_tracking_error_rad: f.max_tracking_error_rad,
-            rms_tracking_error_rad: f.rms_tracking_error_rad,
-            max_tip_error_m: f.max_tip_error_m,
-            rms_force_error_n: f.rms_force_error_n,
-            rms_force_n: f.rms_force_n,
-            chattering_nm_per_s: f.chattering_nm_per_s,
-            peak_torque_nm: f.peak_torque_nm,
-            peak_torque_ratio: f.peak_torque_ratio,
+        .map(|(i, (p, f))| {
+            // A run that diverged at t = 0 measured nothing.
+            let measured = f.ticks > 0 && outcome.sim_time > 0.0;
+            let figure = |v: f64| measured.then_some(v);
+            PhaseJson {
+                name: p.kind.name(),
+                line: line(i),
+                start_s: p.start,
+                end_s: p.end,
+                max_tracking_error_rad: figure(f.max_tracking_error_rad),
+                rms_tracking_error_rad: figure(f.rms_tracking_error_rad),
+                max_tip_error_m: figure(f.max_tip_error_m),
+                rms_force_error_n: figure(f.rms_force_error_n),
+                rms_force_n: figure(f.rms_force_n),
+                chattering_nm_per_s: figure(f.chattering_nm_per_s),
+                peak_torque_nm: figure(f.peak_torque_nm),
+                peak_torque_ratio: figure(f.peak_torque_ratio),
+            }
         })
         .collect::<Vec<PhaseJson>>();
     let overall = Overall::of(&phases, outcome.sim_time);
@@ -409,33 +425,30 @@ pub fn table(s: &Summary) -> String {
         "", "", "", "s", "s", "mrad", "mrad", "mm", "N (%)", "N·m", "N·m/s"
     );
     for (i, p) in s.phases.iter().enumerate() {
-        let force = if p.rms_force_n > 0.0 {
-            format!(
-                "{:.3} ({:.1})",
-                p.rms_force_error_n,
-                100.0 * p.rms_force_error_n / p.rms_force_n
-            )
-        } else {
-            "-".to_string()
+        let force = match (p.rms_force_error_n, p.rms_force_n) {
+            (Some(e), Some(want)) if want > 0.0 => {
+                format!("{:.3} ({:.1})", e, 100.0 * e / want)
+            }
+            _ => "-".to_string(),
+        };
+        let peak = match (p.peak_torque_nm, p.peak_torque_ratio) {
+            (Some(peak), Some(ratio)) => format!("{peak:.1} ({:.0} %)", 100.0 * (1.0 - ratio)),
+            _ => "-".to_string(),
         };
         let _ = writeln!(
             out,
-            "{:>3}  {:<10} {:>4}  {:>7.3} {:>7.3}  {:>11.3} {:>11.3}  {:>9.3}  {:>11}  {:>15}  {:>12.1}",
+            "{:>3}  {:<10} {:>4}  {:>7.3} {:>7.3}  {:>11} {:>11}  {:>9}  {:>11}  {:>15}  {:>12}",
             i + 1,
             p.name,
             p.line,
             p.start_s,
             p.end_s,
-            p.max_tracking_error_rad * 1e3,
-            p.rms_tracking_error_rad * 1e3,
-            p.max_tip_error_m * 1e3,
+            figure(p.max_tracking_error_rad, 1e3, 3, "-"),
+            figure(p.rms_tracking_error_rad, 1e3, 3, "-"),
+            figure(p.max_tip_error_m, 1e3, 3, "-"),
             force,
-            format!(
-                "{:.1} ({:.0} %)",
-                p.peak_torque_nm,
-                100.0 * (1.0 - p.peak_torque_ratio)
-            ),
-            p.chattering_nm_per_s
+            peak,
+            figure(p.chattering_nm_per_s, 1.0, 1, "-")
         );
     }
     if let (Some(name), Some(e), Some(r), Some(pose)) = (
@@ -458,6 +471,12 @@ pub fn table(s: &Summary) -> String {
     out
 }
 
+/// A figure times `scale` with `digits` decimals, or `none` for a figure
+/// never measured.
+pub fn figure(v: Option<f64>, scale: f64, digits: usize, none: &str) -> String {
+    v.map_or_else(|| none.to_string(), |v| format!("{:.digits$}", v * scale))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -468,14 +487,14 @@ mod tests {
             line: 1,
             start_s: start,
             end_s: end,
-            max_tracking_error_rad: end,
-            rms_tracking_error_rad: 0.0,
-            max_tip_error_m: 0.0,
-            rms_force_error_n: force,
-            rms_force_n: if force > 0.0 { 10.0 } else { 0.0 },
-            chattering_nm_per_s: chatter,
-            peak_torque_nm: start,
-            peak_torque_ratio: 0.0,
+            max_tracking_error_rad: Some(end),
+            rms_tracking_error_rad: Some(0.0),
+            max_tip_error_m: Some(0.0),
+            rms_force_error_n: Some(force),
+            rms_force_n: Some(if force > 0.0 { 10.0 } else { 0.0 }),
+            chattering_nm_per_s: Some(chatter),
+            peak_torque_nm: Some(start),
+            peak_torque_ratio: Some(0.0),
         }
     }
 
@@ -488,9 +507,25 @@ mod tests {
         ];
         // The run stopped at 3 s: the last phase never ran.
         let o = Overall::of(&phases, 3.0);
-        assert_eq!(o.chattering_nm_per_s, 30.0);
-        assert_eq!(o.rms_force_error_n, 2.0);
-        assert_eq!(o.max_tracking_error_rad, 4.0);
-        assert_eq!(o.peak_torque_nm, 3.0);
+        assert_eq!(o.chattering_nm_per_s, Some(30.0));
+        assert_eq!(o.rms_force_error_n, Some(2.0));
+        assert_eq!(o.max_tracking_error_rad, Some(4.0));
+        assert_eq!(o.peak_torque_nm, Some(3.0));
+    }
+
+    #[test]
+    fn figures_never_measured_stay_absent() {
+        let mut unreached = phase(3.0, 4.0, 1.0, 99.0);
+        unreached.max_tracking_error_rad = None;
+        unreached.rms_force_error_n = None;
+        unreached.chattering_nm_per_s = None;
+        unreached.peak_torque_nm = None;
+        let o = Overall::of(&[unreached.clone()], 0.0);
+        assert_eq!(o, Overall::default());
+        // Nothing held: no force error, whatever else was measured.
+        let o = Overall::of(&[phase(0.0, 1.0, 0.0, 10.0), unreached], 1.0);
+        assert_eq!(o.rms_force_error_n, None);
+        assert_eq!(o.max_tracking_error_rad, Some(1.0));
+        assert_eq!(figure(None, 1e3, 3, "-"), "-");
     }
 }

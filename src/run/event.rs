@@ -73,6 +73,25 @@ pub enum EventKind {
     },
     /// The simulation produced a non-finite or exploding value.
     Diverged(SimError),
+    /// An object moved faster than anything in the cell can move it
+    /// (`speed`, m/s, above `limit`), or rose `above` m higher than any arm
+    /// can lift it: the integration has gone unstable (a step too large for
+    /// its contacts), whatever the grip does.
+    Runaway {
+        object: String,
+        speed: f64,
+        limit: f64,
+        above: f64,
+    },
+    /// The run reached the end of the plan with the last object it moves
+    /// `error_m` (m) and `error_rad` from where the plan leaves it.
+    OffTarget {
+        object: String,
+        error_m: f64,
+        error_rad: f64,
+        tolerance_m: f64,
+        tolerance_rad: f64,
+    },
 }
 
 impl EventKind {
@@ -92,7 +111,8 @@ impl EventKind {
             EventKind::TrackingLost { .. } => "tracking",
             EventKind::Jammed { .. } => "jammed",
             EventKind::Collision { .. } => "collision",
-            EventKind::Diverged(_) => "diverged",
+            EventKind::Diverged(_) | EventKind::Runaway { .. } => "diverged",
+            EventKind::OffTarget { .. } => "off_target",
         }
     }
 }
@@ -112,6 +132,12 @@ pub struct Tolerances {
     pub jam: f64,
     /// Depth of a link inside an obstacle, m.
     pub collision: f64,
+    /// How far the last object moved may end from the plan's final pose,
+    /// m and rad.
+    pub final_position: f64,
+    pub final_angle: f64,
+    /// The speed no object reaches in the cell, m/s: a fall of 20 m.
+    pub runaway_speed: f64,
 }
 
 impl Default for Tolerances {
@@ -123,6 +149,9 @@ impl Default for Tolerances {
             saturation: 0.1,
             jam: 5e-3,
             collision: 2e-3,
+            final_position: 5e-3,
+            final_angle: 2.0 * std::f64::consts::PI / 180.0,
+            runaway_speed: 20.0,
         }
     }
 }

@@ -93,7 +93,7 @@ impl Meter {
         self.last = Some(*s.torques);
     }
 
-    /// The figures, given each phase's duration (s).
+    /// The figures, given the time (s) the run spent in each phase.
     pub fn finish(mut self, durations: &[f64]) -> Vec<PhaseFigures> {
         for (k, f) in self.figures.iter_mut().enumerate() {
             let (sq, force, want) = self.sums[k];

@@ -118,7 +118,31 @@ pub fn run(
             break;
         }
     }
-    let durations: Vec<f64> = plan.phases.iter().map(|p| p.duration()).collect();
+    // Per second of the time the run spent in each phase: a failed run
+    // left its last phase early, and never entered the ones after it.
+    let durations: Vec<f64> = plan
+        .phases
+        .iter()
+        .map(|p| (p.end.min(sim_time) - p.start).max(0.0))
+        .collect();
+    let final_pose = final_pose(program, plan, &run.plant);
+    // A run that reached the end is judged by where it left the object.
+    if !run.watch.failed()
+        && let (Some(pose), Some(last)) = (&final_pose, plan.final_object())
+    {
+        let t = &setup.tolerances;
+        if !(pose.error_m <= t.final_position && pose.error_rad <= t.final_angle) {
+            let kind = EventKind::OffTarget {
+                object: pose.object.clone(),
+                error_m: pose.error_m,
+                error_rad: pose.error_rad,
+                tolerance_m: t.final_position,
+                tolerance_rad: t.final_angle,
+            };
+            let (phase, time) = (last.phase, sim_time);
+            run.watch.report(Event { phase, time, kind });
+        }
+    }
     let status = if run.watch.failed() {
         Status::Failed
     } else {
@@ -128,19 +152,20 @@ pub fn run(
         status,
         sim_time,
         steps: run.steps,
-        final_pose: final_pose(program, plan, &run.plant),
+        final_pose,
         figures: run.meter.finish(&durations),
         events: run.watch.into_events(),
         trace: run.trace,
     })
 }
 
-/// The last object the plan moves, where it ended and how far from the plan.
+/// The last object the plan moves, where it ended and how far from where
+/// the plan leaves it.
 fn final_pose(program: &Program, plan: &Plan, plant: &crate::plant::Plant) -> Option<FinalPose> {
-    let motion = plan.phases.iter().rev().find_map(|p| p.object)?;
-    let body = plant.object(motion.object)?;
-    let want = motion.to;
-    let name = program.objects.get(motion.object)?.name.clone();
+    let last = plan.final_object()?;
+    let body = plant.object(last.object)?;
+    let want = last.pose;
+    let name = program.objects.get(last.object)?.name.clone();
     let turn = crate::program::geometry::wrap(body.angle - want.angle);
     Some(FinalPose {
         object: name,

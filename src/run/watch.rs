@@ -183,7 +183,41 @@ impl<'a> Watch<'a> {
             self.saturation(index, t, dt, side, plant);
             self.collisions(index, t, side, &joints, plant, phase);
         }
-        self.grip(k, plant, tick, &tips);
+        // An object launched by an unstable step is no slip of the grip.
+        if !self.runaway(index, t, plant) {
+            self.grip(k, plant, tick, &tips);
+        }
+    }
+
+    /// Whether an object moves faster than anything in the cell can move
+    /// it, or is higher than any arm can lift it (by more than its own
+    /// size), which only an unstable integration does.
+    fn runaway(&mut self, index: usize, t: f64, plant: &Plant) -> bool {
+        let limit = self.tolerances.runaway_speed;
+        let reach = self
+            .models
+            .iter()
+            .map(|m| m.base().y + m.lengths().iter().sum::<f64>())
+            .fold(f64::NEG_INFINITY, f64::max);
+        let away = (0..plant.object_count()).find_map(|o| {
+            let body = plant.object(o)?;
+            let speed = body.velocity.norm();
+            let size = self.halves.get(o).map_or(0.0, |h| 2.0 * h.norm());
+            let above = body.position.y - (reach + size);
+            (speed.is_nan() || speed > limit || above > 0.0).then_some((o, speed, above))
+        });
+        let Some((o, speed, above)) = away else {
+            return false;
+        };
+        let object = plant.object_name(o).unwrap_or("").to_string();
+        let kind = EventKind::Runaway {
+            object,
+            speed,
+            limit,
+            above: above.max(0.0),
+        };
+        self.push(index, t, kind);
+        true
     }
 
     fn saturation(&mut self, index: usize, t: f64, dt: f64, side: ArmSide, plant: &Plant) {

@@ -243,6 +243,8 @@ pub fn describe(error: &Error) -> Wording {
         | Error::DuplicateClause { .. }
         | Error::DuplicateBlock { .. }
         | Error::ControlRate { .. }
+        | Error::UnstableStep { .. }
+        | Error::TooManySteps { .. }
         | Error::BothArmsOnePoint
         | Error::NoTask
         | Error::EmptyTask { .. }
@@ -600,6 +602,26 @@ fn units_and_values(error: &Error) -> Wording {
 }
 
 /// The structure of items, steps and clauses.
+/// A round step below `largest`, s: 1, 2 or 5 times a power of ten.
+fn stable_below(largest: f64) -> f64 {
+    let decade = 10f64.powf(largest.log10().floor());
+    [5.0, 2.0, 1.0]
+        .into_iter()
+        .map(|f| f * decade)
+        .find(|&s| s < largest)
+        .unwrap_or(decade / 2.0)
+}
+
+/// A round number not below `v`: 1, 2 or 5 times a power of ten.
+fn round_up(v: f64) -> f64 {
+    let decade = 10f64.powf(v.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|f| f * decade)
+        .find(|&s| s >= v)
+        .unwrap_or(10.0 * decade)
+}
+
 fn structure(error: &Error) -> Wording {
     match error {
         Error::MissingProp { owner, prop } => w(
@@ -648,6 +670,42 @@ fn structure(error: &Error) -> Wording {
             ),
             "control rate",
             Some("choose a control rate whose period is a multiple of the step, e.g. step 0.1 ms with control 1 kHz".into()),
+        ),
+        Error::UnstableStep {
+            step,
+            object,
+            mass,
+            largest,
+        } => w(
+            format!(
+                "the simulation step ({}) is too large for `{object}` ({}): its contacts are stable below {}",
+                quantity(*step, Dim::TIME),
+                quantity(*mass, Dim::MASS),
+                quantity(*largest, Dim::TIME)
+            ),
+            "unstable step",
+            Some(format!(
+                "use `step {}` or less in `sim {{ }}` (with a control period that is a whole number of steps), or a heavier object",
+                quantity(stable_below(*largest), Dim::TIME)
+            )),
+        ),
+        Error::TooManySteps {
+            step,
+            duration,
+            limit,
+        } => w(
+            format!(
+                "the run would take {:.0} plant steps of {} s over its {}, more than the {:.0} a run may take",
+                duration / step,
+                step,
+                quantity(*duration, Dim::TIME),
+                limit
+            ),
+            "step too small",
+            Some(format!(
+                "use a step of at least {} s",
+                round_up(duration / limit)
+            )),
         ),
         Error::BothArmsOnePoint => w(
             "both arms cannot approach the same point",

@@ -18,7 +18,7 @@ use plots::{PhaseSpan, Scene};
 
 use super::SourceFile;
 use super::finding::Finding;
-use super::summary::Summary;
+use super::summary::{Summary, figure};
 use crate::lang::diag::Severity;
 use crate::model::ArmModel;
 use crate::plan::Plan;
@@ -335,42 +335,42 @@ fn phase_table(out: &mut String, s: &Summary) {
     }
     out.push_str("</tr></thead><tbody>");
     for (i, p) in s.phases.iter().enumerate() {
-        let force = if p.rms_force_n > 0.0 {
-            format!("{:.3}", p.rms_force_error_n)
-        } else {
-            "–".to_string()
+        let force = match (p.rms_force_error_n, p.rms_force_n) {
+            (Some(e), Some(want)) if want > 0.0 => format!("{e:.3}"),
+            _ => "–".to_string(),
         };
+        let margin = p.peak_torque_ratio.map(|r| 1.0 - r);
         let failed = s
             .events
             .iter()
             .any(|e| e.severity == Severity::Error && e.time_s >= p.start_s && e.time_s <= p.end_s);
         let _ = write!(
             out,
-            "<tr{}><td>{}</td><td><a href=\"#L{line}\">{}</a></td><td><a href=\"#L{line}\">{line}</a></td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{:.2}</td><td>{:.0}</td><td>{:.1}</td></tr>",
+            "<tr{}><td>{}</td><td><a href=\"#L{line}\">{}</a></td><td><a href=\"#L{line}\">{line}</a></td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
             if failed { " class=\"fail\"" } else { "" },
             i + 1,
             escape(p.name),
             p.start_s,
             p.end_s,
-            p.max_tracking_error_rad * 1e3,
-            p.rms_tracking_error_rad * 1e3,
-            p.max_tip_error_m * 1e3,
+            figure(p.max_tracking_error_rad, 1e3, 3, "–"),
+            figure(p.rms_tracking_error_rad, 1e3, 3, "–"),
+            figure(p.max_tip_error_m, 1e3, 3, "–"),
             force,
-            p.peak_torque_nm,
-            100.0 * (1.0 - p.peak_torque_ratio),
-            p.chattering_nm_per_s,
+            figure(p.peak_torque_nm, 1.0, 2, "–"),
+            figure(margin, 100.0, 0, "–"),
+            figure(p.chattering_nm_per_s, 1.0, 1, "–"),
             line = p.line,
         );
     }
     let o = &s.overall;
     let _ = write!(
         out,
-        "</tbody><tfoot><tr><td></td><td>whole run</td><td></td><td></td><td>{:.3}</td><td>{:.3}</td><td></td><td></td><td>{:.3}</td><td>{:.2}</td><td></td><td>{:.1}</td></tr></tfoot></table></section>",
+        "</tbody><tfoot><tr><td></td><td>whole run</td><td></td><td></td><td>{:.3}</td><td>{}</td><td></td><td></td><td>{}</td><td>{}</td><td></td><td>{}</td></tr></tfoot></table></section>",
         s.sim_time_s,
-        o.max_tracking_error_rad * 1e3,
-        o.rms_force_error_n,
-        o.peak_torque_nm,
-        o.chattering_nm_per_s
+        figure(o.max_tracking_error_rad, 1e3, 3, "–"),
+        figure(o.rms_force_error_n, 1.0, 3, "–"),
+        figure(o.peak_torque_nm, 1.0, 2, "–"),
+        figure(o.chattering_nm_per_s, 1.0, 1, "–")
     );
 }
 
