@@ -378,3 +378,109 @@ fn a_run_that_diverged_at_the_start_has_no_figures() {
         assert!(p["peak_torque_nm"].is_null(), "{p}");
     }
 }
+
+/// pick_and_place run in-process with `extra` before its task, under
+/// `controller`, keeping the trace: the plan, the outcome and the summary.
+fn traced(
+    extra: &str,
+    controller: duet::program::settings::ControllerChoice,
+) -> (duet::plan::Plan, duet::run::Outcome, Value) {
+    use duet::lang::{Context, check};
+    use duet::report::{SourceFile, summary::summary};
+    let text = std::fs::read_to_string(root().join("tasks/pick_and_place.task")).expect("read");
+    let text = text.replace(
+        "task pick_and_place {",
+        &format!("{extra}task pick_and_place {{"),
+    );
+    let program = check(&text, Context::default()).program.expect("checks");
+    let robot = duet::robot::Robot::dual_planar();
+    let plan = duet::plan::plan(&program, &robot).plan;
+    let choices = duet::run::config::Choices {
+        controller: Some(controller),
+        ..Default::default()
+    };
+    let mut setup = duet::run::config::setup(&program, &plan, &choices);
+    setup.record = true;
+    let outcome = duet::run::run(&program, &robot, &plan, &setup).expect("runs");
+    let file = SourceFile::new("pick_and_place.task", text);
+    let s = summary(&file, &plan, &outcome, controller, 0, Vec::new());
+    let json = serde_json::to_value(&s).expect("json");
+    (plan, outcome, json)
+}
+
+#[test]
+fn the_chattering_net_of_the_plan_and_the_layer_occupancy_are_read_from_what_ran() {
+    use duet::program::settings::ControllerChoice;
+    use duet::robot::LinkId;
+    // Links 50 % heavier than the model: σ leaves the layer in places.
+    let (plan, outcome, s) = traced(
+        "sim { actual links.mass_scale 1.5 }\n",
+        ControllerChoice::Vss,
+    );
+    assert_eq!(s["status"], "ok", "{s}");
+    let trace = outcome.trace.as_ref().expect("trace");
+    let samples = &plan.samples;
+    let mut net = 0.0;
+    let mut last: Option<[f64; 6]> = None;
+    let mut outside = vec![[0usize; 6]; plan.phases.len()];
+    let mut ticks = vec![0usize; plan.phases.len()];
+    for (k, row) in trace.rows.iter().enumerate() {
+        let mut d = [0.0; 6];
+        let phase = trace.phase[k] as usize;
+        ticks[phase] += 1;
+        for (i, l) in LinkId::ALL.into_iter().enumerate() {
+            let link = &row.links[l];
+            d[i] = link.torque - samples.arms[l.arm].torque[k][l.index];
+            if link.sigma.abs() > link.phi {
+                outside[phase][i] += 1;
+            }
+        }
+        if let Some(last) = last {
+            net += d.iter().zip(&last).map(|(a, b)| (a - b).abs()).sum::<f64>();
+        }
+        last = Some(d);
+    }
+    let want = net / outcome.sim_time;
+    let got = num(&s, "chattering_net_nm_per_s");
+    assert!(
+        (got - want).abs() <= 1e-9 * want,
+        "{got} against the trace's {want}"
+    );
+    // Net of the plan's own variation, less than the torque's variation.
+    assert!(got < num(&s, "chattering_nm_per_s"), "{s}");
+    let mut seen = 0.0_f64;
+    for (p, phase) in s["phases"].as_array().expect("phases").iter().enumerate() {
+        let shares = phase["outside_layer"].as_array().expect("shares");
+        for i in 0..6 {
+            let want = outside[p][i] as f64 / ticks[p] as f64;
+            assert_eq!(shares[i].as_f64(), Some(want), "phase {p} link {i}");
+            seen = seen.max(want);
+        }
+    }
+    // The run passes, yet σ spent ticks outside the layer: the warning.
+    assert!(seen > 0.0, "{s}");
+    // The worst tip error of the carrying phases.
+    let carry = ["lift", "move", "place"]
+        .iter()
+        .map(|name| {
+            let p = s["phases"]
+                .as_array()
+                .expect("phases")
+                .iter()
+                .find(|p| p["name"] == *name);
+            num(p.expect("phase"), "max_tip_error_m")
+        })
+        .fold(0.0, f64::max);
+    assert_eq!(num(&s, "max_carry_tip_error_m"), carry);
+    // A baseline has no σ.
+    let (_, _, pd) = traced("", ControllerChoice::Pd);
+    for phase in pd["phases"].as_array().expect("phases") {
+        assert!(phase["outside_layer"].is_null(), "{phase}");
+    }
+    assert!(
+        pd["chattering_net_nm_per_s"]
+            .as_f64()
+            .is_some_and(|v| v > 0.0),
+        "{pd}"
+    );
+}

@@ -175,6 +175,26 @@ impl PhaseKind {
     }
 
     /// The phase of a carrying operation.
+    /// Whether a phase of this kind carries an object (the operations of
+    /// [`CarryKind`]).
+    pub fn carries(self) -> bool {
+        match self {
+            PhaseKind::Lift
+            | PhaseKind::Move
+            | PhaseKind::Rotate
+            | PhaseKind::Place
+            | PhaseKind::Align
+            | PhaseKind::Insert => true,
+            PhaseKind::Approach
+            | PhaseKind::Close
+            | PhaseKind::Squeeze
+            | PhaseKind::Unsqueeze
+            | PhaseKind::Open
+            | PhaseKind::Retreat
+            | PhaseKind::Wait => false,
+        }
+    }
+
     pub fn carry(kind: CarryKind) -> PhaseKind {
         match kind {
             CarryKind::Lift => PhaseKind::Lift,

@@ -12,7 +12,7 @@ use crate::plan::Plan;
 use crate::program::Program;
 use crate::program::actual::{Origin, RealPlant};
 use crate::program::settings::{Changed, ControllerChoice, SettingValue};
-use crate::robot::Robot;
+use crate::robot::{LinkId, Robot};
 use crate::run::metrics::nan_max;
 use crate::run::{Outcome, Status};
 
@@ -53,7 +53,11 @@ pub struct Overall {
     pub max_tracking_error_rad: Option<f64>,
     pub rms_force_error_n: Option<f64>,
     pub chattering_nm_per_s: Option<f64>,
+    /// The chattering net of the plan: of applied − planned torque.
+    pub chattering_net_nm_per_s: Option<f64>,
     pub peak_torque_nm: Option<f64>,
+    /// The largest tip error of the phases that carry an object, m.
+    pub max_carry_tip_error_m: Option<f64>,
 }
 
 impl Overall {
@@ -61,6 +65,7 @@ impl Overall {
     pub fn of(phases: &[PhaseJson], sim_time: f64) -> Overall {
         let mut o = Overall::default();
         let (mut force, mut held, mut variation, mut time) = (0.0, 0.0, 0.0, 0.0);
+        let mut net = 0.0;
         // A NaN must show, not vanish behind a max.
         let max = |a: Option<f64>, b: Option<f64>| match (a, b) {
             (Some(a), Some(b)) => Some(nan_max(a, b)),
@@ -69,9 +74,13 @@ impl Overall {
         for p in phases {
             o.max_tracking_error_rad = max(o.max_tracking_error_rad, p.max_tracking_error_rad);
             o.peak_torque_nm = max(o.peak_torque_nm, p.peak_torque_nm);
+            if p.carries {
+                o.max_carry_tip_error_m = max(o.max_carry_tip_error_m, p.max_tip_error_m);
+            }
             let w = (p.end_s.min(sim_time) - p.start_s).max(0.0);
-            if let Some(c) = p.chattering_nm_per_s {
+            if let (Some(c), Some(n)) = (p.chattering_nm_per_s, p.chattering_net_nm_per_s) {
                 variation += c * w;
+                net += n * w;
                 time += w;
             }
             if let (Some(e), Some(want)) = (p.rms_force_error_n, p.rms_force_n)
@@ -83,6 +92,7 @@ impl Overall {
         }
         if time > 0.0 {
             o.chattering_nm_per_s = Some(variation / time);
+            o.chattering_net_nm_per_s = Some(net / time);
         }
         if held > 0.0 {
             o.rms_force_error_n = Some((force / held).sqrt());
@@ -291,8 +301,15 @@ pub struct PhaseJson {
     pub rms_force_error_n: Option<f64>,
     pub rms_force_n: Option<f64>,
     pub chattering_nm_per_s: Option<f64>,
+    pub chattering_net_nm_per_s: Option<f64>,
     pub peak_torque_nm: Option<f64>,
     pub peak_torque_ratio: Option<f64>,
+    /// The share of the phase's ticks at which each link's |σ| exceeded its
+    /// φ, links l1, l2, l3, r1, r2, r3; `None` under a baseline (no σ).
+    pub outside_layer: Option<[f64; 6]>,
+    /// Whether the phase carries an object.
+    #[serde(skip)]
+    pub carries: bool,
 }
 
 #[derive(Debug, Clone, serde::Serialize)]
@@ -338,8 +355,17 @@ pub fn summary(
                 rms_force_error_n: figure(f.rms_force_error_n),
                 rms_force_n: figure(f.rms_force_n),
                 chattering_nm_per_s: figure(f.chattering_nm_per_s),
+                chattering_net_nm_per_s: figure(f.chattering_net_nm_per_s),
                 peak_torque_nm: figure(f.peak_torque_nm),
                 peak_torque_ratio: figure(f.peak_torque_ratio),
+                outside_layer: (measured && f.layer_ticks > 0).then(|| {
+                    let mut shares = [0.0; 6];
+                    for (k, l) in LinkId::ALL.into_iter().enumerate() {
+                        shares[k] = f.outside_layer[l];
+                    }
+                    shares
+                }),
+                carries: p.kind.carries(),
             }
         })
         .collect::<Vec<PhaseJson>>();
@@ -493,8 +519,11 @@ mod tests {
             rms_force_error_n: Some(force),
             rms_force_n: Some(if force > 0.0 { 10.0 } else { 0.0 }),
             chattering_nm_per_s: Some(chatter),
+            chattering_net_nm_per_s: Some(chatter / 2.0),
             peak_torque_nm: Some(start),
             peak_torque_ratio: Some(0.0),
+            outside_layer: None,
+            carries: true,
         }
     }
 
@@ -508,6 +537,8 @@ mod tests {
         // The run stopped at 3 s: the last phase never ran.
         let o = Overall::of(&phases, 3.0);
         assert_eq!(o.chattering_nm_per_s, Some(30.0));
+        assert_eq!(o.chattering_net_nm_per_s, Some(15.0));
+        assert_eq!(o.max_carry_tip_error_m, Some(0.0));
         assert_eq!(o.rms_force_error_n, Some(2.0));
         assert_eq!(o.max_tracking_error_rad, Some(4.0));
         assert_eq!(o.peak_torque_nm, Some(3.0));
@@ -519,6 +550,8 @@ mod tests {
         unreached.max_tracking_error_rad = None;
         unreached.rms_force_error_n = None;
         unreached.chattering_nm_per_s = None;
+        unreached.chattering_net_nm_per_s = None;
+        unreached.max_tip_error_m = None;
         unreached.peak_torque_nm = None;
         let o = Overall::of(&[unreached.clone()], 0.0);
         assert_eq!(o, Overall::default());

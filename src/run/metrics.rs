@@ -1,6 +1,8 @@
 //! The figures of a run, per phase: joint and tip tracking, the squeeze
-//! against its profile, peak torque against the limits, and chattering (the
-//! total variation of each joint torque per second).
+//! against its profile, peak torque against the limits, chattering (the
+//! total variation of each joint torque per second, and of its departure
+//! from the planned torque), and how often each link's σ was outside its
+//! boundary layer.
 
 use nalgebra::Vector3;
 
@@ -27,6 +29,14 @@ pub struct PhaseFigures {
     pub chattering_nm_per_s: f64,
     /// The same per joint.
     pub chattering_per_joint: Links<f64>,
+    /// Chattering net of the plan: Σ_j Σ_k |D_j,k − D_j,k−1| / duration,
+    /// D = applied − planned joint torque, N·m/s.
+    pub chattering_net_nm_per_s: f64,
+    /// The share of ticks with |σ_i| > φ_i, per link (0 under a baseline,
+    /// which has no σ; see [`Self::layer_ticks`]).
+    pub outside_layer: Links<f64>,
+    /// Ticks at which the link had a boundary layer (a sliding-mode law).
+    pub layer_ticks: usize,
     /// Ticks counted.
     pub ticks: usize,
 }
@@ -37,7 +47,10 @@ pub struct Meter {
     figures: Vec<PhaseFigures>,
     sums: Vec<(f64, f64, f64)>,
     variation: Vec<Links<f64>>,
+    net: Vec<f64>,
+    outside: Vec<Links<usize>>,
     last: Option<[Vector3<f64>; 2]>,
+    last_net: Option<[Vector3<f64>; 2]>,
 }
 
 /// One tick's measurements.
@@ -48,6 +61,11 @@ pub struct Sample<'a> {
     /// (profile, measured) when the object is held.
     pub squeeze: Option<(f64, f64)>,
     pub torques: &'a [Vector3<f64>; 2],
+    /// The plan's joint torques at this tick, N·m.
+    pub planned: [Vector3<f64>; 2],
+    /// Each link's (σ, φ) under a sliding-mode law; `None` under a
+    /// baseline.
+    pub sigma: Option<Links<(f64, f64)>>,
     pub limits: &'a [[f64; 3]; 2],
 }
 
@@ -57,19 +75,41 @@ impl Meter {
             figures: vec![PhaseFigures::default(); phases],
             sums: vec![(0.0, 0.0, 0.0); phases],
             variation: vec![Links::default(); phases],
+            net: vec![0.0; phases],
+            outside: vec![Links::default(); phases],
             last: None,
+            last_net: None,
         }
     }
 
     pub fn add(&mut self, s: &Sample) {
-        let (Some(f), Some(sum), Some(var)) = (
+        let (Some(f), Some(sum), Some(var), Some(net), Some(outside)) = (
             self.figures.get_mut(s.phase),
             self.sums.get_mut(s.phase),
             self.variation.get_mut(s.phase),
+            self.net.get_mut(s.phase),
+            self.outside.get_mut(s.phase),
         ) else {
             return;
         };
         f.ticks += 1;
+        if let Some(sigma) = &s.sigma {
+            f.layer_ticks += 1;
+            for l in LinkId::ALL {
+                let (sigma, phi) = sigma[l];
+                // A NaN σ is outside any layer.
+                if sigma.is_nan() || sigma.abs() > phi {
+                    outside[l] += 1;
+                }
+            }
+        }
+        let departure = [0, 1].map(|a| s.torques[a] - s.planned[a]);
+        if let Some(last) = &self.last_net {
+            *net += (0..2)
+                .map(|a| (departure[a] - last[a]).abs().sum())
+                .sum::<f64>();
+        }
+        self.last_net = Some(departure);
         for &e in &s.joint_error {
             // NaN must not hide behind a max: keep it.
             f.max_tracking_error_rad = nan_max(f.max_tracking_error_rad, e.abs());
@@ -105,6 +145,11 @@ impl Meter {
             if d > 0.0 {
                 f.chattering_per_joint = self.variation[k].map(|v| v / d);
                 f.chattering_nm_per_s = f.chattering_per_joint.values().sum();
+                f.chattering_net_nm_per_s = self.net[k] / d;
+            }
+            if f.layer_ticks > 0 {
+                let n = f.layer_ticks as f64;
+                f.outside_layer = self.outside[k].map(|c| c as f64 / n);
             }
         }
         self.figures
@@ -137,10 +182,23 @@ mod tests {
                 tip_error: [0.0, 0.002],
                 squeeze: Some((10.0, 9.0)),
                 torques: t,
+                planned: [Vector3::new(0.5, 0.0, 0.0), Vector3::zeros()],
+                sigma: Some(Links::from_fn(|l| {
+                    if l == LinkId::ALL[0] {
+                        (e, 0.2)
+                    } else {
+                        (0.0, 0.2)
+                    }
+                })),
                 limits: &limits,
             });
         }
         let f = m.finish(&[0.5])[0];
+        // The planned torque is constant: the net variation is the same.
+        assert!((f.chattering_net_nm_per_s - 14.0).abs() < 1e-12);
+        // |−0.3| > 0.2 at one tick of two, on the first link alone.
+        assert_eq!(f.outside_layer[LinkId::ALL[0]], 0.5);
+        assert_eq!(f.outside_layer[LinkId::ALL[1]], 0.0);
         assert_eq!(f.max_tracking_error_rad, 0.3);
         assert!((f.rms_tracking_error_rad - ((0.01 + 0.09) / 12.0f64).sqrt()).abs() < 1e-15);
         assert_eq!(f.max_tip_error_m, 0.002);

@@ -29,6 +29,7 @@ use crate::model::ArmModel;
 use crate::plan::{Chain, Plan};
 use crate::plant::{ArmState, Plant, SimError};
 use crate::program::Program;
+use crate::program::settings::ControllerChoice;
 use crate::robot::{ArmSide, Links, Robot};
 
 /// What a run keeps from tick to tick.
@@ -192,12 +193,16 @@ impl<'a> Runner<'a> {
         let joint_error =
             Links::from_fn(|l| s.arms[l.arm].theta[k][l.index] - arms[l.arm].theta[l.index]);
         let held = phase.object.is_some() && phase.chain == Chain::Closed;
+        let sliding = self.setup.coord.controller == ControllerChoice::Vss;
+        let links = &c.tick.links;
         self.meter.add(&metrics::Sample {
             phase: c.phase,
             joint_error,
             tip_error: c.tip_error,
             squeeze: held.then_some((s.squeeze[k], c.tick.squeeze)),
             torques: &c.applied,
+            planned: ArmSide::each(|side| Vector3::from(s.arms[side].torque[k])),
+            sigma: sliding.then(|| Links::from_fn(|l| (links[l].sigma, links[l].boundary))),
             limits: &self.limits,
         });
     }

@@ -330,6 +330,8 @@ fn phase_table(out: &mut String, s: &Summary) {
         "peak τ (N·m)",
         "τ margin (%)",
         "chattering (N·m/s)",
+        "net of plan (N·m/s)",
+        "σ outside layer (%)",
     ] {
         let _ = write!(out, "<th>{}</th>", escape(h));
     }
@@ -340,13 +342,17 @@ fn phase_table(out: &mut String, s: &Summary) {
             _ => "–".to_string(),
         };
         let margin = p.peak_torque_ratio.map(|r| 1.0 - r);
+        // The worst link's share of ticks with |σ| > φ; each link's on hover.
+        let worst = p
+            .outside_layer
+            .map(|shares| shares.iter().copied().fold(0.0, f64::max));
         let failed = s
             .events
             .iter()
             .any(|e| e.severity == Severity::Error && e.time_s >= p.start_s && e.time_s <= p.end_s);
         let _ = write!(
             out,
-            "<tr{}><td>{}</td><td><a href=\"#L{line}\">{}</a></td><td><a href=\"#L{line}\">{line}</a></td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            "<tr{}><td>{}</td><td><a href=\"#L{line}\">{}</a></td><td><a href=\"#L{line}\">{line}</a></td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td{}>{}</td></tr>",
             if failed { " class=\"fail\"" } else { "" },
             i + 1,
             escape(p.name),
@@ -359,19 +365,36 @@ fn phase_table(out: &mut String, s: &Summary) {
             figure(p.peak_torque_nm, 1.0, 2, "–"),
             figure(margin, 100.0, 0, "–"),
             figure(p.chattering_nm_per_s, 1.0, 1, "–"),
+            figure(p.chattering_net_nm_per_s, 1.0, 1, "–"),
+            layer_title(p.outside_layer),
+            figure(worst, 100.0, 1, "–"),
             line = p.line,
         );
     }
     let o = &s.overall;
     let _ = write!(
         out,
-        "</tbody><tfoot><tr><td></td><td>whole run</td><td></td><td></td><td>{:.3}</td><td>{}</td><td></td><td></td><td>{}</td><td>{}</td><td></td><td>{}</td></tr></tfoot></table></section>",
+        "</tbody><tfoot><tr><td></td><td>whole run</td><td></td><td></td><td>{:.3}</td><td>{}</td><td></td><td></td><td>{}</td><td>{}</td><td></td><td>{}</td><td>{}</td><td></td></tr></tfoot></table></section>",
         s.sim_time_s,
         figure(o.max_tracking_error_rad, 1e3, 3, "–"),
         figure(o.rms_force_error_n, 1.0, 3, "–"),
         figure(o.peak_torque_nm, 1.0, 2, "–"),
-        figure(o.chattering_nm_per_s, 1.0, 1, "–")
+        figure(o.chattering_nm_per_s, 1.0, 1, "–"),
+        figure(o.chattering_net_nm_per_s, 1.0, 1, "–")
     );
+}
+
+/// The hover text of a phase's boundary-layer occupancy: each link's share.
+fn layer_title(shares: Option<[f64; 6]>) -> String {
+    let Some(shares) = shares else {
+        return String::new();
+    };
+    let each: Vec<String> = crate::robot::LinkId::ALL
+        .into_iter()
+        .zip(shares)
+        .map(|(l, v)| format!("{} {:.1} %", l.label(), 100.0 * v))
+        .collect();
+    format!(" title=\"{}\"", escape(&each.join(", ")))
 }
 
 fn events_section(out: &mut String, s: &Summary) {
