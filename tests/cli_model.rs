@@ -183,3 +183,20 @@ fn overflowing_accelerations_are_an_error() {
     assert!(out.stdout.is_empty());
     assert!(out.stderr.contains("not finite"));
 }
+
+#[test]
+fn a_closed_output_pipe_ends_the_model_quietly() {
+    // The reading end is gone before duet writes: every write fails with a
+    // broken pipe, as under `duet model ... | head -c 10`.
+    let (reader, writer) = std::io::pipe().expect("pipe");
+    drop(reader);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_duet"))
+        .args(["model", "--arm", "left", "--theta", "0.1,0.2,0.3"])
+        .stdout(writer)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(stderr.is_empty(), "{stderr}");
+}

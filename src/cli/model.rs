@@ -1,6 +1,7 @@
 //! `duet model`: evaluate one arm's kinematics and dynamics at a state and
 //! print them as JSON (fields and coordinates: `docs/dynamics.md`).
 
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -162,7 +163,10 @@ pub fn run(ctx: &Context, args: &ModelArgs) -> ExitStatus {
     };
     match serde_json::to_string_pretty(&output) {
         Ok(json) => {
-            println!("{json}");
+            // A reader that stops early (`| head`) is no failure, as with
+            // the other subcommands.
+            let mut out = std::io::stdout().lock();
+            let _ = writeln!(out, "{json}").and_then(|()| out.flush());
             ExitStatus::Success
         }
         Err(e) => super::output::emit_internal(
