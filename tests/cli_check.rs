@@ -168,16 +168,38 @@ fn json_counts_the_robot_files_findings_and_has_no_line_0() {
         assert!(d["line"].as_u64().is_some_and(|l| l >= 1), "{d}");
         assert!(d["column"].as_u64().is_some_and(|c| c >= 1), "{d}");
     }
-    // A robot file that cannot be read has no place in it: null, not 0.
+    // A robot file that cannot be read is one error, on the script's line.
     let v = json_of("tests/golden/check/fail/robot_missing.task");
     let ds = v["diagnostics"].as_array().expect("diagnostics");
-    assert_eq!(v["errors"], ds.len(), "{v}");
-    assert_eq!(ds[0]["code"], "duet::robot::io", "{v}");
-    for key in ["line", "column", "end_line", "end_column"] {
-        assert!(ds[0][key].is_null(), "{key}: {}", ds[0]);
-    }
-    assert_eq!(ds[1]["code"], "duet::robot::file", "{v}");
-    assert_eq!((&ds[1]["line"], &ds[1]["column"]), (&2.into(), &7.into()));
+    assert_eq!((ds.len(), &v["errors"]), (1, &1.into()), "{v}");
+    assert_eq!(ds[0]["code"], "duet::robot::file", "{v}");
+    assert_eq!((&ds[0]["line"], &ds[0]["column"]), (&2.into(), &7.into()));
+}
+
+#[test]
+fn a_folder_given_as_the_robot_file_is_one_error_in_both_reports() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::create_dir(dir.path().join("robots.toml")).expect("folder");
+    let script = dir.path().join("x.task");
+    std::fs::write(&script, "robot \"robots.toml\"\n").expect("script");
+    let path = script.to_string_lossy();
+    let v = json_of(&path);
+    let ds = v["diagnostics"].as_array().expect("diagnostics");
+    let codes: Vec<&str> = ds.iter().filter_map(|d| d["code"].as_str()).collect();
+    assert_eq!(
+        codes
+            .iter()
+            .filter(|c| c.starts_with("duet::robot"))
+            .count(),
+        1,
+        "{v}"
+    );
+    let errors = v["errors"].as_u64().expect("errors");
+    let (code, _, err) = duet(&["--color", "never", "check", &path], None);
+    assert_eq!(code, 1);
+    assert_eq!(err.matches("duet::robot::").count(), 1, "{err}");
+    let count = format!("has {errors} error");
+    assert!(err.contains(&count), "{err} lacks {count}");
 }
 
 #[test]

@@ -69,7 +69,7 @@ pub fn check_in(text: &str, dir: &Path, root: &Path) -> WithRobot {
 }
 
 /// The robot file `p` of a `robot` line at `span`, or the script's error
-/// (with the file's own, when it was read).
+/// (with the file's own findings, when it was read).
 fn load(
     dir: &Path,
     root: &Path,
@@ -104,7 +104,10 @@ fn load(
             path: p.to_string(),
             reason,
         };
-        Box::new((error.at(span), Some(e)))
+        // A file that cannot be read (missing, a folder) has nothing to
+        // show of its own: the script's error says why, once.
+        let own = (!matches!(e, RobotFileError::Io { .. })).then_some(e);
+        Box::new((error.at(span), own))
     })
 }
 
