@@ -352,7 +352,10 @@ fn a_run_that_diverged_at_the_start_has_no_figures() {
     let plan = duet::plan::plan(&program, &robot).plan;
     let mut setup = duet::run::config::setup(&program, &plan, &Default::default());
     // A torque that is not a number at the first tick.
-    setup.coord.vss.surface = f64::NAN;
+    setup.coord.vss = setup.coord.vss.map(|g| duet::control::Gains {
+        surface: f64::NAN,
+        ..g
+    });
     let outcome = duet::run::run(&program, &robot, &plan, &setup).expect("runs");
     assert_eq!(outcome.sim_time, 0.0);
     let file = SourceFile::new("pick_and_place.task", text);
