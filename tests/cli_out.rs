@@ -79,7 +79,13 @@ fn a_planted_link_is_replaced_never_written_through() {
     let outside = tmp.path();
 
     let run = tmp.path().join("run");
-    let outputs = ["trace.csv", "summary.json", "report.html", "joints.svg"];
+    let outputs = [
+        "trace.csv",
+        "run.mcap",
+        "summary.json",
+        "report.html",
+        "joints.svg",
+    ];
     let planted = plant_all(&run, outside, &outputs);
     let (code, _, err) = duet(&["run", script, "--out", path_str(&run), "--quiet"]);
     assert_eq!(code, 0, "{err}");

@@ -1,14 +1,15 @@
 //! `duet run`: checks and plans the script, runs the plan on the simulated
 //! dual arm under the chosen controller, and reports how it went: a table
 //! per phase, the final pose, and every event as a diagnostic on the step
-//! that was running. `--out DIR` writes `trace.csv`, `report.html` (with
-//! its figures) and `summary.json`.
+//! that was running. `--out DIR` writes `trace.csv`, `run.mcap`,
+//! `report.html` (with its figures) and `summary.json`.
 
 use std::io::Write as _;
 use std::path::PathBuf;
 
 use duet::program::settings::ControllerChoice;
 use duet::report::html::{Rendered, RunPage};
+use duet::report::mcap::{self, Recording};
 use duet::report::summary::{Summary, summary, table};
 use duet::report::{self, Finding};
 use duet::run::{Outcome, Status, config::Choices};
@@ -139,9 +140,16 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
             real: &setup.actual,
         })
     };
+    let recording = Recording {
+        file: &script.file,
+        program,
+        robot: &script.robot,
+        plan,
+        config: &setup.coord,
+    };
     let written = out
         .as_ref()
-        .map(|out| write_outputs(ctx, out, &outcome, &mut summary, page));
+        .map(|out| write_outputs(ctx, out, &outcome, &mut summary, page, &recording));
     summary.wall_time_s = ctx.started.elapsed().as_secs_f64();
     match args.format {
         Format::Json => {
@@ -180,9 +188,9 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
 }
 
 /// The files `--out` writes (beside report.html's figures).
-const OUTPUTS: [&str; 3] = ["trace.csv", "report.html", "summary.json"];
+const OUTPUTS: [&str; 4] = ["trace.csv", mcap::FILE, "report.html", "summary.json"];
 
-/// Writes trace.csv, report.html and, last, summary.json with the wall time
+/// Writes trace.csv, run.mcap, report.html and, last, summary.json with the wall time
 /// up to then (the page shows the time before it was written).
 fn write_outputs(
     ctx: &Context,
@@ -190,9 +198,11 @@ fn write_outputs(
     outcome: &Outcome,
     summary: &mut Summary,
     page: impl FnOnce(&Summary) -> Rendered,
+    recording: &Recording,
 ) -> std::io::Result<()> {
     if let Some(trace) = &outcome.trace {
         out.write("trace.csv", |w| trace.write_csv(w))?;
+        out.write(mcap::FILE, |w| mcap::write(recording, trace, summary, w))?;
     }
     summary.wall_time_s = ctx.started.elapsed().as_secs_f64();
     out.write_page("report.html", &page(summary))?;

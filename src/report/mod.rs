@@ -16,6 +16,8 @@ mod draw;
 pub mod finding;
 pub mod fuzz;
 pub mod html;
+#[cfg(feature = "cli")]
+pub mod mcap;
 mod plan_wording;
 pub mod present;
 pub mod run_wording;

@@ -40,12 +40,12 @@ pub struct LinkRow {
 
 impl LinkRow {
     /// The column names after the link's label, in order.
-    const COLUMNS: [&'static str; 8] = [
+    pub const COLUMNS: [&'static str; 8] = [
         "theta", "omega", "model", "ref", "sigma", "phi", "u", "torque",
     ];
 
     /// The values in the order of [`LinkRow::COLUMNS`].
-    fn values(&self) -> [f64; 8] {
+    pub fn values(&self) -> [f64; 8] {
         [
             self.theta,
             self.omega,
