@@ -30,10 +30,11 @@ fn run(extra: &[&str]) -> (i32, String, Value, Vec<u8>) {
 }
 
 /// The per-tick topics and their schemas, then the events'.
-const TOPICS: [(&str, &str); 5] = [
+const TOPICS: [(&str, &str); 6] = [
     ("/events", "foxglove.Log"),
     ("/links", "duet.Links"),
     ("/object", "duet.Object"),
+    ("/scene", "foxglove.SceneUpdate"),
     ("/tf", "foxglove.FrameTransforms"),
     ("/tips", "duet.Tips"),
 ];
@@ -124,15 +125,35 @@ fn run_mcap_holds_the_trace_tick_by_tick() {
     let by_topic = messages(&bytes);
     let events = summary["events"].as_array().expect("events").len();
     for (topic, _) in TOPICS {
-        let want = if topic == "/events" {
-            events
-        } else {
-            rows.len()
+        let want = match topic {
+            "/events" => events,
+            "/scene" => 1,
+            _ => rows.len(),
         };
         assert_eq!(by_topic.get(topic).map_or(0, Vec::len), want, "{topic}");
     }
     let stats = info.stats.expect("statistics");
-    assert_eq!(stats.message_count as usize, 4 * rows.len() + events);
+    assert_eq!(stats.message_count as usize, 4 * rows.len() + 1 + events);
+    // The scene: a box per link and object in its frame, the table's in
+    // the world, all sent at the first tick.
+    let (log, _, scene) = &by_topic["/scene"][0];
+    assert_eq!(*log, nanoseconds(&rows[0][column("time_s")]));
+    let mut placed: Vec<(String, String)> = scene["entities"]
+        .as_array()
+        .expect("entities")
+        .iter()
+        .map(|e| {
+            assert_eq!(e["cubes"].as_array().map(Vec::len), Some(1));
+            let text = |k: &str| e[k].as_str().expect(k).to_string();
+            (text("id"), text("frame_id"))
+        })
+        .collect();
+    placed.sort();
+    let frame = |id: &str, frame: &str| (id.to_string(), frame.to_string());
+    let mut want = vec![frame("crate", "crate"), frame("table 0", "world")];
+    want.extend(["l1", "l2", "l3", "r1", "r2", "r3"].map(|l| frame(l, l)));
+    want.sort();
+    assert_eq!(placed, want);
 
     let time = column("time_s");
     let mut held = 0;
@@ -304,7 +325,12 @@ fn assert_foxglove(bytes: &[u8]) {
         .expect("a summary section");
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/report/foxglove");
     let by_topic = messages(bytes);
-    for (topic, file) in [("/tf", "FrameTransforms.json"), ("/events", "Log.json")] {
+    let schemas = [
+        ("/tf", "FrameTransforms.json"),
+        ("/scene", "SceneUpdate.json"),
+        ("/events", "Log.json"),
+    ];
+    for (topic, file) in schemas {
         let text = std::fs::read_to_string(root.join(file)).expect("schema");
         let channel = info
             .channels

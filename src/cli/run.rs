@@ -146,6 +146,7 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         robot: &script.robot,
         plan,
         config: &setup.coord,
+        real: &setup.actual,
     };
     let written = out
         .as_ref()

@@ -3,7 +3,8 @@
 //! simulation time (ns) as their log and publish time, and the run's
 //! events as `foxglove.Log`. Every number is read from the recorded trace
 //! (the plan's samples for what was planned: a run's tick `k` is the plan's
-//! sample `k`), never worked out again. The topics and what they hold:
+//! sample `k`), never worked out again; the scene is sent once, its boxes
+//! locked to the frames of `/tf`. The topics and what they hold:
 //! docs/report.md.
 
 use std::collections::BTreeMap;
@@ -19,6 +20,7 @@ use crate::lang::diag::Severity;
 use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::program::Program;
+use crate::program::actual::RealPlant;
 use crate::robot::{ArmSide, LinkId, LinkIndex, Robot};
 use crate::run::Trace;
 use crate::run::trace::LinkRow;
@@ -34,6 +36,9 @@ pub struct Recording<'a> {
     pub plan: &'a Plan,
     /// The coordinator's and the controllers' set-up as the run used it.
     pub config: &'a Config,
+    /// How the simulated plant differs from the script (the sizes of the
+    /// scene's fixtures and objects).
+    pub real: &'a RealPlant,
 }
 
 /// A channel of the file.
@@ -43,15 +48,17 @@ pub enum Topic {
     Tips,
     Object,
     Tf,
+    Scene,
     Events,
 }
 
 impl Topic {
-    pub const ALL: [Topic; 5] = [
+    pub const ALL: [Topic; 6] = [
         Topic::Links,
         Topic::Tips,
         Topic::Object,
         Topic::Tf,
+        Topic::Scene,
         Topic::Events,
     ];
 
@@ -61,6 +68,7 @@ impl Topic {
             Topic::Tips => "/tips",
             Topic::Object => "/object",
             Topic::Tf => "/tf",
+            Topic::Scene => "/scene",
             Topic::Events => "/events",
         }
     }
@@ -72,6 +80,7 @@ impl Topic {
             Topic::Tips => "duet.Tips",
             Topic::Object => "duet.Object",
             Topic::Tf => "foxglove.FrameTransforms",
+            Topic::Scene => "foxglove.SceneUpdate",
             Topic::Events => "foxglove.Log",
         }
     }
@@ -84,6 +93,7 @@ impl Topic {
             Topic::Tips => tips_schema().to_string(),
             Topic::Object => object_schema().to_string(),
             Topic::Tf => include_str!("foxglove/FrameTransforms.json").to_string(),
+            Topic::Scene => include_str!("foxglove/SceneUpdate.json").to_string(),
             Topic::Events => include_str!("foxglove/Log.json").to_string(),
         }
     }
@@ -145,6 +155,9 @@ fn encode(run: &Run) -> mcap::McapResult<Vec<u8>> {
     let mut events: Vec<_> = run.summary.events.iter().collect();
     events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
     let mut events = events.into_iter().peekable();
+    if let Some(start) = trace.time.first() {
+        send(&mut w, Topic::Scene, *start, &scene(run.rec, *start))?;
+    }
     for k in 0..trace.len() {
         let time = trace.time[k];
         while let Some(e) = events.next_if(|e| e.time_s <= time) {
@@ -312,6 +325,71 @@ impl<'a> Tick<'a> {
             "rotation": { "x": 0.0, "y": 0.0, "z": (yaw / 2.0).sin(), "w": (yaw / 2.0).cos() },
         })
     }
+}
+
+/// The scene as `foxglove.SceneUpdate`, sent once: each link a box in its
+/// own frame of `/tf` and each object a box in its frame (so the 3D panel
+/// moves them with the frames), the fixtures boxes in `world`.
+fn scene(rec: &Recording, time: f64) -> Value {
+    let thickness = 0.02;
+    let mut entities = Vec::new();
+    for side in ArmSide::BOTH {
+        for (index, link) in LinkIndex::ALL.iter().zip(&rec.robot.arm(side).links) {
+            let label = LinkId::new(side, *index).label();
+            let size = [link.length, thickness, thickness];
+            let cube = cube([link.length / 2.0, 0.0], size, [0.3, 0.5, 0.8]);
+            entities.push(entity(time, label, label, cube));
+        }
+    }
+    let sizes = crate::run::scene::object_sizes(rec.program, rec.real);
+    for (object, size) in rec.program.objects.iter().zip(sizes) {
+        let cube = cube([0.0, 0.0], [size.x, size.y, thickness], [0.9, 0.6, 0.2]);
+        entities.push(entity(time, &object.name, &object.name, cube));
+    }
+    let boxes = crate::run::scene::named_fixture_boxes(rec.program, rec.real);
+    for (i, (name, b)) in boxes.iter().enumerate() {
+        let centre = (b.min + b.max) / 2.0;
+        let size = b.max - b.min;
+        let cube = cube(
+            [centre.x, centre.y],
+            [size.x, size.y, thickness],
+            [0.5, 0.5, 0.5],
+        );
+        entities.push(entity(time, "world", &format!("{name} {i}"), cube));
+    }
+    json!({ "deletions": [], "entities": entities })
+}
+
+/// A box centred at `at` in its frame, unturned, of `size` and `rgb`.
+fn cube(at: [f64; 2], size: [f64; 3], rgb: [f64; 3]) -> Value {
+    json!({
+        "pose": {
+            "position": { "x": at[0], "y": at[1], "z": 0.0 },
+            "orientation": { "x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0 },
+        },
+        "size": { "x": size[0], "y": size[1], "z": size[2] },
+        "color": { "r": rgb[0], "g": rgb[1], "b": rgb[2], "a": 1.0 },
+    })
+}
+
+/// An entity of one box, for as long as the file lasts (lifetime 0).
+fn entity(time: f64, frame: &str, id: &str, cube: Value) -> Value {
+    json!({
+        "timestamp": stamp(time),
+        "frame_id": frame,
+        "id": id,
+        "lifetime": { "sec": 0, "nsec": 0 },
+        "frame_locked": true,
+        "metadata": [],
+        "arrows": [],
+        "cubes": [cube],
+        "spheres": [],
+        "cylinders": [],
+        "lines": [],
+        "triangles": [],
+        "texts": [],
+        "models": [],
+    })
 }
 
 /// A run event as `foxglove.Log`: its level, its wording, its code as the
