@@ -8,7 +8,7 @@
 //! docs/report.md.
 
 use std::collections::BTreeMap;
-use std::io::{self, Cursor, Write};
+use std::io::{self, Write};
 
 use mcap::records::{MessageHeader, Metadata};
 use serde_json::{Map, Value, json};
@@ -120,17 +120,21 @@ pub fn write(
         trace,
         summary,
     };
-    let bytes = encode(&run).map_err(io::Error::other)?;
-    out.write_all(&bytes)
+    encode(&run, out).map_err(|e| match e {
+        mcap::McapError::Io(e) => e,
+        e => io::Error::other(e),
+    })
 }
 
-/// The file's bytes. Built in memory: the writer seeks back to finish its
-/// chunks, and the output folder's writer streams.
-fn encode(run: &Run) -> mcap::McapResult<Vec<u8>> {
+/// Streams the file into `out`, a chunk at a time: the output folder's
+/// writer does not seek, so the writer is told not to (it keeps each chunk
+/// in memory until it is whole, never the whole file).
+fn encode(run: &Run, out: &mut dyn Write) -> mcap::McapResult<()> {
     let mut w = mcap::WriteOptions::new()
         .compression(None)
+        .disable_seeking(true)
         .library(format!("duet {}", env!("CARGO_PKG_VERSION")))
-        .create(Cursor::new(Vec::new()))?;
+        .create(mcap::write::NoSeek::new(out))?;
     let mut channels = BTreeMap::new();
     for topic in Topic::ALL {
         let schema = w.add_schema(topic.schema(), "jsonschema", topic.schema_text().as_bytes())?;
@@ -176,7 +180,7 @@ fn encode(run: &Run) -> mcap::McapResult<Vec<u8>> {
         w.write_metadata(&metadata)?;
     }
     w.finish()?;
-    Ok(w.into_inner().into_inner())
+    Ok(())
 }
 
 /// Simulation time `t` s in whole nanoseconds.
