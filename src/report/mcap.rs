@@ -15,7 +15,6 @@ use serde_json::{Map, Value, json};
 
 use super::SourceFile;
 use super::summary::Summary;
-use crate::coord::Config;
 use crate::lang::diag::Severity;
 use crate::model::ArmModel;
 use crate::plan::Plan;
@@ -34,8 +33,10 @@ pub struct Recording<'a> {
     pub program: &'a Program,
     pub robot: &'a Robot,
     pub plan: &'a Plan,
-    /// The coordinator's and the controllers' set-up as the run used it.
-    pub config: &'a Config,
+    /// The coordinator's and the controllers' set-up as the run used it,
+    /// recorded in its debug form (the report room sits beside Level III
+    /// and does not read it).
+    pub config: &'a dyn std::fmt::Debug,
     /// How the simulated plant differs from the script (the sizes of the
     /// scene's fixtures and objects).
     pub real: &'a RealPlant,
