@@ -49,7 +49,7 @@ fn a_grid_of_three_by_two_gives_six_rows_and_the_nominal_one_is_duet_run() {
     assert_eq!(lines.len(), 7, "{text}");
     assert_eq!(
         lines[0],
-        "controller,crate.mass,seed,status,final_object_error_m,max_tracking_error_rad,rms_force_error_n,chattering_nm_per_s,peak_torque_nm,reason"
+        "controller,crate.mass,seed,status,final_object_error_m,max_tracking_error_rad,rms_force_error_n,chattering_nm_per_s,peak_torque_nm,max_carry_tip_error_m,chattering_net_nm_per_s,reason"
     );
     assert!(all.join("compare.json").is_file() && all.join("compare.svg").is_file());
     let controllers: Vec<&str> = lines[1..]
@@ -76,7 +76,13 @@ fn a_grid_of_three_by_two_gives_six_rows_and_the_nominal_one_is_duet_run() {
         serde_json::from_str(&json).unwrap_or_else(|_| panic!("{err}"));
     assert_eq!(row[3], summary["status"].as_str().unwrap());
     let names: Vec<&str> = lines[0].split(',').collect();
-    for (i, name) in names.iter().enumerate().take(9).skip(4) {
+    for (i, name) in names.iter().enumerate().take(11).skip(4) {
+        // Nothing is carried in this script: unmeasured in both.
+        if *name == "max_carry_tip_error_m" {
+            assert!(summary[*name].is_null(), "{name}: {}", summary[*name]);
+            assert_eq!(row[i], "", "{name}");
+            continue;
+        }
         assert!(summary[*name].is_number(), "summary.json has no {name}");
         // The number's own text: serde_json's parser may round the last bit.
         let run: f64 = number_text(&json, name).parse().unwrap();

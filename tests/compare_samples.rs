@@ -44,12 +44,16 @@ const DRAWN: [&str; 7] = [
     "crate.mass",
 ];
 
-const FIGURES: [&str; 5] = [
+/// The figures this script measures (it carries nothing, so
+/// `max_carry_tip_error_m`, between peak torque and net chattering, is
+/// absent).
+const FIGURES: [&str; 6] = [
     "final_object_error_m",
     "max_tracking_error_rad",
     "rms_force_error_n",
     "chattering_nm_per_s",
     "peak_torque_nm",
+    "chattering_net_nm_per_s",
 ];
 
 fn script(dir: &Path) -> String {
@@ -265,8 +269,12 @@ fn each_controller_is_summed_up_in_compare_json_and_the_table() {
         let ok = mine.iter().filter(|r| r["status"] == "ok").count();
         assert_eq!(s["ok"], ok);
         assert_eq!(s["success_rate"].as_f64().unwrap(), ok as f64 / 4.0);
-        for (f, figure) in FIGURES.iter().zip(s["figures"].as_array().unwrap()) {
-            assert_eq!(figure["figure"], *f);
+        let figures = s["figures"].as_array().unwrap();
+        for f in &FIGURES {
+            let figure = figures
+                .iter()
+                .find(|x| x["figure"] == *f)
+                .unwrap_or_else(|| panic!("no {f} in the summary"));
             let values: Vec<f64> = mine.iter().filter_map(|r| r[*f].as_f64()).collect();
             assert_eq!(values.len(), 4, "{controller} {f}");
             let worst = values.iter().copied().fold(f64::NEG_INFINITY, |a, b| {

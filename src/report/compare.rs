@@ -45,6 +45,13 @@ pub struct Row {
     pub rms_force_error_n: Option<f64>,
     pub chattering_nm_per_s: Option<f64>,
     pub peak_torque_nm: Option<f64>,
+    /// The worst tip error of the phases that carry an object, m. Rows
+    /// written before the column existed read as unmeasured.
+    #[serde(default)]
+    pub max_carry_tip_error_m: Option<f64>,
+    /// The chattering net of the plan (of applied − planned torque), N·m/s.
+    #[serde(default)]
+    pub chattering_net_nm_per_s: Option<f64>,
     /// Why a case failed: its first failure, or why it could not run.
     pub reason: String,
 }
@@ -106,6 +113,8 @@ impl Row {
             rms_force_error_n: s.overall.rms_force_error_n,
             chattering_nm_per_s: s.overall.chattering_nm_per_s,
             peak_torque_nm: s.overall.peak_torque_nm,
+            max_carry_tip_error_m: s.overall.max_carry_tip_error_m,
+            chattering_net_nm_per_s: s.overall.chattering_net_nm_per_s,
             reason,
         }
     }
@@ -133,17 +142,21 @@ impl Row {
             rms_force_error_n: None,
             chattering_nm_per_s: None,
             peak_torque_nm: None,
+            max_carry_tip_error_m: None,
+            chattering_net_nm_per_s: None,
             reason,
         }
     }
 
-    fn figures(&self) -> [Option<f64>; 5] {
+    fn figures(&self) -> [Option<f64>; FIGURES.len()] {
         [
             self.final_object_error_m,
             self.max_tracking_error_rad,
             self.rms_force_error_n,
             self.chattering_nm_per_s,
             self.peak_torque_nm,
+            self.max_carry_tip_error_m,
+            self.chattering_net_nm_per_s,
         ]
     }
 }
@@ -278,12 +291,16 @@ pub fn summarize(rows: &[Row]) -> Vec<ControllerSummary> {
         .collect()
 }
 
-const FIGURES: [&str; 5] = [
+/// The figures of a row, as compare.csv names them: summary.json's
+/// whole-run fields of the same names.
+const FIGURES: [&str; 7] = [
     "final_object_error_m",
     "max_tracking_error_rad",
     "rms_force_error_n",
     "chattering_nm_per_s",
     "peak_torque_nm",
+    "max_carry_tip_error_m",
+    "chattering_net_nm_per_s",
 ];
 
 fn csv_field(out: &mut String, text: &str) {
@@ -382,6 +399,8 @@ pub fn table(c: &Comparison) -> String {
             "F err rms N",
             "chatter N·m/s",
             "peak τ N·m",
+            "carry err mm",
+            "net chatter N·m/s",
         ]
         .map(String::from),
     );
@@ -405,6 +424,8 @@ pub fn table(c: &Comparison) -> String {
             cells.push(cell(r.rms_force_error_n, 1.0, 3));
             cells.push(cell(r.chattering_nm_per_s, 1.0, 1));
             cells.push(cell(r.peak_torque_nm, 1.0, 2));
+            cells.push(cell(r.max_carry_tip_error_m, 1e3, 3));
+            cells.push(cell(r.chattering_net_nm_per_s, 1.0, 1));
             cells
         })
         .collect();
@@ -466,6 +487,8 @@ fn summary_lines(out: &mut String, s: &ControllerSummary) {
         ("F err rms N", 1.0, 3),
         ("chatter N·m/s", 1.0, 1),
         ("peak τ N·m", 1.0, 2),
+        ("carry err mm", 1e3, 3),
+        ("net chatter", 1.0, 1),
     ];
     for (f, (label, scale, digits)) in s.figures.iter().zip(units) {
         let cell =
@@ -568,7 +591,7 @@ mod tests {
         assert_eq!(lines.len(), 2);
         assert_eq!(
             lines[1],
-            "pd,1.5,3,error,,,,,,\"it said \"\"no\"\", twice\""
+            "pd,1.5,3,error,,,,,,,,\"it said \"\"no\"\", twice\""
         );
         assert!(table(&c).contains("1 cases, 1 not ok"));
     }
