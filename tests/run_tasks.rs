@@ -1,7 +1,8 @@
 //! `duet run` on the shipped tasks and on the method's claim: every task
 //! ends where it should, the grip follows its profile, the sliding-mode law
-//! tracks better than the baselines under load and parameter variation, the
-//! default step is converged, runs are deterministic, and a grip too weak
+//! tracks better than PD under load and parameter variation, computed torque
+//! at its default gains carries the crate under them too, the default step
+//! is converged, runs are deterministic, and a grip too weak
 //! for the real object fails on the step that lifts it.
 
 mod common;
@@ -92,19 +93,25 @@ fn strong_grip_script(dir: &Path, extra: &str) -> String {
     path.to_string_lossy().into_owned()
 }
 
+/// The four conditions of the method's claim: nominal, the crate three
+/// times heavier, every link 30 % heavier, and both.
+const CONDITIONS: [&[&str]; 4] = [
+    &[],
+    &["--set", "crate.mass=1.5kg"],
+    &["--set", "links.mass_scale=1.3"],
+    &["--set", "crate.mass=1.5kg", "--set", "links.mass_scale=1.3"],
+];
+
+/// At matched tuning computed torque, with the whole arm's model, carries
+/// the crate closer than vss does (docs/control.md): the claim held here is
+/// against the model-free PD only.
 #[test]
-fn sliding_mode_tracks_better_than_both_baselines_under_load_and_link_mass_errors() {
+fn sliding_mode_tracks_better_than_pd_under_load_and_link_mass_errors() {
     let dir = tempfile::tempdir().expect("temp dir");
     let script = strong_grip_script(dir.path(), "");
-    let conditions: [&[&str]; 4] = [
-        &[],
-        &["--set", "crate.mass=1.5kg"],
-        &["--set", "links.mass_scale=1.3"],
-        &["--set", "crate.mass=1.5kg", "--set", "links.mass_scale=1.3"],
-    ];
-    for (k, condition) in conditions.iter().enumerate() {
+    for (k, condition) in CONDITIONS.iter().enumerate() {
         let mut errors = Vec::new();
-        for controller in ["vss", "pd", "computed_torque"] {
+        for controller in ["vss", "pd"] {
             let mut args = vec![script.as_str(), "--controller", controller];
             args.extend_from_slice(condition);
             let (_, s) = run(&args);
@@ -118,13 +125,31 @@ fn sliding_mode_tracks_better_than_both_baselines_under_load_and_link_mass_error
         }
         if k > 0 {
             assert!(
-                errors[0] < errors[1] && errors[0] < errors[2],
-                "{condition:?}: vss {} pd {} ct {}",
+                errors[0] < errors[1],
+                "{condition:?}: vss {} pd {}",
                 errors[0],
-                errors[1],
-                errors[2]
+                errors[1]
             );
         }
+    }
+}
+
+/// At its default gains (the matched bandwidth) computed torque completes
+/// pick_and_place with a 30 N grip under the four conditions, carrying the
+/// crate within 1 mm; at the former 8 Hz it carried it 1.8 mm off under
+/// both.
+#[test]
+fn computed_torque_at_its_defaults_completes_the_four_conditions() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let script = strong_grip_script(dir.path(), "");
+    for condition in CONDITIONS {
+        let mut args = vec![script.as_str(), "--controller", "computed_torque"];
+        args.extend_from_slice(condition);
+        let (code, s) = run(&args);
+        assert_eq!(code, 0, "{condition:?}: {s}");
+        assert_eq!(s["status"], "ok", "{condition:?}");
+        let carry = carry_error(&s);
+        assert!(carry <= 1e-3, "{condition:?}: carry error {carry} m");
     }
 }
 

@@ -87,6 +87,13 @@ const fn q(
 /// lies).
 pub const FORCE_FILTER: f64 = 30.0;
 
+/// Both baselines' default bandwidth, Hz: the natural frequency
+/// √(λ/(κ·T_s))/2π of vss's error loop inside its layer at the default
+/// surface λ = 20/s, boundary κ = 1.5 and 1 kHz control, to 0.1 Hz, so
+/// that at their defaults the three controllers hold an error with the same
+/// stiffness per unit inertia (docs/control.md; a test checks the rule).
+const MATCHED_BANDWIDTH_HZ: f64 = 18.4;
+
 pub static BLOCKS: &[BlockSpec] = &[
     BlockSpec {
         kind: BlockKind::Controller,
@@ -187,11 +194,13 @@ pub static BLOCKS: &[BlockSpec] = &[
         kind: BlockKind::Controller,
         name: "pd",
         settings: &[
+            // The matched bandwidth (docs/control.md, "The baselines at
+            // matched tuning"): vss's stiffness inside its layer.
             q(
                 "bandwidth",
                 Dim::FREQUENCY,
                 Bound::Positive,
-                16.0,
+                MATCHED_BANDWIDTH_HZ,
                 |s| &mut s.pd.bandwidth,
                 "closed-loop bandwidth of the PD baseline",
             ),
@@ -213,7 +222,7 @@ pub static BLOCKS: &[BlockSpec] = &[
                 "bandwidth",
                 Dim::FREQUENCY,
                 Bound::Positive,
-                8.0,
+                MATCHED_BANDWIDTH_HZ,
                 |s| &mut s.computed_torque.bandwidth,
                 "closed-loop bandwidth of the computed-torque baseline",
             ),
@@ -520,9 +529,29 @@ mod tests {
             Span::new(3, 4),
         );
         assert_eq!(s.typed().vss.surface, 4.0);
-        assert_eq!(s.typed().pd.bandwidth, 16.0);
+        assert_eq!(s.typed().pd.bandwidth, MATCHED_BANDWIDTH_HZ);
         assert_eq!(s.typed().sim.integrator, IntegratorChoice::Euler);
         assert_eq!(s.span("vss", "surface"), Some(Span::new(1, 2)));
+    }
+
+    #[test]
+    fn the_baselines_default_to_the_stiffness_of_vss_inside_its_layer() {
+        let s = Given::default().typed();
+        // Inside the layer u_i = M_ii(ẍ̂ + λė) + (M_ii/(κT_s))(ė + λe) on
+        // the nominal link: ë + (λ + 1/(κT_s))ė + (λ/(κT_s))e = 0.
+        let stiffness = s.vss.surface / (s.vss.boundary / s.sim.control);
+        let matched = stiffness.sqrt() / std::f64::consts::TAU;
+        assert!((matched - 18.38).abs() < 0.01, "{matched}");
+        for (name, b) in [
+            ("pd", s.pd.bandwidth),
+            ("computed_torque", s.computed_torque.bandwidth),
+        ] {
+            assert!(
+                (b - matched).abs() <= 0.05,
+                "{name}: {b} Hz against {matched} Hz"
+            );
+        }
+        assert_eq!((s.pd.damping, s.computed_torque.damping), (1.0, 1.0));
     }
 
     #[test]
