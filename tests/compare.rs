@@ -114,6 +114,52 @@ fn a_grid_of_three_by_two_gives_six_rows_and_the_nominal_one_is_duet_run() {
     assert_eq!(csv(&one), text);
 }
 
+/// A script that carries its object: the carry error and the net
+/// chattering of each row are `duet run`'s, to the bit.
+#[test]
+fn the_carry_error_and_the_net_chattering_are_duet_runs() {
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tasks/pick_and_place.task");
+    let (code, json, err) = duet(&[
+        "compare",
+        script,
+        "--controller",
+        "vss,computed_torque",
+        "--format",
+        "json",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let compared: serde_json::Value = serde_json::from_str(&json).expect("compare.json");
+    let rows = compared["rows"].as_array().expect("rows");
+    assert_eq!(rows.len(), 2);
+    for row in rows {
+        let controller = row["controller"].as_str().expect("controller");
+        let (_, text, err) = duet(&[
+            "run",
+            script,
+            "--controller",
+            controller,
+            "--format",
+            "json",
+        ]);
+        let run: serde_json::Value =
+            serde_json::from_str(&text).unwrap_or_else(|_| panic!("{err}"));
+        for name in ["max_carry_tip_error_m", "chattering_net_nm_per_s"] {
+            let want = run[name]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{name}: {run}"));
+            let got = row[name]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{name}: {row}"));
+            assert_eq!(
+                got.to_bits(),
+                want.to_bits(),
+                "{controller} {name}: {got} against {want}"
+            );
+        }
+    }
+}
+
 #[test]
 fn a_missing_shard_is_reported() {
     let dir = tempfile::tempdir().unwrap();
