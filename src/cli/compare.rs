@@ -205,9 +205,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         Ok(n) => n,
         Err(message) => return usage(&message, Some("`--jobs 0` runs one thread per core")),
     };
-    let planned = duet::plan::plan(program, &script.robot);
-    findings.extend(report::finding::of_plan(program, &planned.issues));
-    report::sort(&mut findings);
+    let planned = report::finding::planned(program, &script.robot, &mut findings);
     if findings.iter().any(Finding::is_error) {
         return output::emit(ctx, args.format, &script.file, &findings);
     }

@@ -51,9 +51,7 @@ pub fn run(ctx: &Context, args: &PlanArgs) -> ExitStatus {
         Some(Ok(out)) => Some(out),
         None => None,
     };
-    let planned = duet::plan::plan(program, &script.robot);
-    diagnostics.extend(report::finding::of_plan(program, &planned.issues));
-    report::sort(&mut diagnostics);
+    let planned = report::finding::planned(program, &script.robot, &mut diagnostics);
     let written = out.as_ref().map(|out| {
         let page = report::html::PlanPage {
             file: &script.file,

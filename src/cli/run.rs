@@ -74,9 +74,7 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
     // controllers use.
     let changed = sets.apply(program);
     let program = &changed;
-    let planned = duet::plan::plan(program, &script.robot);
-    findings.extend(report::finding::of_plan(program, &planned.issues));
-    report::sort(&mut findings);
+    let planned = report::finding::planned(program, &script.robot, &mut findings);
     if findings.iter().any(Finding::is_error) {
         // Rejected before running: report as `check` and `plan` do.
         return output::emit(ctx, args.format, &script.file, &findings);

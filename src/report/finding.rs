@@ -118,6 +118,20 @@ pub fn of_lang(diagnostics: &[Diagnostic]) -> Vec<Finding> {
     diagnostics.iter().map(Finding::from).collect()
 }
 
+/// Plans `program` for `robot` and adds the plan's findings to those of the
+/// script, sorted: the one road from a checked program to a plan that
+/// `duet plan`, `duet run` and `duet compare` all take.
+pub fn planned(
+    program: &Program,
+    robot: &crate::robot::Robot,
+    findings: &mut Vec<Finding>,
+) -> crate::plan::Planned {
+    let planned = crate::plan::plan(program, robot);
+    findings.extend(of_plan(program, &planned.issues));
+    sort(findings);
+    planned
+}
+
 /// The plan's issues as findings, each at the step of the operation it is
 /// about. An issue that names no operation of `program` is a failure of
 /// duet itself.
