@@ -4,7 +4,7 @@
 
 mod support;
 
-use support::{SHORT, duet, path_str};
+use support::{SHORT, duet, number_text, path_str};
 
 fn csv(dir: &std::path::Path) -> String {
     std::fs::read_to_string(dir.join("compare.csv")).expect("compare.csv")
@@ -25,14 +25,6 @@ fn sweep(script: &str, out: &std::path::Path, extra: &[&str]) -> String {
     let (code, stdout, err) = duet(&args);
     assert_eq!(code, 0, "{err}");
     stdout
-}
-
-/// The text of the top-level number `name` in pretty-printed JSON.
-fn number_text<'a>(json: &'a str, name: &str) -> &'a str {
-    let key = format!("\n  \"{name}\": ");
-    let start = json.find(&key).unwrap_or_else(|| panic!("no {name}")) + key.len();
-    let rest = &json[start..];
-    rest[..rest.find([',', '\n']).unwrap_or(rest.len())].trim()
 }
 
 #[test]

@@ -8,7 +8,7 @@ mod support;
 
 use std::path::Path;
 
-use support::{duet, path_str};
+use support::{duet, number_text, path_str};
 
 /// A short script that declares what it does not know of the plant.
 const UNCERTAIN: &str = "\
@@ -102,14 +102,6 @@ fn cells(csv: &str) -> (Vec<String>, Vec<Vec<String>>) {
 
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&read(path)).expect("JSON")
-}
-
-/// The text of the top-level number `name` in pretty-printed JSON.
-fn number_text<'a>(json: &'a str, name: &str) -> &'a str {
-    let key = format!("\n  \"{name}\": ");
-    let start = json.find(&key).unwrap_or_else(|| panic!("no {name}")) + key.len();
-    let rest = &json[start..];
-    rest[..rest.find([',', '\n']).unwrap_or(rest.len())].trim()
 }
 
 #[test]

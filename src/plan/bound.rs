@@ -54,9 +54,8 @@ pub const TRACKING: f64 = 1.1;
 
 /// The largest per-tick gain a = M_ii/(κ_i·M'_ii) of σ inside the layer
 /// the planner allows over the set: σ_(k+1) ≈ (1 − a)·σ_k never changes
-/// sign from a tick's own correction, so the layer holds no limit cycle (at
-/// a = 1.5 the lightest plants chatter at hundreds of times the nominal
-/// torque variation; tests/uncertainty_bound.rs).
+/// sign from a tick's own correction, so the layer holds no limit cycle
+/// (tests/uncertainty_bound.rs).
 pub const CONTRACTION: f64 = 1.0;
 
 /// How many standard deviations of the filtered force noise the bound

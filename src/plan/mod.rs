@@ -63,7 +63,8 @@ pub struct Plan {
     pub layers: Links<f64>,
     /// The share of the declared set's widths (about what the script
     /// believes) over which the reaching condition holds at every sample
-    /// within the torque limits: 1 is the whole set.
+    /// within the torque limits: 1 is the whole set; NaN (`null` in the
+    /// JSON) when the plan was never sampled.
     pub certified: f64,
     pub reference: ReferenceModel,
     pub samples: Samples,
@@ -196,7 +197,8 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
                 switching_gain: vec![Links::default(); phases.len()],
                 unmeasured: vec![Links::default(); phases.len()],
                 layers: Links::from_fn(|_| settings.vss.boundary),
-                certified: 0.0,
+                // Never sampled: nothing is certified, and no share is known.
+                certified: f64::NAN,
                 phases,
                 margin,
                 reference,

@@ -99,3 +99,11 @@ pub fn browse(chromium: &Path, page: &Path, extra: &[&str]) -> String {
         .expect("spawn chromium");
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
+
+/// The text of the top-level number `name` in pretty-printed JSON.
+pub fn number_text<'a>(json: &'a str, name: &str) -> &'a str {
+    let key = format!("\n  \"{name}\": ");
+    let start = json.find(&key).unwrap_or_else(|| panic!("no {name}")) + key.len();
+    let rest = &json[start..];
+    rest[..rest.find([',', '\n']).unwrap_or(rest.len())].trim()
+}
