@@ -177,3 +177,31 @@ fn a_set_the_torque_limits_cannot_cover_is_said_on_its_step() {
     let json: serde_json::Value = serde_json::from_str(&out.stdout).expect("plan json");
     assert_eq!(json["certified"]["share"].as_f64(), Some(1.0));
 }
+
+/// The believed sensor's noise is what no share of the set removes: the
+/// set shrunk to nothing keeps the noise of `sensor force`, and the whole
+/// set has its declared worst.
+#[test]
+fn the_believed_force_noise_stays_when_the_set_shrinks() {
+    let robot = Robot::dual_planar();
+    let text = script(
+        "sensor force {\n  noise 0.2 N\n}\nuncertainty {\n  sensor.force.noise 0 N to 0.5 N\n}\n",
+    );
+    let p = program(&text);
+    let spread = duet::plan::bound::Spread::of(&p, &robot);
+    let share = duet::plan::bound::filtered_share(p.settings.force.filter, p.settings.force.rate);
+    let sigmas = duet::plan::bound::NOISE_SIGMAS;
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+    assert!(
+        close(spread.force_error, sigmas * 0.5 * share),
+        "{spread:?}"
+    );
+    assert!(
+        close(spread.shrunk(0.0).force_error, sigmas * 0.2 * share),
+        "{spread:?}"
+    );
+    assert!(
+        close(spread.shrunk(0.5).force_error, sigmas * 0.35 * share),
+        "{spread:?}"
+    );
+}

@@ -18,6 +18,12 @@
 //! [`TRACKING`], over M_ii. The same terms give the worst plant's joint
 //! torques (the torque budget) and the lightest plant's apparent inertias
 //! (the layer's discrete-time stability). docs/control.md derives them.
+//!
+//! Shrunk by a share f of its widths about what the script believes, every
+//! term of the set is affine in f (the mass factors, the unmodelled torques
+//! and the force error between the believed sensor's and the set's worst),
+//! so the torque budget of a joint at a sample is the larger of two lines
+//! in f, and the largest share that fits is found exactly ([`Envelope`]).
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -62,10 +68,6 @@ pub const CONTRACTION: f64 = 1.0;
 /// covers.
 pub const NOISE_SIGMAS: f64 = 4.0;
 
-/// The scalings of the set's widths at which the torque budget is looked
-/// at: k/BUDGET_STEPS for k = 1..=BUDGET_STEPS.
-pub const BUDGET_STEPS: usize = 16;
-
 /// What the declared set leaves the controllers not knowing, per link and
 /// joint, in the terms the bound needs. Everything shrinks toward what the
 /// script believes with [`Spread::shrunk`].
@@ -80,8 +82,11 @@ pub struct Spread {
     /// Largest |b' − b| of each joint's viscous friction, N·m·s.
     pub viscous: Links<f64>,
     /// The force sensor's error after its filter, N: [`NOISE_SIGMAS`]
-    /// standard deviations of the filtered noise.
+    /// standard deviations of the filtered noise, at the set's worst.
     pub force_error: f64,
+    /// The same of the sensor the script believes (`sensor force`), which
+    /// no share of the set takes away, N.
+    pub force_floor: f64,
 }
 
 impl Spread {
@@ -92,6 +97,7 @@ impl Spread {
             fixed: Links::default(),
             viscous: Links::default(),
             force_error: 0.0,
+            force_floor: 0.0,
         };
         let force = &program.settings.force;
         let mut noise = force.noise;
@@ -118,11 +124,13 @@ impl Spread {
             }
         }
         s.fixed = Links::from_fn(|l| coulomb[l] + disturbance[l]);
+        s.force_floor = NOISE_SIGMAS * force.noise * filtered_share(force.filter, force.rate);
         s.force_error = NOISE_SIGMAS * noise * filtered_share(force.filter, rate);
         s
     }
 
-    /// The set with every width times `f` about what the script believes.
+    /// The set with every width times `f` about what the script believes:
+    /// the believed sensor's noise stays.
     pub fn shrunk(&self, f: f64) -> Spread {
         Spread {
             factor: self
@@ -130,7 +138,8 @@ impl Spread {
                 .map(|(lo, hi)| (1.0 + f * (lo - 1.0), 1.0 + f * (hi - 1.0))),
             fixed: self.fixed.map(|x| f * x),
             viscous: self.viscous.map(|x| f * x),
-            force_error: f * self.force_error,
+            force_error: self.force_floor + f * (self.force_error - self.force_floor),
+            force_floor: self.force_floor,
         }
     }
 }
@@ -203,26 +212,127 @@ fn affine_extremes(factor: [(f64, f64); 3], x: [f64; 3]) -> (f64, f64) {
 }
 
 /// What the bound keeps of one link over a phase.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Peak {
     /// The largest residual R_i at a planned sample, N·m (NaN once any is).
     pub residual: f64,
+    /// The part of it that no share of the set takes away: the believed
+    /// force sensor's error on the link, L_i·[`Spread::force_floor`], N·m.
+    pub floor: f64,
     /// The least apparent inertia of the link over the phase with every
     /// link at the bottom of its mass range, kg·m².
     pub lightest: f64,
     /// The joint of this link's number: the largest |T_j| the worst plant
-    /// of the set needs at a sample, with the set's widths times
-    /// k/[`BUDGET_STEPS`], N·m (the switching gain not included).
-    pub budget: [f64; BUDGET_STEPS],
+    /// of the set needs over the phase, as a function of the share of the
+    /// set's widths, N·m (the switching gain not included).
+    pub budget: Envelope,
 }
 
 impl Default for Peak {
     fn default() -> Peak {
         Peak {
             residual: 0.0,
+            floor: 0.0,
             lightest: f64::INFINITY,
-            budget: [0.0; BUDGET_STEPS],
+            budget: Envelope::default(),
         }
+    }
+}
+
+/// The upper envelope over shares f ∈ [0, 1] of lines a + b·f: the worst
+/// plant's torque of a joint at each sample, with the set's widths times f,
+/// is the larger of two such lines (one per sign of the torque), and the
+/// phase's is their envelope, convex and piecewise linear. Only the lines
+/// that are on the envelope somewhere in [0, 1] are kept.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Envelope {
+    /// (a, b), by slope once compacted.
+    lines: Vec<(f64, f64)>,
+    /// How many lines the last compaction kept.
+    kept: usize,
+    /// Whether a line was not finite: the envelope is then NaN.
+    nan: bool,
+}
+
+impl Envelope {
+    pub fn add(&mut self, a: f64, b: f64) {
+        if !(a.is_finite() && b.is_finite()) {
+            self.nan = true;
+            return;
+        }
+        self.lines.push((a, b));
+        if self.lines.len() > 2 * self.kept + 32 {
+            self.compact();
+        }
+    }
+
+    /// The envelope at share `f`, NaN if any line was not finite.
+    pub fn at(&self, f: f64) -> f64 {
+        if self.nan {
+            return f64::NAN;
+        }
+        self.lines
+            .iter()
+            .map(|(a, b)| a + b * f)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// The largest share f ∈ [0, 1] at which the envelope plus the line
+    /// c + d·f stays within `limit` (0 if none does, NaN if the envelope
+    /// is). Each line crosses the limit once at most; the first crossing
+    /// is the envelope's.
+    pub fn largest_within(&self, c: f64, d: f64, limit: f64) -> f64 {
+        if self.nan || !(c.is_finite() && d.is_finite()) {
+            return f64::NAN;
+        }
+        self.lines.iter().fold(1.0f64, |f, &(a, b)| {
+            let (a, b) = (a + c, b + d);
+            if a > limit {
+                0.0
+            } else if a + b > limit {
+                f.min((limit - a) / b)
+            } else {
+                f
+            }
+        })
+    }
+
+    /// Drops every line that is nowhere on the envelope in [0, 1].
+    fn compact(&mut self) {
+        let lines = &mut self.lines;
+        lines.sort_by(|p, q| p.1.total_cmp(&q.1).then(p.0.total_cmp(&q.0)));
+        // Of equal slopes the last, the highest, is kept.
+        lines.dedup_by(|later, earlier| {
+            if later.1 == earlier.1 {
+                *earlier = *later;
+                true
+            } else {
+                false
+            }
+        });
+        // Where line q overtakes line p (p's slope below q's).
+        let cross = |p: (f64, f64), q: (f64, f64)| (p.0 - q.0) / (q.1 - p.1);
+        let mut hull: Vec<(f64, f64)> = Vec::with_capacity(lines.len());
+        for &l in lines.iter() {
+            while hull.len() >= 2 {
+                let (p, q) = (hull[hull.len() - 2], hull[hull.len() - 1]);
+                if cross(p, l) <= cross(p, q) {
+                    hull.pop();
+                } else {
+                    break;
+                }
+            }
+            // A line already overtaken before 0 is not on the envelope in
+            // [0, 1].
+            if hull.len() == 1 && cross(hull[0], l) <= 0.0 {
+                hull.pop();
+            }
+            if hull.last().is_none_or(|q| cross(*q, l) < 1.0) {
+                hull.push(l);
+            }
+        }
+        self.kept = hull.len();
+        *lines = hull;
     }
 }
 
@@ -267,22 +377,19 @@ pub fn fold(
         } else {
             p.residual.max(r)
         };
+        p.floor = lengths[i] * spread.force_floor;
         p.lightest = p.lightest.min(lowest[i]);
         // T_j = Σ_(i≥j) u_i, so the mass terms of joint i add up the shares
-        // of links i..3, and the force sensor's error likewise.
+        // of links i..3, and the force sensor's error likewise. At share f
+        // the worst plant needs max(t + f·hi, −t − f·lo) + e₀ + f·e₁.
         let sum = |k: usize| (i..3).map(|l| q[k][l]).sum::<f64>();
         let (lo, hi) = affine_extremes(factor, [sum(0), sum(1), sum(2)]);
-        let extra = joint[i] + (i..3).map(|l| lengths[l]).sum::<f64>() * spread.force_error;
+        let arm: f64 = (i..3).map(|l| lengths[l]).sum();
+        let e0 = arm * spread.force_floor;
+        let e1 = joint[i] + arm * (spread.force_error - spread.force_floor);
         let t = x.torque[i];
-        for (k, b) in p.budget.iter_mut().enumerate() {
-            let f = (k + 1) as f64 / BUDGET_STEPS as f64;
-            let need = (t + f * hi).max(-(t + f * lo)) + f * extra;
-            *b = if need.is_nan() || b.is_nan() {
-                f64::NAN
-            } else {
-                b.max(need)
-            };
-        }
+        p.budget.add(t + e0, hi + e1);
+        p.budget.add(-t + e0, -lo + e1);
     }
 }
 
@@ -318,8 +425,8 @@ pub struct Shortfall {
     /// The worst plant's torque with the whole set, N·m.
     pub torque: f64,
     pub limit: f64,
-    /// The largest scaling k/[`BUDGET_STEPS`] of the set's widths that
-    /// fits (0 if none does).
+    /// The largest share of the set's widths that fits (0 if none does;
+    /// NaN if the torque is).
     pub fits: f64,
 }
 
@@ -328,24 +435,18 @@ pub fn budget(peaks: &Links<Peak>, limits: &Links<f64>) -> Vec<Shortfall> {
     let mut out = Vec::new();
     for joint in LinkId::ALL {
         // δ_i = M_ii·Δ_iu of the links the joint carries, which shrink with
-        // the set too.
+        // the set too, down to the believed sensor's share: c + d·f.
         let arm = peaks.arm(joint.arm);
-        let switching: f64 = (joint.index.position()..3)
-            .map(|l| TRACKING * arm[l].residual)
-            .sum();
-        let need = |k: usize| {
-            let f = (k + 1) as f64 / BUDGET_STEPS as f64;
-            peaks[joint].budget[k] + f * switching
-        };
+        let carried = || (joint.index.position()..3).map(|l| &arm[l]);
+        let c: f64 = carried().map(|p| TRACKING * p.floor).sum();
+        let d: f64 = carried().map(|p| TRACKING * (p.residual - p.floor)).sum();
         let limit = limits[joint];
-        let whole = need(BUDGET_STEPS - 1);
+        let budget = &peaks[joint].budget;
+        let whole = budget.at(1.0) + c + d;
         if whole <= limit {
             continue;
         }
-        let fits = (0..BUDGET_STEPS)
-            .take_while(|&k| need(k) <= limit)
-            .last()
-            .map_or(0.0, |k| (k + 1) as f64 / BUDGET_STEPS as f64);
+        let fits = budget.largest_within(c, d, limit);
         out.push(Shortfall {
             joint,
             torque: whole,
@@ -437,12 +538,13 @@ mod tests {
             fixed: Links::default(),
             viscous: Links::default(),
             force_error: 0.0,
+            force_floor: 0.0,
         };
         *spread.factor.arm_mut(side) = [(0.4, 1.6), (0.5, 1.5), (0.7, 1.3)];
         let (theta, omega, alpha) = arm_state(0.2);
         let trig = Trig::new(&theta);
         let torque = Vector3::zeros();
-        let mut peaks = [Peak::default(); 3];
+        let mut peaks: [Peak; 3] = Default::default();
         let state = State {
             trig: &trig,
             omega: &omega,
@@ -482,5 +584,121 @@ mod tests {
                 "link {i} not tight"
             );
         }
+    }
+
+    /// Folds a phase of varied states of the right arm over `spread` and
+    /// returns its peaks.
+    fn phase(parts: &Parts, lengths: [f64; 3], spread: &Spread) -> [Peak; 3] {
+        let mut peaks: [Peak; 3] = Default::default();
+        for k in 0..400 {
+            let seed = (k as f64 * 0.37).sin();
+            let (theta, omega, alpha) = arm_state(seed);
+            let (omega, alpha) = (omega * (1.0 + seed), alpha * (2.0 - seed));
+            let trig = Trig::new(&theta);
+            let torque = Vector3::new(
+                30.0 * seed,
+                -12.0 + 8.0 * seed,
+                3.0 * (k as f64 * 0.11).cos(),
+            );
+            let state = State {
+                trig: &trig,
+                omega: &omega,
+                alpha: &alpha,
+                torque: &torque,
+            };
+            fold(&mut peaks, parts, lengths, spread, ArmSide::Right, &state);
+        }
+        peaks
+    }
+
+    /// The share the budget reports is where the set shrunk by it, folded
+    /// afresh, first stops fitting: a fine bisection over `Spread::shrunk`
+    /// finds the same share on every joint, the believed sensor's noise
+    /// kept at every share.
+    #[test]
+    fn the_share_that_fits_is_exact() {
+        let robot = Robot::dual_planar();
+        let side = ArmSide::Right;
+        let parts = Parts::of(&robot, side);
+        let lengths = ArmModel::of(&robot, side).lengths();
+        let mut spread = Spread {
+            factor: Links::from_fn(|_| (1.0, 1.0)),
+            fixed: Links::from_fn(|_| 0.3),
+            viscous: Links::from_fn(|_| 0.05),
+            force_error: 6.0,
+            force_floor: 2.0,
+        };
+        *spread.factor.arm_mut(side) = [(0.3, 2.5), (0.4, 2.2), (0.2, 2.8)];
+        let whole = |spread: &Spread| -> Links<Peak> {
+            let mut peaks = Links::<Peak>::default();
+            *peaks.arm_mut(side) = phase(&parts, lengths, spread);
+            peaks
+        };
+        let full = whole(&spread);
+        let nominal = whole(&spread.shrunk(0.0));
+        let mut checked = 0;
+        for index in crate::robot::LinkIndex::ALL {
+            let joint = LinkId::new(side, index);
+            // A limit between what the believed plant and the whole set
+            // need, so that the share is strictly inside (0, 1).
+            let need = |p: &Links<Peak>| {
+                let mut none = Links::from_fn(|_| f64::INFINITY);
+                none[joint] = f64::NEG_INFINITY;
+                budget(p, &none)[0].torque
+            };
+            let (lo, hi) = (need(&nominal), need(&full));
+            let limit = lo + 0.3 * (hi - lo);
+            let mut limits = Links::from_fn(|_| f64::INFINITY);
+            limits[joint] = limit;
+            let reported = budget(&full, &limits);
+            assert_eq!(reported.len(), 1, "{joint:?}");
+            let fits = reported[0].fits;
+            let (mut a, mut b) = (0.0, 1.0);
+            for _ in 0..50 {
+                let m = 0.5 * (a + b);
+                if budget(&whole(&spread.shrunk(m)), &limits).is_empty() {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            assert!(fits > 0.0 && fits < 1.0, "{joint:?}: {fits}");
+            assert!((fits - a).abs() < 1e-9, "{joint:?}: {fits} against {a}");
+            checked += 1;
+        }
+        assert_eq!(checked, 3);
+        // Shrunk to nothing, the set is the believed plant, whose sensor
+        // still has its noise.
+        assert_eq!(spread.shrunk(0.0).force_error, spread.force_floor);
+    }
+
+    /// The compacted envelope is the maximum of every line added, at every
+    /// share.
+    #[test]
+    fn the_envelope_keeps_the_maximum_of_its_lines() {
+        let mut env = Envelope::default();
+        let mut lines = Vec::new();
+        for k in 0..2000 {
+            let x = k as f64 * 0.013;
+            let line = (x.sin() * 5.0, (x * 1.7).cos() * 9.0);
+            lines.push(line);
+            env.add(line.0, line.1);
+        }
+        env.compact();
+        assert!(env.lines.len() < 100, "{}", env.lines.len());
+        for j in 0..=1000 {
+            let f = j as f64 / 1000.0;
+            let max = lines
+                .iter()
+                .map(|(a, b)| a + b * f)
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert!(
+                (env.at(f) - max).abs() < 1e-12,
+                "{f}: {} vs {max}",
+                env.at(f)
+            );
+        }
+        env.add(f64::NAN, 0.0);
+        assert!(env.at(0.5).is_nan() && env.largest_within(0.0, 0.0, 1.0).is_nan());
     }
 }

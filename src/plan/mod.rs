@@ -237,7 +237,7 @@ pub fn plan(program: &Program, robot: &Robot) -> Planned {
     let issues = root_causes(findings.issues);
     let issues = once_at_boundaries(issues, &phases, dt);
     let mut issues = squeeze::squeeze_causes(program, robot, reference, &phases, dt, issues);
-    let peaks: Vec<Links<bound::Peak>> = stats.iter().map(|p| p.bound).collect();
+    let peaks: Vec<Links<bound::Peak>> = stats.iter().map(|p| p.bound.clone()).collect();
     let certified = uncovered(&phases, &peaks, &models, &mut issues);
     // By operation, then arm (those of neither first) and joint: the same
     // every run.

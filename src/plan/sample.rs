@@ -70,7 +70,7 @@ pub struct Samples {
 }
 
 /// Per-phase figures gathered while sampling.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct PhaseStats {
     /// Largest |θ̇| of any link, per arm, rad/s.
     pub peak_rate: [f64; 2],
@@ -372,7 +372,7 @@ impl Sampler<'_> {
                         ] {
                             *table.0.arm_mut(right) = *table.1.arm(right);
                         }
-                        *s.bound.arm_mut(right) = *r.bound.arm(right);
+                        *s.bound.arm_mut(right) = r.bound.arm(right).clone();
                     }
                     for issue in r_f.issues {
                         f.add(issue.op, issue.error);
