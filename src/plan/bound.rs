@@ -250,14 +250,21 @@ pub struct Envelope {
     lines: Vec<(f64, f64)>,
     /// How many lines the last compaction kept.
     kept: usize,
-    /// Whether a line was not finite: the envelope is then NaN.
+    /// Whether a line was NaN: the envelope is then NaN.
     nan: bool,
+    /// Whether a line was infinite (and none NaN): the envelope is then
+    /// infinite and no share fits.
+    infinite: bool,
 }
 
 impl Envelope {
     pub fn add(&mut self, a: f64, b: f64) {
-        if !(a.is_finite() && b.is_finite()) {
+        if a.is_nan() || b.is_nan() {
             self.nan = true;
+            return;
+        }
+        if a.is_infinite() || b.is_infinite() {
+            self.infinite = true;
             return;
         }
         self.lines.push((a, b));
@@ -271,6 +278,9 @@ impl Envelope {
         if self.nan {
             return f64::NAN;
         }
+        if self.infinite {
+            return f64::INFINITY;
+        }
         self.lines
             .iter()
             .map(|(a, b)| a + b * f)
@@ -282,8 +292,11 @@ impl Envelope {
     /// is). Each line crosses the limit once at most; the first crossing
     /// is the envelope's.
     pub fn largest_within(&self, c: f64, d: f64, limit: f64) -> f64 {
-        if self.nan || !(c.is_finite() && d.is_finite()) {
+        if self.nan || c.is_nan() || d.is_nan() {
             return f64::NAN;
+        }
+        if self.infinite || c.is_infinite() || d.is_infinite() {
+            return 0.0;
         }
         self.lines.iter().fold(1.0f64, |f, &(a, b)| {
             let (a, b) = (a + c, b + d);
@@ -698,6 +711,9 @@ mod tests {
                 env.at(f)
             );
         }
+        let mut inf = env.clone();
+        inf.add(f64::INFINITY, 0.0);
+        assert!(inf.at(0.5) == f64::INFINITY && inf.largest_within(0.0, 0.0, 1.0) == 0.0);
         env.add(f64::NAN, 0.0);
         assert!(env.at(0.5).is_nan() && env.largest_within(0.0, 0.0, 1.0).is_nan());
     }
