@@ -401,3 +401,74 @@ fn vss_carries_the_crate_against_unmodelled_friction_on_every_joint() {
     let error = summary["final_object_error_m"].as_f64().expect("error");
     assert!(error < 1e-3, "{error} m");
 }
+
+/// pick_and_place with a 30 N grip and `head` in front, run with `args`
+/// into a directory of its own: its summary and trace bytes.
+fn gripped(head: &str, args: &[&str]) -> (Value, Vec<u8>) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let base = std::fs::read_to_string(root().join("tasks/pick_and_place.task")).expect("read");
+    let grip = "grasp crate with 12 N";
+    assert!(base.contains(grip), "the script's grip changed");
+    let script = format!("{head}\n{}", base.replace(grip, "grasp crate with 30 N"));
+    std::fs::write(dir.path().join("p.task"), script).expect("write");
+    let mut all = vec!["run", "p.task", "--out", "out", "--format", "json"];
+    all.extend_from_slice(args);
+    let r = duet_in(dir.path(), &all, None);
+    let summary: Value = serde_json::from_slice(&r.stdout_bytes)
+        .unwrap_or_else(|e| panic!("{args:?}: no JSON ({e}): {}", r.stderr));
+    let trace = std::fs::read(dir.path().join("out/trace.csv")).expect("trace.csv");
+    (summary, trace)
+}
+
+fn figure(summary: &Value, name: &str) -> f64 {
+    summary[name]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no {name}: {summary:#}"))
+}
+
+/// The filter acts on the reading's departure from the planned force, so
+/// the plan's own force reaches the compensation without the filter's
+/// lag: with clean readings the 30 Hz filter costs vss well under 3× the
+/// unfiltered carry error (filtering the whole reading cost 4.7×, 0.112
+/// against 0.024 mm, docs/control.md).
+#[test]
+fn the_force_filter_delays_only_what_the_plan_did_not_expect() {
+    let (filtered, _) = gripped("", &[]);
+    let (raw, _) = gripped("", &["--set", "sensor.force.filter=off"]);
+    for s in [&filtered, &raw] {
+        assert_eq!(s["status"], "ok", "{s:#}");
+    }
+    let (with, without) = (
+        figure(&filtered, "max_carry_tip_error_m"),
+        figure(&raw, "max_carry_tip_error_m"),
+    );
+    assert!(
+        with < 3.0 * without,
+        "{with} m against {without} m unfiltered"
+    );
+}
+
+/// A sensor the script declares slower than 300 Hz gets a cut-off of a
+/// tenth of its rate by default, the run that names 10 Hz for a 100 Hz
+/// sensor byte for byte; there vss holds the 30 N squeeze within 5 % RMS
+/// and carries within 0.5 mm, where the fixed 30 Hz lets the squeeze
+/// error past 5 %.
+#[test]
+fn a_slow_sensors_default_cut_off_is_a_tenth_of_its_rate() {
+    let head = "sensor force {\n  rate 100 Hz\n}\n";
+    let (by_rule, trace) = gripped(head, &[]);
+    let (named, named_trace) = gripped(head, &["--set", "sensor.force.filter=10Hz"]);
+    assert!(
+        trace == named_trace,
+        "the default is not a tenth of the rate"
+    );
+    assert_eq!(named["status"], "ok", "{named:#}");
+    let (fixed, _) = gripped(head, &["--set", "sensor.force.filter=30Hz"]);
+    let squeeze = |s: &Value| figure(s, "rms_force_error_n") / 30.0;
+    assert!(squeeze(&by_rule) < 0.05, "{}", squeeze(&by_rule));
+    assert!(
+        figure(&by_rule, "max_carry_tip_error_m") < 0.5e-3,
+        "{by_rule:#}"
+    );
+    assert!(squeeze(&fixed) > 0.05, "{}", squeeze(&fixed));
+}

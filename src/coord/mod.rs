@@ -47,8 +47,8 @@ pub struct Config {
     /// Force sensor period (s) and noise (N, standard deviation).
     pub sensor_period: f64,
     pub sensor_noise: f64,
-    /// Cut-off of the low-pass on the force readings fed forward, Hz; 0:
-    /// none.
+    /// Cut-off of the low-pass on the force readings' departure from the
+    /// plan before it is fed forward, Hz; 0: none.
     pub force_filter: f64,
     /// When the force sensors stop, s; `None`: never.
     pub force_dropout: Option<f64>,
@@ -242,9 +242,10 @@ impl<'p> Coordinator<'p> {
 
     /// What Level III reads at sample `k` of the plant whose state is
     /// `truth`: the encoders (or the state as it is, when they are exact),
-    /// the force sensors, and the force to feed forward of each arm: its
-    /// reading through the filter, or the plan's where the reading has
-    /// been stale for longer than [`STALE_TIMEOUT`].
+    /// the force sensors, and the force to feed forward of each arm: the
+    /// planned force plus the reading's departure from it through the
+    /// filter, or the plan's alone where the reading has been stale for
+    /// longer than [`STALE_TIMEOUT`].
     fn read(&mut self, k: usize, truth: &Readings) -> Read {
         let s = &self.plan.samples;
         let t = s.time[k];
@@ -261,15 +262,20 @@ impl<'p> Coordinator<'p> {
             }
             t - *since.get_or_insert(t) > STALE_TIMEOUT
         });
+        // The filter acts on the reading's departure from the plan, not on
+        // the reading: the planned force is known ahead and passes without
+        // the filter's lag, and only what the plan did not expect (a
+        // heavier load, the noise) is delayed (docs/control.md, "The force
+        // filter").
         let fed = ArmSide::each(|side| {
             let filter = &mut self.filters[side];
+            let planned = Vector2::from(s.arms[side].contact[k]);
             if fallback[side] {
-                let planned = Vector2::from(s.arms[side].contact[k]);
                 // So that the filter resumes from what was fed.
-                filter.set(planned);
+                filter.set(Vector2::zeros());
                 planned
             } else {
-                filter.update(sensed[side].force)
+                planned + filter.update(sensed[side].force - planned)
             }
         });
         Read {

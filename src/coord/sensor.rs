@@ -2,8 +2,9 @@
 //! their own rate (held between samples), with seeded Gaussian noise on
 //! every component, so that a run is the same for the same seed and differs
 //! for another; from a dropout's time on they return their last reading,
-//! flagged stale. The readings Level III feeds forward pass a first-order
-//! low-pass ([`ForceFilter`]). The joint encoders ([`Encoders`]) read each
+//! flagged stale. What the readings depart from the planned force passes
+//! a first-order low-pass ([`ForceFilter`]) before Level III feeds it
+//! forward. The joint encoders ([`Encoders`]) read each
 //! relative joint angle with noise of their own stream and round it to
 //! their resolution, and then the joints' rates are estimated from them.
 

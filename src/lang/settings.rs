@@ -81,11 +81,22 @@ const fn q(
     }
 }
 
-/// The cut-off of the force filter by default, Hz: docs/language.md says
-/// why (above the task's force bandwidth, below a 100 Hz sensor's Nyquist
-/// rate, and −16.6 dB at 200 Hz, where most of a noisy reading's torque
-/// lies).
+/// The cut-off of the force filter by default for a fast sensor, Hz:
+/// docs/language.md says why (above the task's force bandwidth, and −16.6
+/// dB at 200 Hz, where most of a noisy reading's torque lies).
 pub const FORCE_FILTER: f64 = 30.0;
+
+/// A slower sensor's default cut-off is its rate over this: the held
+/// reading's first image, at the rate, is then attenuated 20 dB, a fifth of
+/// the Nyquist rate (docs/control.md, "The force filter", measures 5 and 10
+/// per rate).
+pub const FORCE_FILTER_PER_RATE: f64 = 10.0;
+
+/// The force filter's cut-off when the script gives none, Hz: [`FORCE_FILTER`]
+/// or the believed `rate` over [`FORCE_FILTER_PER_RATE`], the lower.
+pub fn default_force_filter(rate: f64) -> f64 {
+    FORCE_FILTER.min(rate / FORCE_FILTER_PER_RATE)
+}
 
 /// Both baselines' default bandwidth, Hz: the natural frequency
 /// √(λ/(κ·T_s))/2π of vss's error loop inside its layer at the default
@@ -507,6 +518,9 @@ impl Given {
                 }
             }
         }
+        if !self.given.contains_key(&("force", "filter")) {
+            out.force.filter = default_force_filter(out.force.rate);
+        }
         out
     }
 }
@@ -532,6 +546,26 @@ mod tests {
         assert_eq!(s.typed().pd.bandwidth, MATCHED_BANDWIDTH_HZ);
         assert_eq!(s.typed().sim.integrator, IntegratorChoice::Euler);
         assert_eq!(s.span("vss", "surface"), Some(Span::new(1, 2)));
+    }
+
+    /// A fast sensor's filter is the fixed default; a slower one's follows
+    /// its believed rate; a cut-off the script gives is kept.
+    #[test]
+    fn the_force_filter_follows_a_slow_sensors_rate_unless_given() {
+        let at = |rate: f64, filter: Option<f64>| {
+            let mut s = Given::default();
+            s.set("force", "rate", SettingValue::Number(rate), Span::new(1, 2));
+            if let Some(f) = filter {
+                s.set("force", "filter", SettingValue::Number(f), Span::new(3, 4));
+            }
+            s.typed().force.filter
+        };
+        assert_eq!(Given::default().typed().force.filter, FORCE_FILTER);
+        assert_eq!(at(1000.0, None), FORCE_FILTER);
+        assert_eq!(at(100.0, None), 10.0);
+        assert_eq!(at(50.0, None), 5.0);
+        assert_eq!(at(100.0, Some(30.0)), 30.0);
+        assert_eq!(at(100.0, Some(0.0)), 0.0);
     }
 
     #[test]
