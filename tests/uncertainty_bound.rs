@@ -205,3 +205,84 @@ fn the_believed_force_noise_stays_when_the_set_shrinks() {
         "{spread:?}"
     );
 }
+
+/// The factor `bound::TRACKING` measured: on each corner plant of the
+/// default set (every link's mass at 0.5 or 1.5 times the file's, the same
+/// pattern on both arms), the residual the nominal model leaves out at the
+/// states the run really passes through (its angles, rates and the rates'
+/// central differences) against the bound at the planned states, per phase
+/// and link. Its worst ratio over the corners, past the start, is what the
+/// factor must cover. The first ticks are the exception: the arm starts at
+/// rest on a plant the controller does not know, and until its first
+/// corrections act the rates' differences are the plant's own fall
+/// (docs/control.md, "Why the error stays within φ_i/λ").
+#[test]
+fn the_tracking_factor_covers_the_residual_at_the_runs_states() {
+    use duet::model::{ArmModel, Trig};
+    use duet::plan::bound::{Parts, TRACKING};
+    use duet::robot::{ArmSide, LinkIndex};
+    use nalgebra::Vector3;
+    // The start: the first ten ticks.
+    const START: f64 = 0.01;
+    let robot = Robot::dual_planar();
+    let p = program(&script(""));
+    let plan = duet::plan::plan(&p, &robot).plan;
+    let models = ArmSide::BOTH.map(|s| ArmModel::of(&robot, s));
+    let parts = ArmSide::BOTH.map(|s| Parts::of(&robot, s));
+    let (mut worst, mut at_start): (f64, f64) = (0.0, 0.0);
+    let mut looked = 0usize;
+    for corner in 0..8 {
+        let s: [f64; 3] = std::array::from_fn(|k| if corner >> k & 1 == 1 { 1.5 } else { 0.5 });
+        let actual = LinkId::ALL
+            .iter()
+            .map(|&link| {
+                let i = link.index.position();
+                given(
+                    Setting::LinkMass { link },
+                    s[i] * robot.arm(link.arm).links[i].mass,
+                )
+            })
+            .collect();
+        let choices = duet::run::config::Choices {
+            actual,
+            record: true,
+            ..Default::default()
+        };
+        let setup = duet::run::config::setup(&p, &plan, &choices);
+        let o = duet::run::run(&p, &robot, &plan, &setup).expect("runs");
+        assert_eq!(o.status, Status::Ok, "corner {s:?}");
+        let trace = o.trace.expect("recorded");
+        let dt = trace.time[1] - trace.time[0];
+        for k in 1..trace.len() - 1 {
+            // The phase's bound at the planned states, without the factor.
+            let bound = &plan.unmeasured[trace.phase[k] as usize];
+            for side in ArmSide::BOTH {
+                let link = |i: usize| LinkId::new(side, LinkIndex::ALL[i]);
+                let row = |k: usize, i: usize| trace.rows[k].links[link(i)];
+                let theta = Vector3::from_fn(|i, _| row(k, i).theta);
+                let omega = Vector3::from_fn(|i, _| row(k, i).omega);
+                let alpha = Vector3::from_fn(|i, _| {
+                    (row(k + 1, i).omega - row(k - 1, i).omega) / (2.0 * dt)
+                });
+                let r = parts[side].mass_residual(&Trig::new(&theta), &omega, &alpha, s);
+                let m = models[side].link_inertias();
+                for i in 0..3 {
+                    let planned = bound[link(i)] * m[i] / TRACKING;
+                    let ratio = r[i].abs() / planned;
+                    assert!(ratio.is_finite(), "{ratio} at {}", trace.time[k]);
+                    if trace.time[k] < START {
+                        at_start = at_start.max(ratio);
+                    } else {
+                        worst = worst.max(ratio);
+                        looked += 1;
+                    }
+                }
+            }
+        }
+    }
+    eprintln!(
+        "worst residual at the run's states over the planned bound: {worst:.4} ({at_start:.4} in the first {START} s)"
+    );
+    assert!(looked > 100_000, "{looked}");
+    assert!(worst <= TRACKING, "{worst} > {TRACKING}");
+}

@@ -189,6 +189,20 @@ impl Parts {
             .map(|p| p.mass_matrix_trig(trig) * alpha + p.bias_trig(trig, omega).total())
     }
 
+    /// What the nominal model leaves out of each link's generalized force
+    /// on the arm whose link masses are the factors `s` times the file's,
+    /// at (θ, θ̇, θ̈): Σ_k (s_k − 1)·q_ik, N·m.
+    pub fn mass_residual(
+        &self,
+        trig: &Trig,
+        omega: &Vector3<f64>,
+        alpha: &Vector3<f64>,
+        s: [f64; 3],
+    ) -> [f64; 3] {
+        let q = self.shares(trig, omega, alpha);
+        std::array::from_fn(|i| (0..3).map(|k| (s[k] - 1.0) * q[k][i]).sum())
+    }
+
     /// The apparent inertia of each link, 1/(M⁻¹)_ii, of the arm whose
     /// link masses are the factors `s` times the file's; NaN if singular.
     fn apparent(&self, trig: &Trig, s: [f64; 3]) -> [f64; 3] {
