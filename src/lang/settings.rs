@@ -287,8 +287,9 @@ pub static BLOCKS: &[BlockSpec] = &[
                 |s| &mut s.force.rate,
                 "how often the force sensor is read, as they believe it",
             ),
-            // Cut-off of the first-order low-pass on the readings before
-            // they are fed forward; `off` or 0 for none.
+            // Cut-off of the first-order low-pass on the readings'
+            // departure from the planned force; `off` or 0 for none. Its
+            // default follows the rate ([`default_force_filter`]).
             SettingSpec {
                 key: "filter",
                 kind: SpecKind::Quantity {
@@ -298,7 +299,7 @@ pub static BLOCKS: &[BlockSpec] = &[
                     slot: |s| &mut s.force.filter,
                     word: Some(("off", 0.0)),
                 },
-                meaning: "cut-off of the first-order low-pass on the readings before they are fed forward; `off` or 0: none",
+                meaning: "cut-off of the first-order low-pass on the readings' departure from the planned force before it is fed forward; `off` or 0: none",
             },
         ],
     },
