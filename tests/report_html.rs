@@ -8,7 +8,7 @@ use scraper::{Html, Selector};
 use support::{duet, path_str, tasks};
 
 /// The size limit of a report.
-const LIMIT: u64 = 2 * 1024 * 1024;
+const LIMIT: u64 = 3 * 1024 * 1024;
 
 const RUN_PLOTS: [&str; 6] = [
     "joints",
@@ -21,6 +21,18 @@ const RUN_PLOTS: [&str; 6] = [
 
 fn select(doc: &Html, css: &str) -> usize {
     doc.select(&Selector::parse(css).expect("selector")).count()
+}
+
+/// The page's plot data: one entry per time figure, each with its panels.
+fn chart_data(doc: &Html) -> Vec<serde_json::Value> {
+    let text = doc
+        .select(&Selector::parse("script#chart-data").unwrap())
+        .next()
+        .expect("chart data")
+        .text()
+        .collect::<String>();
+    let data: serde_json::Value = serde_json::from_str(&text).expect("chart JSON");
+    data["charts"].as_array().expect("charts").clone()
 }
 
 fn parse(path: &std::path::Path) -> Html {
@@ -43,12 +55,17 @@ fn every_shipped_task_has_a_whole_report_under_the_limit() {
         println!("{name}: report.html {size} bytes");
         assert!(size < LIMIT, "{name}: report.html is {size} bytes");
         let doc = parse(&report);
+        let charts = chart_data(&doc);
         for plot in RUN_PLOTS {
-            assert_eq!(
-                select(&doc, &format!("figure#fig-{plot} > svg")),
-                1,
-                "{name}: {plot}"
-            );
+            // The time plots are drawn by the page's script from the JSON,
+            // the workspace is inline SVG.
+            if plot == "workspace" {
+                assert_eq!(select(&doc, "figure#fig-workspace > svg"), 1, "{name}");
+            } else {
+                let host = format!("figure#fig-{plot} > div#chart-{plot}.chart");
+                assert_eq!(select(&doc, &host), 1, "{name}: {plot}");
+                assert!(charts.iter().any(|c| c["id"] == plot), "{name}: {plot}");
+            }
             let svg = std::fs::read_to_string(out.join(format!("{plot}.svg"))).expect("svg file");
             assert!(svg.contains("<svg"), "{name}: {plot}.svg");
         }
@@ -63,12 +80,20 @@ fn every_shipped_task_has_a_whole_report_under_the_limit() {
         let data: serde_json::Value = serde_json::from_str(&data).expect("replay JSON");
         let frames = data["frames"].as_array().expect("frames").len();
         assert!(frames > 1 && frames <= 601, "{name}: {frames} frames");
-        // Nothing is fetched: no external scripts, styles, images or fonts.
+        // Nothing is fetched: no external scripts, styles, images or fonts,
+        // and no address to fetch anywhere in the page.
         assert_eq!(
             select(&doc, "script[src], link, img, iframe, object"),
             0,
             "{name}"
         );
+        // (The SVG namespace is a name, never fetched.)
+        let text = std::fs::read_to_string(&report)
+            .unwrap()
+            .replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
+        for scheme in ["http:", "https:", "//cdn", "url("] {
+            assert!(!text.contains(scheme), "{name}: the page names {scheme}");
+        }
         // Every phase links to its line, and the line exists.
         let summary: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
@@ -111,44 +136,31 @@ fn a_dry_run_writes_its_page_and_plots() {
     ]);
     assert_eq!(code, 0, "{err}");
     let doc = parse(&dir.path().join("plan.html"));
+    assert_eq!(select(&doc, "figure#fig-workspace > svg"), 1);
+    let charts = chart_data(&doc);
     for plot in ["workspace", "plan_joints", "plan_torques", "plan_squeeze"] {
-        assert_eq!(
-            select(&doc, &format!("figure#fig-{plot} > svg")),
-            1,
-            "{plot}"
-        );
+        if plot != "workspace" {
+            assert_eq!(
+                select(&doc, &format!("figure#fig-{plot} > div#chart-{plot}")),
+                1,
+                "{plot}"
+            );
+            assert!(charts.iter().any(|c| c["id"] == plot), "{plot}");
+        }
         assert!(dir.path().join(format!("{plot}.svg")).is_file());
     }
     assert_eq!(select(&doc, "canvas#replay-canvas"), 1);
 }
 
-/// Where the band drawn as ±φ is at `t`: at a point's time, its value;
-/// between two points, on the straight line, as the polygon is drawn.
-fn band_at(points: &[(f64, f64, f64)], t: f64) -> (f64, f64) {
-    let i = points.partition_point(|p| p.0 < t);
-    let b = points
-        .get(i)
-        .copied()
-        .unwrap_or((f64::NAN, f64::NAN, f64::NAN));
-    if b.0 == t {
-        return (b.1, b.2);
-    }
-    let Some(a) = i.checked_sub(1).and_then(|j| points.get(j)) else {
-        return (f64::NAN, f64::NAN);
-    };
-    let f = (t - a.0) / (b.0 - a.0);
-    (a.1 + (b.1 - a.1) * f, a.2 + (b.2 - a.2) * f)
-}
-
-/// The sigma plot's boundary layer is the one each link's controller used,
-/// at every tick of every shipped task: the trace's φ, which is κ·Δ·T_s of
-/// the bound the controller was handed for the phase. Under a baseline
-/// there is no layer, and none is drawn.
+/// The boundary layer the sigma plot divides σ by is the one each link's
+/// controller used, at every tick of every shipped task: the trace's φ,
+/// which is κ·Δ·T_s of the bound the controller was handed for the phase.
+/// Under a baseline there is no layer, and σ is drawn as it is.
 #[test]
-fn the_drawn_boundary_layer_is_the_controllers_at_every_tick() {
+fn the_layer_of_the_sigma_plot_is_the_controllers_at_every_tick() {
     use duet::lang::{Context, check};
     use duet::program::settings::ControllerChoice;
-    use duet::report::html::data::{Motion, boundary_band};
+    use duet::report::html::data::{Motion, has_layer};
     use duet::robot::{LinkId, Robot};
     use duet::run::config::Choices;
     let robot = Robot::dual_planar();
@@ -170,12 +182,11 @@ fn the_drawn_boundary_layer_is_the_controllers_at_every_tick() {
             assert!(trace.len() > 1000, "{name}");
             let dt = plan.samples.dt;
             for link in LinkId::ALL {
-                let band = boundary_band(&motion, link);
-                let Some(band) = band else {
-                    assert_eq!(controller, ControllerChoice::Pd, "{name} {link}: no band");
+                if !has_layer(&motion, link) {
+                    assert_eq!(controller, ControllerChoice::Pd, "{name} {link}: no layer");
                     continue;
-                };
-                assert_eq!(controller, ControllerChoice::Vss, "{name} {link}: a band");
+                }
+                assert_eq!(controller, ControllerChoice::Vss, "{name} {link}: a layer");
                 for k in 0..trace.len() {
                     let phi = trace.rows[k].links[link].phi;
                     let bound = setup.coord.bounds[trace.phase[k] as usize][link];
@@ -185,8 +196,6 @@ fn the_drawn_boundary_layer_is_the_controllers_at_every_tick() {
                         "{name} {link} at {}: φ {phi}, κ·Δ·T_s {expected}",
                         trace.time[k]
                     );
-                    let (lo, hi) = band_at(&band, trace.time[k]);
-                    assert_eq!((lo, hi), (-phi, phi), "{name} {link} at {}", trace.time[k]);
                 }
             }
         }

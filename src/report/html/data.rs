@@ -126,38 +126,20 @@ impl<'a> Motion<'a> {
     }
 }
 
-/// The boundary layer ±φ of link `l`, as (t, −φ, φ): the trace's φ, one
-/// point at each end of every stretch of ticks with the same φ (it changes
-/// only where a phase does), so that the band is the controller's φ at every
-/// tick and a straight line between two ticks. Ticks with a φ that is not a
-/// number are left out. `None` when φ is zero at every tick (the literal
-/// law, the baselines, `boundary 0`) and for a plan.
-pub fn boundary_band(motion: &Motion, l: LinkId) -> Option<Vec<(f64, f64, f64)>> {
-    let mut points: Vec<(f64, f64, f64)> = Vec::new();
-    // The stretch being drawn: its φ and the time of its last tick.
-    let mut open: Option<(f64, f64)> = None;
-    let end = |points: &mut Vec<(f64, f64, f64)>, open: Option<(f64, f64)>| {
-        if let Some((phi, last)) = open
-            && points.last().is_none_or(|p| p.0 != last)
-        {
-            points.push((last, -phi, phi));
-        }
-    };
-    for k in 0..motion.len() {
-        let (t, phi) = (motion.time[k], motion.phi(k, l));
-        match open {
-            Some((same, _)) if same == phi => open = Some((phi, t)),
-            _ => {
-                end(&mut points, open);
-                open = (!phi.is_nan()).then_some((phi, t));
-                if !phi.is_nan() {
-                    points.push((t, -phi, phi));
-                }
-            }
-        }
-    }
-    end(&mut points, open);
-    points.iter().any(|p| p.2 != 0.0).then_some(points)
+/// Whether link `l`'s controller had a boundary layer: a φ above zero at
+/// some tick (none under the literal law, the baselines, `boundary 0`, and
+/// none in a plan).
+pub fn has_layer(motion: &Motion, l: LinkId) -> bool {
+    (0..motion.len()).any(|k| motion.phi(k, l) > 0.0)
+}
+
+/// Link `l`'s planned angle at sample `k` of the plan (a run's tick `k`),
+/// rad; NaN past the plan's end.
+pub fn planned_theta(plan: &Plan, k: usize, l: LinkId) -> f64 {
+    plan.samples.arms[l.arm]
+        .theta
+        .get(k)
+        .map_or(f64::NAN, |q| q[l.index])
 }
 
 /// The planned squeeze at tick `k` of the plan, N.
@@ -175,7 +157,9 @@ pub fn planned_object(plan: &Plan, index: usize, k: usize) -> Option<(usize, Vec
 }
 
 /// Thins `y` over `time` into (t, y) points: per bucket of ticks the first
-/// smallest and largest values, in time order. NaN values are left out.
+/// smallest and largest values, in time order. NaN values are left out; a
+/// bucket with none but NaN after one with a value leaves a gap, a point
+/// (t, NaN), so that no line is drawn across it.
 pub fn thin(time: &[f64], y: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
     let n = time.len();
     let per = n.div_ceil(PLOT_BUCKETS).max(1);
@@ -203,6 +187,8 @@ pub fn thin(time: &[f64], y: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
             if b.0 != a.0 {
                 out.push((time[b.0], b.1));
             }
+        } else if out.last().is_some_and(|p: &(f64, f64)| !p.1.is_nan()) {
+            out.push((time[k], f64::NAN));
         }
         k = end;
     }
@@ -357,6 +343,16 @@ mod tests {
         assert!(points.contains(&(4321.0, 100.0)));
         assert!(points.windows(2).all(|w| w[0].0 < w[1].0));
         assert!(thin(&time, |_| f64::NAN).is_empty());
+        // A stretch with no values leaves one gap, not a line across it.
+        let gappy = thin(&time, |k| {
+            if (2000..3000).contains(&k) {
+                f64::NAN
+            } else {
+                1.0
+            }
+        });
+        let gaps: Vec<f64> = gappy.iter().filter(|p| p.1.is_nan()).map(|p| p.0).collect();
+        assert_eq!(gaps, [2000.0]);
     }
 
     fn trace_with_phi(phi: &[f64]) -> Trace {
@@ -377,25 +373,11 @@ mod tests {
     }
 
     #[test]
-    fn the_band_has_a_point_at_each_end_of_every_stretch_of_one_width() {
-        let t = trace_with_phi(&[1.0, 1.0, 1.0, 2.0, 3.0, 3.0, f64::NAN, 3.0]);
-        let band = boundary_band(&Motion::of_trace(&t), LinkId::ALL[4]).unwrap();
-        let want = [
-            (0.0, 1.0),
-            (2.0, 1.0),
-            (3.0, 2.0),
-            (4.0, 3.0),
-            (5.0, 3.0),
-            (7.0, 3.0),
-        ];
-        let got: Vec<(f64, f64)> = band.iter().map(|p| (p.0, p.2)).collect();
-        assert_eq!(got, want);
-        assert!(band.iter().all(|p| p.1 == -p.2));
-        let none = trace_with_phi(&[0.0; 5]);
-        assert_eq!(
-            boundary_band(&Motion::of_trace(&none), LinkId::ALL[0]),
-            None
-        );
+    fn a_layer_is_a_phi_above_zero_at_some_tick() {
+        let with = trace_with_phi(&[0.0, f64::NAN, 2.0, 0.0]);
+        assert!(has_layer(&Motion::of_trace(&with), LinkId::ALL[4]));
+        let none = trace_with_phi(&[0.0, f64::NAN, 0.0]);
+        assert!(!has_layer(&Motion::of_trace(&none), LinkId::ALL[0]));
     }
 
     #[test]

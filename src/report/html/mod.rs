@@ -5,6 +5,7 @@
 //! the script (its text, names, diagnostics) is escaped. What each figure
 //! shows: docs/report.md.
 
+mod chart;
 pub mod data;
 mod figures;
 pub mod plots;
@@ -13,7 +14,7 @@ mod replay;
 use std::fmt::Write as _;
 
 use data::Motion;
-use figures::{plan_figures, run_figures};
+use figures::{Figures, plan_figures, run_figures};
 use plots::{PhaseSpan, Scene};
 
 use super::SourceFile;
@@ -73,6 +74,15 @@ pub fn escape_into(out: &mut String, text: &str) {
             c => out.push(c),
         }
     }
+}
+
+/// JSON made safe inside a `<script>` element: `<`, `>` and `&` as
+/// `\u003c`, `\u003e`, `\u0026` (the same string to a JSON parser), so that
+/// nothing in it can end the element or open a comment.
+pub fn script_json(json: &str) -> String {
+    json.replace('<', "\\u003c")
+        .replace('>', "\\u003e")
+        .replace('&', "\\u0026")
 }
 
 /// `text` escaped for HTML text and attribute values.
@@ -190,19 +200,14 @@ struct Mark {
 
 /// The end of a page: the script listing with its marks, the replay's
 /// script, and the figures to write beside it.
-fn finish_page(
-    mut out: String,
-    file: &SourceFile,
-    marks: &[Mark],
-    figures: Vec<(&'static str, &'static str, String)>,
-) -> Rendered {
+fn finish_page(mut out: String, file: &SourceFile, marks: &[Mark], figures: Figures) -> Rendered {
     script_listing(&mut out, file, marks);
     out.push_str("</main>");
     replay::script(&mut out);
     out.push_str("</body></html>\n");
     Rendered {
         html: out,
-        figures: figures.into_iter().map(|(n, _, svg)| (n, svg)).collect(),
+        figures: figures.list.into_iter().map(|f| (f.name, f.svg)).collect(),
     }
 }
 
@@ -245,22 +250,37 @@ fn head(out: &mut String, title: &str) {
     out.push_str("<title>");
     escape_into(out, title);
     out.push_str("</title><style>");
+    out.push_str(replay::UPLOT_STYLE);
     out.push_str(STYLE);
     out.push_str("</style></head><body data-replay=\"loading\">");
 }
 
-fn figures_section(out: &mut String, figures: &[(&'static str, &'static str, String)]) {
+fn figures_section(out: &mut String, figures: &Figures) {
     out.push_str("<section id=\"plots\"><h2>Plots</h2>");
-    for (name, caption, svg) in figures {
-        let id = name.trim_end_matches(".svg");
+    if figures.list.iter().any(|f| f.interactive) {
+        out.push_str("<p class=\"hint\">Drag across a plot to zoom in on time (every plot follows), double-click to zoom out; hover for the values; click to move the replay there.</p>");
+    }
+    for f in &figures.list {
+        let id = f.name.trim_end_matches(".svg");
         let _ = write!(out, "<figure id=\"fig-{id}\" class=\"plot\">");
-        out.push_str(strip_xml_prolog(svg));
+        if f.interactive {
+            let _ = write!(out, "<div class=\"chart\" id=\"chart-{id}\"></div>");
+        } else {
+            out.push_str(strip_xml_prolog(&f.svg));
+        }
         let _ = write!(
             out,
             "<figcaption>{} (also <code>{}</code>)</figcaption></figure>",
-            escape(caption),
-            escape(name)
+            escape(f.caption),
+            escape(f.name)
         );
+    }
+    if !figures.charts.charts.is_empty() {
+        out.push_str("<script type=\"application/json\" id=\"chart-data\">");
+        out.push_str(&script_json(
+            &serde_json::to_string(&figures.charts).unwrap_or_else(|_| "null".into()),
+        ));
+        out.push_str("</script>");
     }
     out.push_str("</section>");
 }
@@ -503,7 +523,7 @@ pub fn run_page(page: &RunPage) -> Rendered {
     events_section(&mut out, s);
     let figures = match motion.as_ref().filter(|m| !m.is_empty()) {
         Some(m) => run_figures(page, &scenery, m),
-        None => Vec::new(),
+        None => Figures::empty(),
     };
     figures_section(&mut out, &figures);
     let marks: Vec<Mark> = s
@@ -580,7 +600,7 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
     }
     out.push_str("</tbody></table></section>");
     let figures = if motion.is_empty() {
-        Vec::new()
+        Figures::empty()
     } else {
         plan_figures(page, &scenery)
     };
@@ -611,5 +631,14 @@ mod tests {
             escape("</script><img src=x onerror=\"a='b'\">&"),
             "&lt;/script&gt;&lt;img src=x onerror=&quot;a=&#39;b&#39;&quot;&gt;&amp;"
         );
+    }
+
+    #[test]
+    fn json_cannot_end_its_script_element() {
+        let json = serde_json::to_string("</script><!-- & -->").unwrap();
+        let safe = script_json(&json);
+        assert!(!safe.contains('<') && !safe.contains('>') && !safe.contains('&'));
+        let back: String = serde_json::from_str(&safe).unwrap();
+        assert_eq!(back, "</script><!-- & -->");
     }
 }

@@ -72,9 +72,12 @@ fn y_range(panel: &Panel) -> (f64, f64) {
             add(h);
         }
     }
-    if let Some(l) = panel.limit {
-        add(l * 1.05);
-        add(-l * 1.05);
+    // The limits only when the curves come near them: a signal far below
+    // its limit is drawn at its own scale (the title gives the margin).
+    let reach = lo.abs().max(hi.abs());
+    if let Some(l) = panel.limit.filter(|&l| reach >= 0.5 * l) {
+        lo = lo.min(-l * 1.05);
+        hi = hi.max(l * 1.05);
     }
     if !lo.is_finite() {
         return (-1.0, 1.0);
@@ -122,8 +125,8 @@ fn draw_time(
             .configure_mesh()
             .x_desc("time (s)")
             .y_desc(panel.unit)
-            .label_style(("sans-serif", 11))
-            .axis_desc_style(("sans-serif", 12))
+            .label_style(("sans-serif", 12))
+            .axis_desc_style(("sans-serif", 13))
             .light_line_style(WHITE)
             .bold_line_style(RGBColor(225, 225, 225))
             .x_labels(8)
@@ -137,15 +140,27 @@ fn draw_time(
                 )
             },
         ))?;
-        // Names on two staggered rows, so that short phases stay legible.
-        let rows = [y1 - 0.02 * (y1 - y0), y1 - 0.08 * (y1 - y0)];
-        chart.draw_series(phases.iter().enumerate().map(|(i, p)| {
-            Text::new(
+        // Names on up to three rows, each where it does not overlap the
+        // one before it on its row; a phase too short for any row is shaded
+        // but not named (the page's hover names it).
+        let width_px = area.dim_in_pixel().0 as f64 - 78.0;
+        let per_s = width_px / end;
+        let mut row_end = [f64::NEG_INFINITY; 3];
+        let mut names = Vec::new();
+        for p in phases {
+            let x = p.start * per_s + 3.0;
+            let Some(row) = row_end.iter().position(|&e| e < x) else {
+                continue;
+            };
+            row_end[row] = x + 7.0 * p.name.len() as f64 + 6.0;
+            let y = y1 - (0.02 + 0.07 * row as f64) * (y1 - y0);
+            names.push(Text::new(
                 p.name,
-                (p.start + 0.005 * end, rows[i % 2]),
-                ("sans-serif", 10).into_font().color(&GREY_),
-            )
-        }))?;
+                (p.start + 3.0 / per_s, y),
+                ("sans-serif", 12).into_font().color(&GREY_),
+            ));
+        }
+        chart.draw_series(names)?;
         if let Some(b) = &panel.band {
             let mut ring: Vec<(f64, f64)> = b.points.iter().map(|&(t, _, h)| (t, h)).collect();
             ring.extend(b.points.iter().rev().map(|&(t, l, _)| (t, l)));
@@ -161,28 +176,33 @@ fn draw_time(
                 });
         }
         if let Some(l) = panel.limit {
-            for y in [l, -l] {
+            for y in [l, -l].into_iter().filter(|y| (y0..=y1).contains(y)) {
                 chart.draw_series(LineSeries::new([(0.0, y), (end, y)], RED_.stroke_width(1)))?;
             }
         }
         for c in &panel.curves {
             let color = c.color;
-            let series = if c.dashed {
-                chart.draw_series(DashedLineSeries::new(
-                    c.points.iter().copied(),
-                    6,
-                    4,
-                    color.stroke_width(2),
-                ))?
-            } else {
-                chart.draw_series(LineSeries::new(
-                    c.points.iter().copied(),
-                    color.stroke_width(1),
-                ))?
-            };
-            series.label(c.label).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
-            });
+            // A NaN point is a gap: each stretch between gaps is its own line.
+            for (i, stretch) in c.points.split(|p| p.1.is_nan()).enumerate() {
+                let series = if c.dashed {
+                    chart.draw_series(DashedLineSeries::new(
+                        stretch.iter().copied(),
+                        6,
+                        4,
+                        color.stroke_width(2),
+                    ))?
+                } else {
+                    chart.draw_series(LineSeries::new(
+                        stretch.iter().copied(),
+                        color.stroke_width(1),
+                    ))?
+                };
+                if i == 0 {
+                    series.label(c.label).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
+                    });
+                }
+            }
         }
         legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     }
@@ -237,8 +257,8 @@ fn draw_workspace(
         .configure_mesh()
         .x_desc("x (m)")
         .y_desc("y (m)")
-        .label_style(("sans-serif", 11))
-        .axis_desc_style(("sans-serif", 12))
+        .label_style(("sans-serif", 12))
+        .axis_desc_style(("sans-serif", 13))
         .light_line_style(WHITE)
         .bold_line_style(RGBColor(230, 230, 230))
         .draw()?;
@@ -350,7 +370,7 @@ fn legend<'a, DB: DrawingBackend + 'a>(
         .position(position)
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(200, 200, 200))
-        .label_font(("sans-serif", 11))
+        .label_font(("sans-serif", 12))
         .draw()
 }
 

@@ -66,7 +66,22 @@
       g.fillStyle = "#d62728"; g.font = "12px sans-serif";
       g.fillText((D.measured ? "measured" : "planned") + " tip forces (1 cm = 2.5 N)", 10, H - 10);
       label.textContent = f[0].toFixed(3) + " s";
+      shown = i;
+      // The plots' cursors follow (charts.js).
+      document.dispatchEvent(new CustomEvent("duet:time", { detail: { t: f[0], index: i } }));
     }
+    var shown = 0;
+    // The frame nearest to time t.
+    function nearest(t) {
+      var lo = 0, hi = D.frames.length - 1;
+      while (lo < hi) { var mid = (lo + hi) >> 1; if (D.frames[mid][0] < t) lo = mid + 1; else hi = mid; }
+      if (lo > 0 && t - D.frames[lo - 1][0] < D.frames[lo][0] - t) lo--;
+      return lo;
+    }
+    window.duetReplay = {
+      time: function () { return D.frames[shown][0]; },
+      seekTime: function (t) { slider.value = nearest(t); slider.dispatchEvent(new Event("input")); }
+    };
     var timer = null;
     function stop() { if (timer !== null) { clearInterval(timer); timer = null; button.textContent = "\u25b6 play"; } }
     function play() {

@@ -11,6 +11,11 @@ use crate::program::Program;
 use crate::robot::{ArmSide, Robot};
 
 const SCRIPT: &str = include_str!("replay.js");
+const CHARTS: &str = include_str!("charts.js");
+const UPLOT: &str = include_str!("vendor/uPlot.iife.min.js");
+const UPLOT_LICENSE: &str = include_str!("vendor/uPlot.LICENSE");
+/// uPlot's own styles, which the page's come after.
+pub const UPLOT_STYLE: &str = include_str!("vendor/uPlot.min.css");
 
 /// A number with 0.1 mm (or 0.1 mrad, 0.1 mN) resolution, as short as it
 /// goes.
@@ -141,9 +146,7 @@ fn json(shown: &Shown, motion: &Motion, focus: Option<f64>) -> String {
         out.push(']');
     }
     out.push_str("]}");
-    out.replace('<', "\\u003c")
-        .replace('>', "\\u003e")
-        .replace('&', "\\u0026")
+    super::script_json(&out)
 }
 
 /// The replay's section, with its data; it opens at `focus` s (where a run
@@ -170,5 +173,14 @@ pub fn section(out: &mut String, shown: &Shown, motion: &Motion, focus: Option<f
 pub fn script(out: &mut String) {
     out.push_str("<script>");
     out.push_str(SCRIPT);
+    out.push_str("</script>");
+    // uPlot's banner names its home page; the page names no address, so
+    // the banner goes and its licence stays.
+    out.push_str("<script>/* uPlot 1.6.32\n");
+    out.push_str(UPLOT_LICENSE);
+    out.push_str("*/\n");
+    out.push_str(UPLOT.split_once('\n').map_or(UPLOT, |(_, code)| code));
+    out.push_str("</script><script>");
+    out.push_str(CHARTS);
     out.push_str("</script>");
 }
