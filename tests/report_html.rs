@@ -244,3 +244,51 @@ fn the_replay_draws_the_plant_that_ran() {
     assert!((peg[0].as_f64().unwrap() - 0.038).abs() < 1e-12, "{peg}");
     assert!((peg[1].as_f64().unwrap() - 0.16).abs() < 1e-12, "{peg}");
 }
+
+/// An infeasible plan's page opens at its first error's instant, with the
+/// link and the obstacle the finding names marked and its message beside
+/// the replay.
+#[test]
+fn an_infeasible_plan_opens_at_its_collision_with_both_bodies_marked() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let (code, _, _) = duet(&[
+        "plan",
+        "tests/golden/plan/fail/collision_post.task",
+        "--out",
+        path_str(dir.path()),
+    ]);
+    assert_eq!(code, 1);
+    let doc = parse(&dir.path().join("plan.html"));
+    let aside = doc
+        .select(&Selector::parse("#replay aside#replay-finding").unwrap())
+        .next()
+        .expect("the finding beside the replay")
+        .text()
+        .collect::<String>();
+    assert!(
+        aside.contains("duet::plan::collision") && aside.contains("`post`"),
+        "{aside}"
+    );
+    let data = doc
+        .select(&Selector::parse("script#replay-data").unwrap())
+        .next()
+        .expect("replay data")
+        .text()
+        .collect::<String>();
+    let data: serde_json::Value = serde_json::from_str(&data).expect("replay JSON");
+    // Link 2 of the left arm into the post, deepest at 0.91 s (the golden
+    // message of this script).
+    assert_eq!(data["marked"]["links"], serde_json::json!([[0, 1]]));
+    let boxes = data["marked"]["boxes"].as_array().expect("boxes");
+    assert_eq!(boxes.len(), 1, "{boxes:?}");
+    let post = &data["fixtures"][boxes[0].as_u64().unwrap() as usize];
+    assert!(
+        post[2].as_f64().unwrap() - post[0].as_f64().unwrap() < 0.05,
+        "{post}"
+    );
+    let open = data["open"].as_u64().expect("open") as usize;
+    let frames = data["frames"].as_array().unwrap();
+    let t = frames[open][0].as_f64().unwrap();
+    let gap = frames[1][0].as_f64().unwrap() - frames[0][0].as_f64().unwrap();
+    assert!((t - 0.905).abs() <= gap + 5e-3, "opens at {t} s");
+}

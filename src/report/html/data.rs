@@ -269,16 +269,27 @@ pub fn corners(width: f64, height: f64, pose: &Vector3<f64>) -> [Vector2<f64>; 4
 pub struct Scenery {
     /// The fixture boxes (min, max), holes as their three walls.
     pub fixtures: Vec<(Vector2<f64>, Vector2<f64>)>,
+    /// The script's index of the fixture of each box.
+    pub fixture_of: Vec<usize>,
     /// Each object's width and height, m.
     pub sizes: Vec<Vector2<f64>>,
 }
 
 impl Scenery {
     pub fn of(program: &Program, real: &RealPlant) -> Scenery {
+        let named = crate::run::scene::named_fixture_boxes(program, real);
         Scenery {
-            fixtures: crate::run::scene::fixture_boxes(program, real)
+            fixtures: named.iter().map(|(_, b)| (b.min, b.max)).collect(),
+            // Fixture names are unique in a checked program.
+            fixture_of: named
                 .iter()
-                .map(|b| (b.min, b.max))
+                .map(|(name, _)| {
+                    program
+                        .fixtures
+                        .iter()
+                        .position(|f| &f.name == name)
+                        .unwrap_or(usize::MAX)
+                })
                 .collect(),
             sizes: crate::run::scene::object_sizes(program, real),
         }

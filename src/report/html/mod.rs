@@ -8,6 +8,7 @@
 mod chart;
 pub mod data;
 mod figures;
+mod focus;
 pub mod plots;
 mod replay;
 
@@ -510,14 +511,14 @@ pub fn run_page(page: &RunPage) -> Rendered {
             .events
             .iter()
             .find(|e| e.severity == Severity::Error)
-            .map(|e| e.time_s);
+            .map(|e| focus::Focus::at(e.time_s));
         let shown = replay::Shown {
             program: page.program,
             scenery: &scenery,
             robot: page.robot,
             plan: page.plan,
         };
-        replay::section(&mut out, &shown, m, failed);
+        replay::section(&mut out, &shown, m, failed.as_ref());
     }
     phase_table(&mut out, s);
     events_section(&mut out, s);
@@ -584,7 +585,8 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
             robot: page.robot,
             plan: page.plan,
         };
-        replay::section(&mut out, &shown, &motion, None);
+        let first = focus::Focus::of_findings(page.findings);
+        replay::section(&mut out, &shown, &motion, first.as_ref());
     }
     out.push_str("<section id=\"phases\"><h2>Phases</h2><table class=\"phases\"><thead><tr><th>#</th><th>phase</th><th>line</th><th>start (s)</th><th>end (s)</th></tr></thead><tbody>");
     for (i, p) in page.plan.phases.iter().enumerate() {

@@ -18,6 +18,7 @@
     function X(x) { return ox + (x - b[0]) * scale; }
     function Y(y) { return H - oy - (y - b[2]) * scale; }
     var nobj = D.objects.length, NEWTON = 0.004;
+    var M = D.marked || { links: [], boxes: [], objects: [] };
     function arrow(x, y, fx, fy) {
       var x2 = x + fx * NEWTON, y2 = y + fy * NEWTON;
       var len = Math.hypot(fx, fy) * NEWTON * scale;
@@ -38,6 +39,9 @@
       for (var gy = Math.ceil(b[2] * 10) / 10; gy <= b[3]; gy += 0.1) { g.beginPath(); g.moveTo(0, Y(gy)); g.lineTo(W, Y(gy)); g.stroke(); }
       g.fillStyle = "#a0a0a0";
       D.fixtures.forEach(function (r) { g.fillRect(X(r[0]), Y(r[3]), (r[2] - r[0]) * scale, (r[3] - r[1]) * scale); });
+      // What a plan's finding names, red.
+      g.strokeStyle = "#d62728"; g.lineWidth = 3;
+      M.boxes.forEach(function (i) { var r = D.fixtures[i]; if (r) g.strokeRect(X(r[0]), Y(r[3]), (r[2] - r[0]) * scale, (r[3] - r[1]) * scale); });
       var phase = D.phases[f[1]] || { name: "", object: -1 };
       for (var o = 0; o < nobj; o++) {
         var k = 22 + 3 * o, x = f[k], y = f[k + 1], a = f[k + 2];
@@ -49,7 +53,8 @@
         });
         g.closePath();
         g.fillStyle = o === phase.object ? "rgba(255,127,14,0.55)" : "rgba(255,127,14,0.25)";
-        g.fill(); g.strokeStyle = "#c05a00"; g.lineWidth = 1.5; g.stroke();
+        var red = M.objects.indexOf(o) >= 0;
+        g.fill(); g.strokeStyle = red ? "#d62728" : "#c05a00"; g.lineWidth = red ? 3 : 1.5; g.stroke();
       }
       ["#1f77b4", "#2ca02c"].forEach(function (color, arm) {
         var k = 2 + 8 * arm;
@@ -57,6 +62,12 @@
         g.beginPath(); g.moveTo(X(f[k]), Y(f[k + 1]));
         for (var j = 1; j < 4; j++) g.lineTo(X(f[k + 2 * j]), Y(f[k + 2 * j + 1]));
         g.stroke();
+        M.links.forEach(function (l) {
+          if (l[0] !== arm) return;
+          var j = k + 2 * l[1];
+          g.strokeStyle = "#d62728"; g.lineWidth = 7;
+          g.beginPath(); g.moveTo(X(f[j]), Y(f[j + 1])); g.lineTo(X(f[j + 2]), Y(f[j + 3])); g.stroke();
+        });
         g.fillStyle = "#333333";
         for (var j2 = 0; j2 < 4; j2++) { g.beginPath(); g.arc(X(f[k + 2 * j2]), Y(f[k + 2 * j2 + 1]), j2 === 0 ? 5 : 3, 0, 2 * Math.PI); g.fill(); }
         arrow(f[k + 6], f[k + 7], f[18 + 2 * arm], f[19 + 2 * arm]);

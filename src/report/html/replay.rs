@@ -6,6 +6,7 @@
 use std::fmt::Write as _;
 
 use super::data::{self, Motion};
+use super::focus::Focus;
 use crate::plan::Plan;
 use crate::program::Program;
 use crate::robot::{ArmSide, Robot};
@@ -40,7 +41,16 @@ pub struct Shown<'a> {
 
 /// The JSON the script reads, `<` written as `\u003c` so that nothing in
 /// it can end the script element.
-fn json(shown: &Shown, motion: &Motion, focus: Option<f64>) -> String {
+/// What the replay draws red, as its script reads it.
+#[derive(serde::Serialize)]
+struct Marked<'a> {
+    links: &'a [(usize, usize)],
+    /// Indices into the fixture boxes.
+    boxes: Vec<usize>,
+    objects: &'a [usize],
+}
+
+fn json(shown: &Shown, motion: &Motion, focus: Option<&Focus>) -> String {
     let Shown {
         program,
         scenery,
@@ -102,7 +112,21 @@ fn json(shown: &Shown, motion: &Motion, focus: Option<f64>) -> String {
         if motion.is_run() { "true" } else { "false" }
     );
     let ticks = data::frame_ticks(motion.len());
-    let open = focus.map_or(0, |t| {
+    if let Some(f) = focus {
+        let marked = Marked {
+            links: &f.links,
+            boxes: (0..scenery.fixtures.len())
+                .filter(|&b| f.fixtures.contains(&scenery.fixture_of[b]))
+                .collect(),
+            objects: &f.objects,
+        };
+        let _ = write!(
+            out,
+            ",\"marked\":{}",
+            serde_json::to_string(&marked).unwrap_or_else(|_| "null".into())
+        );
+    }
+    let open = focus.map(|f| f.time).map_or(0, |t| {
         ticks
             .iter()
             .position(|&k| motion.time[k] >= t)
@@ -149,11 +173,21 @@ fn json(shown: &Shown, motion: &Motion, focus: Option<f64>) -> String {
     super::script_json(&out)
 }
 
-/// The replay's section, with its data; it opens at `focus` s (where a run
-/// failed), else at the start.
-pub fn section(out: &mut String, shown: &Shown, motion: &Motion, focus: Option<f64>) {
-    out.push_str("<section id=\"replay\"><h2>Replay</h2>");
+/// The replay's section, with its data; it opens at `focus` (where a run
+/// failed, a plan's first error), else at the start, with what the focus
+/// names marked and its message beside the canvas.
+pub fn section(out: &mut String, shown: &Shown, motion: &Motion, focus: Option<&Focus>) {
+    out.push_str("<section id=\"replay\"><h2>Replay</h2><div class=\"stage\">");
     out.push_str("<canvas id=\"replay-canvas\" width=\"760\" height=\"520\">Both arms, the object and the fixtures, frame by frame.</canvas>");
+    if let Some(message) = focus.and_then(|f| f.message.as_deref()) {
+        let _ = write!(
+            out,
+            "<aside class=\"finding error\" id=\"replay-finding\"><strong>At {:.3} s</strong><p>{}</p></aside>",
+            focus.map_or(0.0, |f| f.time),
+            super::escape(message)
+        );
+    }
+    out.push_str("</div>");
     out.push_str(
         "<div class=\"controls\"><button id=\"replay-play\" type=\"button\">▶ play</button>",
     );
