@@ -12,7 +12,7 @@ mod focus;
 pub mod plots;
 mod replay;
 
-use std::fmt::Write as _;
+use maud::{DOCTYPE, Markup, PreEscaped, html};
 
 use data::Motion;
 use figures::{Figures, plan_figures, run_figures};
@@ -63,20 +63,6 @@ pub struct Rendered {
     pub figures: Vec<(&'static str, String)>,
 }
 
-/// Appends `text` with `& < > " '` escaped.
-pub fn escape_into(out: &mut String, text: &str) {
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-}
-
 /// JSON made safe inside a `<script>` element: `<`, `>` and `&` as
 /// `\u003c`, `\u003e`, `\u0026` (the same string to a JSON parser), so that
 /// nothing in it can end the element or open a comment.
@@ -84,13 +70,6 @@ pub fn script_json(json: &str) -> String {
     json.replace('<', "\\u003c")
         .replace('>', "\\u003e")
         .replace('&', "\\u0026")
-}
-
-/// `text` escaped for HTML text and attribute values.
-pub fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    escape_into(&mut out, text);
-    out
 }
 
 fn phase_spans(plan: &Plan) -> Vec<PhaseSpan> {
@@ -199,91 +178,94 @@ struct Mark {
     message: String,
 }
 
-/// The end of a page: the script listing with its marks, the replay's
-/// script, and the figures to write beside it.
-fn finish_page(mut out: String, file: &SourceFile, marks: &[Mark], figures: Figures) -> Rendered {
-    script_listing(&mut out, file, marks);
-    out.push_str("</main>");
-    replay::script(&mut out);
-    out.push_str("</body></html>\n");
+/// A whole page: its head, `header`, `main` (then the script listing
+/// with its marks) and its scripts; and the figures to write beside it.
+fn page(
+    title: &str,
+    header: Markup,
+    main: Markup,
+    file: &SourceFile,
+    marks: &[Mark],
+    figures: Figures,
+) -> Rendered {
+    let html = html! {
+        (DOCTYPE)
+        html lang="en" {
+            head {
+                meta charset="utf-8";
+                meta name="viewport" content="width=device-width, initial-scale=1";
+                // Nothing may be fetched: no network, inline styles and
+                // scripts only.
+                meta http-equiv="Content-Security-Policy" content="default-src 'none'; style-src 'unsafe-inline'; script-src 'unsafe-inline'; img-src data:";
+                title { (title) }
+                style { (PreEscaped(replay::UPLOT_STYLE)) (PreEscaped(STYLE)) }
+            }
+            body data-replay="loading" {
+                header { (header) }
+                main {
+                    (main)
+                    (figures_section(&figures))
+                    (script_listing(file, marks))
+                }
+                (replay::script())
+            }
+        }
+    };
     Rendered {
-        html: out,
+        html: html.into_string() + "\n",
         figures: figures.list.into_iter().map(|f| (f.name, f.svg)).collect(),
     }
 }
 
-fn script_listing(out: &mut String, file: &SourceFile, marks: &[Mark]) {
-    out.push_str("<section id=\"script\"><h2>The script</h2><div class=\"listing\">");
-    for (i, text) in file.text.lines().enumerate() {
-        let n = i + 1;
-        let here: Vec<&Mark> = marks.iter().filter(|m| m.line == n).collect();
-        let class = if here.iter().any(|m| m.error) {
-            " fail"
-        } else if !here.is_empty() {
-            " warn"
-        } else {
-            ""
-        };
-        let _ = write!(
-            out,
-            "<div class=\"line{class}\" id=\"L{n}\"><a class=\"ln\" href=\"#L{n}\">{n}</a><code>"
-        );
-        escape_into(out, text.trim_end_matches('\r'));
-        out.push_str("</code></div>");
-        for m in here {
-            let _ = write!(
-                out,
-                "<div class=\"diag {}\">",
-                if m.error { "error" } else { "warning" }
-            );
-            escape_into(out, &m.message);
-            out.push_str("</div>");
+fn script_listing(file: &SourceFile, marks: &[Mark]) -> Markup {
+    html! {
+        section #script {
+            h2 { "The script" }
+            div.listing {
+                @for (i, text) in file.text.lines().enumerate() {
+                    @let n = i + 1;
+                    @let here: Vec<&Mark> = marks.iter().filter(|m| m.line == n).collect();
+                    @let failed = here.iter().any(|m| m.error);
+                    div.line.fail[failed].warn[!failed && !here.is_empty()] id={ "L" (n) } {
+                        a.ln href={ "#L" (n) } { (n) }
+                        code { (text.trim_end_matches('\r')) }
+                    }
+                    @for m in here {
+                        div class={ "diag " (if m.error { "error" } else { "warning" }) } { (m.message) }
+                    }
+                }
+            }
         }
     }
-    out.push_str("</div></section>");
 }
 
-fn head(out: &mut String, title: &str) {
-    out.push_str("<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">");
-    out.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">");
-    // Nothing may be fetched: no network, inline styles and scripts only.
-    out.push_str("<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'; script-src 'unsafe-inline'; img-src data:\">");
-    out.push_str("<title>");
-    escape_into(out, title);
-    out.push_str("</title><style>");
-    out.push_str(replay::UPLOT_STYLE);
-    out.push_str(STYLE);
-    out.push_str("</style></head><body data-replay=\"loading\">");
-}
-
-fn figures_section(out: &mut String, figures: &Figures) {
-    out.push_str("<section id=\"plots\"><h2>Plots</h2>");
-    if figures.list.iter().any(|f| f.interactive) {
-        out.push_str("<p class=\"hint\">Drag across a plot to zoom in on time (every plot follows), double-click to zoom out; hover for the values; click to move the replay there.</p>");
-    }
-    for f in &figures.list {
-        let id = f.name.trim_end_matches(".svg");
-        let _ = write!(out, "<figure id=\"fig-{id}\" class=\"plot\">");
-        if f.interactive {
-            let _ = write!(out, "<div class=\"chart\" id=\"chart-{id}\"></div>");
-        } else {
-            out.push_str(strip_xml_prolog(&f.svg));
+fn figures_section(figures: &Figures) -> Markup {
+    let charts = (!figures.charts.charts.is_empty()).then(|| {
+        script_json(&serde_json::to_string(&figures.charts).unwrap_or_else(|_| "null".into()))
+    });
+    html! {
+        section #plots {
+            h2 { "Plots" }
+            @if figures.list.iter().any(|f| f.interactive) {
+                p.hint { "Drag across a plot to zoom in on time (every plot follows), double-click to zoom out; hover for the values; click to move the replay there." }
+            }
+            @for f in &figures.list {
+                @let id = f.name.trim_end_matches(".svg");
+                figure.plot id={ "fig-" (id) } {
+                    @if f.interactive {
+                        div.chart id={ "chart-" (id) } {}
+                    } @else {
+                        // plotters' SVG: its text is escaped by plotters.
+                        (PreEscaped(strip_xml_prolog(&f.svg)))
+                    }
+                    figcaption { (f.caption) " (also " code { (f.name) } ")" }
+                }
+            }
+            @if let Some(json) = charts {
+                script type="application/json" #chart-data { (PreEscaped(json)) }
+            }
         }
-        let _ = write!(
-            out,
-            "<figcaption>{} (also <code>{}</code>)</figcaption></figure>",
-            escape(f.caption),
-            escape(f.name)
-        );
     }
-    if !figures.charts.charts.is_empty() {
-        out.push_str("<script type=\"application/json\" id=\"chart-data\">");
-        out.push_str(&script_json(
-            &serde_json::to_string(&figures.charts).unwrap_or_else(|_| "null".into()),
-        ));
-        out.push_str("</script>");
-    }
-    out.push_str("</section>");
 }
 
 fn strip_xml_prolog(svg: &str) -> &str {
@@ -293,12 +275,15 @@ fn strip_xml_prolog(svg: &str) -> &str {
     }
 }
 
-fn dl(out: &mut String, rows: &[(&str, String)]) {
-    out.push_str("<dl class=\"facts\">");
-    for (k, v) in rows {
-        let _ = write!(out, "<dt>{}</dt><dd>{}</dd>", escape(k), escape(v));
+fn dl(rows: &[(&str, String)]) -> Markup {
+    html! {
+        dl.facts {
+            @for (k, v) in rows {
+                dt { (k) }
+                dd { (v) }
+            }
+        }
     }
-    out.push_str("</dl>");
 }
 
 fn robot_name(program: &Program) -> String {
@@ -336,130 +321,121 @@ fn controller_settings(program: &Program, controller: ControllerChoice) -> Strin
     )
 }
 
-fn phase_table(out: &mut String, s: &Summary) {
-    out.push_str("<section id=\"phases\"><h2>Phases</h2><table class=\"phases\"><thead><tr>");
-    for h in [
-        "#",
-        "phase",
-        "line",
-        "start (s)",
-        "end (s)",
-        "θ err max (mrad)",
-        "θ err rms (mrad)",
-        "tip err max (mm)",
-        "F err rms (N)",
-        "peak τ (N·m)",
-        "τ margin (%)",
-        "chattering (N·m/s)",
-        "net of plan (N·m/s)",
-        "σ outside layer (%)",
-    ] {
-        let _ = write!(out, "<th>{}</th>", escape(h));
-    }
-    out.push_str("</tr></thead><tbody>");
-    for (i, p) in s.phases.iter().enumerate() {
-        let force = match (p.rms_force_error_n, p.rms_force_n) {
-            (Some(e), Some(want)) if want > 0.0 => format!("{e:.3}"),
-            _ => "–".to_string(),
-        };
-        let margin = p.peak_torque_ratio.map(|r| 1.0 - r);
-        // The worst link's share of ticks with |σ| > φ; each link's on hover.
-        let worst = p
-            .outside_layer
-            .map(|shares| shares.iter().copied().fold(0.0, f64::max));
-        let failed = s
-            .events
-            .iter()
-            .any(|e| e.severity == Severity::Error && e.time_s >= p.start_s && e.time_s <= p.end_s);
-        let _ = write!(
-            out,
-            "<tr{}><td>{}</td><td><a href=\"#L{line}\">{}</a></td><td><a href=\"#L{line}\">{line}</a></td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td{}>{}</td></tr>",
-            if failed { " class=\"fail\"" } else { "" },
-            i + 1,
-            escape(p.name),
-            p.start_s,
-            p.end_s,
-            figure(p.max_tracking_error_rad, 1e3, 3, "–"),
-            figure(p.rms_tracking_error_rad, 1e3, 3, "–"),
-            figure(p.max_tip_error_m, 1e3, 3, "–"),
-            force,
-            figure(p.peak_torque_nm, 1.0, 2, "–"),
-            figure(margin, 100.0, 0, "–"),
-            figure(p.chattering_nm_per_s, 1.0, 1, "–"),
-            figure(p.chattering_net_nm_per_s, 1.0, 1, "–"),
-            layer_title(p.outside_layer),
-            figure(worst, 100.0, 1, "–"),
-            line = p.line,
-        );
-    }
+const RUN_COLUMNS: [&str; 14] = [
+    "#",
+    "phase",
+    "line",
+    "start (s)",
+    "end (s)",
+    "θ err max (mrad)",
+    "θ err rms (mrad)",
+    "tip err max (mm)",
+    "F err rms (N)",
+    "peak τ (N·m)",
+    "τ margin (%)",
+    "chattering (N·m/s)",
+    "net of plan (N·m/s)",
+    "σ outside layer (%)",
+];
+
+fn phase_table(s: &Summary) -> Markup {
     let o = &s.overall;
-    let _ = write!(
-        out,
-        "</tbody><tfoot><tr><td></td><td>whole run</td><td></td><td></td><td>{:.3}</td><td>{}</td><td></td><td></td><td>{}</td><td>{}</td><td></td><td>{}</td><td>{}</td><td></td></tr></tfoot></table></section>",
-        s.sim_time_s,
-        figure(o.max_tracking_error_rad, 1e3, 3, "–"),
-        figure(o.rms_force_error_n, 1.0, 3, "–"),
-        figure(o.peak_torque_nm, 1.0, 2, "–"),
-        figure(o.chattering_nm_per_s, 1.0, 1, "–"),
-        figure(o.chattering_net_nm_per_s, 1.0, 1, "–")
-    );
+    html! {
+        section #phases {
+            h2 { "Phases" }
+            table.phases {
+                thead { tr { @for h in RUN_COLUMNS { th { (h) } } } }
+                tbody {
+                    @for (i, p) in s.phases.iter().enumerate() {
+                        @let force = match (p.rms_force_error_n, p.rms_force_n) {
+                            (Some(e), Some(want)) if want > 0.0 => format!("{e:.3}"),
+                            _ => "–".to_string(),
+                        };
+                        @let margin = p.peak_torque_ratio.map(|r| 1.0 - r);
+                        // The worst link's share of ticks with |σ| > φ; each
+                        // link's on hover.
+                        @let worst = p.outside_layer.map(|shares| shares.iter().copied().fold(0.0, f64::max));
+                        @let failed = s.events.iter().any(|e| {
+                            e.severity == Severity::Error && e.time_s >= p.start_s && e.time_s <= p.end_s
+                        });
+                        @let line = format!("#L{}", p.line);
+                        tr.fail[failed] {
+                            td { (i + 1) }
+                            td { a href=(line) { (p.name) } }
+                            td { a href=(line) { (p.line) } }
+                            td { (format!("{:.3}", p.start_s)) }
+                            td { (format!("{:.3}", p.end_s)) }
+                            td { (figure(p.max_tracking_error_rad, 1e3, 3, "–")) }
+                            td { (figure(p.rms_tracking_error_rad, 1e3, 3, "–")) }
+                            td { (figure(p.max_tip_error_m, 1e3, 3, "–")) }
+                            td { (force) }
+                            td { (figure(p.peak_torque_nm, 1.0, 2, "–")) }
+                            td { (figure(margin, 100.0, 0, "–")) }
+                            td { (figure(p.chattering_nm_per_s, 1.0, 1, "–")) }
+                            td { (figure(p.chattering_net_nm_per_s, 1.0, 1, "–")) }
+                            td title=[layer_title(p.outside_layer)] { (figure(worst, 100.0, 1, "–")) }
+                        }
+                    }
+                }
+                tfoot {
+                    tr {
+                        td {} td { "whole run" } td {} td {}
+                        td { (format!("{:.3}", s.sim_time_s)) }
+                        td { (figure(o.max_tracking_error_rad, 1e3, 3, "–")) }
+                        td {} td {}
+                        td { (figure(o.rms_force_error_n, 1.0, 3, "–")) }
+                        td { (figure(o.peak_torque_nm, 1.0, 2, "–")) }
+                        td {}
+                        td { (figure(o.chattering_nm_per_s, 1.0, 1, "–")) }
+                        td { (figure(o.chattering_net_nm_per_s, 1.0, 1, "–")) }
+                        td {}
+                    }
+                }
+            }
+        }
+    }
 }
 
 /// The hover text of a phase's boundary-layer occupancy: each link's share.
-fn layer_title(shares: Option<[f64; 6]>) -> String {
-    let Some(shares) = shares else {
-        return String::new();
-    };
+fn layer_title(shares: Option<[f64; 6]>) -> Option<String> {
+    let shares = shares?;
     let each: Vec<String> = crate::robot::LinkId::ALL
         .into_iter()
         .zip(shares)
         .map(|(l, v)| format!("{} {:.1} %", l.label(), 100.0 * v))
         .collect();
-    format!(" title=\"{}\"", escape(&each.join(", ")))
+    Some(each.join(", "))
 }
 
-fn events_section(out: &mut String, s: &Summary) {
-    out.push_str("<section id=\"events\"><h2>Events</h2>");
-    if s.events.is_empty() {
-        out.push_str("<p>None: nothing slipped, saturated, collided or diverged.</p>");
-    } else {
-        out.push_str("<ul class=\"events\">");
-        for e in &s.events {
-            let _ = write!(
-                out,
-                "<li class=\"{}\"><code>{}</code> at {:.3} s, <a href=\"#L{}\">line {}</a>: ",
-                if e.severity == Severity::Error {
-                    "error"
-                } else {
-                    "warning"
-                },
-                escape(e.code),
-                e.time_s,
-                e.line,
-                e.line
-            );
-            escape_into(out, &e.message);
-            out.push_str("</li>");
+fn events_section(s: &Summary) -> Markup {
+    html! {
+        section #events {
+            h2 { "Events" }
+            @if s.events.is_empty() {
+                p { "None: nothing slipped, saturated, collided or diverged." }
+            } @else {
+                ul.events {
+                    @for e in &s.events {
+                        li class=(if e.severity == Severity::Error { "error" } else { "warning" }) {
+                            code { (e.code) }
+                            (format!(" at {:.3} s, ", e.time_s))
+                            a href={ "#L" (e.line) } { "line " (e.line) }
+                            ": " (e.message)
+                        }
+                    }
+                }
+            }
         }
-        out.push_str("</ul>");
     }
-    out.push_str("</section>");
 }
 
 /// The page of a run.
 pub fn run_page(page: &RunPage) -> Rendered {
     let s = page.summary;
-    let mut out = String::new();
-    head(&mut out, &format!("duet run of {}", s.script));
     let status = match s.status {
         Status::Ok => "ok",
         Status::Failed => "failed",
     };
-    let _ = write!(
-        out,
-        "<header><h1>Run of <code>{}</code> <span class=\"status {status}\">{status}</span></h1>",
-        escape(&s.script)
-    );
     let mut facts = vec![
         ("script", s.script.clone()),
         ("robot", robot_name(page.program)),
@@ -502,11 +478,14 @@ pub fn run_page(page: &RunPage) -> Rendered {
             ),
         ));
     }
-    dl(&mut out, &facts);
-    out.push_str("</header><main>");
+    let header = html! {
+        h1 { "Run of " code { (s.script) } " " span class={ "status " (status) } { (status) } }
+        (dl(&facts))
+    };
     let motion = page.trace.map(Motion::of_trace);
+    let motion = motion.as_ref().filter(|m| !m.is_empty());
     let scenery = data::Scenery::of(page.program, page.real);
-    if let Some(m) = motion.as_ref().filter(|m| !m.is_empty()) {
+    let replay = motion.map(|m| {
         let failed = s
             .events
             .iter()
@@ -518,15 +497,17 @@ pub fn run_page(page: &RunPage) -> Rendered {
             robot: page.robot,
             plan: page.plan,
         };
-        replay::section(&mut out, &shown, m, failed.as_ref());
-    }
-    phase_table(&mut out, s);
-    events_section(&mut out, s);
-    let figures = match motion.as_ref().filter(|m| !m.is_empty()) {
+        replay::section(&shown, m, failed.as_ref())
+    });
+    let main = html! {
+        @if let Some(r) = replay { (r) }
+        (phase_table(s))
+        (events_section(s))
+    };
+    let figures = match motion {
         Some(m) => run_figures(page, &scenery, m),
         None => Figures::empty(),
     };
-    figures_section(&mut out, &figures);
     let marks: Vec<Mark> = s
         .events
         .iter()
@@ -536,49 +517,41 @@ pub fn run_page(page: &RunPage) -> Rendered {
             message: format!("{} at {:.3} s: {}", e.code, e.time_s, e.message),
         })
         .collect();
-    finish_page(out, page.file, &marks, figures)
+    let title = format!("duet run of {}", s.script);
+    self::page(&title, header, main, page.file, &marks, figures)
 }
 
 /// The page of a dry run.
 pub fn plan_page(page: &PlanPage) -> Rendered {
-    let mut out = String::new();
-    head(&mut out, &format!("duet plan of {}", page.file.name));
     let errors = page.findings.iter().filter(|f| f.is_error()).count();
     let status = if errors == 0 { "ok" } else { "failed" };
-    let _ = write!(
-        out,
-        "<header><h1>Plan of <code>{}</code> <span class=\"status {status}\">{}</span></h1>",
-        escape(&page.file.name),
-        if errors == 0 {
-            "feasible"
-        } else {
-            "not feasible"
+    let facts = [
+        ("script", page.file.name.clone()),
+        ("robot", robot_name(page.program)),
+        (
+            "duration",
+            format!(
+                "{:.3} s in {} phases",
+                page.plan.duration(),
+                page.plan.phases.len()
+            ),
+        ),
+        (
+            "findings",
+            format!("{errors} errors, {} warnings", page.findings.len() - errors),
+        ),
+    ];
+    let header = html! {
+        h1 {
+            "Plan of " code { (page.file.name) } " "
+            span class={ "status " (status) } { (if errors == 0 { "feasible" } else { "not feasible" }) }
         }
-    );
-    dl(
-        &mut out,
-        &[
-            ("script", page.file.name.clone()),
-            ("robot", robot_name(page.program)),
-            (
-                "duration",
-                format!(
-                    "{:.3} s in {} phases",
-                    page.plan.duration(),
-                    page.plan.phases.len()
-                ),
-            ),
-            (
-                "findings",
-                format!("{errors} errors, {} warnings", page.findings.len() - errors),
-            ),
-        ],
-    );
-    out.push_str("</header><main>");
+        (dl(&facts))
+    };
     let motion = Motion::of_plan(page.plan);
     // The plan's scene as the script says it is.
     let scenery = data::Scenery::of(page.program, &RealPlant::of_script(page.program));
-    if !motion.is_empty() {
+    let replay = (!motion.is_empty()).then(|| {
         let shown = replay::Shown {
             program: page.program,
             scenery: &scenery,
@@ -586,27 +559,34 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
             plan: page.plan,
         };
         let first = focus::Focus::of_findings(page.findings);
-        replay::section(&mut out, &shown, &motion, first.as_ref());
-    }
-    out.push_str("<section id=\"phases\"><h2>Phases</h2><table class=\"phases\"><thead><tr><th>#</th><th>phase</th><th>line</th><th>start (s)</th><th>end (s)</th></tr></thead><tbody>");
-    for (i, p) in page.plan.phases.iter().enumerate() {
-        let line = page.file.line(p.span.start as usize);
-        let _ = write!(
-            out,
-            "<tr><td>{}</td><td><a href=\"#L{line}\">{}</a></td><td><a href=\"#L{line}\">{line}</a></td><td>{:.3}</td><td>{:.3}</td></tr>",
-            i + 1,
-            escape(p.kind.name()),
-            p.start,
-            p.end
-        );
-    }
-    out.push_str("</tbody></table></section>");
+        replay::section(&shown, &motion, first.as_ref())
+    });
+    let main = html! {
+        @if let Some(r) = replay { (r) }
+        section #phases {
+            h2 { "Phases" }
+            table.phases {
+                thead { tr { th { "#" } th { "phase" } th { "line" } th { "start (s)" } th { "end (s)" } } }
+                tbody {
+                    @for (i, p) in page.plan.phases.iter().enumerate() {
+                        @let line = page.file.line(p.span.start as usize);
+                        tr {
+                            td { (i + 1) }
+                            td { a href={ "#L" (line) } { (p.kind.name()) } }
+                            td { a href={ "#L" (line) } { (line) } }
+                            td { (format!("{:.3}", p.start)) }
+                            td { (format!("{:.3}", p.end)) }
+                        }
+                    }
+                }
+            }
+        }
+    };
     let figures = if motion.is_empty() {
         Figures::empty()
     } else {
         plan_figures(page, &scenery)
     };
-    figures_section(&mut out, &figures);
     let marks: Vec<Mark> = page
         .findings
         .iter()
@@ -620,18 +600,36 @@ pub fn plan_page(page: &PlanPage) -> Rendered {
             ),
         })
         .collect();
-    finish_page(out, page.file, &marks, figures)
+    let title = format!("duet plan of {}", page.file.name);
+    self::page(&title, header, main, page.file, &marks, figures)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    const PAYLOAD: &str = "</script><img src=x onerror=\"a='b'\">&";
+
     #[test]
-    fn markup_is_escaped() {
-        assert_eq!(
-            escape("</script><img src=x onerror=\"a='b'\">&"),
-            "&lt;/script&gt;&lt;img src=x onerror=&quot;a=&#39;b&#39;&quot;&gt;&amp;"
+    fn the_script_and_its_marks_are_escaped() {
+        let file = SourceFile::new("a.task", format!("# {PAYLOAD}\n"));
+        let marks = [Mark {
+            line: 1,
+            error: true,
+            message: PAYLOAD.to_string(),
+        }];
+        let html = script_listing(&file, &marks).into_string();
+        let escaped = "&lt;/script&gt;&lt;img src=x onerror=&quot;a='b'&quot;&gt;&amp;";
+        assert_eq!(html.matches(escaped).count(), 2, "{html}");
+        assert!(
+            !html.contains("<img") && !html.contains("</script>"),
+            "{html}"
+        );
+        assert!(html.contains("class=\"line fail\" id=\"L1\""), "{html}");
+        let facts = dl(&[("k", PAYLOAD.to_string())]).into_string();
+        assert!(
+            facts.contains(escaped) && !facts.contains("<img"),
+            "{facts}"
         );
     }
 

@@ -349,11 +349,12 @@ fn draw_workspace(
 }
 
 fn error_svg(message: &str) -> String {
-    let mut text = String::new();
-    super::escape_into(&mut text, message);
-    format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"400\" height=\"40\"><text x=\"4\" y=\"24\">the figure could not be drawn: {text}</text></svg>"
-    )
+    maud::html! {
+        svg xmlns="http://www.w3.org/2000/svg" width="400" height="40" {
+            text x="4" y="24" { "the figure could not be drawn: " (message) }
+        }
+    }
+    .into_string()
 }
 
 /// The legend of a chart, in one style everywhere.

@@ -5,6 +5,8 @@
 
 use std::fmt::Write as _;
 
+use maud::{Markup, PreEscaped, html};
+
 use super::data::{self, Motion};
 use super::focus::Focus;
 use crate::plan::Plan;
@@ -176,45 +178,43 @@ fn json(shown: &Shown, motion: &Motion, focus: Option<&Focus>) -> String {
 /// The replay's section, with its data; it opens at `focus` (where a run
 /// failed, a plan's first error), else at the start, with what the focus
 /// names marked and its message beside the canvas.
-pub fn section(out: &mut String, shown: &Shown, motion: &Motion, focus: Option<&Focus>) {
-    out.push_str("<section id=\"replay\"><h2>Replay</h2><div class=\"stage\">");
-    out.push_str("<canvas id=\"replay-canvas\" width=\"760\" height=\"520\">Both arms, the object and the fixtures, frame by frame.</canvas>");
-    if let Some(message) = focus.and_then(|f| f.message.as_deref()) {
-        let _ = write!(
-            out,
-            "<aside class=\"finding error\" id=\"replay-finding\"><strong>At {:.3} s</strong><p>{}</p></aside>",
-            focus.map_or(0.0, |f| f.time),
-            super::escape(message)
-        );
+pub fn section(shown: &Shown, motion: &Motion, focus: Option<&Focus>) -> Markup {
+    let last = data::frame_ticks(motion.len()).len().saturating_sub(1);
+    html! {
+        section #replay {
+            h2 { "Replay" }
+            div.stage {
+                canvas #replay-canvas width="760" height="520" { "Both arms, the object and the fixtures, frame by frame." }
+                @if let Some(f) = focus {
+                    @if let Some(message) = &f.message {
+                        aside.finding.error #replay-finding {
+                            strong { (format!("At {:.3} s", f.time)) }
+                            p { (message) }
+                        }
+                    }
+                }
+            }
+            div.controls {
+                button #replay-play type="button" { "▶ play" }
+                input #replay-slider type="range" min="0" max=(last) value="0" step="1" aria-label="time";
+                span #replay-time { "0.000 s" }
+            }
+            // Escaped for a script element by `json`.
+            script type="application/json" #replay-data { (PreEscaped(json(shown, motion, focus))) }
+        }
     }
-    out.push_str("</div>");
-    out.push_str(
-        "<div class=\"controls\"><button id=\"replay-play\" type=\"button\">▶ play</button>",
-    );
-    let _ = write!(
-        out,
-        "<input id=\"replay-slider\" type=\"range\" min=\"0\" max=\"{}\" value=\"0\" step=\"1\" aria-label=\"time\">",
-        data::frame_ticks(motion.len()).len().saturating_sub(1)
-    );
-    out.push_str("<span id=\"replay-time\">0.000 s</span></div>");
-    out.push_str("<script type=\"application/json\" id=\"replay-data\">");
-    out.push_str(&json(shown, motion, focus));
-    out.push_str("</script></section>");
 }
 
-/// The page's script: the replay, which writes `data-replay` on the body
-/// (`ready` once it has drawn a frame and moved the slider, or the error).
-pub fn script(out: &mut String) {
-    out.push_str("<script>");
-    out.push_str(SCRIPT);
-    out.push_str("</script>");
+/// The page's scripts: the replay, which writes `data-replay` on the body
+/// (`ready` once it has drawn a frame and moved the slider, or the error),
+/// uPlot and the plots, which write `data-charts`.
+pub fn script() -> Markup {
     // uPlot's banner names its home page; the page names no address, so
     // the banner goes and its licence stays.
-    out.push_str("<script>/* uPlot 1.6.32\n");
-    out.push_str(UPLOT_LICENSE);
-    out.push_str("*/\n");
-    out.push_str(UPLOT.split_once('\n').map_or(UPLOT, |(_, code)| code));
-    out.push_str("</script><script>");
-    out.push_str(CHARTS);
-    out.push_str("</script>");
+    let uplot = UPLOT.split_once('\n').map_or(UPLOT, |(_, code)| code);
+    html! {
+        script { (PreEscaped(SCRIPT)) }
+        script { (PreEscaped("/* uPlot 1.6.32\n")) (PreEscaped(UPLOT_LICENSE)) (PreEscaped("*/\n")) (PreEscaped(uplot)) }
+        script { (PreEscaped(CHARTS)) }
+    }
 }
