@@ -53,7 +53,7 @@
       var g = u.ctx, bb = u.bbox, r = devicePixelRatio || 1;
       g.save();
       g.beginPath(); g.rect(bb.left, bb.top, bb.width, bb.height); g.clip();
-      g.font = (12 * r) + "px sans-serif"; g.fillStyle = "#555"; g.textBaseline = "top";
+      g.font = (12 * r) + "px sans-serif"; g.fillStyle = "#555"; g.textBaseline = "top"; g.textAlign = "left";
       var rows = [-Infinity, -Infinity, -Infinity];
       C.phases.forEach(function (ph) {
         var x = u.valToPos(ph.start, "x", true) + 3 * r;
