@@ -5,12 +5,20 @@
 
 use std::fmt::Write as _;
 
+use maud::{Markup, PreEscaped, html};
+
 use super::data::{self, Motion};
+use super::focus::Focus;
 use crate::plan::Plan;
 use crate::program::Program;
 use crate::robot::{ArmSide, Robot};
 
 const SCRIPT: &str = include_str!("replay.js");
+const CHARTS: &str = include_str!("charts.js");
+const UPLOT: &str = include_str!("vendor/uPlot.iife.min.js");
+const UPLOT_LICENSE: &str = include_str!("vendor/uPlot.LICENSE");
+/// uPlot's own styles, which the page's come after.
+pub const UPLOT_STYLE: &str = include_str!("vendor/uPlot.min.css");
 
 /// A number with 0.1 mm (or 0.1 mrad, 0.1 mN) resolution, as short as it
 /// goes.
@@ -35,7 +43,16 @@ pub struct Shown<'a> {
 
 /// The JSON the script reads, `<` written as `\u003c` so that nothing in
 /// it can end the script element.
-fn json(shown: &Shown, motion: &Motion, focus: Option<f64>) -> String {
+/// What the replay draws red, as its script reads it.
+#[derive(serde::Serialize)]
+struct Marked<'a> {
+    links: &'a [(usize, usize)],
+    /// Indices into the fixture boxes.
+    boxes: Vec<usize>,
+    objects: &'a [usize],
+}
+
+fn json(shown: &Shown, motion: &Motion, focus: Option<&Focus>) -> String {
     let Shown {
         program,
         scenery,
@@ -97,7 +114,21 @@ fn json(shown: &Shown, motion: &Motion, focus: Option<f64>) -> String {
         if motion.is_run() { "true" } else { "false" }
     );
     let ticks = data::frame_ticks(motion.len());
-    let open = focus.map_or(0, |t| {
+    if let Some(f) = focus {
+        let marked = Marked {
+            links: &f.links,
+            boxes: (0..scenery.fixtures.len())
+                .filter(|&b| f.fixtures.contains(&scenery.fixture_of[b]))
+                .collect(),
+            objects: &f.objects,
+        };
+        let _ = write!(
+            out,
+            ",\"marked\":{}",
+            serde_json::to_string(&marked).unwrap_or_else(|_| "null".into())
+        );
+    }
+    let open = focus.map(|f| f.time).map_or(0, |t| {
         ticks
             .iter()
             .position(|&k| motion.time[k] >= t)
@@ -141,34 +172,49 @@ fn json(shown: &Shown, motion: &Motion, focus: Option<f64>) -> String {
         out.push(']');
     }
     out.push_str("]}");
-    out.replace('<', "\\u003c")
-        .replace('>', "\\u003e")
-        .replace('&', "\\u0026")
+    super::script_json(&out)
 }
 
-/// The replay's section, with its data; it opens at `focus` s (where a run
-/// failed), else at the start.
-pub fn section(out: &mut String, shown: &Shown, motion: &Motion, focus: Option<f64>) {
-    out.push_str("<section id=\"replay\"><h2>Replay</h2>");
-    out.push_str("<canvas id=\"replay-canvas\" width=\"760\" height=\"520\">Both arms, the object and the fixtures, frame by frame.</canvas>");
-    out.push_str(
-        "<div class=\"controls\"><button id=\"replay-play\" type=\"button\">▶ play</button>",
-    );
-    let _ = write!(
-        out,
-        "<input id=\"replay-slider\" type=\"range\" min=\"0\" max=\"{}\" value=\"0\" step=\"1\" aria-label=\"time\">",
-        data::frame_ticks(motion.len()).len().saturating_sub(1)
-    );
-    out.push_str("<span id=\"replay-time\">0.000 s</span></div>");
-    out.push_str("<script type=\"application/json\" id=\"replay-data\">");
-    out.push_str(&json(shown, motion, focus));
-    out.push_str("</script></section>");
+/// The replay's section, with its data; it opens at `focus` (where a run
+/// failed, a plan's first error), else at the start, with what the focus
+/// names marked and its message beside the canvas.
+pub fn section(shown: &Shown, motion: &Motion, focus: Option<&Focus>) -> Markup {
+    let last = data::frame_ticks(motion.len()).len().saturating_sub(1);
+    html! {
+        section #replay {
+            h2 { "Replay" }
+            div.stage {
+                canvas #replay-canvas width="760" height="520" { "Both arms, the object and the fixtures, frame by frame." }
+                @if let Some(f) = focus {
+                    @if let Some(message) = &f.message {
+                        aside.finding.error #replay-finding {
+                            strong { (format!("At {:.3} s", f.time)) }
+                            p { (message) }
+                        }
+                    }
+                }
+            }
+            div.controls {
+                button #replay-play type="button" { "▶ play" }
+                input #replay-slider type="range" min="0" max=(last) value="0" step="1" aria-label="time";
+                span #replay-time { "0.000 s" }
+            }
+            // Escaped for a script element by `json`.
+            script type="application/json" #replay-data { (PreEscaped(json(shown, motion, focus))) }
+        }
+    }
 }
 
-/// The page's script: the replay, which writes `data-replay` on the body
-/// (`ready` once it has drawn a frame and moved the slider, or the error).
-pub fn script(out: &mut String) {
-    out.push_str("<script>");
-    out.push_str(SCRIPT);
-    out.push_str("</script>");
+/// The page's scripts: the replay, which writes `data-replay` on the body
+/// (`ready` once it has drawn a frame and moved the slider, or the error),
+/// uPlot and the plots, which write `data-charts`.
+pub fn script() -> Markup {
+    // uPlot's banner names its home page; the page names no address, so
+    // the banner goes and its licence stays.
+    let uplot = UPLOT.split_once('\n').map_or(UPLOT, |(_, code)| code);
+    html! {
+        script { (PreEscaped(SCRIPT)) }
+        script { (PreEscaped("/* uPlot 1.6.32\n")) (PreEscaped(UPLOT_LICENSE)) (PreEscaped("*/\n")) (PreEscaped(uplot)) }
+        script { (PreEscaped(CHARTS)) }
+    }
 }
