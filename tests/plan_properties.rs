@@ -661,3 +661,40 @@ fn an_object_that_loses_its_support_is_planned_where_it_comes_to_rest() {
     }
     assert!(seen[0] > 1000 && seen[1] > 1000, "{seen:?}");
 }
+
+/// A retreat backs each tip straight away from the face it let go of:
+/// along link 3's axis, the way φ points out of the face. The object's
+/// rest sink (tens of µm) must not bend the path: the language lowers the
+/// retreat without it, the plan has the tip at the sunk face.
+#[test]
+fn a_retreat_moves_straight_back_from_the_face_it_let_go_of() {
+    let mut retreats = 0;
+    let mut worst: f64 = 0.0;
+    for name in scripts() {
+        let (_, plan) = plan_of(&name);
+        for phase in plan.phases.iter().filter(|p| p.kind == PhaseKind::Retreat) {
+            for side in ArmSide::BOTH {
+                let TipMotion::Free { from, to, .. } = phase.tips[side] else {
+                    continue;
+                };
+                if !phase.arms[side] {
+                    continue;
+                }
+                // Out of the face: minus link 3's direction (sin φ, −cos φ).
+                let out = Vector2::new(-from.phi.sin(), from.phi.cos());
+                let d = Vector2::new(to.x - from.x, to.y - from.y);
+                let back = d.dot(&out);
+                assert!(back > 0.04, "{name}: retreat of {back} m");
+                let off = (d - out * back).norm();
+                worst = worst.finite_max(off);
+                assert!(
+                    off < 1e-9,
+                    "{name}: {side:?} ends {off} m off the straight line back"
+                );
+                retreats += 1;
+            }
+        }
+    }
+    assert!(retreats >= 6, "{retreats} retreats");
+    assert!(worst < 1e-9, "{worst}");
+}

@@ -326,9 +326,7 @@ pub fn phases(program: &Program, robot: &Robot) -> Vec<Phase> {
             OpKind::Approach { tips: goals, path } => {
                 layout.free_motion(PhaseKind::Approach, goals, *path);
             }
-            OpKind::Retreat { tips: goals, path } => {
-                layout.free_motion(PhaseKind::Retreat, goals, *path);
-            }
+            OpKind::Retreat { by, path } => layout.retreat(by, *path),
             OpKind::Grasp {
                 object,
                 pose,
@@ -474,6 +472,19 @@ impl Layout {
         }
         let phase = self.open(kind, self.current.duration, arms, motion);
         self.push(phase);
+    }
+
+    /// A retreat: each named tip moves by its displacement from where the
+    /// plan has it, which after a release on a resting object is its sunk
+    /// face, not the face the language placed it at.
+    fn retreat(&mut self, by: &[Option<Vector2<f64>>; 2], path: PathKind) {
+        let goals = ArmSide::BOTH.map(|side| {
+            by[side].map(|d| TipGoal {
+                point: Vector2::new(self.tips[side].x, self.tips[side].y) + d,
+                face: None,
+            })
+        });
+        self.free_motion(PhaseKind::Retreat, &goals, path);
     }
 
     /// A grasp: `close` (each tip moves onto its face, touching), then

@@ -258,9 +258,12 @@ pub enum OpKind {
         /// scene.
         rest: Option<Pose>,
     },
-    /// Each arm that is named moves its tip away.
+    /// Each arm that is named moves its tip away: by this displacement
+    /// from wherever the plan has it (straight back from the face it last
+    /// touched, or up), so the object's rest sink, which the language does
+    /// not know, does not bend the way back.
     Retreat {
-        tips: [Option<TipGoal>; 2],
+        by: [Option<Vec2>; 2],
         path: PathKind,
     },
     Wait,

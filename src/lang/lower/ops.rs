@@ -157,9 +157,11 @@ impl Lowering<'_, '_> {
     ) {
         let mut distance: f64 = 0.0;
         let mut turn: f64 = 0.0;
+        let mut by = [None, None];
         for side in ArmSide::BOTH {
             if let (Some(goal), Some(tip)) = (goals[side], self.tips[side]) {
                 distance = distance.max((goal.point - tip).norm());
+                by[side] = Some(goal.point - tip);
             }
             let Some(goal) = goals[side] else { continue };
             self.tips[side] = Some(goal.point);
@@ -190,7 +192,7 @@ impl Lowering<'_, '_> {
         let kind = if approach {
             OpKind::Approach { tips: goals, path }
         } else {
-            OpKind::Retreat { tips: goals, path }
+            OpKind::Retreat { by, path }
         };
         self.push(kind, span, primitive, duration);
     }
