@@ -112,6 +112,9 @@ struct Episode {
     /// The deepest instant.
     time: f64,
     deepest: Overlap,
+    /// The most the part would have to rise, over the whole collision:
+    /// the deepest instant need not be the lowest.
+    rise: f64,
 }
 
 /// What one body against one obstacle has done so far.
@@ -194,7 +197,9 @@ impl Check {
                 start: t,
                 time: t,
                 deepest: *o,
+                rise: o.rise,
             });
+            e.rise = e.rise.max(o.rise);
             if o.depth > e.deepest.depth {
                 (e.time, e.deepest) = (t, *o);
             }
@@ -562,7 +567,7 @@ pub(super) fn check(
             obstacle: e.deepest.obstacle,
             body_name,
             obstacle_name,
-            rise: e.deepest.rise,
+            rise: e.rise,
             start: e.start,
             time: e.time,
             depth: e.deepest.depth,

@@ -163,14 +163,18 @@ pub fn segment_segment(a0: V, a1: V, b0: V, b1: V) -> f64 {
 }
 
 /// How far two boxes overlap: the least overlap of their shadows over the
-/// four axes of the two (zero or less: apart). For convex polygons this is
-/// the shortest push that parts them.
+/// four axes of the two (zero or less: apart, by the widest gap). The
+/// overlap of two shadows is the length they share, so a box that passes
+/// through a thin wall overlaps it by no more than the wall's width.
 pub fn box_box(p: &Turned, q: &Turned) -> f64 {
     let d = q.centre - p.centre;
     p.axes()
         .into_iter()
         .chain(q.axes())
-        .map(|n| p.reach(n) + q.reach(n) - d.dot(&n).abs())
+        .map(|n| {
+            let (rp, rq, c) = (p.reach(n), q.reach(n), d.dot(&n));
+            rp.min(c + rq) - (-rp).max(c - rq)
+        })
         .fold(f64::INFINITY, f64::min)
 }
 
@@ -259,5 +263,26 @@ mod tests {
         assert!((depth - 0.05).abs() < 1e-12, "{depth}");
         let (lo, hi) = diamond.bounds();
         assert!((hi.x - lo.x - 1.0).abs() < 1e-12);
+    }
+
+    /// A 10 cm box pushed through a 2 cm wall, centred in it: the shadows
+    /// share the wall's 2 cm across it and the box's 10 cm along it, so
+    /// the overlap is the wall's width (the push that parts them, 6 cm,
+    /// is not a depth into the wall).
+    #[test]
+    fn a_box_through_a_thin_wall_overlaps_it_by_the_wall_width() {
+        let wall = Turned::new(v(0.0, 0.0), v(0.01, 0.5), 0.0);
+        let crate_ = Turned::new(v(0.0, 0.0), v(0.05, 0.05), 0.0);
+        for (p, q) in [(&wall, &crate_), (&crate_, &wall)] {
+            let depth = box_box(p, q);
+            assert!((depth - 0.02).abs() < 1e-15, "{depth}");
+        }
+        // Part way in, the shared length is what has passed in.
+        let entering = Turned::new(v(-0.045, 0.0), v(0.05, 0.05), 0.0);
+        assert!((box_box(&wall, &entering) - 0.015).abs() < 1e-12);
+        // Turned, the box still shares at most the wall's width across it.
+        let turned = Turned::new(v(0.0, 0.0), v(0.05, 0.05), 0.3);
+        let depth = box_box(&wall, &turned);
+        assert!(depth > 0.0 && depth <= 0.02 + 1e-15, "{depth}");
     }
 }
