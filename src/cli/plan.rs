@@ -340,6 +340,7 @@ struct TrackJson<'a> {
     reference: &'a [[f64; 3]],
     interaction: &'a [[f64; 3]],
     contact_force: &'a [[f64; 2]],
+    coupling: &'a [[f64; 3]],
 }
 
 impl<'a> TrackJson<'a> {
@@ -355,6 +356,7 @@ impl<'a> TrackJson<'a> {
             reference: &t.reference,
             interaction: &u.interaction,
             contact_force: &t.contact,
+            coupling: &t.coupling,
         }
     }
 }
