@@ -50,6 +50,7 @@ fn read(
         diagnostics: Vec::new(),
         base: start,
         original: text,
+        misplaced: Vec::new(),
     };
     let parsed = match TaskParser::parse(rule, piece) {
         Ok(pairs) => pairs,

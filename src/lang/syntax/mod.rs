@@ -94,6 +94,7 @@ pub fn parse(source: &str) -> Parsed {
         diagnostics: Vec::new(),
         base: 0,
         original: source,
+        misplaced: Vec::new(),
     };
     let script = match TaskParser::parse(Rule::script, text) {
         Ok(mut pairs) => match pairs.next() {
@@ -131,6 +132,10 @@ struct Builder<'s> {
     /// The file as written, where names are read: pest reads a copy with
     /// invisible characters masked, at the same offsets.
     original: &'s str,
+    /// The `let`s found among a task's steps: each is an error, and each
+    /// still defines its name (an item after the task's), so the steps
+    /// that use it are not reported again.
+    misplaced: Vec<Let>,
 }
 
 /// Task bodies at least this long (bytes) are read in two pieces at once.
@@ -236,6 +241,7 @@ impl Builder<'_> {
                     // stays known.
                     let fallback = self.broken_from(&p);
                     items.push(self.item(p).unwrap_or(Item::Broken(fallback)));
+                    items.extend(self.misplaced.drain(..).map(Item::Let));
                 }
             }
         }
@@ -612,9 +618,10 @@ impl Builder<'_> {
                 diagnostics: Vec::new(),
                 base: 0,
                 original: self.original,
+                misplaced: Vec::new(),
             };
             let steps = builder.steps(second, start + split);
-            (steps, builder.diagnostics)
+            (steps, (builder.diagnostics, builder.misplaced))
         };
         let (mut a, b) = std::thread::scope(|scope| {
             let other = std::thread::Builder::new().spawn_scoped(scope, read_second);
@@ -630,7 +637,9 @@ impl Builder<'_> {
             (a, b)
         });
         a.extend(b.0);
-        self.diagnostics.extend(b.1);
+        let (diagnostics, misplaced) = b.1;
+        self.diagnostics.extend(diagnostics);
+        self.misplaced.extend(misplaced);
         a
     }
 
@@ -689,6 +698,9 @@ impl Builder<'_> {
         };
         d.span = d.span.shifted(self.base);
         self.diagnostics.push(d);
+        if is_let {
+            self.misplaced_let(line, at);
+        }
         Step {
             kind: StepKind::Broken,
             keyword: Span::at(span.start as usize),
@@ -699,6 +711,23 @@ impl Builder<'_> {
 }
 
 impl Builder<'_> {
+    /// A `let` line at byte `at` of the text being built, kept when it
+    /// reads as a whole `let` item.
+    fn misplaced_let(&mut self, line: &str, at: usize) {
+        let Ok(pairs) = TaskParser::parse(Rule::item_alone, line) else {
+            return;
+        };
+        let Some(pair) = pairs.flatten().find(|p| p.as_rule() == Rule::let_item) else {
+            return;
+        };
+        let base = self.base + at;
+        let outer = std::mem::replace(&mut self.base, base);
+        if let Some(Item::Let(l)) = self.item(pair) {
+            self.misplaced.push(l);
+        }
+        self.base = outer;
+    }
+
     /// The keyword and name of an item that parsed but could not be built.
     fn broken_from(&self, pair: &Pair<'_, Rule>) -> BrokenItem {
         let mut inner = pair.clone().into_inner();
