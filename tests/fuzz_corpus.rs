@@ -1,5 +1,5 @@
-//! Replays the fuzz corpus (fuzz/corpus/parse_check) through the fuzz
-//! target's body, so the target and its findings keep working without the
+//! Replays the fuzz corpora (fuzz/corpus/parse_check, plan, run) through
+//! the fuzz targets' bodies, so the target and its findings keep working without the
 //! fuzzer.
 
 #[test]
@@ -28,4 +28,21 @@ fn plan_fuzz_corpus_replays_without_panic() {
         n += 1;
     }
     assert!(n >= 10, "the corpus has only {n} inputs");
+}
+
+/// Replays the run's fuzz corpus (fuzz/corpus/run) through the `run`
+/// target's body: every short input that plans clean is run.
+#[test]
+fn run_fuzz_corpus_replays_without_panic() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/fuzz/corpus/run");
+    let (mut n, mut ran) = (0, 0);
+    for entry in std::fs::read_dir(dir).expect("corpus folder") {
+        let path = entry.expect("entry").path();
+        let data = std::fs::read(&path).expect("read corpus file");
+        ran += usize::from(duet::report::fuzz::run_one(&data));
+        n += 1;
+    }
+    assert!(n >= 10, "the corpus has only {n} inputs");
+    // The replay reaches the run, not only the check.
+    assert!(ran >= 10, "only {ran} of {n} inputs were run");
 }
