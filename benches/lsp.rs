@@ -44,10 +44,11 @@ impl Client {
     /// Waits for the diagnostics of `version`.
     fn published(&self, version: i32) -> usize {
         loop {
-            if let Message::Notification(n) = self.connection.receiver.recv().expect("server up") {
-                if n.method == "textDocument/publishDiagnostics" && n.params["version"] == version {
-                    return n.params["diagnostics"].as_array().map_or(0, Vec::len);
-                }
+            if let Message::Notification(n) = self.connection.receiver.recv().expect("server up")
+                && n.method == "textDocument/publishDiagnostics"
+                && n.params["version"] == version
+            {
+                return n.params["diagnostics"].as_array().map_or(0, Vec::len);
             }
         }
     }

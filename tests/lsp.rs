@@ -196,7 +196,7 @@ fn navigation(client: &mut Client, uri: &str) {
         json!({"textDocument": {"uri": uri}}),
     );
     let data = tokens["data"].as_array().map_or(0, Vec::len);
-    assert!(data > 0 && data % 5 == 0, "{tokens}");
+    assert!(data > 0 && data.is_multiple_of(5), "{tokens}");
 
     // Completion: objects after `grasp `, fixtures and objects after
     // `place cräte on `, lengths after `retreat both by 1 `.

@@ -71,12 +71,12 @@ impl Session {
             .send(r.into())
             .expect("the server is running");
         loop {
-            if let Message::Response(r) = self.recv() {
-                if r.id == id {
-                    return r
-                        .response_result
-                        .unwrap_or_else(|e| panic!("`{method}` failed: {} {}", e.code, e.message));
-                }
+            if let Message::Response(r) = self.recv()
+                && r.id == id
+            {
+                return r
+                    .response_result
+                    .unwrap_or_else(|e| panic!("`{method}` failed: {} {}", e.code, e.message));
             }
         }
     }

@@ -386,10 +386,10 @@ fn validate(schema: &Value, v: &Value, at: &str) -> Vec<String> {
             return errors;
         }
     }
-    if let Some(options) = schema["oneOf"].as_array() {
-        if !options.iter().any(|o| o["const"] == *v) {
-            errors.push(format!("{at}: {v} is none of the allowed values"));
-        }
+    if let Some(options) = schema["oneOf"].as_array()
+        && !options.iter().any(|o| o["const"] == *v)
+    {
+        errors.push(format!("{at}: {v} is none of the allowed values"));
     }
     if let (Some(min), Some(x)) = (schema["minimum"].as_f64(), v.as_f64())
         && x < min

@@ -36,18 +36,19 @@ pub fn run(ctx: &Context, args: &CheckArgs) -> ExitStatus {
         &script.robot_json,
         uncertainty,
     );
-    if status == ExitStatus::Success && args.format == Format::Human {
-        if let Some(p) = &checked.program {
-            let steps: usize = p.tasks.iter().map(|t| t.ops.len()).sum();
-            eprintln!(
-                "checked `{}`: {} task{}, {} operation{}",
-                file.name,
-                p.tasks.len(),
-                if p.tasks.len() == 1 { "" } else { "s" },
-                steps,
-                if steps == 1 { "" } else { "s" }
-            );
-        }
+    if status == ExitStatus::Success
+        && args.format == Format::Human
+        && let Some(p) = &checked.program
+    {
+        let steps: usize = p.tasks.iter().map(|t| t.ops.len()).sum();
+        eprintln!(
+            "checked `{}`: {} task{}, {} operation{}",
+            file.name,
+            p.tasks.len(),
+            if p.tasks.len() == 1 { "" } else { "s" },
+            steps,
+            if steps == 1 { "" } else { "s" }
+        );
     }
     status
 }

@@ -130,11 +130,11 @@ fn one(ctx: &Context, path: &Path, check: bool) -> Outcome {
         let _ = stdout.write_all(formatted.as_bytes());
         return outcome;
     }
-    if outcome == Outcome::Changed {
-        if let Err(e) = write_atomically(path, &formatted) {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
-            return Outcome::Io;
-        }
+    if outcome == Outcome::Changed
+        && let Err(e) = write_atomically(path, &formatted)
+    {
+        eprintln!("error: cannot write `{}`: {e}", path.display());
+        return Outcome::Io;
     }
     outcome
 }

@@ -371,10 +371,10 @@ fn align_comments(lines: &mut [Line<'_>]) {
             j += 1;
         }
         for line in &mut lines[i..j] {
-            if let Some(w) = width(line) {
-                if let Line::Code { code, .. } = line {
-                    code.extend(std::iter::repeat_n(' ', column - w));
-                }
+            if let Some(w) = width(line)
+                && let Line::Code { code, .. } = line
+            {
+                code.extend(std::iter::repeat_n(' ', column - w));
             }
         }
         i = j.max(i + 1);

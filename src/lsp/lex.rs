@@ -68,15 +68,15 @@ pub fn lex(text: &str) -> Vec<Lexeme> {
                 let exp = rest
                     .strip_prefix(['e', 'E'])
                     .map(|r| r.strip_prefix(['+', '-']).unwrap_or(r));
-                if let Some(digits) = exp {
-                    if digits.starts_with(|d: char| d.is_ascii_digit()) {
-                        let skip = rest.len() - digits.len();
-                        for _ in 0..skip {
-                            chars.next();
-                        }
-                        end += skip;
-                        take_while(&mut chars, |d| d.is_ascii_digit(), &mut end);
+                if let Some(digits) = exp
+                    && digits.starts_with(|d: char| d.is_ascii_digit())
+                {
+                    let skip = rest.len() - digits.len();
+                    for _ in 0..skip {
+                        chars.next();
                     }
+                    end += skip;
+                    take_while(&mut chars, |d| d.is_ascii_digit(), &mut end);
                 }
                 Kind::Number
             }

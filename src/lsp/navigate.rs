@@ -66,19 +66,19 @@ pub fn rename(a: &Analysis, offset: usize, new_name: &str) -> Result<Vec<Span>, 
         return Err(why);
     }
     let task = decl.kind == NameKind::Task;
-    if new_name != decl.name {
-        if let Some(other) = a.index.declaration(new_name, task) {
-            let (line, _) = a.lines.line_column(&a.text, other.span.start as usize);
-            return Err(format!(
-                "`{new_name}` is already the name of {} on line {line}",
-                match other.kind {
-                    NameKind::Object => "an object",
-                    NameKind::Fixture => "a fixture",
-                    NameKind::Task => "a task",
-                    _ => "a value",
-                },
-            ));
-        }
+    if new_name != decl.name
+        && let Some(other) = a.index.declaration(new_name, task)
+    {
+        let (line, _) = a.lines.line_column(&a.text, other.span.start as usize);
+        return Err(format!(
+            "`{new_name}` is already the name of {} on line {line}",
+            match other.kind {
+                NameKind::Object => "an object",
+                NameKind::Fixture => "a fixture",
+                NameKind::Task => "a task",
+                _ => "a value",
+            },
+        ));
     }
     Ok(a.index.occurrences(decl))
 }

@@ -305,14 +305,14 @@ impl Checker<'_> {
             }
         }
         // The arm must be able to start where it is put.
-        if self.problems.len() == problems {
-            if let Err(e) = (self.home)(&arm, side, gravity) {
-                let span = raw.home.as_ref().map_or(raw.base.span(), |h| h.span());
-                self.problem(
-                    span,
-                    format!("the {side} arm cannot reach its home pose: {e}"),
-                );
-            }
+        if self.problems.len() == problems
+            && let Err(e) = (self.home)(&arm, side, gravity)
+        {
+            let span = raw.home.as_ref().map_or(raw.base.span(), |h| h.span());
+            self.problem(
+                span,
+                format!("the {side} arm cannot reach its home pose: {e}"),
+            );
         }
         arm
     }

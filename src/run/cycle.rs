@@ -101,7 +101,7 @@ mod tests {
     #[test]
     fn a_torque_that_swings_between_hits_of_its_limit_is_a_cycle_past_the_tolerance() {
         // +limit, −28 N·m, +limit, ... (a joint PD tuned too fast).
-        let period_two = |k: usize| if k % 2 == 0 { 60.0 } else { -28.0 };
+        let period_two = |k: usize| if k.is_multiple_of(2) { 60.0 } else { -28.0 };
         let found = feed(period_two, 1000, 50.0);
         assert_eq!(
             found.map(|(k, f)| (k, f.hits)),
@@ -111,7 +111,13 @@ mod tests {
         let duration = found.map_or(f64::NAN, |(_, f)| f.duration);
         assert!((duration - 0.102).abs() < 1e-12, "{duration}");
         // Bang-bang between both limits at 20 Hz.
-        let square = |k: usize| if (k / 25) % 2 == 0 { 60.0 } else { -60.0 };
+        let square = |k: usize| {
+            if (k / 25).is_multiple_of(2) {
+                60.0
+            } else {
+                -60.0
+            }
+        };
         assert!(feed(square, 1000, 50.0).is_some());
     }
 
@@ -120,11 +126,11 @@ mod tests {
         // Held at the limit: the plain saturation check's, not a cycle.
         assert_eq!(feed(|_| 80.0, 1000, 50.0), None);
         // Hits that do not swing back (a torque pressed at the limit).
-        let flicker = |k: usize| if k % 2 == 0 { 60.0 } else { 49.0 };
+        let flicker = |k: usize| if k.is_multiple_of(2) { 60.0 } else { 49.0 };
         assert_eq!(feed(flicker, 1000, 50.0), None);
         // A cycle of 80 ms: past the tolerance, not past the gap.
         let burst = |k: usize| match k {
-            0..80 if k % 2 == 0 => 60.0,
+            0..80 if k.is_multiple_of(2) => 60.0,
             0..80 => -28.0,
             _ => 0.0,
         };

@@ -90,15 +90,16 @@ impl Lowering<'_, '_> {
         let rect = self.rect(id)?;
         let mut face = rect.face_for(id, side);
         let level = tilt(rect.pose.angle).abs() < LEVEL_TOLERANCE;
-        if level && face.local_normal.x.abs() > 0.5 {
-            if let Some((s, _)) = self.support(id, &rect) {
-                let lowest = s.y + self.ctx.pad_radius + PAD_CLEARANCE;
-                let contact = rect.to_world(face.local_point);
-                if contact.y < lowest {
-                    let top = rect.face_half_length(face.local_normal);
-                    let raise = (lowest - contact.y).min(top);
-                    face.local_point.y += raise * rect.pose.angle.cos().signum();
-                }
+        if level
+            && face.local_normal.x.abs() > 0.5
+            && let Some((s, _)) = self.support(id, &rect)
+        {
+            let lowest = s.y + self.ctx.pad_radius + PAD_CLEARANCE;
+            let contact = rect.to_world(face.local_point);
+            if contact.y < lowest {
+                let top = rect.face_half_length(face.local_normal);
+                let raise = (lowest - contact.y).min(top);
+                face.local_point.y += raise * rect.pose.angle.cos().signum();
             }
         }
         Some(self.tip_goal(&rect, face, self.ctx.pad_radius + STANDOFF))
@@ -166,13 +167,13 @@ impl Lowering<'_, '_> {
             let Some(goal) = goals[side] else { continue };
             self.tips[side] = Some(goal.point);
             // Link 3 turns to point into the face the tip goes to.
-            if let Some(f) = goal.face {
-                if let Some(rect) = self.rect(f.object) {
-                    let phi = geometry::phi_into(rect.dir_to_world(f.local_normal));
-                    let delta = geometry::wrap(phi - self.phis[side]);
-                    turn = turn.max(delta.abs());
-                    self.phis[side] += delta;
-                }
+            if let Some(f) = goal.face
+                && let Some(rect) = self.rect(f.object)
+            {
+                let phi = geometry::phi_into(rect.dir_to_world(f.local_normal));
+                let delta = geometry::wrap(phi - self.phis[side]);
+                turn = turn.max(delta.abs());
+                self.phis[side] += delta;
             }
             if approach {
                 self.faces[side] = goal.face;

@@ -187,10 +187,10 @@ pub(super) fn syntax_error(
     }
     let mut expected: Vec<&'static str> = Vec::new();
     for r in &rules {
-        if let Some(n) = token_name(*r) {
-            if !expected.contains(&n) {
-                expected.push(n);
-            }
+        if let Some(n) = token_name(*r)
+            && !expected.contains(&n)
+        {
+            expected.push(n);
         }
     }
     // After a whole step, offer only the clauses that step takes.
@@ -243,21 +243,21 @@ pub(super) fn syntax_error(
                 .filter_map(|n| n.strip_prefix('`')?.strip_suffix('`'))
                 .collect()
         };
-        if let Some(s) = suggest::closest(word, candidates.iter().copied()) {
-            if !is_keyword(word) {
-                let suggestion = candidates.iter().copied().find(|c| *c == s);
-                let error = Error::UnknownKeyword {
-                    word: word.clone(),
-                    suggestion,
-                };
-                return Diagnostic::new(error, found_span);
-            }
+        if let Some(s) = suggest::closest(word, candidates.iter().copied())
+            && !is_keyword(word)
+        {
+            let suggestion = candidates.iter().copied().find(|c| *c == s);
+            let error = Error::UnknownKeyword {
+                word: word.clone(),
+                suggestion,
+            };
+            return Diagnostic::new(error, found_span);
         }
     }
-    if pos >= offset + len {
-        if let Some(b) = unclosed_brace(&source[offset..pos]) {
-            return Diagnostic::new(Error::Unclosed, Span::new(offset + b, offset + b + 1));
-        }
+    if pos >= offset + len
+        && let Some(b) = unclosed_brace(&source[offset..pos])
+    {
+        return Diagnostic::new(Error::Unclosed, Span::new(offset + b, offset + b + 1));
     }
     if expected.is_empty() {
         expected.push("something else");
@@ -286,14 +286,14 @@ fn misread_value(
 ) -> Option<Diagnostic> {
     if let Found::Token(t) = found {
         let mut chars = t.chars();
-        if let (Some(c), None) = (chars.next(), chars.next()) {
-            if matches!(c, '°' | 'º' | '˚') && follows_number(source, pos) {
-                if let Some((at, number)) = word_before(source, pos) {
-                    let sign = if source[..at].ends_with('-') { "-" } else { "" };
-                    let number = format!("{sign}{number}");
-                    return Some(Diagnostic::new(Error::DegreeSign { number }, found_span));
-                }
-            }
+        if let (Some(c), None) = (chars.next(), chars.next())
+            && matches!(c, '°' | 'º' | '˚')
+            && follows_number(source, pos)
+            && let Some((at, number)) = word_before(source, pos)
+        {
+            let sign = if source[..at].ends_with('-') { "-" } else { "" };
+            let number = format!("{sign}{number}");
+            return Some(Diagnostic::new(Error::DegreeSign { number }, found_span));
         }
     }
     let (at, word) = word_before(source, pos)?;
