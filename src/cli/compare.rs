@@ -19,6 +19,7 @@ use duet::program::actual::{RealPlant, Setting};
 use duet::program::settings::ControllerChoice;
 use duet::program::uncertainty::Parameter;
 use duet::report::compare::{Comparison, Row, Value, chart, summarize, table, to_csv};
+use duet::report::schema::Versioned;
 use duet::report::{self, Finding};
 use duet::run::config::Choices;
 
@@ -710,7 +711,7 @@ pub(super) fn finish(
     }
     let c = &c;
     let written = out.map(|out| {
-        let json = serde_json::to_string_pretty(c).unwrap_or_default() + "\n";
+        let json = serde_json::to_string_pretty(&Versioned(c)).unwrap_or_default() + "\n";
         out.write_text("compare.csv", &to_csv(c))
             .and_then(|_| out.write_text("compare.json", &json))
             .and_then(|_| out.write_text("compare.svg", &chart(c)))
@@ -719,7 +720,7 @@ pub(super) fn finish(
     match args.format {
         Format::Json => {
             let mut out = std::io::stdout().lock();
-            let _ = serde_json::to_writer_pretty(&mut out, c);
+            let _ = serde_json::to_writer_pretty(&mut out, &Versioned(c));
             let _ = writeln!(out);
         }
         Format::Human => {

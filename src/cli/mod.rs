@@ -1,6 +1,6 @@
 //! The `duet` command: the arguments, and the dispatch to one module per
 //! subcommand (`check`, `plan`, `run`, `compare`, `model`, `fmt`, `lsp`;
-//! `compare --slurm` in `slurm`); beside them
+//! `compare --slurm` in `slurm`; `completions` and `man` in `shell`; `schema`); beside them
 //! what the subcommands share: reading and checking a script with its robot
 //! (`script`), printing findings (`output`), the output folder and writing
 //! files whole (`outdir`), the progress bar (`progress`), `--set` (`set`)
@@ -25,8 +25,10 @@ mod output;
 mod plan;
 mod progress;
 mod run;
+mod schema;
 mod script;
 mod set;
+mod shell;
 mod slurm;
 
 use std::io::IsTerminal;
@@ -36,7 +38,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 /// duet — interpreter for dual-arm robot assembly task scripts.
 #[derive(Debug, Parser)]
-#[command(name = "duet", version, about, long_about = None)]
+#[command(name = "duet", version, propagate_version = true, about, long_about = None)]
 #[command(
     after_help = "Exit codes: 0 success, 1 the input has errors, 2 bad command line (an --out folder that cannot be written or is another duet's) or a failure of duet itself, 3 the task failed while running (duet run), 130/143 stopped by SIGINT/SIGTERM."
 )]
@@ -67,6 +69,12 @@ pub enum Command {
     Lsp(lsp::LspArgs),
     /// Rewrite scripts in the canonical layout (`--check`: print what would change).
     Fmt(fmt::FmtArgs),
+    /// Print the completion script of a shell (bash, zsh, fish, powershell).
+    Completions(shell::CompletionsArgs),
+    /// Print a manual page in roff, or write them all into a folder.
+    Man(shell::ManArgs),
+    /// Print the JSON Schema of an output: summary, plan, check or compare.
+    Schema(schema::SchemaArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -174,6 +182,9 @@ pub fn main() -> ExitCode {
         Command::Model(a) => model::run(&ctx, a),
         Command::Lsp(a) => lsp::run(&ctx, a),
         Command::Fmt(a) => fmt::run(&ctx, a),
+        Command::Completions(a) => shell::completions(a),
+        Command::Man(a) => shell::man(a),
+        Command::Schema(a) => schema::run(a),
     });
     // A panic is a failure of duet itself: the hook has printed where it
     // happened; report it as such and exit with 2.

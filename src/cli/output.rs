@@ -5,6 +5,7 @@ use std::io::Write;
 
 use duet::lang::limits::MAX_DIAGNOSTICS;
 use duet::lang::source::LoadError;
+use duet::report::schema::Versioned;
 use duet::report::{self, Counts, Finding, JsonDiagnostic, Report, SourceFile};
 use duet::robot::RobotFileError;
 
@@ -37,7 +38,7 @@ pub fn emit_with(
             json.prepend(extra);
             json.uncertainty = uncertainty;
             let mut out = std::io::stdout().lock();
-            let _ = serde_json::to_writer_pretty(&mut out, &json);
+            let _ = serde_json::to_writer_pretty(&mut out, &Versioned(&json));
             let _ = writeln!(out);
         }
         Format::Human => {

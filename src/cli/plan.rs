@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use duet::plan::{Chain, Plan};
 use duet::program::Program;
+use duet::report::schema::{Output, Versioned};
 use duet::report::{self, Finding, SourceFile};
 use duet::robot::{ArmSide, LinkId, LinkIndex, Links, Robot};
 
@@ -252,8 +253,9 @@ fn certification(file: &SourceFile, program: &Program, plan: &Plan, robot: &Robo
 
 /// The plan as JSON, serialized straight from the plan's own arrays (no
 /// intermediate tree: a long plan's samples run to hundreds of megabytes).
-#[derive(serde::Serialize)]
-struct PlanJson<'a> {
+#[derive(serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
+pub struct PlanJson<'a> {
     file: &'a str,
     feasible: bool,
     duration: f64,
@@ -272,20 +274,28 @@ struct PlanJson<'a> {
     warnings: usize,
 }
 
-#[derive(serde::Serialize)]
+impl Output for PlanJson<'_> {
+    const NAME: &'static str = "plan";
+    const SCHEMA_VERSION: u32 = 1;
+}
+
+#[derive(serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct CertifiedJson {
     share: f64,
     #[serde(flatten)]
     set: report::uncertainty::UncertaintyJson,
 }
 
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct ReferenceJson {
     omega: f64,
     zeta: f64,
 }
 
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct PhaseJson<'a> {
     index: usize,
     name: &'a str,
@@ -305,13 +315,15 @@ struct PhaseJson<'a> {
     squeeze: [f64; 2],
 }
 
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct ArmsJson<T> {
     left: T,
     right: T,
 }
 
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct SamplesJson<'a> {
     dt: f64,
     time: &'a [f64],
@@ -322,13 +334,15 @@ struct SamplesJson<'a> {
     objects: Vec<ObjectTrackJson<'a>>,
 }
 
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct ObjectTrackJson<'a> {
     name: &'a str,
     pose: &'a [[f64; 3]],
 }
 
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct TrackJson<'a> {
     tip: &'a [[f64; 3]],
     tip_velocity: &'a [[f64; 3]],
@@ -445,5 +459,5 @@ fn write_json(
         errors: report.errors,
         warnings: report.warnings,
     };
-    serde_json::to_writer(out, &json)
+    serde_json::to_writer(out, &Versioned(&json))
 }

@@ -10,6 +10,7 @@ use std::path::PathBuf;
 use duet::program::settings::ControllerChoice;
 use duet::report::html::{Rendered, RunPage};
 use duet::report::mcap::{self, Recording};
+use duet::report::schema::Versioned;
 use duet::report::summary::{Summary, summary, table};
 use duet::report::{self, Finding};
 use duet::run::{Outcome, Status, config::Choices};
@@ -153,7 +154,7 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
     match args.format {
         Format::Json => {
             let mut out = std::io::stdout().lock();
-            let _ = serde_json::to_writer_pretty(&mut out, &summary);
+            let _ = serde_json::to_writer_pretty(&mut out, &Versioned(&summary));
             let _ = writeln!(out);
         }
         Format::Human => {
@@ -206,6 +207,7 @@ fn write_outputs(
     summary.wall_time_s = ctx.started.elapsed().as_secs_f64();
     out.write_page("report.html", &page(summary))?;
     summary.wall_time_s = ctx.started.elapsed().as_secs_f64();
-    let json = serde_json::to_string_pretty(summary).map_err(std::io::Error::other)?;
+    let json =
+        serde_json::to_string_pretty(&Versioned(&*summary)).map_err(std::io::Error::other)?;
     out.write_text("summary.json", &(json + "\n"))
 }

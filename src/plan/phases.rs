@@ -20,7 +20,7 @@ use crate::robot::Robot;
 use crate::span::Span;
 
 /// Whether the arms and the object form a closed chain.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Chain {
     Open,

@@ -113,7 +113,7 @@ pub struct Task {
 pub use crate::robot::ArmSide;
 
 /// Which generic primitive an operation was expanded from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Primitive {
     PickAndPlace,

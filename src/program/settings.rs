@@ -50,7 +50,17 @@ pub struct VssSettings {
 /// IV); `Pd`: independent joint PD with gravity compensation;
 /// `ComputedTorque`: centralized computed torque with the nominal model.
 // (No doc comments on the variants: clap would print them in `--help`.)
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum ControllerChoice {

@@ -11,7 +11,8 @@ use crate::run::Status;
 use crate::run::trace::write_number;
 
 /// One `--set` value of a case, in SI units.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct Value {
     pub name: String,
     /// As the command line gave it (`1.5kg`).
@@ -22,7 +23,8 @@ pub struct Value {
 }
 
 /// One case and how it went.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct Row {
     /// Place of the case in the whole grid.
     pub case: usize,
@@ -57,7 +59,9 @@ pub struct Row {
 }
 
 /// How a case went.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum RowStatus {
     /// The task was done.
@@ -162,7 +166,8 @@ impl Row {
 }
 
 /// What compare.json holds and `--format json` prints.
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct Comparison {
     pub script: String,
     /// The `--set` names, in the order of the columns.
@@ -177,8 +182,14 @@ pub struct Comparison {
     pub summary: Vec<ControllerSummary>,
 }
 
+impl super::schema::Output for Comparison {
+    const NAME: &'static str = "compare";
+    const SCHEMA_VERSION: u32 = 1;
+}
+
 /// One controller's cases of a Monte Carlo sweep.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct ControllerSummary {
     pub controller: ControllerChoice,
     pub cases: usize,
@@ -194,7 +205,8 @@ pub struct ControllerSummary {
 }
 
 /// One figure's median and worst (largest) over a controller's cases.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct FigureSummary {
     pub figure: String,
     /// The cases that measured it.
@@ -204,7 +216,8 @@ pub struct FigureSummary {
 }
 
 /// The worst case of a controller, with its plant.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct WorstCase {
     /// Its place in the grid, from 0.
     pub case: usize,

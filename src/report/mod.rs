@@ -7,6 +7,7 @@
 //!   ([`Error::Internal`]), each with its place in the script.
 //! - [`present`]: the words of a finding, its miette form and its JSON form.
 //! - `plan_wording`: the words of the plan's findings (Level II).
+//! - [`schema`]: the JSON outputs' versions and JSON Schemas.
 //! - [`render`] and [`Style`] (with the `cli` feature): miette's graphical
 //!   handler, configured in one place.
 
@@ -21,6 +22,7 @@ pub mod mcap;
 mod plan_wording;
 pub mod present;
 pub mod run_wording;
+pub mod schema;
 pub mod summary;
 pub mod uncertainty;
 

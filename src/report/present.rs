@@ -195,7 +195,8 @@ impl fmt::Display for Counts {
 }
 
 /// The JSON form of one diagnostic: a stable wire type for editors and CI.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct JsonDiagnostic {
     pub file: String,
     pub code: &'static str,
@@ -213,14 +214,18 @@ pub struct JsonDiagnostic {
     pub related: Vec<JsonRelated>,
 }
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct JsonRelated {
     pub line: usize,
     pub column: usize,
     pub label: &'static str,
 }
 
-#[derive(Debug, Clone, Serialize)]
+/// A script's diagnostics: what `duet check --format json` prints, and
+/// every command for a script that does not pass checking.
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct JsonReport {
     pub diagnostics: Vec<JsonDiagnostic>,
     pub errors: usize,
@@ -228,6 +233,11 @@ pub struct JsonReport {
     /// `duet check`'s: the checked program's uncertainty set.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub uncertainty: Option<super::uncertainty::UncertaintyJson>,
+}
+
+impl super::schema::Output for JsonReport {
+    const NAME: &'static str = "check";
+    const SCHEMA_VERSION: u32 = 1;
 }
 
 impl JsonReport {

@@ -16,7 +16,10 @@ use crate::robot::{LinkId, Robot};
 use crate::run::metrics::nan_max;
 use crate::run::{Outcome, Status};
 
-#[derive(Debug, Clone, serde::Serialize)]
+/// How a run went: what summary.json holds and `duet run --format json`
+/// prints.
+#[derive(Debug, Clone, serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct Summary {
     pub script: String,
     pub status: Status,
@@ -43,12 +46,27 @@ pub struct Summary {
     pub events: Vec<EventJson>,
 }
 
+impl super::schema::Output for Summary {
+    const NAME: &'static str = "summary";
+    const SCHEMA_VERSION: u32 = 1;
+}
+
 /// The figures of a whole run, from its phases' figures: the largest
 /// tracking error and torque of any phase; the RMS force error and the
 /// chattering over the time the run spent in each phase (the RMS over the
 /// phases that hold an object). A figure no phase measured is `None`
 /// (`null`), never 0.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
+#[schemars(deny_unknown_fields)]
 pub struct Overall {
     pub max_tracking_error_rad: Option<f64>,
     pub rms_force_error_n: Option<f64>,
@@ -103,7 +121,8 @@ impl Overall {
 
 /// A setting of the real plant whose value differs from what the script
 /// believes, and where that value was given.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct PlantJson {
     /// Its name, as a script and `--set` write it: `crate.mass`.
     pub setting: String,
@@ -154,7 +173,7 @@ impl PlantJson {
 }
 
 /// A value of a settings block, a number in SI units or a word.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum ValueJson {
     Number(f64),
@@ -172,7 +191,8 @@ impl From<SettingValue> for ValueJson {
 
 /// A setting of a block the command line changed, and what the script
 /// gave it.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct SettingJson {
     /// As `--set` names it: `vss.surface`.
     pub setting: String,
@@ -280,14 +300,16 @@ pub fn plant(
         .collect()
 }
 
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct PoseJson {
     pub x_m: f64,
     pub y_m: f64,
     pub angle_rad: f64,
 }
 
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct PhaseJson {
     pub name: &'static str,
     pub line: usize,
@@ -312,7 +334,8 @@ pub struct PhaseJson {
     pub carries: bool,
 }
 
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct EventJson {
     pub kind: &'static str,
     pub code: &'static str,

@@ -10,7 +10,8 @@ use crate::program::Program;
 use crate::program::uncertainty::{Declared, Parameter};
 use crate::robot::Robot;
 
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct UncertaintyJson {
     /// `script` (the script's `uncertainty` block) or `default` (every
     /// link's mass within ±50 %).
@@ -20,7 +21,8 @@ pub struct UncertaintyJson {
     pub ranges: Vec<RangeJson>,
 }
 
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct RangeJson {
     /// As a script names it: `crate.mass`, `links.mass`.
     pub setting: String,

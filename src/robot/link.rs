@@ -190,6 +190,17 @@ impl<T: serde::Serialize> serde::Serialize for Links<T> {
     }
 }
 
+/// Six values, as [`Links`] serializes them.
+impl<T: schemars::JsonSchema> schemars::JsonSchema for Links<T> {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        format!("Links_of_{}", T::schema_name()).into()
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        <[T; 6]>::json_schema(generator)
+    }
+}
+
 impl ArmSide {
     /// Where the arm is in a per-arm array: its discriminant (0 left, 1
     /// right), so that indexing is a plain offset.
