@@ -308,6 +308,7 @@ pub fn run(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         script: script.file.name.clone(),
         names: axes.iter().map(|a| a.name.clone()).collect(),
         drawn: drawn_names.clone(),
+        units: units(program, &script.robot, &axes, args.samples.is_some()),
         summary: Vec::new(),
         rows,
     };
@@ -369,6 +370,34 @@ fn drawn(
         .iter()
         .map(|g| duet::lang::actual::name(g.actual.setting, program))
         .collect())
+}
+
+/// The SI unit of each plant setting of the axes and of the drawn ones,
+/// by name, for the chart.
+fn units(
+    program: &Program,
+    robot: &duet::robot::Robot,
+    axes: &[Axis],
+    sampled: bool,
+) -> std::collections::BTreeMap<String, String> {
+    let drawn = if sampled {
+        program.uncertainty.sample(0, 0, robot)
+    } else {
+        Vec::new()
+    };
+    let settings = axes
+        .iter()
+        .filter_map(|a| match &a.values {
+            AxisValues::Plant { setting, .. } => Some(*setting),
+            AxisValues::Settings { .. } => None,
+        })
+        .chain(drawn.iter().map(|g| g.actual.setting));
+    settings
+        .filter_map(|s| {
+            let unit = duet::lang::actual::spec(s)?.dim.si_unit();
+            Some((duet::lang::actual::name(s, program), unit))
+        })
+        .collect()
 }
 
 /// Whether the plant axis `a` gives a setting that a sample of the

@@ -171,6 +171,10 @@ pub struct Comparison {
     /// the columns.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub drawn: Vec<String>,
+    /// The SI unit of each numeric setting of `names` and `drawn` that has
+    /// one (`crate.mass` → `kg`), for the chart's axes.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub units: std::collections::BTreeMap<String, String>,
     pub rows: Vec<Row>,
     /// With `--samples`: each controller's cases summed up ([`summarize`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -519,43 +523,9 @@ fn summary_lines(out: &mut String, s: &ControllerSummary) {
     }
 }
 
-/// The chart of final error and chattering per case (SVG).
+/// compare.svg: [`super::compare_chart`].
 pub fn chart(c: &Comparison) -> String {
-    let labels: Vec<String> = c
-        .rows
-        .iter()
-        .map(|r| {
-            let mut l = r.controller.name().to_string();
-            for v in &r.set {
-                let _ = write!(l, " {}", v.text);
-            }
-            if c.rows.iter().any(|o| o.seed != 0) {
-                let _ = write!(l, " s{}", r.seed);
-            }
-            l
-        })
-        .collect();
-    let ok: Vec<bool> = c.rows.iter().map(|r| r.status == RowStatus::Ok).collect();
-    super::html::plots::bars(
-        "Final object error and chattering per case",
-        &labels,
-        &ok,
-        &[
-            (
-                "final object error",
-                "error (mm)",
-                c.rows
-                    .iter()
-                    .map(|r| r.final_object_error_m.map(|v| v * 1e3))
-                    .collect(),
-            ),
-            (
-                "chattering",
-                "chattering (N·m/s)",
-                c.rows.iter().map(|r| r.chattering_nm_per_s).collect(),
-            ),
-        ],
-    )
+    super::compare_chart::chart(c)
 }
 
 #[cfg(test)]
@@ -583,6 +553,7 @@ mod tests {
             script: "t.task".into(),
             names: vec!["crate.mass".into()],
             drawn: Vec::new(),
+            units: Default::default(),
             rows: vec![row("it said \"no\", twice")],
             summary: Vec::new(),
         };

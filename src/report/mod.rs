@@ -11,6 +11,7 @@
 //!   handler, configured in one place.
 
 pub mod compare;
+mod compare_chart;
 #[cfg(feature = "cli")]
 mod draw;
 pub mod finding;

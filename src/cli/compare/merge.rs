@@ -249,6 +249,7 @@ pub fn merge(ctx: &Context, args: &CompareArgs) -> ExitStatus {
         script: grid.script,
         names,
         drawn,
+        units: Default::default(),
         rows,
         summary: Vec::new(),
     };
