@@ -569,3 +569,190 @@ fn draw_bars(svg: &mut String, size: (u32, u32), c: &Comparison) -> Drawn {
     root.present()?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::compare::Value;
+    use super::*;
+
+    /// A case of `controller` with only the carry tip error measured (m).
+    fn case(controller: ControllerChoice, carry: Option<f64>, ok: bool) -> Row {
+        let mut r = Row::error(0, 1, controller, Vec::new(), 0, String::new());
+        r.status = if ok { RowStatus::Ok } else { RowStatus::Failed };
+        r.max_carry_tip_error_m = carry;
+        r
+    }
+
+    fn grid(rows: Vec<Row>) -> Comparison {
+        Comparison {
+            script: "t.task".into(),
+            names: Vec::new(),
+            drawn: Vec::new(),
+            units: Default::default(),
+            rows,
+            summary: Vec::new(),
+        }
+    }
+
+    /// Every text of the SVG, trimmed.
+    fn texts(svg: &str) -> Vec<String> {
+        svg.split("<text")
+            .skip(1)
+            .filter_map(|t| {
+                let body = &t[t.find('>')? + 1..];
+                Some(body[..body.find("</text>")?].trim().to_string())
+            })
+            .collect()
+    }
+
+    fn vss_cases(carry_mm: &[f64]) -> Comparison {
+        grid(
+            carry_mm
+                .iter()
+                .map(|v| case(ControllerChoice::Vss, Some(v * 1e-3), true))
+                .collect(),
+        )
+    }
+
+    #[test]
+    fn a_figure_that_spans_decades_is_drawn_on_a_log_axis_ticked_per_decade() {
+        let t = texts(&chart(&vss_cases(&[0.02, 0.05, 0.3, 2.0, 8.0])));
+        assert!(t.iter().any(|t| t == "carry tip error (mm, log)"), "{t:?}");
+        for tick in ["0.01", "0.1", "1", "10"] {
+            assert!(t.iter().any(|t| t == tick), "no tick {tick}: {t:?}");
+        }
+    }
+
+    #[test]
+    fn a_figure_within_a_decade_is_drawn_on_a_linear_axis() {
+        let t = texts(&chart(&vss_cases(&[1.0, 2.0, 3.0, 4.0, 5.0])));
+        assert!(t.iter().any(|t| t == "carry tip error (mm)"), "{t:?}");
+        assert!(!t.iter().any(|t| t.contains("log")), "{t:?}");
+        for tick in ["0", "2", "4"] {
+            assert!(t.iter().any(|t| t == tick), "no tick {tick}: {t:?}");
+        }
+        assert!(!t.iter().any(|t| t == "0.01" || t == "10"), "{t:?}");
+    }
+
+    /// The strokes of the red crosses (two lines each).
+    fn red_lines(svg: &str) -> usize {
+        svg.split("<line")
+            .skip(1)
+            .filter(|l| l[..l.find("/>").unwrap_or(l.len())].contains("stroke=\"#D62728\""))
+            .count()
+    }
+
+    #[test]
+    fn failed_cases_are_red_crosses_counted_in_the_title() {
+        let mut rows: Vec<Row> = (1..=5)
+            .map(|k| case(ControllerChoice::Vss, Some(k as f64 * 1e-3), true))
+            .collect();
+        rows[1].status = RowStatus::Failed;
+        rows[3].status = RowStatus::Error;
+        let svg = chart(&grid(rows.clone()));
+        assert!(
+            texts(&svg)[0].contains("5 cases, 2 failed"),
+            "{:?}",
+            texts(&svg)[0]
+        );
+        // Two crosses on the one panel whose figure they measured.
+        assert_eq!(red_lines(&svg), 4);
+        assert_eq!(svg.matches("<circle").count(), 3);
+        for r in &mut rows {
+            r.status = RowStatus::Ok;
+        }
+        let svg = chart(&grid(rows));
+        assert!(texts(&svg)[0].contains("5 cases, 0 failed"));
+        assert_eq!(red_lines(&svg), 0);
+    }
+
+    #[test]
+    fn an_absent_figure_draws_no_point() {
+        let mut c = vss_cases(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(chart(&c).matches("<circle").count(), 4);
+        c.rows[2].max_carry_tip_error_m = None;
+        let svg = chart(&c);
+        assert_eq!(svg.matches("<circle").count(), 3);
+        assert!(
+            texts(&svg)
+                .iter()
+                .any(|t| t == "carry tip error, 1 not measured")
+        );
+    }
+
+    #[test]
+    fn every_varied_parameter_is_named_on_an_axis_with_its_unit() {
+        let mut c = vss_cases(&[1.0, 2.0, 3.0, 4.0]);
+        c.names = vec!["crate.mass".into(), "vss.margin".into(), "pd.force".into()];
+        c.drawn = vec!["left.m1".into(), "control.delay".into()];
+        c.units = [
+            ("crate.mass", "kg"),
+            ("left.m1", "kg"),
+            ("control.delay", "s"),
+        ]
+        .iter()
+        .map(|(n, u)| (n.to_string(), u.to_string()))
+        .collect();
+        let value = |name: &str, v: Option<f64>| Value {
+            name: name.into(),
+            text: String::new(),
+            value: v,
+        };
+        for (k, r) in c.rows.iter_mut().enumerate() {
+            let k = k as f64;
+            r.set = vec![
+                value("crate.mass", Some(0.5 + k)),
+                value("vss.margin", Some(0.1 * k)),
+                value("pd.force", None),
+            ];
+            r.drawn = vec![
+                value("left.m1", Some(3.0 + k)),
+                value("control.delay", Some(0.0)),
+            ];
+        }
+        let t = texts(&chart(&c));
+        for name in ["crate.mass (kg)", "vss.margin", "left.m1 (kg)"] {
+            // One panel per main figure.
+            assert_eq!(
+                t.iter().filter(|t| *t == name).count(),
+                MAIN.len(),
+                "{name}: {t:?}"
+            );
+        }
+        // A setting that does not vary, or is a word, has no panel.
+        assert!(
+            !t.iter()
+                .any(|t| t.starts_with("control.delay") || t.starts_with("pd.force"))
+        );
+    }
+
+    #[test]
+    fn a_one_case_grid_keeps_its_bars_with_the_log_rule_and_failures_marked() {
+        let mut rows: Vec<Row> = [
+            (ControllerChoice::Vss, 0.02),
+            (ControllerChoice::Pd, 0.4),
+            (ControllerChoice::ComputedTorque, 160.0),
+        ]
+        .iter()
+        .map(|(k, mm)| {
+            let mut r = case(*k, None, true);
+            r.final_object_error_m = Some(mm * 1e-3);
+            r
+        })
+        .collect();
+        rows[2].status = RowStatus::Failed;
+        let svg = chart(&grid(rows));
+        let t = texts(&svg);
+        assert!(t[0].starts_with("Final object error and chattering per case"));
+        assert!(t[0].contains("3 cases, 1 failed"), "{:?}", t[0]);
+        assert!(
+            t.iter().any(|t| t == "final object error (mm, log)"),
+            "{t:?}"
+        );
+        for tick in ["0.01", "1", "100", "1000"] {
+            assert!(t.iter().any(|t| t == tick), "no tick {tick}: {t:?}");
+        }
+        assert_eq!(red_lines(&svg), 2);
+        assert!(t.iter().any(|t| t == "chattering, 3 not measured"), "{t:?}");
+    }
+}
