@@ -399,3 +399,33 @@ fn seeds_over_drawn_sensor_noise_are_not_warned_of() {
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("identical"), "{err}");
 }
+
+#[test]
+fn the_chart_names_each_drawn_setting_with_its_unit_and_counts_the_failed_cases() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = script(dir.path());
+    let out = dir.path().join("out");
+    sampled(&script, &out, &[]);
+    let svg = read(&out.join("compare.svg"));
+    let texts: Vec<&str> = svg
+        .split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = &t[t.find('>')? + 1..];
+            Some(body[..body.find("</text>")?].trim())
+        })
+        .collect();
+    for name in DRAWN {
+        let axis = format!("{name} (kg)");
+        assert!(texts.contains(&axis.as_str()), "no axis {axis}: {texts:?}");
+    }
+    let (head, rows) = cells(&read(&out.join("compare.csv")));
+    let status = head.iter().position(|h| h == "status").expect("a status");
+    let failed = rows.iter().filter(|r| r[status] != "ok").count();
+    let title = format!("{} cases, {failed} failed", rows.len());
+    assert!(
+        texts[0].contains(&title),
+        "{:?} is not of {title}",
+        texts[0]
+    );
+}
