@@ -171,9 +171,10 @@ pub struct Comparison {
     /// the columns.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub drawn: Vec<String>,
-    /// The SI unit of each numeric setting of `names` and `drawn` that has
-    /// one (`crate.mass` → `kg`), for the chart's axes.
-    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    /// The SI unit of each plant setting of `names` and `drawn` (`crate.mass`
+    /// → `kg`), for the chart's axes. Not written: compare.json stays the
+    /// same whether the grid ran whole or in shards, which do not carry it.
+    #[serde(skip)]
     pub units: std::collections::BTreeMap<String, String>,
     pub rows: Vec<Row>,
     /// With `--samples`: each controller's cases summed up ([`summarize`]).
