@@ -151,3 +151,52 @@ fn a_control_tick_with_imperfect_sensors_does_not_allocate() {
         after - before
     );
 }
+
+/// Reads the allocation counter at every tick's trace row, into room made
+/// before the run.
+struct Counts {
+    at_row: Vec<usize>,
+}
+
+impl duet::run::Recorder for Counts {
+    fn row(&mut self, _: f64, _: u32, _: &duet::run::trace::Row, _: &[duet::run::Event]) {
+        if self.at_row.len() < self.at_row.capacity() {
+            self.at_row.push(allocations());
+        }
+    }
+}
+
+#[test]
+fn a_whole_tick_of_a_run_does_not_allocate() {
+    use duet::run::config::{Choices, setup};
+
+    let robot = Robot::dual_planar();
+    let path = format!("{}/tasks/pick_and_place.task", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(path).expect("read script");
+    let program = duet::lang::check(&text, duet::lang::Context::default())
+        .program
+        .expect("checks clean");
+    let plan = duet::plan::plan(&program, &robot).plan;
+    let run_setup = setup(&program, &plan, &Choices::default());
+    let n = plan.samples.time.len();
+    let mut counts = Counts {
+        at_row: Vec::with_capacity(n),
+    };
+    let outcome = duet::run::run_recorded(&program, &robot, &plan, &run_setup, Some(&mut counts))
+        .expect("runs");
+    assert!(outcome.events.is_empty(), "{:?}", outcome.events);
+    assert_eq!(counts.at_row.len(), n);
+    // From one tick's row to the next: the watchdog, the plant's steps, the
+    // next tick's sensors, coordinator, controllers, actuators and meter.
+    let grown: Vec<(usize, usize)> = counts
+        .at_row
+        .windows(2)
+        .enumerate()
+        .filter(|(_, w)| w[1] != w[0])
+        .map(|(k, w)| (k, w[1] - w[0]))
+        .collect();
+    assert!(
+        grown.is_empty(),
+        "ticks that allocate (tick, allocations): {grown:?}"
+    );
+}

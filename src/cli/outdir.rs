@@ -128,16 +128,22 @@ impl OutDir {
         name: &str,
         fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
     ) -> io::Result<()> {
-        let mut file = temporary(&self.dir)?;
+        let mut file = self.create(name)?;
+        fill(&mut file)?;
+        file.persist()
+    }
+
+    /// Starts `DIR/name` as a temporary file beside it, to be written
+    /// (through a buffer) for as long as need be and then
+    /// [`Pending::persist`]ed; dropped before, it is removed.
+    pub fn create(&self, name: &str) -> io::Result<Pending> {
+        let file = temporary(&self.dir)?;
         let path = file.path().to_path_buf();
-        // On an error the temporary file is dropped, which removes it.
-        let persisted = fill_and_sync(file.as_file_mut(), fill).and_then(|()| {
-            file.persist(self.dir.join(name))
-                .map(drop)
-                .map_err(|e| e.error)
-        });
-        forget(&path);
-        persisted
+        Ok(Pending {
+            file: Some(io::BufWriter::new(file)),
+            path,
+            target: self.dir.join(name),
+        })
     }
 
     /// Writes `DIR/name` holding `text`.
@@ -154,17 +160,49 @@ impl OutDir {
     }
 }
 
-/// Writes what `fill` gives into `file` through a buffer, and waits until
-/// it is on the disk.
-fn fill_and_sync(
-    file: &mut File,
-    fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
-) -> io::Result<()> {
-    let mut out = io::BufWriter::new(&mut *file);
-    fill(&mut out)?;
-    out.flush()?;
-    drop(out);
-    file.sync_all()
+/// An output file being written: a temporary file in the output folder,
+/// renamed to its name when whole.
+pub struct Pending {
+    /// Always `Some` until it is persisted.
+    file: Option<io::BufWriter<tempfile::NamedTempFile>>,
+    path: PathBuf,
+    target: PathBuf,
+}
+
+impl Pending {
+    /// Flushes the buffer, waits until the file is on the disk, and gives
+    /// it its name.
+    pub fn persist(mut self) -> io::Result<()> {
+        let file = self
+            .file
+            .take()
+            .ok_or_else(|| io::Error::other("persisted twice"))?;
+        let file = file.into_inner().map_err(|e| e.into_error())?;
+        file.as_file().sync_all()?;
+        file.persist(&self.target).map(drop).map_err(|e| e.error)
+    }
+}
+
+impl Write for Pending {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        match self.file.as_mut() {
+            Some(f) => f.write(buf),
+            None => Err(io::Error::other("written after it was persisted")),
+        }
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.file.as_mut().map_or(Ok(()), Write::flush)
+    }
+}
+
+impl Drop for Pending {
+    /// A file not persisted is removed with its temporary file (dropped
+    /// here); either way it is no longer the signal handler's.
+    fn drop(&mut self) {
+        drop(self.file.take());
+        forget(&self.path);
+    }
 }
 
 /// Opens (or makes) the lock file, never through a link.

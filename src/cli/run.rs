@@ -5,16 +5,17 @@
 //! `report.html` (with its figures) and `summary.json`.
 
 use std::io::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use duet::program::settings::ControllerChoice;
 use duet::report::html::{Rendered, RunPage};
 use duet::report::mcap::{self, Recording};
 use duet::report::summary::{Summary, summary, table};
 use duet::report::{self, Finding};
-use duet::run::{Outcome, Status, config::Choices};
+use duet::run::trace::{CsvTrace, Row};
+use duet::run::{Event, Outcome, Recorder, Status, Trace, config::Choices};
 
-use super::outdir::{Access, OutDir};
+use super::outdir::{Access, OutDir, Pending};
 use super::{Context, ExitStatus, Format, output, script, set};
 
 #[derive(Debug, clap::Args)]
@@ -84,7 +85,8 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         controller: args.controller,
         seed: args.seed,
         actual: sets.plant.clone(),
-        record: args.out.is_some(),
+        // trace.csv and run.mcap take the rows as the run goes.
+        record: false,
     };
     let setup = duet::run::config::setup(program, plan, &choices);
     // The folder is found writable and taken before the run, not after it.
@@ -97,13 +99,31 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
         Some(Ok(out)) => Some(out),
         None => None,
     };
+    let recording = Recording {
+        file: &script.file,
+        program,
+        robot: &script.robot,
+        plan,
+        config: &setup.coord,
+        real: &setup.actual,
+    };
+    let mut streams = match out.as_ref().map(|out| Streams::start(out, &recording)) {
+        Some(Err(e)) => {
+            let dir = out.as_ref().map_or(Path::new(""), |o| o.path());
+            eprintln!("error: cannot write into `{}`: {e}", dir.display());
+            return ExitStatus::Error;
+        }
+        Some(Ok(s)) => Some(s),
+        None => None,
+    };
     let progress = super::progress::Progress::start(
         None,
         format!("running {}", script.file.name),
         !args.quiet && args.format == Format::Human,
         ctx.color,
     );
-    let ran = duet::run::run(program, &script.robot, plan, &setup);
+    let recorder = streams.as_mut().map(|s| s as &mut dyn Recorder);
+    let ran = duet::run::run_recorded(program, &script.robot, plan, &setup, recorder);
     progress.finish();
     let outcome = match ran {
         Ok(o) => o,
@@ -127,28 +147,21 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
     let controller = setup.coord.controller;
     let mut summary = summary(&script.file, plan, &outcome, controller, args.seed, plant);
     summary.settings = report::summary::settings(&sets.settings, &args.set);
-    let page = |summary: &Summary| {
+    let page = |summary: &Summary, trace: &Trace| {
         duet::report::html::run_page(&RunPage {
             file: &script.file,
             program,
             robot: &script.robot,
             plan,
             summary,
-            trace: outcome.trace.as_ref(),
+            trace: Some(trace),
             real: &setup.actual,
         })
     };
-    let recording = Recording {
-        file: &script.file,
-        program,
-        robot: &script.robot,
-        plan,
-        config: &setup.coord,
-        real: &setup.actual,
-    };
     let written = out
         .as_ref()
-        .map(|out| write_outputs(ctx, out, &outcome, &mut summary, page, &recording));
+        .zip(streams)
+        .map(|(out, streams)| write_outputs(ctx, out, streams, &outcome, &mut summary, page));
     summary.wall_time_s = ctx.started.elapsed().as_secs_f64();
     match args.format {
         Format::Json => {
@@ -189,22 +202,70 @@ pub fn run(ctx: &Context, args: &RunArgs) -> ExitStatus {
 /// The files `--out` writes (beside report.html's figures).
 const OUTPUTS: [&str; 4] = ["trace.csv", mcap::FILE, "report.html", "summary.json"];
 
-/// Writes trace.csv, run.mcap, report.html and, last, summary.json with the wall time
-/// up to then (the page shows the time before it was written).
+/// Rows the report's copy of the trace keeps at most: every tick of a run
+/// of up to 16 s at the default 1 ms period, evenly spaced ticks of a
+/// longer one (its plots and replay show fewer anyway).
+const REPORT_ROWS: usize = 1 << 14;
+
+/// The outputs written as the run goes: trace.csv, run.mcap, and the copy
+/// of the trace (of bounded size) the report draws.
+struct Streams<'a> {
+    csv: CsvTrace<Pending>,
+    mcap: mcap::Stream<'a, Pending>,
+    copy: Trace,
+    /// The first write that failed: nothing more is written, and the run
+    /// goes on.
+    error: Option<std::io::Error>,
+}
+
+impl<'a> Streams<'a> {
+    /// Starts trace.csv and run.mcap in `out`.
+    fn start(out: &OutDir, rec: &'a Recording<'a>) -> std::io::Result<Streams<'a>> {
+        let phases = rec.plan.phases.iter().map(|p| p.kind).collect();
+        Ok(Streams {
+            csv: CsvTrace::new(out.create("trace.csv")?, phases)?,
+            mcap: mcap::Stream::new(rec, out.create(mcap::FILE)?)?,
+            copy: Trace::bounded(rec.plan, REPORT_ROWS),
+            error: None,
+        })
+    }
+}
+
+impl Recorder for Streams<'_> {
+    fn row(&mut self, time: f64, phase: u32, row: &Row, events: &[Event]) {
+        self.copy.push(time, phase, *row);
+        if self.error.is_none() {
+            let written = self.csv.row(time, phase, row);
+            let written = written.and_then(|()| self.mcap.row(time, phase, row, events));
+            self.error = written.err();
+        }
+    }
+}
+
+/// Finishes trace.csv and run.mcap, then writes report.html and, last,
+/// summary.json with the wall time up to then (the page shows the time
+/// before it was written).
 fn write_outputs(
     ctx: &Context,
     out: &OutDir,
+    streams: Streams,
     outcome: &Outcome,
     summary: &mut Summary,
-    page: impl FnOnce(&Summary) -> Rendered,
-    recording: &Recording,
+    page: impl FnOnce(&Summary, &Trace) -> Rendered,
 ) -> std::io::Result<()> {
-    if let Some(trace) = &outcome.trace {
-        out.write("trace.csv", |w| trace.write_csv(w))?;
-        out.write(mcap::FILE, |w| mcap::write(recording, trace, summary, w))?;
+    let Streams {
+        csv,
+        mcap,
+        copy,
+        error,
+    } = streams;
+    if let Some(e) = error {
+        return Err(e);
     }
+    csv.finish()?.persist()?;
+    mcap.finish(&outcome.events, summary)?.persist()?;
     summary.wall_time_s = ctx.started.elapsed().as_secs_f64();
-    out.write_page("report.html", &page(summary))?;
+    out.write_page("report.html", &page(summary, &copy))?;
     summary.wall_time_s = ctx.started.elapsed().as_secs_f64();
     let json = serde_json::to_string_pretty(summary).map_err(std::io::Error::other)?;
     out.write_text("summary.json", &(json + "\n"))

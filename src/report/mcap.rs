@@ -14,15 +14,15 @@ use mcap::records::{MessageHeader, Metadata};
 use serde_json::{Map, Value, json};
 
 use super::SourceFile;
-use super::summary::Summary;
+use super::summary::{EventJson, Summary};
 use crate::lang::diag::Severity;
 use crate::model::ArmModel;
 use crate::plan::Plan;
 use crate::program::Program;
 use crate::program::actual::RealPlant;
 use crate::robot::{ArmSide, LinkId, LinkIndex, Robot};
-use crate::run::Trace;
-use crate::run::trace::LinkRow;
+use crate::run::Event;
+use crate::run::trace::{LinkRow, Row};
 
 /// The file's name in an output folder.
 pub const FILE: &str = "run.mcap";
@@ -100,88 +100,165 @@ impl Topic {
     }
 }
 
-/// The run as the file records it: the setting, the trace, and the
-/// summary (its events, the controller, the seed, the settings the command
-/// line changed and the simulated plant's differences).
-struct Run<'a> {
+type Sink<W> = mcap::Writer<mcap::write::NoSeek<W>>;
+
+/// run.mcap written as the run goes: [`Stream::row`] takes each tick's
+/// trace row as the run makes it, [`Stream::finish`] the summary at the
+/// end. The writer is told not to seek (the output folder's writer does
+/// not), so it keeps each chunk in memory until it is whole, never the
+/// whole file. A tick's messages are sent when the next tick comes (or at
+/// the end), after every event at or before its time: the run reports an
+/// event after the tick's row, at the tick's time or later.
+pub struct Stream<'a, W: Write> {
     rec: &'a Recording<'a>,
-    trace: &'a Trace,
-    summary: &'a Summary,
+    w: Sink<W>,
+    channels: BTreeMap<&'static str, u16>,
+    sequence: u32,
+    models: [ArmModel; 2],
+    /// The last tick (its index, time, phase and row), not sent yet.
+    pending: Option<(usize, f64, u32, Row)>,
+    ticks: usize,
+    /// The events reported and not sent, in the order they came, and how
+    /// many of the run's have come.
+    waiting: Vec<EventJson>,
+    seen: usize,
 }
 
-/// Writes the run of `trace` and `summary` as MCAP into `out`.
-pub fn write(
-    rec: &Recording,
-    trace: &Trace,
-    summary: &Summary,
-    out: &mut dyn Write,
-) -> io::Result<()> {
-    let run = Run {
-        rec,
-        trace,
-        summary,
-    };
-    encode(&run, out).map_err(|e| match e {
-        mcap::McapError::Io(e) => e,
-        e => io::Error::other(e),
-    })
-}
-
-/// Streams the file into `out`, a chunk at a time: the output folder's
-/// writer does not seek, so the writer is told not to (it keeps each chunk
-/// in memory until it is whole, never the whole file).
-fn encode(run: &Run, out: &mut dyn Write) -> mcap::McapResult<()> {
-    let mut w = mcap::WriteOptions::new()
-        .compression(None)
-        .disable_seeking(true)
-        .library(format!("duet {}", env!("CARGO_PKG_VERSION")))
-        .create(mcap::write::NoSeek::new(out))?;
-    let mut channels = BTreeMap::new();
-    for topic in Topic::ALL {
-        let schema = w.add_schema(topic.schema(), "jsonschema", topic.schema_text().as_bytes())?;
-        let id = w.add_channel(schema, topic.name(), "json", &BTreeMap::new())?;
-        channels.insert(topic.name(), id);
+impl<'a, W: Write> Stream<'a, W> {
+    /// Starts the file in `out`: its header, schemas and channels.
+    pub fn new(rec: &'a Recording<'a>, out: W) -> io::Result<Stream<'a, W>> {
+        let mut w = mcap::WriteOptions::new()
+            .compression(None)
+            .disable_seeking(true)
+            .library(format!("duet {}", env!("CARGO_PKG_VERSION")))
+            .create(mcap::write::NoSeek::new(out))
+            .map_err(io_error)?;
+        let mut channels = BTreeMap::new();
+        for topic in Topic::ALL {
+            let text = topic.schema_text();
+            let schema = w
+                .add_schema(topic.schema(), "jsonschema", text.as_bytes())
+                .map_err(io_error)?;
+            let id = w
+                .add_channel(schema, topic.name(), "json", &BTreeMap::new())
+                .map_err(io_error)?;
+            channels.insert(topic.name(), id);
+        }
+        Ok(Stream {
+            rec,
+            w,
+            channels,
+            sequence: 0,
+            models: ArmSide::BOTH.map(|side| ArmModel::of(rec.robot, side)),
+            pending: None,
+            ticks: 0,
+            waiting: Vec::new(),
+            seen: 0,
+        })
     }
-    let mut sequence = 0u32;
-    let mut send = |w: &mut mcap::Writer<_>, topic: Topic, time: f64, message: &Value| {
-        sequence = sequence.wrapping_add(1);
+
+    /// Takes the next tick's row (at `time` s, in the plan's phase `phase`)
+    /// and every event reported so far; sends the tick before it.
+    pub fn row(&mut self, time: f64, phase: u32, row: &Row, events: &[Event]) -> io::Result<()> {
+        if self.ticks == 0 {
+            self.send(Topic::Scene, time, &scene(self.rec, time))?;
+        }
+        self.take(events);
+        if let Some(last) = self.pending.take() {
+            self.tick(last)?;
+        }
+        self.pending = Some((self.ticks, time, phase, *row));
+        self.ticks += 1;
+        Ok(())
+    }
+
+    /// Sends the last tick, the events after it and the metadata of
+    /// `summary` (the run's: `events` are all its events), and hands back
+    /// the writer.
+    pub fn finish(mut self, events: &[Event], summary: &Summary) -> io::Result<W> {
+        self.take(events);
+        if let Some(last) = self.pending.take() {
+            self.tick(last)?;
+        }
+        self.events_until(f64::INFINITY, true)?;
+        for metadata in metadata(self.rec, summary) {
+            self.w.write_metadata(&metadata).map_err(io_error)?;
+        }
+        self.w.finish().map_err(io_error)?;
+        Ok(self.w.into_inner().into_inner())
+    }
+
+    /// Keeps the events of `events` not seen before.
+    fn take(&mut self, events: &[Event]) {
+        let (file, plan) = (self.rec.file, self.rec.plan);
+        let new = events.get(self.seen..).unwrap_or_default();
+        self.waiting
+            .extend(new.iter().map(|e| EventJson::of(file, plan, e)));
+        self.seen = self.seen.max(events.len());
+    }
+
+    /// Sends the waiting events in time order up to the first after
+    /// `time` (all of them when `all`).
+    fn events_until(&mut self, time: f64, all: bool) -> io::Result<()> {
+        self.waiting.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+        let due = if all {
+            self.waiting.len()
+        } else {
+            self.waiting.partition_point(|e| e.time_s <= time)
+        };
+        let due: Vec<EventJson> = self.waiting.drain(..due).collect();
+        for e in &due {
+            self.send(Topic::Events, e.time_s, &log(self.rec, e))?;
+        }
+        Ok(())
+    }
+
+    /// Sends tick `k`'s messages, after the events due by then.
+    fn tick(&mut self, (k, time, phase, row): (usize, f64, u32, Row)) -> io::Result<()> {
+        self.events_until(time, false)?;
+        let phase_index = phase as usize;
+        let plan = self.rec.plan;
+        let tick = Tick {
+            rec: self.rec,
+            row: &row,
+            k,
+            time,
+            phase: plan.phases.get(phase_index).map_or("", |p| p.kind.name()),
+            phase_index,
+        };
+        let messages = [
+            (Topic::Links, tick.links()),
+            (Topic::Tips, tick.tips()),
+            (Topic::Object, tick.object()),
+            (Topic::Tf, tick.frames(&self.models)),
+        ];
+        for (topic, message) in &messages {
+            self.send(*topic, time, message)?;
+        }
+        Ok(())
+    }
+
+    fn send(&mut self, topic: Topic, time: f64, message: &Value) -> io::Result<()> {
+        self.sequence = self.sequence.wrapping_add(1);
         let ns = nanoseconds(time);
         let header = MessageHeader {
-            channel_id: channels[topic.name()],
-            sequence,
+            channel_id: self.channels[topic.name()],
+            sequence: self.sequence,
             log_time: ns,
             publish_time: ns,
         };
-        w.write_to_known_channel(&header, message.to_string().as_bytes())
-    };
-    let models = ArmSide::BOTH.map(|side| ArmModel::of(run.rec.robot, side));
-    let trace = run.trace;
-    // Events in time order, each sent before the first tick after it.
-    let mut events: Vec<_> = run.summary.events.iter().collect();
-    events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
-    let mut events = events.into_iter().peekable();
-    if let Some(start) = trace.time.first() {
-        send(&mut w, Topic::Scene, *start, &scene(run.rec, *start))?;
+        self.w
+            .write_to_known_channel(&header, message.to_string().as_bytes())
+            .map_err(io_error)
     }
-    for k in 0..trace.len() {
-        let time = trace.time[k];
-        while let Some(e) = events.next_if(|e| e.time_s <= time) {
-            send(&mut w, Topic::Events, e.time_s, &log(run, e))?;
-        }
-        let tick = Tick::new(run, k);
-        send(&mut w, Topic::Links, time, &tick.links())?;
-        send(&mut w, Topic::Tips, time, &tick.tips())?;
-        send(&mut w, Topic::Object, time, &tick.object())?;
-        send(&mut w, Topic::Tf, time, &tick.frames(&models))?;
+}
+
+/// The writer's error as an I/O error.
+fn io_error(e: mcap::McapError) -> io::Error {
+    match e {
+        mcap::McapError::Io(e) => e,
+        e => io::Error::other(e),
     }
-    for e in events {
-        send(&mut w, Topic::Events, e.time_s, &log(run, e))?;
-    }
-    for metadata in metadata(run) {
-        w.write_metadata(&metadata)?;
-    }
-    w.finish()?;
-    Ok(())
 }
 
 /// Simulation time `t` s in whole nanoseconds.
@@ -198,7 +275,9 @@ fn stamp(t: f64) -> Value {
 
 /// One tick of the trace with what the plan has for it.
 struct Tick<'a> {
-    run: &'a Run<'a>,
+    rec: &'a Recording<'a>,
+    row: &'a Row,
+    /// The tick's index: the plan's sample.
     k: usize,
     time: f64,
     phase: &'static str,
@@ -207,18 +286,6 @@ struct Tick<'a> {
 }
 
 impl<'a> Tick<'a> {
-    fn new(run: &'a Run<'a>, k: usize) -> Tick<'a> {
-        let t = run.trace;
-        let phase_index = t.phase[k] as usize;
-        Tick {
-            run,
-            k,
-            time: t.time[k],
-            phase: t.phases.get(phase_index).map_or("", |p| p.name()),
-            phase_index,
-        }
-    }
-
     /// The fields every per-tick message starts with.
     fn head(&self) -> Map<String, Value> {
         let mut m = Map::new();
@@ -229,7 +296,7 @@ impl<'a> Tick<'a> {
 
     fn links(&self) -> Value {
         let mut m = self.head();
-        let row = &self.run.trace.rows[self.k];
+        let row = self.row;
         for l in LinkId::ALL {
             let values = row.links[l].values();
             let fields: Map<String, Value> = LinkRow::COLUMNS
@@ -244,8 +311,8 @@ impl<'a> Tick<'a> {
 
     fn tips(&self) -> Value {
         let mut m = self.head();
-        let row = &self.run.trace.rows[self.k];
-        let samples = &self.run.rec.plan.samples;
+        let row = self.row;
+        let samples = &self.rec.plan.samples;
         for side in ArmSide::BOTH {
             let measured = row.forces[side];
             let planned = samples.arms[side].contact.get(self.k);
@@ -265,10 +332,9 @@ impl<'a> Tick<'a> {
     fn object(&self) -> Value {
         let mut m = self.head();
         let pose = self.pose();
-        let planned =
-            super::html::data::planned_object(self.run.rec.plan, self.phase_index, self.k);
+        let planned = super::html::data::planned_object(self.rec.plan, self.phase_index, self.k);
         let name = planned
-            .and_then(|(id, _)| self.run.rec.program.objects.get(id))
+            .and_then(|(id, _)| self.rec.program.objects.get(id))
             .map(|o| o.name.as_str());
         let planned = planned.map(|(_, p)| p);
         let as_json = |p: nalgebra::Vector3<f64>| json!({ "x": p.x, "y": p.y, "angle": p.z });
@@ -290,15 +356,13 @@ impl<'a> Tick<'a> {
 
     /// The object's pose at this tick, if the phase has one.
     fn pose(&self) -> Option<nalgebra::Vector3<f64>> {
-        self.run.trace.rows[self.k]
-            .object
-            .filter(|p| p.iter().all(|v| v.is_finite()))
+        self.row.object.filter(|p| p.iter().all(|v| v.is_finite()))
     }
 
     /// A frame per link, at its joint with its x axis along the link, and
     /// one for the phase's object, all in `world`.
     fn frames(&self, models: &[ArmModel; 2]) -> Value {
-        let row = &self.run.trace.rows[self.k];
+        let row = self.row;
         let mut transforms = Vec::new();
         for side in ArmSide::BOTH {
             let theta = nalgebra::Vector3::from_fn(|j, _| {
@@ -313,8 +377,8 @@ impl<'a> Tick<'a> {
                 transforms.push(self.transform(link.label(), joint.x, joint.y, yaw));
             }
         }
-        let name = super::html::data::planned_object(self.run.rec.plan, self.phase_index, self.k)
-            .and_then(|(id, _)| self.run.rec.program.objects.get(id));
+        let name = super::html::data::planned_object(self.rec.plan, self.phase_index, self.k)
+            .and_then(|(id, _)| self.rec.program.objects.get(id));
         if let (Some(object), Some(p)) = (name, self.pose()) {
             transforms.push(self.transform(&object.name, p.x, p.y, p.z));
         }
@@ -399,7 +463,7 @@ fn entity(time: f64, frame: &str, id: &str, cube: Value) -> Value {
 
 /// A run event as `foxglove.Log`: its level, its wording, its code as the
 /// name, and the script's line of the step that was running.
-fn log(run: &Run, e: &super::summary::EventJson) -> Value {
+fn log(rec: &Recording, e: &EventJson) -> Value {
     let level = match e.severity {
         Severity::Error => 4,
         Severity::Warning => 3,
@@ -409,19 +473,18 @@ fn log(run: &Run, e: &super::summary::EventJson) -> Value {
         "level": level,
         "message": e.message,
         "name": e.code,
-        "file": run.rec.file.name,
+        "file": rec.file.name,
         "line": e.line,
     })
 }
 
 /// The metadata records: the script, the robot, the controller, the
 /// simulated plant and duet.
-fn metadata(run: &Run) -> Vec<Metadata> {
+fn metadata(rec: &Recording, s: &Summary) -> Vec<Metadata> {
     let record = |name: &str, pairs: Vec<(&str, String)>| Metadata {
         name: name.into(),
         metadata: pairs.into_iter().map(|(k, v)| (k.into(), v)).collect(),
     };
-    let (rec, s) = (run.rec, run.summary);
     let robot = rec
         .program
         .robot

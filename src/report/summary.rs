@@ -322,6 +322,29 @@ pub struct EventJson {
     pub message: String,
 }
 
+impl EventJson {
+    /// Event `e` of a run of `plan`, made from `file`, as summary.json and
+    /// run.mcap give it.
+    pub fn of(file: &SourceFile, plan: &Plan, e: &crate::run::Event) -> EventJson {
+        let wording = super::run_wording::describe(&e.kind, e.time);
+        EventJson {
+            kind: e.kind.name(),
+            code: super::run_wording::code(&e.kind),
+            severity: super::finding::event_severity(&e.kind),
+            time_s: e.time,
+            line: phase_line(file, plan, e.phase),
+            message: wording.message,
+        }
+    }
+}
+
+/// The line of `file` on which phase `phase` of `plan` starts (0 for none).
+fn phase_line(file: &SourceFile, plan: &Plan, phase: usize) -> usize {
+    plan.phases
+        .get(phase)
+        .map_or(0, |p| file.line(p.span.start as usize))
+}
+
 pub fn summary(
     file: &SourceFile,
     plan: &Plan,
@@ -330,11 +353,7 @@ pub fn summary(
     seed: u64,
     plant: Vec<PlantJson>,
 ) -> Summary {
-    let line = |phase: usize| {
-        plan.phases
-            .get(phase)
-            .map_or(0, |p| file.line(p.span.start as usize))
-    };
+    let line = |phase: usize| phase_line(file, plan, phase);
     let phases = plan
         .phases
         .iter()
@@ -373,17 +392,7 @@ pub fn summary(
     let events = outcome
         .events
         .iter()
-        .map(|e| {
-            let wording = super::run_wording::describe(&e.kind, e.time);
-            EventJson {
-                kind: e.kind.name(),
-                code: super::run_wording::code(&e.kind),
-                severity: super::finding::event_severity(&e.kind),
-                time_s: e.time,
-                line: line(e.phase),
-                message: wording.message,
-            }
-        })
+        .map(|e| EventJson::of(file, plan, e))
         .collect();
     let pose = outcome.final_pose.as_ref();
     Summary {

@@ -22,7 +22,7 @@ pub mod watch;
 pub use event::{Event, EventKind, Tolerances};
 pub use metrics::PhaseFigures;
 pub use scene::Actual;
-pub use trace::Trace;
+pub use trace::{Recorder, Trace};
 
 use nalgebra::Vector2;
 
@@ -43,7 +43,8 @@ pub struct Setup {
     /// How the real plant differs from the believed one.
     pub actual: scene::RealPlant,
     pub tolerances: Tolerances,
-    /// Keep a trace row for every tick.
+    /// Keep a trace row for every tick in [`Outcome::trace`] (a run that
+    /// hands its rows to a [`Recorder`] as it goes needs none).
     pub record: bool,
 }
 
@@ -90,12 +91,28 @@ pub enum SetupError {
 }
 
 /// Runs `plan` (made from `program` for `robot`) on the simulated plant,
-/// tick by tick through the stages of `run::stages`.
+/// tick by tick through the stages of `run::stages`, keeping every row of
+/// the trace when `setup.record` asks.
 pub fn run(
     program: &Program,
     robot: &Robot,
     plan: &Plan,
     setup: &Setup,
+) -> Result<Outcome, SetupError> {
+    let mut trace = setup.record.then(|| Trace::of(plan));
+    let recorder = trace.as_mut().map(|t| t as &mut dyn Recorder);
+    let outcome = run_recorded(program, robot, plan, setup, recorder)?;
+    Ok(Outcome { trace, ..outcome })
+}
+
+/// Runs `plan` as [`run`] does, handing each tick's trace row to
+/// `recorder` as the run makes it (none kept in the outcome).
+pub fn run_recorded(
+    program: &Program,
+    robot: &Robot,
+    plan: &Plan,
+    setup: &Setup,
+    mut recorder: Option<&mut dyn Recorder>,
 ) -> Result<Outcome, SetupError> {
     let mut run = stages::Runner::new(program, robot, plan, setup)?;
     let n = plan.samples.time.len();
@@ -107,7 +124,9 @@ pub fn run(
         run.control(&mut tick, &handed);
         run.actuate(&mut tick);
         run.measure(&tick);
-        run.record(&tick);
+        if let Some(r) = recorder.as_deref_mut() {
+            run.record(&tick, r);
+        }
         run.watch(&mut tick);
         sim_time = tick.time;
         if run.watch.failed() || k + 1 == n {
@@ -156,7 +175,7 @@ pub fn run(
         final_pose,
         figures: run.meter.finish(&durations),
         events: run.watch.into_events(),
-        trace: run.trace,
+        trace: None,
     })
 }
 

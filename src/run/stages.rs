@@ -26,7 +26,7 @@ use nalgebra::{Vector2, Vector3};
 
 use super::event::{Event, EventKind};
 use super::metrics::{self, Meter};
-use super::trace::{self, Trace};
+use super::trace::{self, Recorder};
 use super::watch::Watch;
 use super::{Setup, SetupError, scene};
 use crate::coord::{Coordinator, Handed, Readings, Tick};
@@ -49,7 +49,6 @@ pub(super) struct Runner<'a> {
     coord: Coordinator<'a>,
     pub watch: Watch<'a>,
     pub meter: Meter,
-    pub trace: Option<Trace>,
     /// Whether each phase has set the grip's friction.
     grip_set: Vec<bool>,
     /// Whether the real plant has joint disturbances or weakened actuators,
@@ -123,10 +122,6 @@ impl<'a> Runner<'a> {
             watch: Watch::new(plan, robot, named, halves, setup.tolerances),
             models,
             meter: Meter::new(plan.phases.len()),
-            trace: setup.record.then(|| Trace {
-                phases: plan.phases.iter().map(|p| p.kind).collect(),
-                ..Trace::default()
-            }),
             grip_set: vec![false; plan.phases.len()],
             joint_faults: setup.actual.given().iter().any(|g| {
                 matches!(
@@ -252,15 +247,13 @@ impl<'a> Runner<'a> {
         });
     }
 
-    /// The trace's row, when the run keeps one.
-    pub fn record(&mut self, c: &TickContext) {
-        let Some(trace) = self.trace.as_mut() else {
-            return;
-        };
+    /// The trace's row, handed to `recorder`.
+    pub fn record(&self, c: &TickContext, recorder: &mut dyn Recorder) {
         let phase = &self.plan.phases[c.phase];
         let body = phase.object.and_then(|o| self.plant.object(o.object));
         let row = trace::row(&c.readings, &c.tick, &c.applied, body.as_ref());
-        trace.push(c.time, self.plan.samples.phase[c.k], row);
+        let phase = self.plan.samples.phase[c.k];
+        recorder.row(c.time, phase, &row, self.watch.events());
     }
 
     /// The watchdog's look at the plant, and either arm's actuator error.

@@ -12,8 +12,9 @@ use std::fmt::Write as _;
 
 use nalgebra::{Vector2, Vector3};
 
+use super::Event;
 use crate::coord::{Readings, Tick};
-use crate::plan::PhaseKind;
+use crate::plan::{PhaseKind, Plan};
 use crate::plant::BodyState;
 use crate::robot::{ArmSide, LinkId, Links};
 
@@ -90,16 +91,68 @@ impl Row {
     }
 }
 
-/// The rows of a run.
-#[derive(Debug, Clone, Default, PartialEq)]
+/// The rows of a run: every tick's, or every `stride`-th tick's in a
+/// trace kept to a bounded number of rows ([`Trace::bounded`]).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Trace {
     pub phases: Vec<PhaseKind>,
     pub time: Vec<f64>,
     pub phase: Vec<u32>,
     pub rows: Vec<Row>,
+    /// Row `j` is the run's tick `j · stride` (1 when every tick is kept).
+    pub stride: usize,
+    /// Most rows kept: when full, every other row goes and the stride
+    /// doubles.
+    limit: usize,
+    /// Ticks offered so far.
+    ticks: usize,
+}
+
+impl Default for Trace {
+    fn default() -> Trace {
+        Trace {
+            phases: Vec::new(),
+            time: Vec::new(),
+            phase: Vec::new(),
+            rows: Vec::new(),
+            stride: 1,
+            limit: usize::MAX,
+            ticks: 0,
+        }
+    }
+}
+
+/// Takes a run's trace rows as the run makes them (`run::run_recorded`).
+pub trait Recorder {
+    /// The row of the tick at `time` s in the plan's phase `phase`;
+    /// `events` is every event the run has reported so far.
+    fn row(&mut self, time: f64, phase: u32, row: &Row, events: &[Event]);
+}
+
+impl Recorder for Trace {
+    fn row(&mut self, time: f64, phase: u32, row: &Row, _: &[Event]) {
+        self.push(time, phase, *row);
+    }
 }
 
 impl Trace {
+    /// An empty trace of a run of `plan` that keeps every row.
+    pub fn of(plan: &Plan) -> Trace {
+        Trace {
+            phases: plan.phases.iter().map(|p| p.kind).collect(),
+            ..Trace::default()
+        }
+    }
+
+    /// An empty trace of a run of `plan` that keeps at most `limit` rows
+    /// (at least 2), evenly spaced in ticks: all of a run that has no more.
+    pub fn bounded(plan: &Plan, limit: usize) -> Trace {
+        Trace {
+            limit: limit.max(2),
+            ..Trace::of(plan)
+        }
+    }
+
     pub fn header() -> String {
         let mut h = String::from("time_s,phase");
         for link in LinkId::ALL {
@@ -121,33 +174,94 @@ impl Trace {
         self.time.is_empty()
     }
 
+    /// Offers the next tick's row: kept when its tick is a multiple of the
+    /// stride.
     pub fn push(&mut self, time: f64, phase: u32, row: Row) {
+        let tick = self.ticks;
+        self.ticks += 1;
+        if tick % self.stride != 0 {
+            return;
+        }
+        if self.len() == self.limit {
+            self.halve();
+            if tick % self.stride != 0 {
+                return;
+            }
+        }
         self.time.push(time);
         self.phase.push(phase);
         self.rows.push(row);
     }
 
+    /// Keeps every other row (the first included) and doubles the stride.
+    fn halve(&mut self) {
+        fn even<T: Copy>(v: &mut Vec<T>) {
+            let mut j = 0;
+            v.retain(|_| {
+                j += 1;
+                j % 2 == 1
+            });
+        }
+        even(&mut self.time);
+        even(&mut self.phase);
+        even(&mut self.rows);
+        self.stride *= 2;
+    }
+
     /// Writes the trace as CSV into `out`, a row at a time (`out` needs no
     /// buffer of its own: the CSV writer has one).
     pub fn write_csv(&self, out: impl std::io::Write) -> std::io::Result<()> {
+        let mut csv = CsvTrace::new(out, self.phases.clone())?;
+        for ((time, phase), row) in self.time.iter().zip(&self.phase).zip(&self.rows) {
+            csv.row(*time, *phase, row)?;
+        }
+        csv.finish().map(drop)
+    }
+}
+
+/// trace.csv as the run goes: the header first, then a row a tick.
+pub struct CsvTrace<W: std::io::Write> {
+    csv: csv::Writer<W>,
+    phases: Vec<PhaseKind>,
+    /// The field being written (kept to reuse its room).
+    field: String,
+}
+
+impl<W: std::io::Write> CsvTrace<W> {
+    /// Writes the header into `out` (through the CSV writer's buffer) for
+    /// a run whose phases are `phases`.
+    pub fn new(out: W, phases: Vec<PhaseKind>) -> std::io::Result<CsvTrace<W>> {
         let mut csv = csv::Writer::from_writer(out);
         csv.write_record(Trace::header().split(','))?;
-        let mut field = String::new();
-        for ((time, phase), row) in self.time.iter().zip(&self.phase).zip(&self.rows) {
+        Ok(CsvTrace {
+            csv,
+            phases,
+            field: String::new(),
+        })
+    }
+
+    /// Writes one tick's row.
+    pub fn row(&mut self, time: f64, phase: u32, row: &Row) -> std::io::Result<()> {
+        let (csv, field) = (&mut self.csv, &mut self.field);
+        field.clear();
+        write_number(field, time);
+        csv.write_field(&*field)?;
+        csv.write_field(self.phases.get(phase as usize).map_or("", |p| p.name()))?;
+        for v in row.values() {
             field.clear();
-            write_number(&mut field, *time);
-            csv.write_field(&field)?;
-            csv.write_field(self.phases.get(*phase as usize).map_or("", |p| p.name()))?;
-            for v in row.values() {
-                field.clear();
-                if !v.is_nan() {
-                    write_number(&mut field, v);
-                }
-                csv.write_field(&field)?;
+            if !v.is_nan() {
+                write_number(field, v);
             }
-            csv.write_record(None::<&[u8]>)?;
+            csv.write_field(&*field)?;
         }
-        csv.flush()
+        csv.write_record(None::<&[u8]>).map_err(Into::into)
+    }
+
+    /// Flushes what is buffered and hands back the writer.
+    pub fn finish(self) -> std::io::Result<W> {
+        self.csv
+            .into_inner()
+            .map_err(|e| std::io::Error::other(e.to_string()))
     }
 }
 

@@ -131,6 +131,11 @@ impl<'a> Watch<'a> {
         self.events.iter().any(|e| e.kind.is_failure())
     }
 
+    /// The events so far, in the order they happened.
+    pub fn events(&self) -> &[Event] {
+        &self.events
+    }
+
     /// Every event, in the order they happened.
     pub fn into_events(self) -> Vec<Event> {
         self.events

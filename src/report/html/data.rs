@@ -58,6 +58,15 @@ impl<'a> Motion<'a> {
         matches!(self.source, Source::Run(_))
     }
 
+    /// The plan's sample at tick `k` (a trace of bounded size keeps every
+    /// `stride`-th tick).
+    pub fn sample(&self, k: usize) -> usize {
+        match self.source {
+            Source::Run(t) => k * t.stride,
+            Source::Plan(_) => k,
+        }
+    }
+
     /// What link `l` did at tick `k` in a run (none in a plan).
     fn run_link(&self, k: usize, l: LinkId) -> Option<LinkRow> {
         match self.source {
@@ -256,7 +265,7 @@ impl Objects {
         let pose = if motion.is_run() {
             motion.object(k)
         } else {
-            planned_object(plan, index, k).map(|(_, p)| p)
+            planned_object(plan, index, motion.sample(k)).map(|(_, p)| p)
         };
         if let (Some(p), Some(slot)) = (pose, self.poses.get_mut(o.object)) {
             *slot = p;

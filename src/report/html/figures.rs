@@ -236,7 +236,9 @@ fn pose_error_figure(motion: &Motion, plan: &Plan) -> TimeFigure {
         let Some(actual) = motion.object(k) else {
             continue;
         };
-        let Some((_, want)) = data::planned_object(plan, motion.phase[k] as usize, k) else {
+        let Some((_, want)) =
+            data::planned_object(plan, motion.phase[k] as usize, motion.sample(k))
+        else {
             continue;
         };
         position[k] = 1e3 * ((actual.x - want.x).powi(2) + (actual.y - want.y).powi(2)).sqrt();
