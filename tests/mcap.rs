@@ -2,7 +2,8 @@
 //! its schemas and channels, one message per tick on each per-tick topic
 //! and one per event on `/events`, link angles and object poses equal to
 //! trace.csv's to the bit, frames that put each link at its angle, the
-//! metadata records, and every Foxglove message valid against Foxglove's
+//! metadata records, every message in serde_json's canonical form (keys
+//! in byte order), and every Foxglove message valid against Foxglove's
 //! published JSON Schema.
 
 mod support;
@@ -45,6 +46,15 @@ fn messages(bytes: &[u8]) -> BTreeMap<String, Vec<(u64, u64, Value)>> {
     for m in mcap::MessageStream::new(bytes).expect("stream") {
         let m = m.expect("message");
         let value: Value = serde_json::from_slice(&m.data).expect("JSON message");
+        // Printed as serde_json prints the value read back: keys in byte
+        // order, no spaces, numbers shortest-round-trip.
+        let again = serde_json::to_vec(&value).expect("JSON");
+        assert!(
+            again == *m.data,
+            "{} message not in canonical form: {}",
+            m.channel.topic,
+            String::from_utf8_lossy(&m.data)
+        );
         by_topic.entry(m.channel.topic.clone()).or_default().push((
             m.log_time,
             m.publish_time,

@@ -11,6 +11,8 @@ use std::collections::BTreeMap;
 use std::io::{self, Write};
 
 use mcap::records::{MessageHeader, Metadata};
+use serde::Serialize;
+use serde::ser::SerializeMap;
 use serde_json::{Map, Value, json};
 
 use super::SourceFile;
@@ -122,6 +124,8 @@ pub struct Stream<'a, W: Write> {
     /// many of the run's have come.
     waiting: Vec<EventJson>,
     seen: usize,
+    /// The message being sent (kept to reuse its room).
+    buffer: Vec<u8>,
 }
 
 impl<'a, W: Write> Stream<'a, W> {
@@ -154,6 +158,7 @@ impl<'a, W: Write> Stream<'a, W> {
             ticks: 0,
             waiting: Vec::new(),
             seen: 0,
+            buffer: Vec::new(),
         })
     }
 
@@ -226,19 +231,24 @@ impl<'a, W: Write> Stream<'a, W> {
             phase: plan.phases.get(phase_index).map_or("", |p| p.kind.name()),
             phase_index,
         };
-        let messages = [
-            (Topic::Links, tick.links()),
-            (Topic::Tips, tick.tips()),
-            (Topic::Object, tick.object()),
-            (Topic::Tf, tick.frames(&self.models)),
-        ];
-        for (topic, message) in &messages {
-            self.send(*topic, time, message)?;
-        }
-        Ok(())
+        self.send(Topic::Links, time, &tick.links())?;
+        self.send(Topic::Tips, time, &tick.tips())?;
+        self.send(Topic::Object, time, &tick.object())?;
+        let mut transforms = Vec::with_capacity(LinkId::ALL.len() + 1);
+        tick.frames(&self.models, &mut transforms);
+        self.send(
+            Topic::Tf,
+            time,
+            &FramesMessage {
+                transforms: &transforms,
+            },
+        )
     }
 
-    fn send(&mut self, topic: Topic, time: f64, message: &Value) -> io::Result<()> {
+    /// Writes `message` as JSON into the reused buffer and sends it.
+    fn send<T: Serialize>(&mut self, topic: Topic, time: f64, message: &T) -> io::Result<()> {
+        self.buffer.clear();
+        serde_json::to_writer(&mut self.buffer, message).map_err(io::Error::other)?;
         self.sequence = self.sequence.wrapping_add(1);
         let ns = nanoseconds(time);
         let header = MessageHeader {
@@ -248,7 +258,7 @@ impl<'a, W: Write> Stream<'a, W> {
             publish_time: ns,
         };
         self.w
-            .write_to_known_channel(&header, message.to_string().as_bytes())
+            .write_to_known_channel(&header, &self.buffer)
             .map_err(io_error)
     }
 }
@@ -267,10 +277,9 @@ fn nanoseconds(t: f64) -> u64 {
     (t * 1e9).round() as u64
 }
 
-/// Foxglove's `time`: whole seconds and nanoseconds.
+/// Foxglove's `time` as a JSON value.
 fn stamp(t: f64) -> Value {
-    let ns = nanoseconds(t);
-    json!({ "sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000 })
+    json!(Stamp::at(t))
 }
 
 /// One tick of the trace with what the plan has for it.
@@ -285,73 +294,202 @@ struct Tick<'a> {
     phase_index: usize,
 }
 
-impl<'a> Tick<'a> {
-    /// The fields every per-tick message starts with.
-    fn head(&self) -> Map<String, Value> {
-        let mut m = Map::new();
-        m.insert("timestamp".into(), stamp(self.time));
-        m.insert("phase".into(), json!(self.phase));
-        m
-    }
+// The per-tick messages are typed and serialized straight into the
+// stream's buffer: building a `serde_json::Value` for each cost more than
+// the whole run. serde_json's `Map` sorts its keys, and the files keep the
+// bytes they had when the messages were `Value`s, so every field below is
+// declared, and every map written, in the byte order of its keys.
 
-    fn links(&self) -> Value {
-        let mut m = self.head();
-        let row = self.row;
-        for l in LinkId::ALL {
-            let values = row.links[l].values();
-            let fields: Map<String, Value> = LinkRow::COLUMNS
-                .iter()
-                .zip(values)
-                .map(|(name, v)| (name.to_string(), json!(v)))
-                .collect();
-            m.insert(l.label().into(), Value::Object(fields));
+/// Foxglove's `time`: whole seconds and nanoseconds.
+#[derive(Serialize, Clone, Copy)]
+struct Stamp {
+    nsec: u64,
+    sec: u64,
+}
+
+impl Stamp {
+    fn at(t: f64) -> Stamp {
+        let ns = nanoseconds(t);
+        Stamp {
+            nsec: ns % 1_000_000_000,
+            sec: ns / 1_000_000_000,
         }
-        Value::Object(m)
     }
+}
 
-    fn tips(&self) -> Value {
-        let mut m = self.head();
-        let row = self.row;
-        let samples = &self.rec.plan.samples;
+#[derive(Serialize)]
+struct Xy {
+    x: f64,
+    y: f64,
+}
+
+#[derive(Serialize)]
+struct Pose {
+    angle: f64,
+    x: f64,
+    y: f64,
+}
+
+impl Pose {
+    fn of(p: nalgebra::Vector3<f64>) -> Pose {
+        Pose {
+            angle: p.z,
+            x: p.x,
+            y: p.y,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct PoseError {
+    angle: f64,
+    distance: f64,
+    x: f64,
+    y: f64,
+}
+
+/// `/links`: `l1`–`l3`, `phase`, `r1`–`r3`, `timestamp`.
+struct LinksMessage<'a> {
+    tick: &'a Tick<'a>,
+}
+
+impl Serialize for LinksMessage<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let tick = self.tick;
+        let mut m = s.serialize_map(Some(LinkId::ALL.len() + 2))?;
         for side in ArmSide::BOTH {
-            let measured = row.forces[side];
-            let planned = samples.arms[side].contact.get(self.k);
-            m.insert(
-                side.name().into(),
-                json!({
-                    "measured": { "x": measured.x, "y": measured.y },
-                    "planned": planned.map(|c| json!({ "x": c[0], "y": c[1] })),
-                }),
-            );
+            if side == ArmSide::Right {
+                m.serialize_entry("phase", tick.phase)?;
+            }
+            for index in LinkIndex::ALL {
+                let l = LinkId::new(side, index);
+                m.serialize_entry(l.label(), &LinkFields(&tick.row.links[l]))?;
+            }
         }
-        Value::Object(m)
+        m.serialize_entry("timestamp", &Stamp::at(tick.time))?;
+        m.end()
+    }
+}
+
+/// A link's columns, by name in byte order.
+struct LinkFields<'a>(&'a LinkRow);
+
+impl Serialize for LinkFields<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let values = self.0.values();
+        let mut m = s.serialize_map(Some(values.len()))?;
+        for i in LinkRow::SORTED {
+            m.serialize_entry(LinkRow::COLUMNS[i], &values[i])?;
+        }
+        m.end()
+    }
+}
+
+#[derive(Serialize)]
+struct TipsMessage<'a> {
+    left: Tip,
+    phase: &'a str,
+    right: Tip,
+    timestamp: Stamp,
+}
+
+#[derive(Serialize)]
+struct Tip {
+    measured: Xy,
+    planned: Option<Xy>,
+}
+
+#[derive(Serialize)]
+struct ObjectMessage<'a> {
+    error: Option<PoseError>,
+    object: Option<&'a str>,
+    phase: &'a str,
+    planned: Option<Pose>,
+    pose: Option<Pose>,
+    timestamp: Stamp,
+}
+
+#[derive(Serialize)]
+struct FramesMessage<'a> {
+    transforms: &'a [Transform<'a>],
+}
+
+#[derive(Serialize)]
+struct Transform<'a> {
+    child_frame_id: &'a str,
+    parent_frame_id: &'static str,
+    rotation: Quaternion,
+    timestamp: Stamp,
+    translation: Translation,
+}
+
+#[derive(Serialize)]
+struct Quaternion {
+    w: f64,
+    x: f64,
+    y: f64,
+    z: f64,
+}
+
+#[derive(Serialize)]
+struct Translation {
+    x: f64,
+    y: f64,
+    z: f64,
+}
+
+impl<'a> Tick<'a> {
+    fn links(&'a self) -> LinksMessage<'a> {
+        LinksMessage { tick: self }
+    }
+
+    fn tips(&self) -> TipsMessage<'a> {
+        let samples = &self.rec.plan.samples;
+        let tip = |side: ArmSide| {
+            let measured = self.row.forces[side];
+            let planned = samples.arms[side].contact.get(self.k);
+            Tip {
+                measured: Xy {
+                    x: measured.x,
+                    y: measured.y,
+                },
+                planned: planned.map(|c| Xy { x: c[0], y: c[1] }),
+            }
+        };
+        TipsMessage {
+            left: tip(ArmSide::Left),
+            phase: self.phase,
+            right: tip(ArmSide::Right),
+            timestamp: Stamp::at(self.time),
+        }
     }
 
     /// The phase's object: its name, its pose, the planned pose and the
     /// difference (all null in a phase that moves none).
-    fn object(&self) -> Value {
-        let mut m = self.head();
+    fn object(&self) -> ObjectMessage<'a> {
         let pose = self.pose();
         let planned = super::html::data::planned_object(self.rec.plan, self.phase_index, self.k);
         let name = planned
             .and_then(|(id, _)| self.rec.program.objects.get(id))
             .map(|o| o.name.as_str());
         let planned = planned.map(|(_, p)| p);
-        let as_json = |p: nalgebra::Vector3<f64>| json!({ "x": p.x, "y": p.y, "angle": p.z });
         let error = pose.zip(planned).map(|(p, q)| {
             let d = p - q;
-            json!({
-                "x": d.x,
-                "y": d.y,
-                "angle": d.z,
-                "distance": d.xy().norm(),
-            })
+            PoseError {
+                angle: d.z,
+                distance: d.xy().norm(),
+                x: d.x,
+                y: d.y,
+            }
         });
-        m.insert("object".into(), json!(name));
-        m.insert("pose".into(), json!(pose.map(as_json)));
-        m.insert("planned".into(), json!(planned.map(as_json)));
-        m.insert("error".into(), json!(error));
-        Value::Object(m)
+        ObjectMessage {
+            error,
+            object: name,
+            phase: self.phase,
+            planned: planned.map(Pose::of),
+            pose: pose.map(Pose::of),
+            timestamp: Stamp::at(self.time),
+        }
     }
 
     /// The object's pose at this tick, if the phase has one.
@@ -360,10 +498,10 @@ impl<'a> Tick<'a> {
     }
 
     /// A frame per link, at its joint with its x axis along the link, and
-    /// one for the phase's object, all in `world`.
-    fn frames(&self, models: &[ArmModel; 2]) -> Value {
+    /// one for the phase's object, all in `world`, into `transforms`.
+    fn frames(&self, models: &[ArmModel; 2], transforms: &mut Vec<Transform<'a>>) {
         let row = self.row;
-        let mut transforms = Vec::new();
+        transforms.clear();
         for side in ArmSide::BOTH {
             let theta = nalgebra::Vector3::from_fn(|j, _| {
                 row.links[LinkId::new(side, LinkIndex::ALL[j])].theta
@@ -382,17 +520,21 @@ impl<'a> Tick<'a> {
         if let (Some(object), Some(p)) = (name, self.pose()) {
             transforms.push(self.transform(&object.name, p.x, p.y, p.z));
         }
-        json!({ "transforms": transforms })
     }
 
-    fn transform(&self, child: &str, x: f64, y: f64, yaw: f64) -> Value {
-        json!({
-            "timestamp": stamp(self.time),
-            "parent_frame_id": "world",
-            "child_frame_id": child,
-            "translation": { "x": x, "y": y, "z": 0.0 },
-            "rotation": { "x": 0.0, "y": 0.0, "z": (yaw / 2.0).sin(), "w": (yaw / 2.0).cos() },
-        })
+    fn transform(&self, child: &'a str, x: f64, y: f64, yaw: f64) -> Transform<'a> {
+        Transform {
+            child_frame_id: child,
+            parent_frame_id: "world",
+            rotation: Quaternion {
+                w: (yaw / 2.0).cos(),
+                x: 0.0,
+                y: 0.0,
+                z: (yaw / 2.0).sin(),
+            },
+            timestamp: Stamp::at(self.time),
+            translation: Translation { x, y, z: 0.0 },
+        }
     }
 }
 

@@ -45,6 +45,10 @@ impl LinkRow {
         "theta", "omega", "model", "ref", "sigma", "phi", "u", "torque",
     ];
 
+    /// The indices of [`LinkRow::COLUMNS`] in the byte order of the names
+    /// (the order of a JSON object's keys in run.mcap).
+    pub const SORTED: [usize; 8] = [2, 1, 5, 3, 4, 0, 7, 6];
+
     /// The values in the order of [`LinkRow::COLUMNS`].
     pub fn values(&self) -> [f64; 8] {
         [
@@ -318,6 +322,14 @@ pub fn row(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sorted_lists_the_columns_in_byte_order() {
+        let names = LinkRow::SORTED.map(|i| LinkRow::COLUMNS[i]);
+        let mut sorted = LinkRow::COLUMNS;
+        sorted.sort_unstable();
+        assert_eq!(names, sorted);
+    }
 
     #[test]
     fn rows_have_as_many_fields_as_the_header() {
