@@ -269,13 +269,12 @@ pub fn chart(c: &Comparison) -> String {
     };
     match drawn {
         Ok(()) => svg,
-        Err(e) => {
-            let mut text = String::new();
-            super::html::escape_into(&mut text, &e.to_string());
-            format!(
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"400\" height=\"40\"><text x=\"4\" y=\"24\">the figure could not be drawn: {text}</text></svg>"
-            )
+        Err(e) => maud::html! {
+            svg xmlns="http://www.w3.org/2000/svg" width="400" height="40" {
+                text x="4" y="24" { "the figure could not be drawn: " (e.to_string()) }
+            }
         }
+        .into_string(),
     }
 }
 

@@ -183,12 +183,12 @@ impl Trace {
     pub fn push(&mut self, time: f64, phase: u32, row: Row) {
         let tick = self.ticks;
         self.ticks += 1;
-        if tick % self.stride != 0 {
+        if !tick.is_multiple_of(self.stride) {
             return;
         }
         if self.len() == self.limit {
             self.halve();
-            if tick % self.stride != 0 {
+            if !tick.is_multiple_of(self.stride) {
                 return;
             }
         }
