@@ -102,13 +102,7 @@ fn a_control_tick_with_imperfect_sensors_does_not_allocate() {
     use duet::program::actual::{Actual, Given, Origin, Setting};
     use duet::run::config::{Choices, setup};
 
-    let robot = Robot::dual_planar();
-    let path = format!("{}/tasks/pick_and_place.task", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(path).expect("read script");
-    let program = duet::lang::check(&text, duet::lang::Context::default())
-        .program
-        .expect("checks clean");
-    let plan = duet::plan::plan(&program, &robot).plan;
+    let (robot, program, plan) = pick_and_place();
     // Noisy, quantized encoders, a noisy force sensor that stops at 5 s.
     let real = [
         (Setting::JointNoise, 1e-4, None),
@@ -170,13 +164,7 @@ impl duet::run::Recorder for Counts {
 fn a_whole_tick_of_a_run_does_not_allocate() {
     use duet::run::config::{Choices, setup};
 
-    let robot = Robot::dual_planar();
-    let path = format!("{}/tasks/pick_and_place.task", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(path).expect("read script");
-    let program = duet::lang::check(&text, duet::lang::Context::default())
-        .program
-        .expect("checks clean");
-    let plan = duet::plan::plan(&program, &robot).plan;
+    let (robot, program, plan) = pick_and_place();
     let run_setup = setup(&program, &plan, &Choices::default());
     let n = plan.samples.time.len();
     let mut counts = Counts {
@@ -199,4 +187,16 @@ fn a_whole_tick_of_a_run_does_not_allocate() {
         grown.is_empty(),
         "ticks that allocate (tick, allocations): {grown:?}"
     );
+}
+
+/// The shipped pick_and_place, checked and planned on the built-in arm.
+fn pick_and_place() -> (Robot, duet::program::Program, duet::plan::Plan) {
+    let robot = Robot::dual_planar();
+    let path = format!("{}/tasks/pick_and_place.task", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(path).expect("read script");
+    let program = duet::lang::check(&text, duet::lang::Context::default())
+        .program
+        .expect("checks clean");
+    let plan = duet::plan::plan(&program, &robot).plan;
+    (robot, program, plan)
 }

@@ -68,7 +68,6 @@ struct Ran {
 /// Runs pick_and_place with `lines` in its `sim` block (none: the script
 /// as shipped) and `args` on the command line, into a directory of its own.
 fn run(lines: &[&str], args: &[&str]) -> Ran {
-    let dir = tempfile::tempdir().expect("temp dir");
     let base = std::fs::read_to_string(root().join("tasks/pick_and_place.task")).expect("read");
     let script = if lines.is_empty() {
         base
@@ -76,6 +75,18 @@ fn run(lines: &[&str], args: &[&str]) -> Ran {
         let block: String = lines.iter().map(|l| format!("  {l}\n")).collect();
         format!("sim {{\n{block}}}\n{base}")
     };
+    let (code, summary, trace) = run_script(&script, args);
+    Ran {
+        code,
+        summary,
+        trace: Trace::read(trace),
+    }
+}
+
+/// Runs `script` with `args` into a directory of its own: the exit code,
+/// the summary and the trace's bytes.
+fn run_script(script: &str, args: &[&str]) -> (i32, Value, Vec<u8>) {
+    let dir = tempfile::tempdir().expect("temp dir");
     std::fs::write(dir.path().join("p.task"), script).expect("write");
     let mut all = vec!["run", "p.task", "--out", "out", "--format", "json"];
     all.extend_from_slice(args);
@@ -83,11 +94,7 @@ fn run(lines: &[&str], args: &[&str]) -> Ran {
     let summary: Value = serde_json::from_slice(&r.stdout_bytes)
         .unwrap_or_else(|e| panic!("{args:?}: no JSON ({e}): {}", r.stderr));
     let trace = std::fs::read(dir.path().join("out/trace.csv")).expect("trace.csv");
-    Ran {
-        code: r.code,
-        summary,
-        trace: Trace::read(trace),
-    }
+    (r.code, summary, trace)
 }
 
 /// The run with `actual LINE` in the script, checked to be the run with
@@ -402,21 +409,14 @@ fn vss_carries_the_crate_against_unmodelled_friction_on_every_joint() {
     assert!(error < 1e-3, "{error} m");
 }
 
-/// pick_and_place with a 30 N grip and `head` in front, run with `args`
-/// into a directory of its own: its summary and trace bytes.
+/// pick_and_place with a 30 N grip and `head` in front, run with `args`:
+/// its summary and trace bytes.
 fn gripped(head: &str, args: &[&str]) -> (Value, Vec<u8>) {
-    let dir = tempfile::tempdir().expect("temp dir");
     let base = std::fs::read_to_string(root().join("tasks/pick_and_place.task")).expect("read");
     let grip = "grasp crate with 12 N";
     assert!(base.contains(grip), "the script's grip changed");
     let script = format!("{head}\n{}", base.replace(grip, "grasp crate with 30 N"));
-    std::fs::write(dir.path().join("p.task"), script).expect("write");
-    let mut all = vec!["run", "p.task", "--out", "out", "--format", "json"];
-    all.extend_from_slice(args);
-    let r = duet_in(dir.path(), &all, None);
-    let summary: Value = serde_json::from_slice(&r.stdout_bytes)
-        .unwrap_or_else(|e| panic!("{args:?}: no JSON ({e}): {}", r.stderr));
-    let trace = std::fs::read(dir.path().join("out/trace.csv")).expect("trace.csv");
+    let (_, summary, trace) = run_script(&script, args);
     (summary, trace)
 }
 
